@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.22)
+project(graspcell VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRASPCELL_TESTS "Build the test suite" ON)
+option(GRASPCELL_BENCHMARKS "Build the benchmarks" ON)
+option(GRASPCELL_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(GRASPCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(GRASPCELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Source-tree paths of the shipped default files (grippers, weights, protocol).
+set(GRASPCELL_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Warnings per target, never in CMAKE_CXX_FLAGS.
+function(graspcell_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+endfunction()
+
+if(GRASPCELL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(src)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+add_subdirectory(src)
+
+if(GRASPCELL_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GRASPCELL_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

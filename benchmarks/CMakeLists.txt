@@ -1,0 +1,9 @@
+# One Google Benchmark executable per stage: bench_<stage>.cpp.
+foreach(stage render stereo model plan physics)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${stage}.cpp)
+    add_executable(bench_${stage} bench_${stage}.cpp)
+    target_link_libraries(bench_${stage} PRIVATE graspcell_${stage} benchmark::benchmark)
+    target_compile_definitions(bench_${stage} PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    graspcell_warnings(bench_${stage})
+  endif()
+endforeach()

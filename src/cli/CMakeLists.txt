@@ -1,0 +1,12 @@
+add_library(graspcell_cli pipeline.cpp serialize.cpp sensing_report.cpp)
+target_include_directories(graspcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(graspcell_cli PUBLIC graspcell_io graspcell_render graspcell_stereo graspcell_model
+                      graspcell_plan graspcell_physics nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_compile_definitions(graspcell_cli PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
+graspcell_warnings(graspcell_cli)
+
+add_executable(graspcell main.cpp)
+target_link_libraries(graspcell PRIVATE graspcell_cli CLI11::CLI11)
+target_compile_definitions(graspcell PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
+graspcell_warnings(graspcell)
+set_target_properties(graspcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

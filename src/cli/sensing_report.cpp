@@ -1,0 +1,107 @@
+#include "cli/sensing_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "render/render.hpp"
+
+namespace graspcell {
+using nlohmann::json;
+
+namespace {
+
+json error_stats(std::vector<float>& errors, long truth_pixels) {
+  json j;
+  j["truth_pixels"] = truth_pixels;
+  j["matched_pixels"] = errors.size();
+  j["density"] = truth_pixels > 0 ? static_cast<double>(errors.size()) / static_cast<double>(truth_pixels) : 0.0;
+  if (errors.empty()) {
+    j["median_abs_error_m"] = nullptr;
+    j["p95_abs_error_m"] = nullptr;
+    j["within_5mm"] = 0.0;
+    return j;
+  }
+  std::sort(errors.begin(), errors.end());
+  const auto at = [&](double q) { return errors[static_cast<size_t>(q * static_cast<double>(errors.size() - 1))]; };
+  j["median_abs_error_m"] = at(0.5);
+  j["p95_abs_error_m"] = at(0.95);
+  const auto within = std::upper_bound(errors.begin(), errors.end(), 0.005f) - errors.begin();
+  j["within_5mm"] = static_cast<double>(within) / static_cast<double>(errors.size());
+  return j;
+}
+
+cv::Point project(const CameraRig& rig, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d p_C = rig.X_WL.inverse() * p_W;
+  const double z = std::max(p_C.z(), 1e-6);
+  return {static_cast<int>(std::lround(rig.fx * p_C.x() / z + rig.cx)),
+          static_cast<int>(std::lround(rig.fy * p_C.y() / z + rig.cy))};
+}
+
+void draw_box_outline(cv::Mat& image, const CameraRig& rig, const Eigen::Isometry3d& X_WB,
+                      const Eigen::Vector3d& half, const cv::Scalar& colour, int thickness) {
+  static const int edges[12][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}, {4, 5}, {5, 7},
+                                   {7, 6}, {6, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  cv::Point corners[8];
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d c((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(), (i & 4 ? 1 : -1) * half.z());
+    corners[i] = project(rig, X_WB * c);
+  }
+  for (const auto& e : edges) cv::line(image, corners[e[0]], corners[e[1]], colour, thickness, cv::LINE_AA);
+}
+
+}  // namespace
+
+json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask) {
+  std::vector<float> object_errors, platform_errors;
+  long object_truth = 0, platform_truth = 0;
+  for (int r = 0; r < gt_depth.rows; ++r) {
+    for (int c = 0; c < gt_depth.cols; ++c) {
+      const float truth = gt_depth.at<float>(r, c);
+      if (!std::isfinite(truth)) continue;
+      const int id = gt_mask.at<std::uint16_t>(r, c);
+      const bool object = id >= InstanceId::first_object && id < InstanceId::first_obstacle;
+      const bool platform = id == InstanceId::platform;
+      if (!object && !platform) continue;
+      (object ? object_truth : platform_truth)++;
+      const float measured = stereo_depth.at<float>(r, c);
+      if (!std::isfinite(measured)) continue;
+      (object ? object_errors : platform_errors).push_back(std::abs(measured - truth));
+    }
+  }
+  return {{"objects", error_stats(object_errors, object_truth)},
+          {"platform", error_stats(platform_errors, platform_truth)}};
+}
+
+cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceModel& model, const PlanResult& plan,
+                     const std::vector<GripperSpec>& grippers, int top_k) {
+  cv::Mat image = left.clone();
+  for (const ModelObject& o : model.objects) {
+    for (const Extrusion& e : o.extrusions) {
+      std::vector<cv::Point> outline;
+      for (const Eigen::Vector2d& v : e.polygon) outline.push_back(project(rig, {v.x(), v.y(), e.z_top}));
+      cv::polylines(image, outline, true, cv::Scalar(255, 160, 0), 1, cv::LINE_AA);
+    }
+    cv::putText(image, std::to_string(o.id), project(rig, o.centroid_W), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+  std::vector<const Candidate*> accepted;
+  for (const Candidate& c : plan.candidates)
+    if (!c.eliminated) accepted.push_back(&c);
+  std::stable_sort(accepted.begin(), accepted.end(),
+                   [](const Candidate* a, const Candidate* b) { return a->score > b->score; });
+  auto draw_candidate = [&](const Candidate& c, const cv::Scalar& colour, int thickness) {
+    const GripperSpec& g = grippers.at(static_cast<size_t>(c.gripper));
+    for (const GripperBox& b : gripper_boxes(g, c.grasp.opening)) {
+      if (b.part == GripperPart::Palm) continue;
+      draw_box_outline(image, rig, c.grasp.X_WG * b.box.X_WB, b.box.half_extents, colour, thickness);
+    }
+  };
+  for (size_t i = 0; i < accepted.size() && static_cast<int>(i) < top_k; ++i)
+    draw_candidate(*accepted[i], cv::Scalar(0, 220, 255), 1);
+  if (plan.best) draw_candidate(plan.candidates.at(static_cast<size_t>(*plan.best)), cv::Scalar(0, 255, 0), 2);
+  return image;
+}
+
+}  // namespace graspcell

@@ -1,0 +1,43 @@
+#pragma once
+/// JSON forms of the data that flows between stages (docs/outputs.md).
+/// Readers throw InputError naming the file and the field.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "model/model.hpp"
+#include "physics/physics.hpp"
+#include "plan/plan.hpp"
+#include "scene/gripper.hpp"
+
+namespace graspcell {
+
+/// A pose as {"position": [x, y, z], "orientation": [qx, qy, qz, qw]}.
+nlohmann::json pose_to_json(const Eigen::Isometry3d& X);
+Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::filesystem::path& file, const std::string& key);
+
+nlohmann::json settled_to_json(const SettledScene& settled, const Scene& scene);
+/// Reads settled poses; the object count must match the scene's.
+SettledScene settled_from_json(const nlohmann::json& j, const Scene& scene, const std::filesystem::path& file);
+
+nlohmann::json model_to_json(const SurfaceModel& model);
+SurfaceModel model_from_json(const nlohmann::json& j, const std::filesystem::path& file);
+
+nlohmann::json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers);
+
+/// One candidate of a grasps.json, as needed to execute it.
+struct StoredGrasp {
+  int id = 0;
+  Grasp grasp;
+};
+
+/// The candidate `best` of a grasps.json (nullopt when `best` is null).
+std::optional<StoredGrasp> best_grasp_from_json(const nlohmann::json& j, const std::filesystem::path& file);
+
+nlohmann::json outcome_to_json(const LiftOutcome& outcome);
+
+const char* kind_name(GraspKind kind);
+
+}  // namespace graspcell

@@ -1,0 +1,5 @@
+add_library(graspcell_io io.cpp ply.cpp)
+target_include_directories(graspcell_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(graspcell_io PUBLIC graspcell_scene nlohmann_json::nlohmann_json
+                      ${OpenCV_LIBS})
+graspcell_warnings(graspcell_io)

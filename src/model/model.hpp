@@ -1,0 +1,72 @@
+#pragma once
+/// The paper's surface model: each object a set of extrusions (2D polygons in
+/// the world xy plane extruded along z), built from a point cloud only.
+#include <vector>
+
+#include "geometry/geometry.hpp"
+#include "scene/params.hpp"
+#include "scene/scene.hpp"
+
+namespace graspcell {
+
+/// A 2D polygon (world xy, m, counter-clockwise) extruded from z_bottom to
+/// z_top (world z, m).
+struct Extrusion {
+  Polygon2 polygon;
+  double z_bottom = 0.0;
+  double z_top = 0.0;
+};
+
+/// One segmented object of the model.
+struct ModelObject {
+  int id = 0;                         ///< index in SurfaceModel::objects
+  std::vector<Extrusion> extrusions;
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero(); ///< volume centroid of the extrusions (m)
+  double z_top = 0.0;                 ///< highest extrusion top (m)
+  int point_count = 0;                ///< cloud points assigned to it
+};
+
+/// The fitted platform plane n·p + d = 0 (n unit, pointing up) and the model.
+struct SurfaceModel {
+  Eigen::Vector3d platform_normal = Eigen::Vector3d::UnitZ();
+  double platform_offset = 0.0;
+  std::vector<ModelObject> objects;
+};
+
+/// Builds the model: fits the platform plane (RANSAC), removes it, segments
+/// objects on a height map (connected components split at depth
+/// discontinuities), slices each into layers and extrudes each layer's
+/// contour polygons. Points inside known obstacles (grown by
+/// params.platform_tolerance) are ignored. Deterministic for a given seed.
+///
+/// Steps (docs/sensing.md has the reasoning):
+/// 1. Plane: RANSAC (params.ransac_iterations hypotheses from `seed`) over
+///    points with |z_W| < params.plane_search_band inside the footprint,
+///    inliers within platform_tolerance / 2, refined by least squares; the
+///    plane z_W = 0 if too few candidates. Heights h are distances above it.
+/// 2. Points with h < platform_tolerance, outside the footprint +
+///    workspace_margin, or inside a grown obstacle are dropped.
+/// 3. Height map on world xy, cell_size cells, per cell the max h; a cell
+///    is occupied if it holds at least half the median point count of the
+///    non-empty cells (so partly covered edge cells drop out and the cells
+///    kept are about those whose centre lies on a surface); empty cells are
+///    filled from a 3x3 grey closing.
+/// 4. Objects: 4-connected components whose neighbours differ by less than
+///    params.discontinuity; smaller than min_object_area are dropped.
+///    Objects are ordered by their first cell in row-major (y, then x) order.
+/// 5. Layers of layer_height from the object's top (its 4th highest cell,
+///    which ignores up to 3 outlier cells) down to its base (the lowest
+///    height in a 2-cell ring around it: the platform, or the object it rests
+///    on). Layer k's region is the cells with h >= the middle of its band;
+///    outer contours only (RETR_EXTERNAL, holes are filled), approxPolyDP
+///    with polygon_tolerance, offset outward by half a cell, CCW; polygons
+///    under 4 cells of area are dropped. Consecutive layers whose polygons
+///    agree within polygon_tolerance + cell_size are merged (keeping the
+///    larger polygons). The top extrusion's z_top is the median height of its
+///    top layer's cells; the lowest extrusion reaches down to the base.
+/// Throws std::invalid_argument on non-positive sizes in `params`.
+SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
+                         const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,
+                         std::uint64_t seed);
+
+}  // namespace graspcell

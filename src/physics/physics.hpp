@@ -1,0 +1,47 @@
+#pragma once
+/// Bullet physics of the workcell: settling the scene, and the lift trial
+/// that executes a grasp (the paper's "reality check").
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plan/plan.hpp"
+#include "scene/gripper.hpp"
+#include "scene/params.hpp"
+#include "scene/scene.hpp"
+
+namespace graspcell {
+
+/// Object poses after settling, one per scene object, in scene order.
+struct SettledScene {
+  std::vector<Eigen::Isometry3d> X_WO;
+  double settle_time = 0.0;  ///< simulated s until rest (or the limit)
+  bool at_rest = false;      ///< all bodies came to rest within the limit
+};
+
+/// Drops the scene's objects from their initial poses onto the platform and
+/// steps until they are at rest. Deterministic.
+SettledScene settle(const Scene& scene, const SettleParams& params);
+
+/// Outcome of one lift trial.
+struct LiftOutcome {
+  bool success = false;          ///< object held between the fingers, raised with the gripper
+  std::optional<std::string> failure; ///< null, or "collision during approach", "missed",
+                                      ///< "dropped during lift", "unstable simulation"
+  int object = -1;               ///< scene object held (or the nearest to the grasp), -1 if none
+  double lift_height = 0.0;      ///< m the object rose
+  double slip_mm = 0.0;          ///< object displacement in frame G, end of closing to end (mm)
+  double tilt_deg = 0.0;         ///< object rotation in frame G, end of closing to end (deg)
+  int min_contacts = 0;          ///< fewest finger-object contact points during lift and hold
+  double disturbance_mm = 0.0;   ///< largest displacement of any other object (mm)
+  double score = 0.0;            ///< stability in [0, 1] (docs/physics.md)
+  double sim_s = 0.0;            ///< simulated time (s)
+  double wall_ms = 0.0;          ///< wall-clock time (ms)
+};
+
+/// Executes `grasp` with `gripper` in a fresh world built from the scene at
+/// its settled poses. Never throws on a simulation blow-up: that is a failure.
+LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
+                           const Grasp& grasp, const LiftProtocol& protocol);
+
+}  // namespace graspcell

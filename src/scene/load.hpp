@@ -1,0 +1,76 @@
+#pragma once
+/// Loading and validation of every input file (scene, gripper, weights,
+/// protocol). Bad input throws InputError naming file, line and key; nothing
+/// else in graspcell parses YAML.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "scene/gripper.hpp"
+#include "scene/params.hpp"
+#include "scene/scene.hpp"
+
+namespace graspcell {
+
+/// Bad user input. what() reads "FILE:LINE: KEY: MESSAGE" (LINE is 1-based;
+/// 0 and omitted when unknown, e.g. a missing file). The CLI exits 2 on it.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::filesystem::path file, int line, std::string key, std::string message);
+  const std::filesystem::path& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::filesystem::path file_;
+  int line_;
+  std::string key_;
+  std::string message_;
+};
+
+/// Documented resource limits (docs/formats.md).
+struct Limits {
+  static constexpr int max_objects = 200;
+  static constexpr int max_obstacles = 100;
+  static constexpr long max_mesh_triangles = 500000;
+  static constexpr int max_image_pixels = 4096 * 4096;
+  static constexpr double max_extent = 10.0;  ///< m: largest extent of any body or mesh after scaling
+};
+
+/// Load a scene file; mesh paths and gripper paths resolve relative to it.
+/// Meshes are loaded (assimp) and scaled. Throws InputError.
+Scene load_scene(const std::filesystem::path& file);
+
+/// Load a gripper file. Throws InputError.
+GripperSpec load_gripper(const std::filesystem::path& file);
+
+/// Load a criteria weights file. Throws InputError.
+CriteriaWeights load_weights(const std::filesystem::path& file);
+
+/// Load a lift protocol file. Throws InputError.
+LiftProtocol load_protocol(const std::filesystem::path& file);
+
+/// Load the settling parameters: the optional `settle:` section of a lift
+/// protocol file (defaults when absent). Throws InputError.
+SettleParams load_settle(const std::filesystem::path& file);
+
+/// Load a mesh through assimp (any format it reads), all meshes of the file
+/// merged, triangulated, vertices multiplied by `scale`. Throws InputError
+/// (unreadable, no faces, over Limits::max_mesh_triangles, any extent over
+/// Limits::max_extent). Vertices at identical positions are welded.
+TriangleMesh load_mesh(const std::filesystem::path& file, double scale);
+
+/// Enclosed volume of a closed triangle mesh by the divergence theorem (m^3;
+/// positive when triangles are CCW seen from outside). Meaningless for an open
+/// mesh: check mesh_open_edges() first.
+double mesh_volume(const TriangleMesh& mesh);
+
+/// Number of edges not shared by exactly two triangles (0 for a closed,
+/// edge-manifold mesh).
+long mesh_open_edges(const TriangleMesh& mesh);
+
+/// Volume of a box, cylinder or closed mesh shape (m^3).
+double shape_volume(const ShapeSpec& shape);
+
+}  // namespace graspcell

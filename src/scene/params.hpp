@@ -1,0 +1,108 @@
+#pragma once
+/// Parameters of every stage: plain structs with documented defaults and
+/// units, loaded and validated in one place (scene/load.hpp).
+#include <string>
+
+namespace graspcell {
+
+/// Rendering noise and OpenCV StereoSGBM settings (`sensor:` in a scene file).
+struct SensorParams {
+  double noise_stddev = 2.0;   ///< Gaussian image noise, grey levels (0..255), >= 0
+  int num_disparities = 128;   ///< SGBM search range, px, positive multiple of 16
+  int min_disparity = 0;       ///< px
+  int block_size = 5;          ///< SGBM block, px, odd, 1..11
+  int p1_per_channel = 8;      ///< P1 = p1_per_channel * block_size^2
+  int p2_per_channel = 32;     ///< P2 = p2_per_channel * block_size^2 (> P1)
+  int uniqueness = 10;         ///< percent
+  int speckle_window = 100;    ///< px, 0 disables speckle filtering
+  int speckle_range = 2;       ///< px
+  int disp12_max_diff = 1;     ///< px, left-right consistency; < 0 disables
+  int pre_filter_cap = 63;     ///< SGBM x-derivative prefilter clip, 1..63 (OpenCV preFilterCap)
+};
+
+/// Surface-model construction (`model:` in a scene file).
+struct ModelParams {
+  double cell_size = 0.002;          ///< height-map resolution (m), > 0
+  double platform_tolerance = 0.006; ///< points within this of the fitted platform plane are platform (m)
+  double discontinuity = 0.012;      ///< height jump that separates touching objects (m)
+  double layer_height = 0.01;        ///< extrusion layer thickness (m), > 0
+  double polygon_tolerance = 0.002;  ///< approxPolyDP epsilon (m)
+  double min_object_area = 4e-4;     ///< smaller segments are noise (m^2)
+  double workspace_margin = 0.0;     ///< cloud points beyond the platform edge + margin are ignored (m)
+  double plane_search_band = 0.02;   ///< RANSAC platform candidates: points with |z_W| below this (m), > 0
+  int ransac_iterations = 200;       ///< RANSAC hypotheses for the platform plane, > 0
+  double max_platform_tilt = 0.2;    ///< rad: plane hypotheses tilted more than this from z_W are rejected
+};
+
+/// One weight per criterion (dimensionless, >= 0) of the weighted rank.
+struct CriterionWeights {
+  double clearance = 1.0;
+  double centroid_distance = 1.0;
+  double height = 1.0;
+  double angle_stddev = 1.0;
+  double clearance_deviation = 1.0;
+  double surface_contact = 1.0;
+};
+
+/// Weights, thresholds and normalisation scales of the seven criteria
+/// (a weights YAML file; see docs/criteria.md).
+struct CriteriaWeights {
+  CriterionWeights weights;
+  double clearance_min = 0.003;         ///< m: less eliminates the candidate
+  double clearance_max = 0.03;          ///< m: normalised value peaks here, degrades beyond
+  double centroid_distance_scale = 0.1; ///< m: distance at which the normalised value reaches 0
+  double height_scale = 0.3;            ///< m: grasp height at which the normalised value reaches 1
+  double angle_stddev_scale = 0.5;      ///< rad: stddev at which the normalised value reaches 0
+  double clearance_deviation_scale = 0.03; ///< m: deviation at which the normalised value reaches 0
+  double surface_contact_scale = 10.0;  ///< extrusions at which the normalised value reaches 1
+  double contact_tolerance = 0.003;     ///< m: an extrusion this close to a closed finger face touches it
+  double min_score = 0.0;               ///< accept only candidates scoring above this
+};
+
+/// The lift trial (a protocol YAML file; see docs/physics.md).
+struct LiftProtocol {
+  double time_step = 1.0 / 240.0;  ///< s, fixed physics step
+  int solver_iterations = 20;
+  double pregrasp_offset = 0.05;   ///< m, start this far back along the approach axis
+  double approach_speed = 0.1;     ///< m/s
+  double close_speed = 0.05;       ///< m/s per finger
+  double close_timeout = 1.5;      ///< s
+  double lift_height = 0.10;       ///< m
+  double lift_speed = 0.1;         ///< m/s
+  double hold_time = 1.0;          ///< s
+  double success_min_rise = 0.05;  ///< m the object must rise with the gripper
+  double approach_max_push = 0.003; ///< m: an object pushed farther during approach fails the trial
+  double stall_speed = 0.002;      ///< m/s: fingers slower than this are stalled
+  double stall_time = 0.1;         ///< s the fingers must stay stalled (after contact) to end closing
+  double missed_margin = 0.002;    ///< m: fingers closed to within this of opening_min grasp nothing
+  double touch_distance = 0.001;   ///< m: a contact point this close (or penetrating) is a touch
+  double rolling_friction = 1e-4;  ///< objects' rolling friction coefficient (dimensionless)
+  double spinning_friction = 0.003; ///< objects' spinning friction coefficient (m)
+  double max_body_speed = 50.0;    ///< m/s: any body faster is an unstable simulation
+  double max_angular_speed = 500.0; ///< rad/s: any body faster is an unstable simulation
+  double max_penetration = 0.01;   ///< m: any deeper contact is an unstable simulation
+  double score_slip_scale = 0.01;  ///< m of slip that costs the full slip half of the score
+  double score_tilt_scale = 20.0;  ///< deg of tilt that costs the full tilt half of the score
+};
+
+/// Settling of the scene before rendering (Bullet).
+struct SettleParams {
+  double time_step = 1.0 / 240.0;  ///< s
+  double max_time = 4.0;           ///< s
+  double rest_speed = 0.002;       ///< m/s: below this (and its angular analogue) bodies are at rest
+  double rest_angular_speed = 0.02; ///< rad/s: the angular analogue of rest_speed
+  double rest_duration = 0.25;     ///< s all bodies must stay below both speeds to be at rest
+  int solver_iterations = 20;      ///< sequential-impulse iterations per step
+  double rolling_friction = 1e-4;  ///< objects' rolling friction coefficient (dimensionless)
+  double spinning_friction = 0.003; ///< objects' spinning friction coefficient (m)
+};
+
+/// Candidate generation and ray sampling of the grasp planner (docs/criteria.md).
+struct PlanParams {
+  double tip_clearance = 0.005; ///< m, >= 0: gap kept between the finger tips (top grasps) or the lower finger edge (side grasps) and the surface below
+  int pad_rays_across = 5;      ///< rays per finger pad along its width (x_G), >= 1; samples include both pad edges
+  int pad_rays_along = 7;       ///< rays per finger pad along its length (z_G), >= 1; samples include both pad edges
+  int threads = 0;              ///< evaluation threads, >= 0; 0 = hardware concurrency capped at 2 (results never depend on it)
+};
+
+}  // namespace graspcell

@@ -1,0 +1,103 @@
+#pragma once
+/// The workcell as loaded from a scene file: platform, stereo rig, objects,
+/// obstacles. Loaded once, then const (each stage reads it, none changes it).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geometry/geometry.hpp"
+#include "scene/params.hpp"
+
+namespace graspcell {
+
+/// Procedural surface texture, a seeded solid (3D) noise in the body's own
+/// frame so that stereo can match on any shape without UV coordinates.
+struct TextureSpec {
+  Eigen::Vector3d colour{0.6, 0.6, 0.6};  ///< mean albedo, RGB in [0, 1]
+  double contrast = 0.6;                   ///< noise amplitude relative to colour, [0, 1]
+  double feature_size = 0.004;             ///< noise feature size (m), > 0
+  std::uint64_t seed = 0;                  ///< noise seed (derived from the scene seed if not given)
+};
+
+/// The shape of a body, in the body's frame O.
+enum class ShapeKind { Box, Cylinder, Mesh };
+
+/// A rigid body's shape. Box: `size` full extents (m) centred at O. Cylinder:
+/// `radius`, `height` (m), axis along O's z, centred at O. Mesh: `mesh` in O
+/// (already scaled), loaded from `mesh_path`.
+struct ShapeSpec {
+  ShapeKind kind = ShapeKind::Box;
+  Eigen::Vector3d size{0.05, 0.05, 0.05};
+  double radius = 0.03;
+  double height = 0.06;
+  std::filesystem::path mesh_path;
+  double mesh_scale = 1.0;
+  TriangleMesh mesh;
+};
+
+/// An object to be grasped (a waste item of unknown shape to the planner).
+struct ObjectSpec {
+  std::string name;
+  ShapeSpec shape;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< initial pose (before settling)
+  double mass = 0.1;       ///< kg, > 0 (from `mass`, or `density` × volume)
+  double friction = 0.6;   ///< Coulomb coefficient, >= 0
+  TextureSpec texture;
+};
+
+/// A static interference object of the workcell (known to the planner).
+struct ObstacleSpec {
+  std::string name;
+  ShapeSpec shape;  ///< box or cylinder
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  double friction = 0.6;
+  TextureSpec texture;
+};
+
+/// The platform: a slab whose top face is the world's z = 0 plane, centred at
+/// the world origin.
+struct Platform {
+  Eigen::Vector2d size{0.6, 0.6};  ///< extents along world x, y (m), > 0
+  double thickness = 0.02;         ///< m, > 0
+  double friction = 0.6;
+  TextureSpec texture;
+};
+
+/// A rectified stereo rig: two identical pinhole cameras, the right one
+/// displaced by `baseline` along the left camera's x axis.
+struct CameraRig {
+  int width = 640;    ///< pixels
+  int height = 480;   ///< pixels
+  double fx = 600.0;  ///< focal length, pixels
+  double fy = 600.0;
+  double cx = 319.5;  ///< principal point, pixels
+  double cy = 239.5;
+  double baseline = 0.06;  ///< m, > 0
+  double near = 0.05;      ///< clip planes of the renderer (m)
+  double far = 3.0;
+  Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();  ///< left camera pose (OpenCV frame)
+
+  /// Pose of the right camera in world.
+  Eigen::Isometry3d X_WR() const {
+    Eigen::Isometry3d X_LR = Eigen::Isometry3d::Identity();
+    X_LR.translation() = Eigen::Vector3d(baseline, 0.0, 0.0);
+    return X_WL * X_LR;
+  }
+};
+
+/// A whole scene file, validated.
+struct Scene {
+  std::string name;
+  std::filesystem::path source;  ///< the file it was loaded from
+  std::uint64_t seed = 0;
+  Platform platform;
+  CameraRig rig;
+  SensorParams sensor;
+  ModelParams model;
+  std::vector<ObjectSpec> objects;
+  std::vector<ObstacleSpec> obstacles;
+  std::vector<std::filesystem::path> grippers;  ///< gripper files (absolute), may be empty
+};
+
+}  // namespace graspcell

@@ -1,0 +1,113 @@
+#pragma once
+/// Private to graspcell_scene: a YAML node together with its file and dotted
+/// key path, so that every loader is a short declarative list of reads and
+/// every bad value throws InputError(file, line, key, message).
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace graspcell::detail {
+
+/// An interval of allowed numbers, each end open or closed (±inf for none).
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  /// Any finite number.
+  static Range any() { return {}; }
+  /// (0, hi].
+  static Range positive(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, true, false}; }
+  /// [0, hi].
+  static Range non_negative(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, false, false}; }
+  /// [lo, hi].
+  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+  /// (lo, hi).
+  static Range open(double lo, double hi) { return {lo, hi, true, true}; }
+
+  bool contains(double v) const;
+  /// "> 0", ">= 0", "in [0, 1]", "in (0, 10]".
+  std::string text() const;
+};
+
+/// Formats a number for a message (shortest round-trip-ish, e.g. 0.1, 1e+20).
+std::string fmt(double v);
+
+/// Levenshtein distance, for "did you mean" suggestions.
+int edit_distance(const std::string& a, const std::string& b);
+
+/// A node of a YAML document being read. Cheap to copy.
+class Reader {
+ public:
+  /// Reads and parses a file whose top level must be a mapping. Throws
+  /// InputError on a missing, unreadable, binary, empty or malformed file.
+  static Reader open(const std::filesystem::path& file);
+
+  const std::filesystem::path& file() const { return file_; }
+  /// Dotted key path of this node ("" for the top level).
+  const std::string& path() const { return path_; }
+  /// 1-based line of this node.
+  int line() const { return line_; }
+  const YAML::Node& node() const { return node_; }
+
+  /// Throws unless this is a mapping whose keys are all in `allowed` (and
+  /// none repeated); an unknown key gets the closest allowed key suggested.
+  void keys(std::initializer_list<const char*> allowed) const;
+
+  bool has(const std::string& key) const;
+  /// The value of a required key (throws if missing).
+  Reader at(const std::string& key) const;
+  /// The value of an optional key.
+  std::optional<Reader> find(const std::string& key) const;
+  /// The value of a required key that must be a mapping.
+  Reader mapping(const std::string& key) const;
+  /// Path of a child key, for messages.
+  std::string child_path(const std::string& key) const;
+  /// Line of a child key if present, else of this mapping.
+  int line_of(const std::string& key) const;
+
+  /// This node as a finite number in `range`.
+  double as_number(const Range& range) const;
+  /// This node as an integer in [lo, hi].
+  long long as_integer(long long lo, long long hi) const;
+  /// This node as a non-negative 64-bit integer.
+  std::uint64_t as_uint64() const;
+  /// This node as a scalar string.
+  std::string as_string() const;
+  /// This node as a list of exactly n finite numbers, each in `range`.
+  Eigen::VectorXd as_vector(int n, const Range& range) const;
+  /// This node as a list (null counts as empty).
+  std::vector<Reader> as_list() const;
+  /// Requires a mapping.
+  void require_mapping() const;
+
+  double number(const std::string& key, const Range& range) const { return at(key).as_number(range); }
+  double number(const std::string& key, double fallback, const Range& range) const;
+  int integer(const std::string& key, int fallback, long long lo, long long hi) const;
+  std::string string(const std::string& key, const std::string& fallback) const;
+
+  /// Throws InputError at this node.
+  [[noreturn]] void fail(const std::string& message) const;
+  /// Throws InputError at a child key (or at this mapping if it is absent).
+  [[noreturn]] void fail_at(const std::string& key, const std::string& message) const;
+
+ private:
+  Reader(std::filesystem::path file, YAML::Node node, std::string path, int line);
+  std::string describe() const;
+
+  std::filesystem::path file_;
+  YAML::Node node_;
+  std::string path_;
+  int line_ = 0;
+};
+
+}  // namespace graspcell::detail

@@ -1,0 +1,36 @@
+#pragma once
+/// Stereo matching (OpenCV StereoSGBM, MODE_SGBM_3WAY) and triangulation into
+/// a world-frame point cloud.
+#include <opencv2/core.hpp>
+
+#include "scene/scene.hpp"
+
+namespace graspcell {
+
+/// Disparity of a rectified pair, left reference. CV_32F pixels;
+/// +inf where there is no valid match. x_right = x_left - d.
+/// `left`, `right`: same size, CV_8UC1 or CV_8UC3 (BGR), same type.
+/// Runs cv::StereoSGBM in MODE_SGBM_3WAY with OpenCV's penalty convention
+/// P1 = p1_per_channel * channels * block_size^2 and likewise P2, where
+/// channels is the images' channel count (1 or 3). OpenCV's fixed-point
+/// (x16) result is divided by 16; values below min_disparity become +inf.
+/// OpenCV splits the image into a fixed number of stripes, so the result is
+/// bit-identical whatever cv::getNumThreads() is.
+/// Throws std::invalid_argument on mismatched or unsupported images or params.
+cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params);
+
+/// Triangulates a disparity map of the rig's left camera into world points,
+/// colours taken from `left` (CV_8UC3 BGR, may be empty). Pixels with no
+/// disparity, or depth outside [rig.near, rig.far], give no point.
+/// `disparity`: CV_32F (px). Per pixel (u, v): z = fx b / d, p_L = ((u - cx) z / fx,
+/// (v - cy) z / fy, z) in the left camera frame L, p_W = X_WL p_L. Points
+/// come in row-major pixel order; `rgb` holds (R, G, B) and `pixel` the
+/// index v * cols + u. Throws std::invalid_argument on a wrong type or a
+/// `left` of another size.
+PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const CameraRig& rig);
+
+/// Depth (m, along the optical axis) from a disparity map: z = fx * baseline / d;
+/// +inf where d is not finite or <= 0. CV_32F in, CV_32F out.
+cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraRig& rig);
+
+}  // namespace graspcell

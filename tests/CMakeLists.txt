@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# graspcell_test(NAME SOURCES... LIBS libs...) — one gtest executable per stage.
+function(graspcell_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  graspcell_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(stage geometry io scene render stereo model plan physics cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

@@ -1,0 +1,3 @@
+graspcell_test(test_cli SOURCES cli_test.cpp LIBS graspcell_io nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
+add_dependencies(test_cli graspcell)

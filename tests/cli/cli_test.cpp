@@ -1,0 +1,244 @@
+// End-to-end tests of the graspcell executable: the real loop on real files.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/io.hpp"
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSource = GRASPCELL_SOURCE_DIR;
+const fs::path kDemo = kSource / "scenes/demo.yaml";
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs graspcell with `args`, capturing stdout and stderr.
+Result graspcell(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string command = std::string(GRASPCELL_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+  Result r;
+  const int raw = std::system(command.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+fs::path make_temp_dir() {
+  char pattern[] = "/tmp/graspcell_cli_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+/// One demo run shared by the tests that only read its files.
+class DemoRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(make_temp_dir());
+    result_ = new Result(graspcell("run " + kDemo.string() + " --out " + (*dir_ / "run").string(), *dir_));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete result_;
+  }
+  static fs::path run() { return *dir_ / "run"; }
+  static fs::path* dir_;
+  static Result* result_;
+};
+fs::path* DemoRun::dir_ = nullptr;
+Result* DemoRun::result_ = nullptr;
+
+TEST_F(DemoRun, WritesEveryStageFile) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  for (const char* name : {"settled.json", "left.png", "right.png", "camera.yaml", "depth_gt.pfm", "mask_gt.png",
+                           "disparity.pfm", "cloud.ply", "depth_error.json", "model.json", "grasps.json",
+                           "overlay.png", "trial.json", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(run() / name)) << name;
+  const json summary = read_json(run() / "summary.json");
+  for (const char* stage : {"render", "stereo", "model", "plan", "execute"})
+    EXPECT_TRUE(summary["timing_ms"].contains(stage)) << stage;
+  std::set<std::string> leftovers;
+  for (const auto& e : fs::directory_iterator(run()))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) leftovers.insert(e.path().string());
+  EXPECT_TRUE(leftovers.empty()) << *leftovers.begin();
+}
+
+TEST_F(DemoRun, ChosenGraspLiftsItsObject) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const json grasps = read_json(run() / "grasps.json");
+  ASSERT_FALSE(grasps["best"].is_null());
+  const json trial = read_json(run() / "trial.json");
+  EXPECT_TRUE(trial["success"].get<bool>()) << trial.dump(2);
+  EXPECT_EQ(trial["grasp"], grasps["best"]);
+  EXPECT_NE(result_->out.find("chosen grasp"), std::string::npos) << result_->out;
+  EXPECT_NE(result_->out.find("lifted"), std::string::npos) << result_->out;
+}
+
+TEST_F(DemoRun, EveryCandidateCarriesTheSevenCriteria) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const json grasps = read_json(run() / "grasps.json");
+  ASSERT_FALSE(grasps["candidates"].empty());
+  std::set<std::string> kinds;
+  for (const json& c : grasps["candidates"]) {
+    for (const char* key : {"collision", "clearance", "centroid_distance", "height", "angle_stddev",
+                            "clearance_deviation", "surface_contact"})
+      ASSERT_TRUE(c["criteria"].contains(key)) << key;
+    for (const char* key : {"id", "gripper", "kind", "object", "pose", "opening", "score", "eliminated"})
+      ASSERT_TRUE(c.contains(key)) << key;
+    kinds.insert(c["kind"].get<std::string>());
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"side", "top"}));
+}
+
+TEST_F(DemoRun, StereoDepthOnObjectsMatchesGroundTruth) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  // Tolerance: at 0.7 m with f = 600 px and b = 0.06 m, a quarter-pixel
+  // disparity error is about 3.4 mm of depth.
+  const json report = read_json(run() / "depth_error.json");
+  EXPECT_GT(report["objects"]["density"].get<double>(), 0.8) << report.dump(2);
+  EXPECT_LT(report["objects"]["median_abs_error_m"].get<double>(), 0.004) << report.dump(2);
+  EXPECT_GT(report["objects"]["within_5mm"].get<double>(), 0.8) << report.dump(2);
+}
+
+TEST_F(DemoRun, ModelOfTheDemoBoxMatchesItsFootprint) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  // The demo box: 0.06 x 0.04 x 0.05 m resting at (-0.1, 0.05) axis-aligned.
+  const json model = read_json(run() / "model.json");
+  ASSERT_EQ(model["objects"].size(), 2u) << model.dump(1);
+  const json* box = nullptr;
+  for (const json& o : model["objects"])
+    if (o["centroid"][0].get<double>() < 0) box = &o;
+  ASSERT_NE(box, nullptr);
+  ASSERT_EQ((*box)["extrusions"].size(), 1u) << box->dump(1);
+  const json& e = (*box)["extrusions"][0];
+  EXPECT_NEAR(e["z_top"].get<double>(), 0.05, 0.004);
+  EXPECT_NEAR(e["z_bottom"].get<double>(), 0.0, 0.004);
+  double min_x = 1, max_x = -1, min_y = 1, max_y = -1;
+  for (const json& v : e["polygon"]) {
+    min_x = std::min(min_x, v[0].get<double>());
+    max_x = std::max(max_x, v[0].get<double>());
+    min_y = std::min(min_y, v[1].get<double>());
+    max_y = std::max(max_y, v[1].get<double>());
+  }
+  // Footprint within 5 mm per edge: stereo edges fatten by about a block.
+  EXPECT_NEAR(min_x, -0.13, 0.005);
+  EXPECT_NEAR(max_x, -0.07, 0.005);
+  EXPECT_NEAR(min_y, 0.03, 0.005);
+  EXPECT_NEAR(max_y, 0.07, 0.005);
+}
+
+TEST_F(DemoRun, FromReusesTheModelAndPlansTheSameGrasps) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const fs::path again = *dir_ / "again";
+  const Result r = graspcell("plan " + kDemo.string() + " --from " + run().string() + " --out " + again.string(),
+                             *dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(again / "model.json"), slurp(run() / "model.json"));
+  EXPECT_EQ(slurp(again / "grasps.json"), slurp(run() / "grasps.json"));
+  EXPECT_FALSE(fs::exists(again / "trial.json"));
+}
+
+class CliInput : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = make_temp_dir(); }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CliInput, MalformedSceneExitsTwoNamingFileLineKeyAndWritesNothing) {
+  std::string scene = slurp(kDemo);
+  const size_t at = scene.find("\nobjects:");
+  ASSERT_NE(at, std::string::npos);
+  scene.insert(at + 1, "colour_of_sky: blue\n");
+  std::ofstream(dir_ / "bad.yaml") << scene;
+  const int line = 1 + static_cast<int>(std::count(scene.begin(), scene.begin() + static_cast<long>(at) + 1, '\n'));
+  const Result r = graspcell("run " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "out").string(), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find((dir_ / "bad.yaml").string() + ":" + std::to_string(line) + ": colour_of_sky"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(CliInput, MissingSceneAndBadOptionsExitTwo) {
+  EXPECT_EQ(graspcell("run " + (dir_ / "nope.yaml").string() + " --out " + (dir_ / "o").string(), dir_).status, 2);
+  EXPECT_EQ(graspcell("run " + kDemo.string(), dir_).status, 2) << "--out is required";
+  EXPECT_EQ(graspcell("fly " + kDemo.string(), dir_).status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+TEST_F(CliInput, FromADirectoryWithoutTheFilesExitsTwo) {
+  fs::create_directories(dir_ / "empty");
+  const Result r = graspcell("plan " + kDemo.string() + " --from " + (dir_ / "empty").string() + " --out " +
+                                 (dir_ / "o").string(),
+                             dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("settled.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+TEST_F(CliInput, HelpListsEverySubcommand) {
+  const Result r = graspcell("--help", dir_);
+  EXPECT_EQ(r.status, 0);
+  for (const char* sub : {"run", "render", "sense", "plan", "execute"})
+    EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+}
+
+TEST_F(CliInput, KilledRunsNeverLeaveATornFile) {
+  // Kill a run at several points; every output file present must be whole.
+  const fs::path out = dir_ / "out";
+  for (int delay_ms : {150, 400, 700, 1000, 1500}) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1);
+      ::dup2(devnull, 2);
+      ::execl(GRASPCELL_EXE, GRASPCELL_EXE, "run", kDemo.c_str(), "--out", out.c_str(), nullptr);
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!fs::exists(out)) continue;
+    for (const auto& e : fs::directory_iterator(out)) {
+      const fs::path p = e.path();
+      if (p.filename().string().find(".tmp-") != std::string::npos) continue;  // never renamed: not an output
+      const std::string ext = p.extension().string();
+      if (ext == ".json") EXPECT_NO_THROW(read_json(p)) << p << " after " << delay_ms << " ms";
+      if (ext == ".png") EXPECT_NO_THROW(read_image(p)) << p;
+      if (ext == ".pfm") EXPECT_NO_THROW(read_pfm(p)) << p;
+      if (ext == ".ply") EXPECT_NO_THROW(read_ply(p)) << p;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace graspcell

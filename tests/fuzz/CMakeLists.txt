@@ -1,0 +1,13 @@
+# libFuzzer targets (clang only): configure with CC=clang CXX=clang++ -DGRASPCELL_FUZZ=ON.
+# tools/fuzz builds and runs them, each with a seed corpus from scenes/, grippers/ and tests/.
+set(kinds scene gripper weights protocol ply pfm mesh_obj mesh_stl mesh_off)
+list(LENGTH kinds count)
+math(EXPR last "${count} - 1")
+foreach(index RANGE ${last})
+  list(GET kinds ${index} kind)
+  add_executable(fuzz_${kind} fuzz_loader.cpp)
+  target_compile_definitions(fuzz_${kind} PRIVATE GRASPCELL_FUZZ_KIND=${index})
+  target_compile_options(fuzz_${kind} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${kind} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${kind} PRIVATE graspcell_io graspcell_scene)
+endforeach()
