@@ -48,6 +48,10 @@ GripperSpec load_gripper(const std::filesystem::path& file);
 /// Load a criteria weights file. Throws InputError.
 CriteriaWeights load_weights(const std::filesystem::path& file);
 
+/// Load the planner's candidate and sampling parameters: the optional `plan:`
+/// section of a criteria weights file (defaults when absent). Throws InputError.
+PlanParams load_plan_params(const std::filesystem::path& file);
+
 /// Load a lift protocol file. Throws InputError.
 LiftProtocol load_protocol(const std::filesystem::path& file);
 

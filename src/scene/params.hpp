@@ -71,7 +71,7 @@ struct LiftProtocol {
   double lift_speed = 0.1;         ///< m/s
   double hold_time = 1.0;          ///< s
   double success_min_rise = 0.05;  ///< m the object must rise with the gripper
-  double approach_max_push = 0.003; ///< m: an object pushed farther during approach fails the trial
+  double approach_max_push = 0.003; ///< m: an object pushed, or a finger deflected, farther during approach fails the trial
   double stall_speed = 0.002;      ///< m/s: fingers slower than this are stalled
   double stall_time = 0.1;         ///< s the fingers must stay stalled (after contact) to end closing
   double missed_margin = 0.002;    ///< m: fingers closed to within this of opening_min grasp nothing
@@ -83,6 +83,7 @@ struct LiftProtocol {
   double max_penetration = 0.01;   ///< m: any deeper contact is an unstable simulation
   double score_slip_scale = 0.01;  ///< m of slip that costs the full slip half of the score
   double score_tilt_scale = 20.0;  ///< deg of tilt that costs the full tilt half of the score
+  double approach_max_penetration = 0.001; ///< m: a gripper body deeper in an object during approach fails the trial
 };
 
 /// Settling of the scene before rendering (Bullet).

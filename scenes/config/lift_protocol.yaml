@@ -1,0 +1,34 @@
+# Lift trial protocol (LiftProtocol) and scene settling (SettleParams).
+# These are the defaults of src/scene/params.hpp. Format: docs/formats.md.
+time_step: 0.004166666666666667 # s, fixed physics step (1/240)
+solver_iterations: 20           # constraint solver iterations per step
+pregrasp_offset: 0.05           # m, start this far back along the approach axis
+approach_speed: 0.1             # m/s
+close_speed: 0.05               # m/s per finger
+close_timeout: 1.5              # s
+lift_height: 0.10               # m
+lift_speed: 0.1                 # m/s
+hold_time: 1.0                  # s
+success_min_rise: 0.05          # m the object must rise with the gripper
+approach_max_push: 0.003        # m: an object pushed, or a finger deflected, farther during approach fails
+stall_speed: 0.002              # m/s: fingers slower than this are stalled
+stall_time: 0.1                 # s the fingers must stay stalled (after contact) to end closing
+missed_margin: 0.002            # m: fingers closed to within this of opening_min grasp nothing
+touch_distance: 0.001           # m: a contact point this close (or penetrating) is a touch
+rolling_friction: 0.0001        # objects' rolling friction coefficient (dimensionless)
+spinning_friction: 0.003        # m, objects' spinning friction coefficient
+max_body_speed: 50.0            # m/s: any body faster is an unstable simulation
+max_angular_speed: 500.0        # rad/s: any body faster is an unstable simulation
+max_penetration: 0.01           # m: any deeper contact is an unstable simulation
+score_slip_scale: 0.01          # m of slip that costs the full slip half of the score
+score_tilt_scale: 20.0          # deg of tilt that costs the full tilt half of the score
+approach_max_penetration: 0.001 # m: a gripper body deeper in an object during approach fails
+settle:                         # dropping the objects before rendering
+  time_step: 0.004166666666666667 # s (1/240)
+  max_time: 4.0                 # s
+  rest_speed: 0.002             # m/s: slower bodies are at rest
+  rest_angular_speed: 0.02      # rad/s: the angular analogue of rest_speed
+  rest_duration: 0.25           # s all bodies must stay below both speeds to be at rest
+  solver_iterations: 20         # sequential-impulse iterations per step
+  rolling_friction: 0.0001      # objects' rolling friction coefficient (dimensionless)
+  spinning_friction: 0.003      # m, objects' spinning friction coefficient

@@ -1,0 +1,558 @@
+#include "scene/load.hpp"
+
+#include <cmath>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "scene/yaml_reader.hpp"
+
+namespace graspcell {
+
+namespace {
+
+using detail::fmt;
+using detail::Range;
+using detail::Reader;
+
+std::string format_what(const std::filesystem::path& file, int line, const std::string& key,
+                        const std::string& message) {
+  std::string what = file.string();
+  if (line > 0) what += ":" + std::to_string(line);
+  what += ": ";
+  if (!key.empty()) what += key + ": ";
+  return what + message;
+}
+
+/// splitmix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+/// Default texture seed of body `stream` (platform 0, object i 1 + i,
+/// obstacle j 1 + Limits::max_objects + j) of a scene with seed `scene_seed`.
+std::uint64_t texture_seed(std::uint64_t scene_seed, std::uint64_t stream) {
+  return splitmix64(scene_seed ^ splitmix64(stream));
+}
+
+std::string vec_text(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt(v[i]);
+  return s + "]";
+}
+
+Eigen::Vector3d vec3(const Reader& r, const std::string& key, const Range& range) {
+  return r.at(key).as_vector(3, range);
+}
+
+std::filesystem::path resolve(const std::filesystem::path& base_file, const std::string& relative) {
+  return std::filesystem::absolute(base_file.parent_path() / relative).lexically_normal();
+}
+
+TextureSpec read_texture(const std::optional<Reader>& r, std::uint64_t default_seed) {
+  TextureSpec t;
+  t.seed = default_seed;
+  if (!r) return t;
+  r->keys({"colour", "contrast", "feature_size", "seed"});
+  if (const auto c = r->find("colour")) t.colour = c->as_vector(3, Range::closed(0.0, 1.0));
+  t.contrast = r->number("contrast", t.contrast, Range::closed(0.0, 1.0));
+  t.feature_size = r->number("feature_size", t.feature_size, Range::positive(1.0));
+  if (const auto s = r->find("seed")) t.seed = s->as_uint64();
+  return t;
+}
+
+/// `{position: [x,y,z], quaternion: [x,y,z,w] | rpy: [r,p,y]}`; no orientation
+/// is the identity.
+Eigen::Isometry3d read_pose(const Reader& r) {
+  r.keys({"position", "quaternion", "rpy"});
+  const Eigen::Vector3d p = vec3(r, "position", Range::any());
+  if (r.has("quaternion") && r.has("rpy")) {
+    r.fail_at("rpy", "give either quaternion or rpy, not both");
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  if (const auto q = r.find("quaternion")) {
+    const Eigen::Vector4d xyzw = q->as_vector(4, Range::any());
+    if (xyzw.norm() < 1e-9) {
+      q->fail("quaternion " + vec_text(xyzw) + " has zero norm; give [x, y, z, w], e.g. [0, 0, 0, 1] for identity");
+    }
+    X = make_pose(p, xyzw / xyzw.norm());
+  } else if (const auto rpy = r.find("rpy")) {
+    const Eigen::Vector3d a = rpy->as_vector(3, Range::any());
+    X.linear() = rotation_from_rpy(a[0], a[1], a[2]);
+  }
+  return X;
+}
+
+/// `type: box | cylinder | mesh` and its dimensions; mesh paths resolve
+/// relative to the file being read.
+ShapeSpec read_shape(const Reader& r, bool allow_mesh) {
+  r.keys({"type", "size", "radius", "height", "file", "scale"});  // typos first, then per type
+  const Reader type_node = r.at("type");
+  const std::string type = type_node.as_string();
+  const Range extent = Range::positive(Limits::max_extent);
+  ShapeSpec s;
+  if (type == "box") {
+    r.keys({"type", "size"});
+    s.kind = ShapeKind::Box;
+    s.size = vec3(r, "size", extent);
+  } else if (type == "cylinder") {
+    r.keys({"type", "radius", "height"});
+    s.kind = ShapeKind::Cylinder;
+    s.radius = r.number("radius", Range::positive(Limits::max_extent / 2));
+    s.height = r.number("height", extent);
+  } else if (type == "mesh" && allow_mesh) {
+    r.keys({"type", "file", "scale"});
+    s.kind = ShapeKind::Mesh;
+    const Reader file_node = r.at("file");
+    s.mesh_path = resolve(r.file(), file_node.as_string());
+    s.mesh_scale = r.number("scale", 1.0, Range::positive());
+    try {
+      s.mesh = load_mesh(s.mesh_path, s.mesh_scale);
+    } catch (const InputError& e) {
+      file_node.fail("mesh " + s.mesh_path.string() + ": " + e.message());
+    }
+  } else {
+    type_node.fail("unknown shape type '" + type + "' (allowed: " +
+                   (allow_mesh ? "box, cylinder, mesh" : "box, cylinder") + ")");
+  }
+  return s;
+}
+
+ObjectSpec read_object(const Reader& r, int index, std::uint64_t scene_seed) {
+  r.keys({"name", "shape", "pose", "mass", "density", "friction", "texture"});
+  ObjectSpec o;
+  o.name = r.string("name", "object" + std::to_string(index));
+  o.shape = read_shape(r.at("shape"), true);
+  o.X_WO = read_pose(r.mapping("pose"));
+  const auto mass = r.find("mass");
+  const auto density = r.find("density");
+  if (mass && density) r.fail_at("density", "give exactly one of mass or density, not both");
+  if (!mass && !density) r.fail("missing mass or density (give exactly one)");
+  if (mass) {
+    o.mass = mass->as_number(Range::positive());
+  } else {
+    const double rho = density->as_number(Range::positive());
+    if (o.shape.kind == ShapeKind::Mesh) {
+      const long open = mesh_open_edges(o.shape.mesh);
+      if (open > 0) {
+        density->fail("the mesh is open or non-manifold (" + std::to_string(open) +
+                      " edges not shared by exactly 2 triangles), so its volume is undefined; give mass instead");
+      }
+    }
+    const double volume = shape_volume(o.shape);
+    o.mass = rho * volume;
+    if (!(o.mass > 0.0) || !std::isfinite(o.mass)) {
+      density->fail("density " + fmt(rho) + " kg/m^3 x volume " + fmt(volume) + " m^3 gives mass " +
+                    fmt(o.mass) + " kg; must be > 0");
+    }
+  }
+  o.friction = r.number("friction", o.friction, Range::non_negative());
+  o.texture = read_texture(r.find("texture"), texture_seed(scene_seed, 1 + static_cast<std::uint64_t>(index)));
+  return o;
+}
+
+ObstacleSpec read_obstacle(const Reader& r, int index, std::uint64_t scene_seed) {
+  r.keys({"name", "shape", "pose", "friction", "texture"});
+  ObstacleSpec o;
+  o.name = r.string("name", "obstacle" + std::to_string(index));
+  o.shape = read_shape(r.at("shape"), false);
+  o.X_WO = read_pose(r.mapping("pose"));
+  o.friction = r.number("friction", o.friction, Range::non_negative());
+  o.texture = read_texture(r.find("texture"),
+                           texture_seed(scene_seed, 1 + Limits::max_objects + static_cast<std::uint64_t>(index)));
+  return o;
+}
+
+Platform read_platform(const Reader& r, std::uint64_t scene_seed) {
+  r.keys({"size", "thickness", "friction", "texture"});
+  Platform p;
+  p.size = r.at("size").as_vector(2, Range::positive(Limits::max_extent));
+  p.thickness = r.number("thickness", p.thickness, Range::positive(Limits::max_extent));
+  p.friction = r.number("friction", p.friction, Range::non_negative());
+  p.texture = read_texture(r.find("texture"), texture_seed(scene_seed, 0));
+  return p;
+}
+
+/// OpenCV-frame camera pose looking from `eye` at `target`: z_C toward the
+/// target, y_C (image down) opposite to `up` projected normal to z_C, x_C =
+/// y_C × z_C (image right). With the default up (+z_W) and a view along ±z_W,
+/// +y_W is used as up instead.
+Eigen::Isometry3d read_look_at(const Reader& r) {
+  r.keys({"eye", "target", "up"});
+  const Eigen::Vector3d eye = vec3(r, "eye", Range::any());
+  const Eigen::Vector3d target = vec3(r, "target", Range::any());
+  const Eigen::Vector3d view = target - eye;
+  if (view.norm() < 1e-9) r.fail_at("target", "target " + vec_text(target) + " coincides with eye");
+  const Eigen::Vector3d z = view.normalized();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  if (const auto u = r.find("up")) {
+    up = u->as_vector(3, Range::any());
+    if (up.cross(z).norm() < 1e-9 * std::max(1.0, up.norm())) {
+      u->fail("up " + vec_text(up) + " is zero or parallel to the viewing direction");
+    }
+  } else if (up.cross(z).norm() < 1e-9) {
+    up = Eigen::Vector3d::UnitY();
+  }
+  const Eigen::Vector3d y = -(up - up.dot(z) * z).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = y.cross(z);
+  X.linear().col(1) = y;
+  X.linear().col(2) = z;
+  X.translation() = eye;
+  return X;
+}
+
+CameraRig read_camera(const Reader& r, const Platform& platform) {
+  r.keys({"width", "height", "focal_length", "fov_deg", "principal_point", "baseline", "near", "far", "pose",
+          "look_at"});
+  CameraRig c;
+  c.width = static_cast<int>(r.at("width").as_integer(1, Limits::max_image_pixels));
+  c.height = static_cast<int>(r.at("height").as_integer(1, Limits::max_image_pixels));
+  const long long pixels = static_cast<long long>(c.width) * c.height;
+  if (pixels > Limits::max_image_pixels) {
+    r.fail_at("height", "image " + std::to_string(c.width) + " x " + std::to_string(c.height) + " = " +
+                            std::to_string(pixels) + " px exceeds the limit of " +
+                            std::to_string(Limits::max_image_pixels) + " px");
+  }
+  const auto focal = r.find("focal_length");
+  const auto fov = r.find("fov_deg");
+  if (focal && fov) r.fail_at("fov_deg", "give exactly one of focal_length or fov_deg, not both");
+  if (!focal && !fov) r.fail("missing focal_length or fov_deg (give exactly one)");
+  if (focal) {
+    c.fx = focal->as_number(Range::positive());
+  } else {
+    const double fov_rad = fov->as_number(Range::open(0.0, 180.0)) * EIGEN_PI / 180.0;
+    c.fx = (c.width / 2.0) / std::tan(fov_rad / 2.0);
+  }
+  c.fy = c.fx;
+  c.cx = (c.width - 1) / 2.0;
+  c.cy = (c.height - 1) / 2.0;
+  if (const auto pp = r.find("principal_point")) {
+    const Eigen::VectorXd v = pp->as_vector(2, Range::any());
+    if (v[0] < 0.0 || v[0] > c.width - 1 || v[1] < 0.0 || v[1] > c.height - 1) {
+      pp->fail("principal point " + vec_text(v) + " is outside the image [0, " + std::to_string(c.width - 1) +
+               "] x [0, " + std::to_string(c.height - 1) + "]");
+    }
+    c.cx = v[0];
+    c.cy = v[1];
+  }
+  c.baseline = r.number("baseline", Range::positive(Limits::max_extent));
+  c.near = r.number("near", c.near, Range::positive());
+  c.far = r.number("far", c.far, Range::positive());
+  if (c.far <= c.near) r.fail_at("far", "far (" + fmt(c.far) + ") must be > near (" + fmt(c.near) + ")");
+
+  const auto pose = r.find("pose");
+  const auto look_at = r.find("look_at");
+  if (pose && look_at) r.fail_at("look_at", "give exactly one of pose or look_at, not both");
+  if (!pose && !look_at) r.fail("missing pose or look_at (give exactly one)");
+  if (pose) {
+    pose->require_mapping();
+    c.X_WL = read_pose(*pose);
+  } else {
+    look_at->require_mapping();
+    c.X_WL = read_look_at(*look_at);
+  }
+
+  // The optical axis must hit the platform's top rectangle from above.
+  const Reader& where = pose ? *pose : *look_at;
+  const Eigen::Vector3d o = c.X_WL.translation();
+  const Eigen::Vector3d d = c.X_WL.linear().col(2);
+  const std::string rect = fmt(platform.size.x()) + " x " + fmt(platform.size.y()) + " m at z = 0";
+  if (o.z() <= 0.0 || d.z() >= -1e-12) {
+    where.fail("the camera does not see the platform: its optical axis " + vec_text(d) + " from " + vec_text(o) +
+               " must point down onto the platform top (" + rect + ")");
+  }
+  const Eigen::Vector3d hit = o + (-o.z() / d.z()) * d;
+  if (std::abs(hit.x()) > platform.size.x() / 2 || std::abs(hit.y()) > platform.size.y() / 2) {
+    where.fail("the camera does not see the platform: its optical axis hits z = 0 at " +
+               vec_text(hit.head<2>()) + ", outside the platform top (" + rect + ")");
+  }
+  return c;
+}
+
+SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
+  SensorParams s;
+  if (!r) return s;
+  r->keys({"noise_stddev", "num_disparities", "min_disparity", "block_size", "p1_per_channel", "p2_per_channel",
+           "uniqueness", "speckle_window", "speckle_range", "disp12_max_diff", "pre_filter_cap"});
+  s.noise_stddev = r->number("noise_stddev", s.noise_stddev, Range::closed(0.0, 255.0));
+  if (const auto n = r->find("num_disparities")) {
+    const long long v = n->as_integer(-(1LL << 31), 1LL << 31);
+    if (v <= 0 || v % 16 != 0 || v > 4096) {
+      n->fail(std::to_string(v) + " must be a positive multiple of 16 (at most 4096)");
+    }
+    s.num_disparities = static_cast<int>(v);
+  }
+  s.min_disparity = r->integer("min_disparity", s.min_disparity, -4096, 4096);
+  if (const auto b = r->find("block_size")) {
+    const long long v = b->as_integer(1, 11);
+    if (v % 2 == 0) b->fail(std::to_string(v) + " must be odd (1, 3, ..., 11)");
+    s.block_size = static_cast<int>(v);
+  }
+  s.p1_per_channel = r->integer("p1_per_channel", s.p1_per_channel, 0, 100000);
+  s.p2_per_channel = r->integer("p2_per_channel", s.p2_per_channel, 0, 100000);
+  if (s.p2_per_channel <= s.p1_per_channel) {
+    r->fail_at(r->has("p2_per_channel") ? "p2_per_channel" : "p1_per_channel",
+               "P2 must be > P1: p2_per_channel (" + std::to_string(s.p2_per_channel) + ") must be > p1_per_channel (" +
+                   std::to_string(s.p1_per_channel) + ")");
+  }
+  s.uniqueness = r->integer("uniqueness", s.uniqueness, 0, 100);
+  s.speckle_window = r->integer("speckle_window", s.speckle_window, 0, 100000);
+  s.speckle_range = r->integer("speckle_range", s.speckle_range, 0, 100000);
+  s.disp12_max_diff = r->integer("disp12_max_diff", s.disp12_max_diff, -100000, 100000);
+  s.pre_filter_cap = r->integer("pre_filter_cap", s.pre_filter_cap, 1, 63);
+  if (s.min_disparity + s.num_disparities >= rig.width) {
+    r->fail_at("num_disparities", "min_disparity + num_disparities (" +
+                                      std::to_string(s.min_disparity + s.num_disparities) +
+                                      ") must be < camera.width (" + std::to_string(rig.width) + ")");
+  }
+  return s;
+}
+
+ModelParams read_model(const std::optional<Reader>& r) {
+  ModelParams m;
+  if (!r) return m;
+  r->keys({"cell_size", "platform_tolerance", "discontinuity", "layer_height", "polygon_tolerance", "min_object_area",
+           "workspace_margin", "plane_search_band", "ransac_iterations", "max_platform_tilt"});
+  m.cell_size = r->number("cell_size", m.cell_size, Range::positive(1.0));
+  m.platform_tolerance = r->number("platform_tolerance", m.platform_tolerance, Range::positive(1.0));
+  m.discontinuity = r->number("discontinuity", m.discontinuity, Range::positive(1.0));
+  m.layer_height = r->number("layer_height", m.layer_height, Range::positive(1.0));
+  m.polygon_tolerance = r->number("polygon_tolerance", m.polygon_tolerance, Range::non_negative(1.0));
+  m.min_object_area = r->number("min_object_area", m.min_object_area, Range::non_negative());
+  m.workspace_margin = r->number("workspace_margin", m.workspace_margin, Range::non_negative(Limits::max_extent));
+  m.plane_search_band = r->number("plane_search_band", m.plane_search_band, Range::positive(1.0));
+  m.ransac_iterations = r->integer("ransac_iterations", m.ransac_iterations, 1, 1000000);
+  m.max_platform_tilt = r->number("max_platform_tilt", m.max_platform_tilt, Range::positive(EIGEN_PI / 2));
+  return m;
+}
+
+/// The items of an optional list, at most `limit`.
+std::vector<Reader> read_list(const Reader& root, const std::string& key, int limit, const std::string& what) {
+  const auto list = root.find(key);
+  if (!list) return {};
+  const std::vector<Reader> items = list->as_list();
+  if (static_cast<long>(items.size()) > limit) {
+    list->fail(std::to_string(items.size()) + " " + what + " exceed the limit of " + std::to_string(limit));
+  }
+  return items;
+}
+
+std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::path& file) {
+  const Reader r = Reader::open(file);
+  r.keys({"time_step", "solver_iterations", "pregrasp_offset", "approach_speed", "close_speed", "close_timeout",
+          "lift_height", "lift_speed", "hold_time", "success_min_rise", "approach_max_push", "stall_speed",
+          "stall_time", "missed_margin", "touch_distance", "rolling_friction", "spinning_friction", "max_body_speed",
+          "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
+          "settle"});
+  LiftProtocol p;
+  p.time_step = r.number("time_step", p.time_step, Range::positive(0.1));
+  p.solver_iterations = r.integer("solver_iterations", p.solver_iterations, 1, 10000);
+  p.pregrasp_offset = r.number("pregrasp_offset", p.pregrasp_offset, Range::non_negative(1.0));
+  p.approach_speed = r.number("approach_speed", p.approach_speed, Range::positive(10.0));
+  p.close_speed = r.number("close_speed", p.close_speed, Range::positive(10.0));
+  p.close_timeout = r.number("close_timeout", p.close_timeout, Range::positive(60.0));
+  p.lift_height = r.number("lift_height", p.lift_height, Range::positive(Limits::max_extent));
+  p.lift_speed = r.number("lift_speed", p.lift_speed, Range::positive(10.0));
+  p.hold_time = r.number("hold_time", p.hold_time, Range::non_negative(600.0));
+  p.success_min_rise = r.number("success_min_rise", p.success_min_rise, Range::positive(Limits::max_extent));
+  if (p.success_min_rise > p.lift_height) {
+    r.fail_at(r.has("success_min_rise") ? "success_min_rise" : "lift_height",
+              "success_min_rise (" + fmt(p.success_min_rise) + ") must be <= lift_height (" + fmt(p.lift_height) +
+                  ")");
+  }
+  p.approach_max_push = r.number("approach_max_push", p.approach_max_push, Range::positive(1.0));
+  p.stall_speed = r.number("stall_speed", p.stall_speed, Range::positive(1.0));
+  p.stall_time = r.number("stall_time", p.stall_time, Range::non_negative(60.0));
+  p.missed_margin = r.number("missed_margin", p.missed_margin, Range::non_negative(1.0));
+  p.touch_distance = r.number("touch_distance", p.touch_distance, Range::non_negative(1.0));
+  p.rolling_friction = r.number("rolling_friction", p.rolling_friction, Range::non_negative());
+  p.spinning_friction = r.number("spinning_friction", p.spinning_friction, Range::non_negative());
+  p.max_body_speed = r.number("max_body_speed", p.max_body_speed, Range::positive());
+  p.max_angular_speed = r.number("max_angular_speed", p.max_angular_speed, Range::positive());
+  p.max_penetration = r.number("max_penetration", p.max_penetration, Range::positive(1.0));
+  p.score_slip_scale = r.number("score_slip_scale", p.score_slip_scale, Range::positive(1.0));
+  p.score_tilt_scale = r.number("score_tilt_scale", p.score_tilt_scale, Range::positive(180.0));
+  p.approach_max_penetration =
+      r.number("approach_max_penetration", p.approach_max_penetration, Range::non_negative(1.0));
+  SettleParams s;
+  if (const auto st = r.find("settle")) {
+    st->keys({"time_step", "max_time", "rest_speed", "rest_angular_speed", "rest_duration", "solver_iterations",
+              "rolling_friction", "spinning_friction"});
+    s.time_step = st->number("time_step", s.time_step, Range::positive(0.1));
+    s.max_time = st->number("max_time", s.max_time, Range::positive(600.0));
+    s.rest_speed = st->number("rest_speed", s.rest_speed, Range::positive(1.0));
+    s.rest_angular_speed = st->number("rest_angular_speed", s.rest_angular_speed, Range::positive(100.0));
+    s.rest_duration = st->number("rest_duration", s.rest_duration, Range::non_negative(600.0));
+    s.solver_iterations = st->integer("solver_iterations", s.solver_iterations, 1, 10000);
+    s.rolling_friction = st->number("rolling_friction", s.rolling_friction, Range::non_negative());
+    s.spinning_friction = st->number("spinning_friction", s.spinning_friction, Range::non_negative());
+    if (s.time_step > s.max_time) {
+      st->fail_at("time_step", "time_step (" + fmt(s.time_step) + ") must be <= max_time (" + fmt(s.max_time) + ")");
+    }
+    if (s.rest_duration > s.max_time) {
+      st->fail_at(st->has("rest_duration") ? "rest_duration" : "max_time",
+                  "rest_duration (" + fmt(s.rest_duration) + ") must be <= max_time (" + fmt(s.max_time) +
+                      "), or nothing ever comes to rest");
+    }
+  }
+  return {p, s};
+}
+
+}  // namespace
+
+InputError::InputError(std::filesystem::path file, int line, std::string key, std::string message)
+    : std::runtime_error(format_what(file, line, key, message)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      message_(std::move(message)) {}
+
+Scene load_scene(const std::filesystem::path& file) {
+  const Reader root = Reader::open(file);
+  root.keys({"name", "seed", "platform", "camera", "sensor", "model", "objects", "obstacles", "grippers"});
+  Scene scene;
+  scene.source = file;
+  scene.name = root.string("name", file.stem().string());
+  if (const auto seed = root.find("seed")) scene.seed = seed->as_uint64();
+  scene.platform = read_platform(root.mapping("platform"), scene.seed);
+  scene.rig = read_camera(root.mapping("camera"), scene.platform);
+  scene.sensor = read_sensor(root.find("sensor"), scene.rig);
+  scene.model = read_model(root.find("model"));
+
+  std::map<std::string, std::string> names;  // name -> key path of its first use
+  auto claim = [&](const Reader& item, const std::string& name) {
+    const auto [it, inserted] = names.emplace(name, item.path());
+    if (!inserted) item.fail_at("name", "duplicate name '" + name + "' (also " + it->second + ")");
+  };
+  const auto objects = read_list(root, "objects", Limits::max_objects, "objects");
+  for (size_t i = 0; i < objects.size(); ++i) {
+    scene.objects.push_back(read_object(objects[i], static_cast<int>(i), scene.seed));
+    claim(objects[i], scene.objects.back().name);
+  }
+  const auto obstacles = read_list(root, "obstacles", Limits::max_obstacles, "obstacles");
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    scene.obstacles.push_back(read_obstacle(obstacles[i], static_cast<int>(i), scene.seed));
+    claim(obstacles[i], scene.obstacles.back().name);
+  }
+  if (const auto grippers = root.find("grippers")) {
+    for (const Reader& item : grippers->as_list()) {
+      const std::filesystem::path path = resolve(file, item.as_string());
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(path, ec)) item.fail("gripper file not found: " + path.string());
+      load_gripper(path);  // validate now: a bad gripper file is reported with its own file and line
+      scene.grippers.push_back(path);
+    }
+  }
+  return scene;
+}
+
+GripperSpec load_gripper(const std::filesystem::path& file) {
+  const Reader r = Reader::open(file);
+  r.keys({"name", "interface", "finger", "opening", "finger_force", "friction", "finger_mass", "palm_size"});
+  GripperSpec g;
+  g.name = r.string("name", file.stem().string());
+  if (const auto i = r.find("interface")) {
+    const std::string s = i->as_string();
+    if (s == "flat") {
+      g.interface = FingerInterface::Flat;
+    } else if (s == "grooved") {
+      g.interface = FingerInterface::Grooved;
+    } else if (s == "padded") {
+      g.interface = FingerInterface::Padded;
+    } else {
+      i->fail("unknown interface '" + s + "' (allowed: flat, grooved, padded)");
+    }
+  }
+  const Range extent = Range::positive(Limits::max_extent);
+  const Reader finger = r.mapping("finger");
+  finger.keys({"width", "thickness", "length", "spacing"});
+  g.finger_width = finger.number("width", extent);
+  g.finger_thickness = finger.number("thickness", extent);
+  g.finger_length = finger.number("length", extent);
+  g.finger_spacing = finger.number("spacing", extent);
+  if (g.finger_spacing <= 2 * g.finger_width) {
+    finger.fail_at("spacing", "fingers cannot interlace when closed: spacing (" + fmt(g.finger_spacing) +
+                                  ") must be > 2 x width (" + fmt(2 * g.finger_width) + ")");
+  }
+  const Reader opening = r.mapping("opening");
+  opening.keys({"min", "max"});
+  g.opening_min = opening.number("min", Range::non_negative(Limits::max_extent));
+  g.opening_max = opening.number("max", extent);
+  if (g.opening_min >= g.opening_max) {
+    opening.fail_at("min", "opening min (" + fmt(g.opening_min) + ") must be < max (" + fmt(g.opening_max) + ")");
+  }
+  g.finger_force = r.number("finger_force", Range::positive(1e4));
+  g.friction = r.number("friction", Range::non_negative());
+  g.finger_mass = r.number("finger_mass", Range::positive(100.0));
+  g.palm_size = vec3(r, "palm_size", extent);
+  const double need_x = g.finger_spacing + g.finger_width;
+  const double need_y = g.opening_max + 2 * g.finger_thickness;
+  if (g.palm_size.x() < need_x || g.palm_size.y() < need_y) {
+    r.fail_at("palm_size", "palm " + fmt(g.palm_size.x()) + " x " + fmt(g.palm_size.y()) +
+                               " m is too small to carry the fingers at opening max: needs at least " + fmt(need_x) +
+                               " (spacing + width) x " + fmt(need_y) + " (opening max + 2 x thickness)");
+  }
+  return g;
+}
+
+namespace {
+
+std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::path& file) {
+  const Reader r = Reader::open(file);
+  r.keys({"weights", "clearance_min", "clearance_max", "centroid_distance_scale", "height_scale",
+          "angle_stddev_scale", "clearance_deviation_scale", "surface_contact_scale", "contact_tolerance",
+          "min_score", "plan"});
+  CriteriaWeights c;
+  if (const auto w = r.find("weights")) {
+    w->keys({"clearance", "centroid_distance", "height", "angle_stddev", "clearance_deviation", "surface_contact"});
+    CriterionWeights& k = c.weights;
+    k.clearance = w->number("clearance", k.clearance, Range::non_negative());
+    k.centroid_distance = w->number("centroid_distance", k.centroid_distance, Range::non_negative());
+    k.height = w->number("height", k.height, Range::non_negative());
+    k.angle_stddev = w->number("angle_stddev", k.angle_stddev, Range::non_negative());
+    k.clearance_deviation = w->number("clearance_deviation", k.clearance_deviation, Range::non_negative());
+    k.surface_contact = w->number("surface_contact", k.surface_contact, Range::non_negative());
+    const double sum = k.clearance + k.centroid_distance + k.height + k.angle_stddev + k.clearance_deviation +
+                       k.surface_contact;
+    if (!(sum > 0.0)) w->fail("the sum of weights must be > 0 (all weights are 0)");
+  }
+  c.clearance_min = r.number("clearance_min", c.clearance_min, Range::non_negative(1.0));
+  c.clearance_max = r.number("clearance_max", c.clearance_max, Range::positive(1.0));
+  if (c.clearance_min >= c.clearance_max) {
+    r.fail_at(r.has("clearance_min") ? "clearance_min" : "clearance_max",
+              "clearance_min (" + fmt(c.clearance_min) + ") must be < clearance_max (" + fmt(c.clearance_max) + ")");
+  }
+  c.centroid_distance_scale = r.number("centroid_distance_scale", c.centroid_distance_scale, Range::positive());
+  c.height_scale = r.number("height_scale", c.height_scale, Range::positive());
+  c.angle_stddev_scale = r.number("angle_stddev_scale", c.angle_stddev_scale, Range::positive());
+  c.clearance_deviation_scale = r.number("clearance_deviation_scale", c.clearance_deviation_scale, Range::positive());
+  c.surface_contact_scale = r.number("surface_contact_scale", c.surface_contact_scale, Range::positive());
+  c.contact_tolerance = r.number("contact_tolerance", c.contact_tolerance, Range::non_negative(1.0));
+  c.min_score = r.number("min_score", c.min_score, Range::any());
+  PlanParams p;
+  if (const auto pl = r.find("plan")) {
+    pl->keys({"tip_clearance", "pad_rays_across", "pad_rays_along", "threads"});
+    p.tip_clearance = pl->number("tip_clearance", p.tip_clearance, Range::non_negative(1.0));
+    p.pad_rays_across = pl->integer("pad_rays_across", p.pad_rays_across, 1, 1000);
+    p.pad_rays_along = pl->integer("pad_rays_along", p.pad_rays_along, 1, 1000);
+    p.threads = pl->integer("threads", p.threads, 0, 1024);
+  }
+  return {c, p};
+}
+
+}  // namespace
+
+CriteriaWeights load_weights(const std::filesystem::path& file) { return read_weights_file(file).first; }
+
+PlanParams load_plan_params(const std::filesystem::path& file) { return read_weights_file(file).second; }
+
+LiftProtocol load_protocol(const std::filesystem::path& file) { return read_protocol_file(file).first; }
+
+SettleParams load_settle(const std::filesystem::path& file) { return read_protocol_file(file).second; }
+
+}  // namespace graspcell

@@ -1,0 +1,145 @@
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <array>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "scene/load.hpp"
+#include "scene/yaml_reader.hpp"
+
+namespace graspcell {
+
+TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
+  using detail::fmt;
+  if (!std::isfinite(scale) || scale <= 0.0) {
+    throw InputError(file, 0, "", "mesh scale " + fmt(scale) + " is out of range: must be > 0");
+  }
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) throw InputError(file, 0, "", "file not found");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(file, 0, "", "not a regular file");
+
+  Assimp::Importer importer;
+  // Coordinates are taken as written, in frame O (z up), for every format:
+  // assimp would otherwise rotate a Z_UP COLLADA file to y up.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  if (scene == nullptr) {
+    const std::string error = importer.GetErrorString();
+    // Post-processing rejects a file of bare vertices; read it raw to say so.
+    const aiScene* raw = importer.ReadFile(file.string(), 0);
+    bool has_faces = false;
+    for (unsigned m = 0; raw != nullptr && m < raw->mNumMeshes; ++m) {
+      for (unsigned f = 0; f < raw->mMeshes[m]->mNumFaces; ++f) {
+        has_faces = has_faces || raw->mMeshes[m]->mFaces[f].mNumIndices >= 3;
+      }
+    }
+    if (raw != nullptr && !has_faces) throw InputError(file, 0, "", "mesh has no triangles (faces)");
+    throw InputError(file, 0, "", "assimp cannot read the mesh: " + error);
+  }
+
+  // Weld by exact position: formats with per-face normals (STL) duplicate
+  // vertices, which would make a closed mesh look open.
+  TriangleMesh mesh;
+  std::map<std::array<double, 3>, int> index_of;
+  long triangles = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* in = scene->mMeshes[m];
+    for (unsigned f = 0; f < in->mNumFaces; ++f) {
+      if (in->mFaces[f].mNumIndices == 3) ++triangles;
+    }
+  }
+  if (triangles == 0) throw InputError(file, 0, "", "mesh has no triangles (faces)");
+  if (triangles > Limits::max_mesh_triangles) {
+    throw InputError(file, 0, "", "mesh has " + std::to_string(triangles) + " triangles, over the limit of " +
+                                      std::to_string(Limits::max_mesh_triangles));
+  }
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* in = scene->mMeshes[m];
+    std::vector<int> welded(in->mNumVertices);
+    for (unsigned v = 0; v < in->mNumVertices; ++v) {
+      const aiVector3D& p = in->mVertices[v];
+      const std::array<double, 3> key{scale * p.x, scale * p.y, scale * p.z};
+      if (!std::isfinite(key[0]) || !std::isfinite(key[1]) || !std::isfinite(key[2])) {
+        throw InputError(file, 0, "", "mesh has a non-finite vertex coordinate");
+      }
+      const auto [it, inserted] = index_of.emplace(key, static_cast<int>(mesh.vertices.size()));
+      if (inserted) mesh.vertices.emplace_back(key[0], key[1], key[2]);
+      welded[v] = it->second;
+    }
+    for (unsigned f = 0; f < in->mNumFaces; ++f) {
+      const aiFace& face = in->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= in->mNumVertices) throw InputError(file, 0, "", "mesh has a face index out of range");
+      }
+      const Eigen::Vector3i t(welded[face.mIndices[0]], welded[face.mIndices[1]], welded[face.mIndices[2]]);
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate after welding
+      mesh.triangles.push_back(t);
+    }
+  }
+  if (mesh.triangles.empty()) throw InputError(file, 0, "", "mesh has no triangles (faces) of non-zero size");
+
+  Eigen::Vector3d lo = mesh.vertices.front();
+  Eigen::Vector3d hi = lo;
+  for (const auto& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d extent = hi - lo;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (extent[axis] > Limits::max_extent) {
+      throw InputError(file, 0, "",
+                       "mesh extent " + fmt(extent[axis]) + " m along " + "xyz"[axis] + " (after scale " +
+                           fmt(scale) + ") exceeds the limit of " + fmt(Limits::max_extent) +
+                           " m; check the scale and units");
+    }
+  }
+  return mesh;
+}
+
+double mesh_volume(const TriangleMesh& mesh) {
+  double six_volume = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<size_t>(t[0])];
+    const Eigen::Vector3d& b = mesh.vertices[static_cast<size_t>(t[1])];
+    const Eigen::Vector3d& c = mesh.vertices[static_cast<size_t>(t[2])];
+    six_volume += a.dot(b.cross(c));
+  }
+  return six_volume / 6.0;
+}
+
+long mesh_open_edges(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k];
+      const int b = t[(k + 1) % 3];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  long bad = 0;
+  for (const auto& [edge, count] : uses) {
+    if (count != 2) ++bad;
+  }
+  return bad;
+}
+
+double shape_volume(const ShapeSpec& shape) {
+  switch (shape.kind) {
+    case ShapeKind::Box:
+      return shape.size.prod();
+    case ShapeKind::Cylinder:
+      return EIGEN_PI * shape.radius * shape.radius * shape.height;
+    case ShapeKind::Mesh:
+      return std::abs(mesh_volume(shape.mesh));
+  }
+  return 0.0;
+}
+
+}  // namespace graspcell

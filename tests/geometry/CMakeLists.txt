@@ -1,0 +1,1 @@
+graspcell_test(test_geometry SOURCES geometry_test.cpp LIBS graspcell_geometry graspcell_scene)
