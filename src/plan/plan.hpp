@@ -78,7 +78,7 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
 /// As above with explicit candidate, sampling and threading parameters
 /// (the overload above uses PlanParams{}). Results are identical for any
 /// `params.threads`. Throws std::invalid_argument if the criterion weights
-/// sum to <= 0 or a ray count is < 1.
+/// sum to <= 0, a ray count is < 1, threads < 0 or tip_clearance < 0.
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
                 const PlanParams& params);

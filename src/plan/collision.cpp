@@ -1,0 +1,225 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "plan/criteria.hpp"
+
+namespace graspcell::plan_detail {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+std::array<Vector3d, 8> box_corners(const OrientedBox& box) {
+  std::array<Vector3d, 8> corners;
+  for (int i = 0; i < 8; ++i) {
+    const Vector3d s((i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0);
+    corners[i] = box.X_WB * Vector3d(s.cwiseProduct(box.half_extents));
+  }
+  return corners;
+}
+
+/// The box's cross-section over world z in [z_lo, z_hi] (clipped to the
+/// box's own z-range), projected to xy: a CCW convex polygon. Empty if the
+/// z-ranges overlap by no more than kTouchTolerance.
+Polygon2 box_section(const OrientedBox& box, double z_lo, double z_hi) {
+  const auto corners = box_corners(box);
+  double box_lo = std::numeric_limits<double>::infinity();
+  double box_hi = -box_lo;
+  for (const auto& c : corners) {
+    box_lo = std::min(box_lo, c.z());
+    box_hi = std::max(box_hi, c.z());
+  }
+  const double lo = std::max(z_lo, box_lo);
+  const double hi = std::min(z_hi, box_hi);
+  if (hi - lo <= kTouchTolerance) return {};
+  std::vector<Vector2d> points;
+  for (const auto& c : corners)
+    if (c.z() >= lo && c.z() <= hi) points.push_back(c.head<2>());
+  // The 12 edges join corners whose indices differ in one bit.
+  for (int i = 0; i < 8; ++i) {
+    for (int bit = 1; bit < 8; bit <<= 1) {
+      const int j = i | bit;
+      if (j == i) continue;
+      const Vector3d& a = corners[i];
+      const Vector3d& b = corners[j];
+      const double dz = b.z() - a.z();
+      if (std::abs(dz) < 1e-15) continue;
+      for (double plane : {lo, hi}) {
+        const double t = (plane - a.z()) / dz;
+        if (t > 0.0 && t < 1.0) points.push_back((a + t * (b - a)).head<2>());
+      }
+    }
+  }
+  return convex_hull(std::move(points));
+}
+
+/// Signed distance of p from the line through a, b (positive on the left).
+double line_distance(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
+  const Vector2d ab = b - a;
+  const double len = ab.norm();
+  return len > 0.0 ? cross2(ab, p - a) / len : 0.0;
+}
+
+/// True if segments [a, b] and [c, d] cross at a single interior point.
+bool segments_cross(const Vector2d& a, const Vector2d& b, const Vector2d& c, const Vector2d& d) {
+  const double d1 = line_distance(a, b, c);
+  const double d2 = line_distance(a, b, d);
+  const double d3 = line_distance(c, d, a);
+  const double d4 = line_distance(c, d, b);
+  const double e = kTouchTolerance;
+  return ((d1 > e && d2 < -e) || (d1 < -e && d2 > e)) && ((d3 > e && d4 < -e) || (d3 < -e && d4 > e));
+}
+
+bool strictly_inside_convex(const Polygon2& convex_ccw, const Vector2d& p) {
+  const size_t n = convex_ccw.size();
+  for (size_t i = 0; i < n; ++i)
+    if (line_distance(convex_ccw[i], convex_ccw[(i + 1) % n], p) <= kTouchTolerance) return false;
+  return true;
+}
+
+double boundary_distance(const Polygon2& polygon, const Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i)
+    best = std::min(best, point_segment_distance(p, polygon[i], polygon[(i + 1) % n]));
+  return best;
+}
+
+bool strictly_inside_polygon(const Polygon2& polygon, const Vector2d& p) {
+  return point_in_polygon(polygon, p) && boundary_distance(polygon, p) > kTouchTolerance;
+}
+
+/// Interiors of a CCW convex polygon and a simple polygon intersect.
+bool convex_polygon_overlap(const Polygon2& convex, const Polygon2& polygon) {
+  if (convex.size() < 3 || polygon.size() < 3) return false;
+  const size_t nc = convex.size();
+  const size_t np = polygon.size();
+  for (size_t i = 0; i < nc; ++i)
+    for (size_t j = 0; j < np; ++j)
+      if (segments_cross(convex[i], convex[(i + 1) % nc], polygon[j], polygon[(j + 1) % np])) return true;
+  for (const auto& v : polygon)
+    if (strictly_inside_convex(convex, v)) return true;
+  for (const auto& v : convex)
+    if (strictly_inside_polygon(polygon, v)) return true;
+  // Coincident outlines cross nowhere and have no strictly inner vertex.
+  return strictly_inside_polygon(polygon, polygon_centroid(convex));
+}
+
+}  // namespace
+
+Polygon2 convex_hull(std::vector<Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Vector2d& a, const Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return Polygon2(points.begin(), points.end());
+  Polygon2 hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross2(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross2(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+bool box_extrusion_overlap(const OrientedBox& box, const Extrusion& extrusion) {
+  const Polygon2 section = box_section(box, extrusion.z_bottom, extrusion.z_top);
+  return convex_polygon_overlap(section, extrusion.polygon);
+}
+
+bool box_box_overlap(const OrientedBox& a, const OrientedBox& b) {
+  const Eigen::Matrix3d A = a.X_WB.linear();
+  const Eigen::Matrix3d B = b.X_WB.linear();
+  const Eigen::Matrix3d R = A.transpose() * B;  // B's axes in A
+  const Vector3d t = A.transpose() * (b.X_WB.translation() - a.X_WB.translation());
+  const Eigen::Matrix3d AbsR = R.cwiseAbs();
+  const Vector3d& ea = a.half_extents;
+  const Vector3d& eb = b.half_extents;
+  const double e = kTouchTolerance;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t(i)) >= ea(i) + eb.dot(AbsR.row(i)) - e) return false;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t.dot(R.col(j))) >= ea.dot(AbsR.col(j)) + eb(j) - e) return false;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ea(i1) * AbsR(i2, j) + ea(i2) * AbsR(i1, j);
+      const double rb = eb(j1) * AbsR(i, j2) + eb(j2) * AbsR(i, j1);
+      // The axis a_i x b_j has length sin(angle); parallel edges add no axis.
+      const double axis_length = std::sqrt(std::max(0.0, 1.0 - R(i, j) * R(i, j)));
+      if (axis_length < 1e-6) continue;
+      const double d = std::abs(t(i2) * R(i1, j) - t(i1) * R(i2, j));
+      if (d >= ra + rb - e * axis_length) return false;
+    }
+  }
+  return true;
+}
+
+bool box_obstacle_overlap(const OrientedBox& box, const ObstacleSpec& obstacle) {
+  const ShapeSpec& shape = obstacle.shape;
+  if (shape.kind == ShapeKind::Box) {
+    return box_box_overlap(box, OrientedBox{obstacle.X_WO, shape.size / 2});
+  }
+  if (shape.kind == ShapeKind::Cylinder) {
+    const Vector3d axis = obstacle.X_WO.linear().col(2);
+    if (std::abs(axis.z()) >= 1.0 - 1e-9) {
+      const Vector3d c = obstacle.X_WO.translation();
+      const Polygon2 section = box_section(box, c.z() - shape.height / 2, c.z() + shape.height / 2);
+      if (section.size() < 3) return false;
+      const Vector2d centre = c.head<2>();
+      return strictly_inside_convex(section, centre) ||
+             boundary_distance(section, centre) < shape.radius - kTouchTolerance;
+    }
+    return box_box_overlap(box, OrientedBox{obstacle.X_WO, Vector3d(shape.radius, shape.radius, shape.height / 2)});
+  }
+  if (shape.mesh.vertices.empty()) return false;
+  Vector3d lo = shape.mesh.vertices.front();
+  Vector3d hi = lo;
+  for (const auto& v : shape.mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  OrientedBox bound;
+  bound.X_WB = obstacle.X_WO * Eigen::Translation3d((lo + hi) / 2);
+  bound.half_extents = (hi - lo) / 2;
+  return box_box_overlap(box, bound);
+}
+
+bool box_below_platform(const OrientedBox& box) {
+  for (const auto& c : box_corners(box))
+    if (c.z() < -kTouchTolerance) return true;
+  return false;
+}
+
+std::vector<GripperBox> gripper_boxes_W(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                                        double opening) {
+  std::vector<GripperBox> boxes = gripper_boxes(gripper, opening);
+  for (auto& b : boxes) b.box.X_WB = X_WG * b.box.X_WB;
+  return boxes;
+}
+
+bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obstacles,
+               const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
+  for (const auto& part : gripper_boxes_W(gripper, X_WG, opening)) {
+    const OrientedBox& box = part.box;
+    if (box_below_platform(box)) return true;
+    for (const auto& obstacle : obstacles)
+      if (box_obstacle_overlap(box, obstacle)) return true;
+    for (const auto& object : model.objects)
+      for (const auto& extrusion : object.extrusions)
+        if (box_extrusion_overlap(box, extrusion)) return true;
+  }
+  return false;
+}
+
+}  // namespace graspcell::plan_detail

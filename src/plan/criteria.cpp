@@ -1,0 +1,237 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "plan/criteria.hpp"
+
+namespace graspcell {
+namespace plan_detail {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// First hit of the ray with one extrusion, or nullopt.
+std::optional<RayHit> cast_ray_extrusion(const Extrusion& e, const Vector3d& p, const Vector3d& d,
+                                         double t_max) {
+  const Polygon2& poly = e.polygon;
+  const size_t n = poly.size();
+  if (n < 3 || e.z_top < e.z_bottom) return std::nullopt;
+  const Vector2d p2 = p.head<2>();
+  const Vector2d d2 = d.head<2>();
+  const bool start_in_band = p.z() >= e.z_bottom && p.z() <= e.z_top;
+  const double orientation = signed_area(poly) >= 0.0 ? 1.0 : -1.0;
+  std::optional<RayHit> best;
+  auto offer = [&](double t, const Vector3d& normal, bool wall) {
+    if (t < 0.0 || t > t_max) return;
+    if (!best || t < best->gap) best = RayHit{t, -1, normal, wall};
+  };
+  // Nearest wall crossing at any t >= 0 in the band, entering or leaving: a
+  // start inside the band whose nearest crossing leaves is inside the prism.
+  double nearest = std::numeric_limits<double>::infinity();
+  bool nearest_leaves = false;
+  if (d2.squaredNorm() > 1e-24) {
+    for (size_t i = 0; i < n; ++i) {
+      const Vector2d& a = poly[i];
+      const Vector2d edge = poly[(i + 1) % n] - a;
+      const double denom = cross2(d2, edge);
+      if (std::abs(denom) < 1e-18) continue;  // parallel or degenerate edge
+      const double t = cross2(a - p2, edge) / denom;
+      const double s = cross2(a - p2, d2) / denom;
+      if (t < 0.0 || s < 0.0 || s > 1.0) continue;
+      const double z = p.z() + t * d.z();
+      if (z < e.z_bottom || z > e.z_top) continue;
+      const Vector2d outward = orientation * Vector2d(edge.y(), -edge.x()) / edge.norm();
+      const bool leaves = d2.dot(outward) > 0.0;
+      if (t < nearest) {
+        nearest = t;
+        nearest_leaves = leaves;
+      }
+      if (!leaves) offer(t, Vector3d(outward.x(), outward.y(), 0.0), true);
+    }
+  }
+  if (start_in_band && (nearest_leaves || (d2.squaredNorm() <= 1e-24 && point_in_polygon(poly, p2)))) {
+    return RayHit{0.0, -1, -d, true};
+  }
+  if (d.z() < -1e-12 && p.z() >= e.z_top) {
+    const double t = (e.z_top - p.z()) / d.z();
+    if (point_in_polygon(poly, p2 + t * d2)) offer(t, Vector3d::UnitZ(), false);
+  }
+  if (d.z() > 1e-12 && p.z() <= e.z_bottom) {
+    const double t = (e.z_bottom - p.z()) / d.z();
+    if (point_in_polygon(poly, p2 + t * d2)) offer(t, -Vector3d::UnitZ(), false);
+  }
+  return best;
+}
+
+/// Evenly spaced samples over [-half, half] including both ends (0 for n = 1).
+double sample(double half, int i, int n) { return n > 1 ? -half + 2.0 * half * i / (n - 1) : 0.0; }
+
+template <typename F>
+void for_each_hit(const std::vector<FaceProbe>& faces, F&& f) {
+  for (const auto& face : faces)
+    for (const auto& ray : face.rays)
+      if (ray) f(face, *ray);
+}
+
+}  // namespace
+
+std::optional<RayHit> cast_ray(const ModelObject& object, const Vector3d& p_W, const Vector3d& d_W,
+                               double t_max) {
+  std::optional<RayHit> best;
+  for (size_t k = 0; k < object.extrusions.size(); ++k) {
+    auto hit = cast_ray_extrusion(object.extrusions[k], p_W, d_W, t_max);
+    if (hit && (!best || hit->gap < best->gap)) {
+      hit->extrusion = static_cast<int>(k);
+      best = hit;
+    }
+  }
+  return best;
+}
+
+std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& gripper,
+                                  const Eigen::Isometry3d& X_WG, double opening,
+                                  const PlanParams& params) {
+  struct Face {
+    int side;
+    double x_centre;
+    double y_face;
+    double y_direction;
+  };
+  const double s = gripper.finger_spacing / 2;
+  const Face layout[3] = {{0, 0.0, -opening / 2, 1.0}, {1, -s, opening / 2, -1.0}, {1, s, opening / 2, -1.0}};
+  const int nx = params.pad_rays_across;
+  const int nz = params.pad_rays_along;
+  std::vector<FaceProbe> faces;
+  for (const Face& f : layout) {
+    FaceProbe probe;
+    probe.side = f.side;
+    probe.direction_W = X_WG.linear() * Vector3d(0.0, f.y_direction, 0.0);
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < nz; ++j) {
+        const Vector3d p_G(f.x_centre + sample(gripper.finger_width / 2, i, nx), f.y_face,
+                           sample(gripper.finger_length / 2, j, nz));
+        probe.rays.push_back(cast_ray(object, X_WG * p_G, probe.direction_W, opening));
+      }
+    }
+    faces.push_back(std::move(probe));
+  }
+  return faces;
+}
+
+bool has_contact(const std::vector<FaceProbe>& faces) {
+  bool side_hit[2] = {false, false};
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit&) { side_hit[face.side] = true; });
+  return side_hit[0] && side_hit[1];
+}
+
+double clearance(const std::vector<FaceProbe>& faces) {
+  double c = std::numeric_limits<double>::infinity();
+  for_each_hit(faces, [&](const FaceProbe&, const RayHit& hit) { c = std::min(c, hit.gap); });
+  return c;
+}
+
+double centroid_distance(const ModelObject& object, const Eigen::Isometry3d& X_WG) {
+  return (X_WG.translation() - object.centroid_W).norm();
+}
+
+double grasp_height(const Eigen::Isometry3d& X_WG) { return X_WG.translation().z(); }
+
+double contact_angle(const RayHit& hit, const Vector3d& direction_W) {
+  const Vector3d inward = -hit.normal_W;
+  const Vector3d c = direction_W.cross(inward);
+  const double cosine = direction_W.dot(inward);
+  return hit.wall ? std::atan2(c.z(), cosine) : std::atan2(c.norm(), cosine);
+}
+
+double angle_stddev(const std::vector<FaceProbe>& faces) {
+  std::vector<double> angles;
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit& hit) {
+    angles.push_back(contact_angle(hit, face.direction_W));
+  });
+  if (angles.size() < 2) return 0.0;
+  double mean = 0.0;
+  for (double a : angles) mean += a;
+  mean /= static_cast<double>(angles.size());
+  double var = 0.0;
+  for (double a : angles) var += (a - mean) * (a - mean);
+  return std::sqrt(var / static_cast<double>(angles.size()));
+}
+
+double clearance_deviation(const std::vector<FaceProbe>& faces) {
+  double deviation = 0.0;
+  for (const auto& face : faces) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const auto& ray : face.rays) {
+      if (!ray) continue;
+      lo = std::min(lo, ray->gap);
+      hi = std::max(hi, ray->gap);
+    }
+    if (hi >= lo) deviation = std::max(deviation, hi - lo);
+  }
+  return deviation;
+}
+
+int surface_contact(const std::vector<FaceProbe>& faces, double tolerance) {
+  double side_min[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit& hit) {
+    side_min[face.side] = std::min(side_min[face.side], hit.gap);
+  });
+  std::set<int> touched;
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit& hit) {
+    if (hit.gap <= side_min[face.side] + tolerance) touched.insert(hit.extrusion);
+  });
+  return static_cast<int>(touched.size());
+}
+
+Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
+                                 const std::vector<ObstacleSpec>& obstacles,
+                                 const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                                 double opening, const PlanParams& params,
+                                 double contact_tolerance) {
+  Evaluation result;
+  CriteriaValues& v = result.values;
+  v.collision = collision(model, obstacles, gripper, X_WG, opening);
+  const auto faces = probe_pads(object, gripper, X_WG, opening, params);
+  v.clearance = clearance(faces);
+  v.centroid_distance = centroid_distance(object, X_WG);
+  v.height = grasp_height(X_WG);
+  v.angle_stddev = angle_stddev(faces);
+  v.clearance_deviation = clearance_deviation(faces);
+  v.surface_contact = surface_contact(faces, contact_tolerance);
+  result.contact = has_contact(faces);
+  return result;
+}
+
+}  // namespace plan_detail
+
+CriteriaScores normalise(const CriteriaValues& v, const CriteriaWeights& w) {
+  auto unit = [](double x) { return std::clamp(x, 0.0, 1.0); };
+  CriteriaScores s;
+  const double c = v.clearance / w.clearance_max;
+  s.clearance = std::isfinite(c) ? unit(c <= 1.0 ? c : 2.0 - c) : 0.0;
+  s.centroid_distance = 1.0 - unit(v.centroid_distance / w.centroid_distance_scale);
+  s.height = unit(v.height / w.height_scale);
+  s.angle_stddev = 1.0 - unit(v.angle_stddev / w.angle_stddev_scale);
+  s.clearance_deviation = 1.0 - unit(v.clearance_deviation / w.clearance_deviation_scale);
+  s.surface_contact = unit(v.surface_contact / w.surface_contact_scale);
+  return s;
+}
+
+double weighted_score(const CriteriaScores& s, const CriterionWeights& w) {
+  const double sum = w.clearance + w.centroid_distance + w.height + w.angle_stddev +
+                     w.clearance_deviation + w.surface_contact;
+  if (!(sum > 0.0)) throw std::invalid_argument("criterion weights must sum to > 0, got " + std::to_string(sum));
+  return (w.clearance * s.clearance + w.centroid_distance * s.centroid_distance + w.height * s.height +
+          w.angle_stddev * s.angle_stddev + w.clearance_deviation * s.clearance_deviation +
+          w.surface_contact * s.surface_contact) /
+         sum;
+}
+
+}  // namespace graspcell

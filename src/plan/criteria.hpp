@@ -1,0 +1,145 @@
+#pragma once
+/// Internal interface of the plan stage: candidate poses, the exact collision
+/// tests and the pure criterion functions, exposed for tests and benchmarks.
+/// All functions are pure (no I/O, no state). Units SI; frames as in
+/// geometry/geometry.hpp (X_WG: gripper G in world W).
+#include <optional>
+#include <vector>
+
+#include "plan/plan.hpp"
+
+namespace graspcell::plan_detail {
+
+// ---------------------------------------------------------------- collision
+
+/// Tolerance (m) under which overlaps count as touching, not colliding.
+inline constexpr double kTouchTolerance = 1e-9;
+
+/// True if the oriented box and the extrusion (a prism, possibly non-convex
+/// polygon) overlap by more than kTouchTolerance. Exact: z-range overlap,
+/// then the box's cross-section over that z-range projected to xy (a convex
+/// polygon) against the extrusion polygon (edge crossing or containment).
+bool box_extrusion_overlap(const OrientedBox& box, const Extrusion& extrusion);
+
+/// True if two oriented boxes overlap (separating-axis test, 15 axes).
+bool box_box_overlap(const OrientedBox& a, const OrientedBox& b);
+
+/// True if the box overlaps the obstacle. Box obstacles are exact; an upright
+/// cylinder (axis within 1e-9 of z_W) is exact (cross-section polygon vs
+/// circle); a tilted cylinder or a mesh is replaced by its bounding box in O
+/// (conservative).
+bool box_obstacle_overlap(const OrientedBox& box, const ObstacleSpec& obstacle);
+
+/// True if any corner of the box lies below the platform top (z < -kTouchTolerance).
+bool box_below_platform(const OrientedBox& box);
+
+/// The gripper's boxes at `opening` (m), placed in world by X_WG.
+std::vector<GripperBox> gripper_boxes_W(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                                        double opening);
+
+/// Criterion 1: true if any gripper box at `opening` overlaps any extrusion of
+/// any model object (the grasped one included), any obstacle, or the platform.
+bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obstacles,
+               const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening);
+
+/// Convex hull (CCW, no collinear points) of 2D points; Andrew's monotone chain.
+Polygon2 convex_hull(std::vector<Eigen::Vector2d> points);
+
+// --------------------------------------------------------------- pad rays
+
+/// First hit of a ray with an object's extrusions.
+struct RayHit {
+  double gap = 0.0;                      ///< m, ray parameter (|d| = 1) of the hit
+  int extrusion = -1;                    ///< index in the object's extrusions
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero(); ///< outward unit normal of the hit face
+  bool wall = true;                      ///< side wall (true) or top/bottom cap (false)
+};
+
+/// First hit of the ray p_W + t d_W (d unit, t in [0, t_max]) with any of the
+/// object's extrusions (ties: lowest extrusion index), or nullopt. A ray that
+/// starts inside an extrusion hits it at t = 0 with normal -d.
+std::optional<RayHit> cast_ray(const ModelObject& object, const Eigen::Vector3d& p_W,
+                               const Eigen::Vector3d& d_W, double t_max);
+
+/// The rays of one finger pad face: one slot per sample point.
+struct FaceProbe {
+  int side = 0;                          ///< 0: the single finger (-y_G), 1: the paired fingers (+y_G)
+  Eigen::Vector3d direction_W = Eigen::Vector3d::Zero(); ///< closing direction of the face (unit)
+  std::vector<std::optional<RayHit>> rays;
+};
+
+/// Rays from the three pad faces of the open gripper toward the opposite
+/// face, over a grid of pad_rays_across x pad_rays_along points including the
+/// pad edges; each ray is as long as the opening. Faces: single, pair at
+/// -x_G, pair at +x_G.
+std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& gripper,
+                                  const Eigen::Isometry3d& X_WG, double opening,
+                                  const PlanParams& params);
+
+/// True if the single finger's face and at least one paired finger's face
+/// each have a ray that meets the object.
+bool has_contact(const std::vector<FaceProbe>& faces);
+
+/// Criterion 2 (m): smallest ray gap over all faces; +inf if no ray hits.
+double clearance(const std::vector<FaceProbe>& faces);
+
+/// Criterion 3 (m): |p_WGo - centroid_W|.
+double centroid_distance(const ModelObject& object, const Eigen::Isometry3d& X_WG);
+
+/// Criterion 4 (m): z of G's origin above the platform top (z = 0).
+double grasp_height(const Eigen::Isometry3d& X_WG);
+
+/// Signed angle (rad, (-pi, pi]) between a hit face and the finger face plane:
+/// for a side wall, the rotation about z_W from the closing direction d to
+/// the wall's inward normal; for a cap, the unsigned angle between them.
+double contact_angle(const RayHit& hit, const Eigen::Vector3d& direction_W);
+
+/// Criterion 5 (rad): population stddev of contact_angle over every ray hit
+/// of every face; 0 with fewer than two hits.
+double angle_stddev(const std::vector<FaceProbe>& faces);
+
+/// Criterion 6 (m): max over faces with hits of (max - min gap of that face).
+double clearance_deviation(const std::vector<FaceProbe>& faces);
+
+/// Criterion 7 (count): distinct extrusions hit by a ray whose gap is within
+/// `tolerance` (m) of the smallest gap of its side (single or pair), i.e.
+/// touched when the fingers close until their first contact.
+int surface_contact(const std::vector<FaceProbe>& faces, double tolerance);
+
+/// The seven raw criteria of a grasp and whether both sides meet the object.
+struct Evaluation {
+  CriteriaValues values;
+  bool contact = false;  ///< has_contact() of the pad rays
+};
+
+/// All seven raw criteria of a grasp of `object` (an element of model.objects)
+/// at `opening` (m); `contact_tolerance` (m) as in surface_contact.
+Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
+                                 const std::vector<ObstacleSpec>& obstacles,
+                                 const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                                 double opening, const PlanParams& params, double contact_tolerance);
+
+// ------------------------------------------------------------- candidates
+
+/// Midpoint (xy, m) of the chord of the object's footprint (union of its
+/// extrusion polygons) along the ray from `start` in direction `inward`
+/// (unit): entry is `start`, exit the first point where the ray leaves the
+/// footprint. Returns `start` if the ray never runs inside.
+Eigen::Vector2d chord_midpoint(const ModelObject& object, const Eigen::Vector2d& start,
+                               const Eigen::Vector2d& inward);
+
+/// Pose of a candidate on segment `segment` of `extrusion` of `object`
+/// (see docs/criteria.md for the construction), or nullopt for a
+/// zero-length segment.
+std::optional<Eigen::Isometry3d> candidate_pose(const ModelObject& object, int extrusion, int segment,
+                                                GraspKind kind, const GripperSpec& gripper,
+                                                const PlanParams& params);
+
+/// All candidates, ordered by object, extrusion, segment, gripper, kind (Top
+/// first); ids are their indices. Criteria are not evaluated; a zero-length
+/// segment's candidates are eliminated as "degenerate_segment".
+std::vector<Candidate> generate_candidates(const SurfaceModel& model,
+                                           const std::vector<GripperSpec>& grippers,
+                                           const PlanParams& params);
+
+}  // namespace graspcell::plan_detail

@@ -1,0 +1,176 @@
+/// Criterion 1 (collision): exact box-vs-extrusion, box-vs-box and
+/// box-vs-obstacle tests, and the gripper against model, obstacles, platform.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+
+namespace graspcell::plan_detail {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using test::rectangle;
+
+OrientedBox box_at(const Vector3d& centre, const Vector3d& half,
+                   const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  OrientedBox b;
+  b.X_WB.linear() = R;
+  b.X_WB.translation() = centre;
+  b.half_extents = half;
+  return b;
+}
+
+Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitY()).toRotationMatrix(); }
+
+struct BoxPrismCase {
+  const char* name;
+  OrientedBox box;
+  bool expected;
+};
+
+TEST(BoxExtrusionOverlap, SquarePrismTable) {
+  // Extrusion: square |x|, |y| <= 0.02, z in [0, 0.05].
+  const Extrusion square{rectangle(0, 0, 0.04, 0.04), 0.0, 0.05};
+  const double h = 0.01;
+  // r2 = h sqrt(2) = 0.014142: centre-to-vertex of a cube face turned 45 degrees.
+  const BoxPrismCase cases[] = {
+      {"box inside the prism", box_at({0, 0, 0.025}, {h, h, h}), true},
+      {"prism inside the box", box_at({0, 0, 0.025}, {0.1, 0.1, 0.1}), true},
+      // x-range [0.025, 0.045] vs |x| <= 0.02: 5 mm apart.
+      {"box beside, 5 mm gap", box_at({0.035, 0, 0.025}, {h, h, h}), false},
+      // x-range [0.015, 0.035]: 5 mm overlap, no box corner inside the square.
+      {"box across an edge", box_at({0.025, 0, 0.025}, {h, h, h}), true},
+      // z-range [0.06, 0.08] vs [0, 0.05].
+      {"box above", box_at({0, 0, 0.07}, {h, h, h}), false},
+      // z-range [0.05, 0.07]: touching the top face only.
+      {"box resting on the top", box_at({0, 0, 0.06}, {h, h, h}), false},
+      // Diamond at (0.03, 0.03): its edge facing the corner (0.02, 0.02) is
+      // the line x + y = 0.06 - r2 = 0.04586 > 0.04: apart, although its
+      // axis-aligned bound [0.01586, 0.04414]^2 overlaps the corner.
+      {"diamond off the corner", box_at({0.03, 0.03, 0.025}, {h, h, h}, rot_z(M_PI / 4)), false},
+      // Diamond at (0.025, 0.025): x + y = 0.05 - r2 = 0.03586 < 0.04.
+      {"diamond into the corner", box_at({0.025, 0.025, 0.025}, {h, h, h}, rot_z(M_PI / 4)), true},
+      // Cube turned 45 degrees about y, centre z 0.06: bottom vertex at
+      // z = 0.06 - r2 = 0.04586; over z in [0.04586, 0.05] its section spans
+      // x = 0.03 -+ (0.05 - 0.04586) = [0.02586, 0.03414], clear of x <= 0.02
+      // although the whole box's x-range [0.01586, 0.04414] is not.
+      {"tilted cube, section clear", box_at({0.03, 0, 0.06}, {h, h, h}, rot_y(M_PI / 4)), false},
+      // Same at x = 0.02: section x in [0.01586, 0.02414] crosses x = 0.02.
+      {"tilted cube, section overlaps", box_at({0.02, 0, 0.06}, {h, h, h}, rot_y(M_PI / 4)), true},
+  };
+  for (const auto& c : cases) EXPECT_EQ(box_extrusion_overlap(c.box, square), c.expected) << c.name;
+}
+
+TEST(BoxExtrusionOverlap, NonConvexLShape) {
+  // L: arms |x| in [0, 0.06] x [0, 0.02] and [0, 0.02] x [0, 0.06]; the notch
+  // is x > 0.02 and y > 0.02.
+  const Extrusion ell{{{0, 0}, {0.06, 0}, {0.06, 0.02}, {0.02, 0.02}, {0.02, 0.06}, {0, 0.06}}, 0.0, 0.05};
+  const BoxPrismCase cases[] = {
+      // [0.03, 0.05]^2 lies wholly in the notch.
+      {"box in the notch", box_at({0.04, 0.04, 0.02}, {0.01, 0.01, 0.01}), false},
+      // Corner (0.015, 0.015) lies inside the L.
+      {"box over the inner corner", box_at({0.03, 0.03, 0.02}, {0.015, 0.015, 0.01}), true},
+      // A bar x in [-0.02, 0.04], y in [0.038, 0.042] crosses the upright arm
+      // (x in [0, 0.02]) with both ends outside the L: edges cross only.
+      {"bar across an arm", box_at({0.01, 0.04, 0.02}, {0.03, 0.002, 0.01}), true},
+      // The same bar at y in [0.068, 0.072], beyond the arm's top y = 0.06.
+      {"bar above the arm", box_at({0.01, 0.07, 0.02}, {0.03, 0.002, 0.01}), false},
+  };
+  for (const auto& c : cases) EXPECT_EQ(box_extrusion_overlap(c.box, ell), c.expected) << c.name;
+}
+
+TEST(BoxBoxOverlap, Table) {
+  const Vector3d h(0.01, 0.01, 0.01);
+  const OrientedBox a = box_at({0, 0, 0}, h);
+  // A's corner edge at x + y = 0.02. A diamond (B turned 45 deg about z) at
+  // (c, c) has its facing edge at x + y = 2c - 0.014142.
+  EXPECT_TRUE(box_box_overlap(a, box_at({0.015, 0, 0}, h)));      // 5 mm overlap along x
+  EXPECT_FALSE(box_box_overlap(a, box_at({0.025, 0, 0}, h)));     // 5 mm gap along x
+  EXPECT_FALSE(box_box_overlap(a, box_at({0, 0, 0.02}, h)));      // face contact only
+  EXPECT_FALSE(box_box_overlap(a, box_at({0.02, 0.02, 0}, h, rot_z(M_PI / 4))));   // 0.02586 > 0.02
+  EXPECT_TRUE(box_box_overlap(a, box_at({0.015, 0.015, 0}, h, rot_z(M_PI / 4))));  // 0.01586 < 0.02
+}
+
+TEST(BoxBelowPlatform, Table) {
+  EXPECT_FALSE(box_below_platform(box_at({0, 0, 0.01}, {0.01, 0.01, 0.01})));  // bottom at z = 0
+  EXPECT_TRUE(box_below_platform(box_at({0, 0, 0.009}, {0.01, 0.01, 0.01})));  // bottom at -1 mm
+  // Turned 45 deg about y at z 0.0141: lowest corner at 0.0141 - 0.014142 < 0.
+  EXPECT_TRUE(box_below_platform(box_at({0, 0, 0.0141}, {0.01, 0.01, 0.01}, rot_y(M_PI / 4))));
+}
+
+/// The default gripper over a 0.04 x 0.04 x 0.05 box at the origin, top grasp
+/// closing along +x_W: z_G = -z_W, y_G = +x_W, x_G = +y_W; origin z 0.04 so
+/// the tips are at 0.005. In world: single finger x in [-0.058, -0.05],
+/// pair x in [0.05, 0.058], fingers |y| <= 0.035 (pair: [0.015, 0.035]),
+/// z in [0.005, 0.075]; palm |x| <= 0.07, |y| <= 0.06, z in [0.075, 0.105].
+class GripperCollision : public ::testing::Test {
+ protected:
+  GripperSpec gripper = test::default_gripper();
+  SurfaceModel model;
+  std::vector<ObstacleSpec> obstacles;
+  Eigen::Isometry3d X_WG = test::top_pose({0, 0, 0.04}, {1, 0});
+  void SetUp() override { model.objects.push_back(test::box_object(0, 0, 0, 0.04, 0.04, 0.05)); }
+  bool hit() const { return collision(model, obstacles, gripper, X_WG, gripper.opening_max); }
+};
+
+TEST_F(GripperCollision, ClearCase) { EXPECT_FALSE(hit()); }
+
+TEST_F(GripperCollision, FingersOverlapTheGraspedObject) {
+  // 0.12 wide along the closing axis: |x| <= 0.06 reaches the fingers at |x| >= 0.05.
+  model.objects[0] = test::box_object(0, 0, 0, 0.12, 0.04, 0.05);
+  EXPECT_TRUE(hit());
+}
+
+TEST_F(GripperCollision, PalmHitsTallerNeighbour) {
+  // Neighbour 0.02 x 0.02 at (0, 0.065): y in [0.055, 0.075], past the
+  // fingers (|y| <= 0.035) but under the palm (|y| <= 0.06).
+  model.objects.push_back(test::box_object(1, 0, 0.065, 0.02, 0.02, 0.06));  // top 0.06 < palm 0.075
+  EXPECT_FALSE(hit());
+  model.objects[1] = test::box_object(1, 0, 0.065, 0.02, 0.02, 0.10);  // top 0.10 > 0.075
+  EXPECT_TRUE(hit());
+}
+
+TEST_F(GripperCollision, FingerBelowPlatform) {
+  X_WG.translation().z() = 0.03;  // tips at 0.03 - 0.035 = -0.005
+  EXPECT_TRUE(hit());
+  X_WG.translation().z() = 0.035;  // tips at 0: touching, not below
+  EXPECT_FALSE(hit());
+}
+
+TEST_F(GripperCollision, BoxObstacle) {
+  ObstacleSpec ob;
+  ob.shape.kind = ShapeKind::Box;
+  ob.shape.size = Vector3d(0.02, 0.02, 0.02);
+  ob.X_WO.translation() = Vector3d(0, 0.2, 0.09);  // far from the palm
+  obstacles.push_back(ob);
+  EXPECT_FALSE(hit());
+  obstacles[0].X_WO.translation() = Vector3d(0, 0, 0.09);  // z in [0.08, 0.10] inside the palm
+  EXPECT_TRUE(hit());
+}
+
+TEST_F(GripperCollision, CylinderObstacleNearPairFinger) {
+  // Upright cylinder at (0.064, 0), z in [0, 0.06] (below the palm). Nearest
+  // pair-finger section [0.05, 0.058] x [0.015, 0.035]: corner (0.058, 0.015)
+  // at sqrt(0.006^2 + 0.015^2) = 0.016155 from the axis.
+  ObstacleSpec ob;
+  ob.shape.kind = ShapeKind::Cylinder;
+  ob.shape.height = 0.06;
+  ob.shape.radius = 0.016;
+  ob.X_WO.translation() = Vector3d(0.064, 0, 0.03);
+  obstacles.push_back(ob);
+  EXPECT_FALSE(hit());
+  obstacles[0].shape.radius = 0.0163;
+  EXPECT_TRUE(hit());
+}
+
+TEST(ConvexHull, DropsInnerAndCollinearPoints) {
+  const Polygon2 hull = convex_hull({{0, 0}, {1, 0}, {0.5, 0}, {1, 1}, {0, 1}, {0.5, 0.5}});
+  ASSERT_EQ(hull.size(), 4u);
+  EXPECT_DOUBLE_EQ(signed_area(hull), 1.0);
+}
+
+}  // namespace
+}  // namespace graspcell::plan_detail
