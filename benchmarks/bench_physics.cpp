@@ -1,0 +1,94 @@
+// Lift-trial and settle timings of the physics stage. Real-time factor =
+// simulated s / wall s per iteration.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "physics/physics.hpp"
+
+namespace graspcell {
+namespace {
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+/// The demo scene: box 0.06 x 0.04 x 0.05 m, 0.2 kg, and cylinder r 0.03 m,
+/// h 0.08 m, 0.25 kg, on the 0.6 m platform.
+Scene demo_scene() {
+  Scene s;
+  ObjectSpec box;
+  box.name = "box";
+  box.shape.size = Eigen::Vector3d(0.06, 0.04, 0.05);
+  box.mass = 0.2;
+  box.X_WO = at(-0.1, 0.05, 0.03);
+  s.objects.push_back(box);
+  ObjectSpec cyl;
+  cyl.name = "cylinder";
+  cyl.shape.kind = ShapeKind::Cylinder;
+  cyl.shape.radius = 0.03;
+  cyl.shape.height = 0.08;
+  cyl.mass = 0.25;
+  cyl.X_WO = at(0.1, -0.05, 0.045);
+  s.objects.push_back(cyl);
+  return s;
+}
+
+/// Centred top grasp on the demo box, tips 5 mm above the platform.
+Grasp box_grasp(const SettledScene& st, const GripperSpec& g) {
+  Grasp grasp;
+  grasp.X_WG = Eigen::Isometry3d::Identity();
+  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
+  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
+  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  grasp.X_WG.translation() = Eigen::Vector3d(c.x(), c.y(), g.finger_length / 2 + 0.005);
+  grasp.opening = 0.06;
+  return grasp;
+}
+
+void BM_LiftTrialBox(benchmark::State& state) {
+  const Scene scene = demo_scene();
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  LiftProtocol p;
+  p.time_step = 1.0 / static_cast<double>(state.range(0));
+  const Grasp grasp = box_grasp(st, g);
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  bool success = true;
+  for (auto _ : state) {
+    const LiftOutcome out = run_lift_trial(scene, st, g, grasp, p);
+    benchmark::DoNotOptimize(out.slip_mm);
+    sim_s += out.sim_s;
+    wall_s += out.wall_ms / 1000.0;
+    success = success && out.success;
+  }
+  state.counters["real_time_factor"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
+  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
+  state.counters["success"] = success ? 1.0 : 0.0;
+}
+BENCHMARK(BM_LiftTrialBox)->Arg(240)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_SettleDemo(benchmark::State& state) {
+  const Scene scene = demo_scene();
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const SettledScene st = settle(scene, SettleParams{});
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    benchmark::DoNotOptimize(st.X_WO.data());
+    sim_s += st.settle_time;
+  }
+  state.counters["settle_time_s"] = sim_s / static_cast<double>(state.iterations());
+  state.counters["real_time_factor"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
+}
+BENCHMARK(BM_SettleDemo)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace graspcell
+
+BENCHMARK_MAIN();

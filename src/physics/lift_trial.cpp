@@ -1,0 +1,383 @@
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "physics/physics.hpp"
+#include "physics/world.hpp"
+
+namespace graspcell {
+namespace {
+
+using physics::BodyKind;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Minimum-jerk profile s(tau) on [0, 1]: zero velocity and acceleration at
+/// both ends; its mean speed over the move is 1 (peak 1.875).
+double smooth(double tau) {
+  const double t = std::clamp(tau, 0.0, 1.0);
+  return t * t * t * (10.0 + t * (-15.0 + 6.0 * t));
+}
+
+/// One-row constraint keeping the midpoint of two fingers' centres, measured
+/// along the palm's closing axis, at a point fixed in the palm: the linkage of
+/// a real gripper, so the two force-limited drives cannot let the fingers and
+/// the object drift sideways together. The palm is kinematic: its velocity is
+/// fed forward, position error corrected with the joint ERP.
+class MidpointCoupling final : public btTypedConstraint {
+ public:
+  /// `axis_P`, `p_PoM_P`: closing axis and midpoint target in the palm body frame.
+  MidpointCoupling(btRigidBody& a, btRigidBody& b, const btRigidBody& palm, const btVector3& axis_P,
+                   const btVector3& p_PoM_P)
+      : btTypedConstraint(MAX_CONSTRAINT_TYPE, a, b), palm_(palm), axis_P_(axis_P), p_PoM_P_(p_PoM_P) {}
+
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = 1;
+    info->nub = 1;
+  }
+
+  void getInfo2(btConstraintInfo2* info) override {
+    const btTransform& X_WP = palm_.getWorldTransform();
+    const btVector3 axis_W = X_WP.getBasis() * axis_P_;
+    const btVector3 p_WM = X_WP * p_PoM_P_;
+    const btVector3 mid = (m_rbA.getCenterOfMassPosition() + m_rbB.getCenterOfMassPosition()) * btScalar(0.5);
+    const btVector3 v_palm =
+        palm_.getLinearVelocity() + palm_.getAngularVelocity().cross(mid - X_WP.getOrigin());
+    for (int k = 0; k < 3; ++k) {
+      info->m_J1linearAxis[k] = btScalar(0.5) * axis_W[k];
+      info->m_J2linearAxis[k] = btScalar(0.5) * axis_W[k];
+    }
+    info->m_constraintError[0] = axis_W.dot(v_palm) + info->fps * info->erp * axis_W.dot(p_WM - mid);
+    info->cfm[0] = 0;
+  }
+
+  void setParam(int, btScalar, int) override {}
+  btScalar getParam(int, int) const override { return 0; }
+
+ private:
+  const btRigidBody& palm_;
+  btVector3 axis_P_;
+  btVector3 p_PoM_P_;
+};
+
+/// The gripper's bodies in one world.
+struct GripperBodies {
+  btRigidBody* palm = nullptr;
+  Eigen::Isometry3d X_GP = Eigen::Isometry3d::Identity();  ///< palm body frame in G
+  std::array<btRigidBody*, 3> fingers{};                   ///< single, pair, pair
+  std::array<btSliderConstraint*, 3> sliders{};
+  std::array<double, 3> sign{};  ///< +1 if closing moves the finger along +y_G
+};
+
+GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const Eigen::Isometry3d& X_WG,
+                            double opening) {
+  GripperBodies gb;
+  const double margin = world.settings().margin;
+  const Eigen::Isometry3d slide_R(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));  // x -> +y_G
+  int next_pair = 1;  // the single finger is index 0, the pair 1 and 2
+  std::vector<GripperBox> boxes = gripper_boxes(g, opening);
+  std::stable_partition(boxes.begin(), boxes.end(), [](const GripperBox& b) { return b.part == GripperPart::Palm; });
+  for (const GripperBox& b : boxes) {
+    auto shape = std::make_unique<btBoxShape>(physics::to_bt(b.box.half_extents));
+    shape->setMargin(btScalar(margin));
+    btCollisionShape* s = world.own_shape(std::move(shape));
+    const Eigen::Isometry3d& X_GB = b.box.X_WB;
+    if (b.part == GripperPart::Palm) {
+      if (gb.palm != nullptr) throw std::logic_error("gripper_boxes() gave two palms");
+      gb.X_GP = X_GB;
+      gb.palm = world.add_body(s, 0.0, btVector3(0, 0, 0), physics::to_bt(X_WG * X_GB), BodyKind::Palm, 0,
+                               g.friction, true);
+      continue;
+    }
+    btVector3 inertia(0, 0, 0);
+    s->calculateLocalInertia(btScalar(g.finger_mass), inertia);
+    const bool single = b.part == GripperPart::SingleFinger;
+    const int f = single ? 0 : next_pair++;
+    if (gb.palm == nullptr || f > 2 || gb.fingers[f] != nullptr) {
+      throw std::logic_error("gripper_boxes() must give a palm, one single and two paired fingers");
+    }
+    btRigidBody* finger = world.add_body(s, g.finger_mass, inertia, physics::to_bt(X_WG * X_GB),
+                                         single ? BodyKind::SingleFinger : BodyKind::PairFinger, f, g.friction);
+    // Slider frame A on the palm at the finger's (x, z) with its x axis along
+    // +y_G, frame B at the finger's centre: the slider position is y_G of the
+    // finger's centre.
+    Eigen::Isometry3d X_GA = Eigen::Isometry3d::Identity();
+    X_GA.translation() = Eigen::Vector3d(X_GB.translation().x(), 0.0, X_GB.translation().z());
+    X_GA = X_GA * slide_R;
+    auto slider = std::make_unique<btSliderConstraint>(*gb.palm, *finger, physics::to_bt(gb.X_GP.inverse() * X_GA),
+                                                       physics::to_bt(slide_R), true);
+    const double near = g.opening_min / 2 + g.finger_thickness / 2;
+    const double far = g.opening_max / 2 + g.finger_thickness / 2;
+    slider->setLowerLinLimit(btScalar(single ? -far : near));
+    slider->setUpperLinLimit(btScalar(single ? -near : far));
+    slider->setLowerAngLimit(0);
+    slider->setUpperAngLimit(0);
+    slider->setPoweredLinMotor(true);
+    slider->setMaxLinMotorForce(btScalar(g.finger_force));  // N (the slider divides by the step rate)
+    slider->setTargetLinMotorVelocity(0);
+    gb.fingers[f] = finger;
+    gb.sign[f] = single ? 1.0 : -1.0;
+    gb.sliders[f] = static_cast<btSliderConstraint*>(world.add_constraint(std::move(slider), true));
+  }
+  if (gb.palm == nullptr || gb.fingers[0] == nullptr || next_pair != 3) {
+    throw std::logic_error("gripper_boxes() must give a palm, one single and two paired fingers");
+  }
+  const btVector3 axis_P = physics::to_bt(Eigen::Vector3d(gb.X_GP.linear().transpose() * Eigen::Vector3d::UnitY()));
+  const btVector3 p_PoM_P = physics::to_bt(Eigen::Vector3d(gb.X_GP.inverse() * Eigen::Vector3d::Zero()));
+  for (int k = 1; k < 3; ++k) {
+    world.add_constraint(
+        std::make_unique<MidpointCoupling>(*gb.fingers[0], *gb.fingers[k], *gb.palm, axis_P, p_PoM_P), true);
+  }
+  return gb;
+}
+
+/// Finger-object and gripper-static contacts of one step.
+struct Contacts {
+  std::vector<int> single;  ///< per object: touching points with the single finger
+  std::vector<int> pair;    ///< per object: touching points with the paired fingers
+  bool gripper_static = false;  ///< a gripper body penetrates the platform or an obstacle
+  double deepest = 0.0;     ///< most negative contact distance anywhere (m)
+  double gripper_object_depth = 0.0;  ///< deepest gripper-object penetration (m, >= 0)
+};
+
+bool is_gripper(BodyKind k) {
+  return k == BodyKind::Palm || k == BodyKind::SingleFinger || k == BodyKind::PairFinger;
+}
+
+Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double touch_distance) {
+  Contacts c;
+  c.single.assign(n_objects, 0);
+  c.pair.assign(n_objects, 0);
+  btDispatcher* d = world.getDispatcher();
+  for (int m = 0; m < d->getNumManifolds(); ++m) {
+    const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
+    const btCollisionObject* a = pm->getBody0();
+    const btCollisionObject* b = pm->getBody1();
+    auto ka = static_cast<BodyKind>(a->getUserIndex2());
+    auto kb = static_cast<BodyKind>(b->getUserIndex2());
+    if (kb == BodyKind::Object) {
+      std::swap(a, b);
+      std::swap(ka, kb);
+    }
+    int touching = 0;
+    int penetrating = 0;
+    double pair_deepest = 0.0;
+    for (int p = 0; p < pm->getNumContacts(); ++p) {
+      const double dist = pm->getContactPoint(p).getDistance();
+      pair_deepest = std::min(pair_deepest, dist);
+      touching += dist < touch_distance ? 1 : 0;
+      penetrating += dist < 0.0 ? 1 : 0;
+    }
+    c.deepest = std::min(c.deepest, pair_deepest);
+    if (ka == BodyKind::Object && is_gripper(kb)) c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
+    if (ka == BodyKind::Object && (kb == BodyKind::SingleFinger || kb == BodyKind::PairFinger)) {
+      auto& count = kb == BodyKind::SingleFinger ? c.single : c.pair;
+      count[static_cast<std::size_t>(a->getUserIndex())] += touching;
+    }
+    const bool static_a = ka == BodyKind::Platform || ka == BodyKind::Obstacle;
+    const bool static_b = kb == BodyKind::Platform || kb == BodyKind::Obstacle;
+    if (penetrating > 0 && ((static_a && is_gripper(kb)) || (static_b && is_gripper(ka)))) c.gripper_static = true;
+  }
+  return c;
+}
+
+void validate(const Scene& scene, const SettledScene& settled, const GripperSpec& g, const Grasp& grasp,
+              const LiftProtocol& p) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("run_lift_trial: " + what); };
+  if (settled.X_WO.size() != scene.objects.size()) fail("settled poses do not match the scene's objects");
+  if (!(p.time_step > 0.0) || p.solver_iterations < 1) fail("time_step must be > 0, solver_iterations >= 1");
+  if (!(p.approach_speed > 0.0 && p.close_speed > 0.0 && p.lift_speed > 0.0)) fail("speeds must be > 0");
+  if (!(p.pregrasp_offset >= 0.0 && p.lift_height >= 0.0 && p.hold_time >= 0.0 && p.close_timeout >= 0.0)) {
+    fail("offsets and durations must be >= 0");
+  }
+  if (!(g.finger_force > 0.0 && g.finger_mass > 0.0 && g.opening_max >= g.opening_min)) {
+    fail("gripper " + g.name + ": finger_force and finger_mass must be > 0, opening_max >= opening_min");
+  }
+  if (!(grasp.opening >= g.opening_min - 1e-9 && grasp.opening <= g.opening_max + 1e-9)) {
+    fail("grasp opening " + std::to_string(grasp.opening) + " m outside the gripper's [" +
+         std::to_string(g.opening_min) + ", " + std::to_string(g.opening_max) + "]");
+  }
+}
+
+double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / kPi; }
+
+}  // namespace
+
+LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
+                           const Grasp& grasp, const LiftProtocol& protocol) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  validate(scene, settled, gripper, grasp, protocol);
+  const LiftProtocol& p = protocol;
+  const double dt = p.time_step;
+
+  physics::WorldSettings ws;
+  ws.solver_iterations = p.solver_iterations;
+  ws.rolling_friction = p.rolling_friction;
+  ws.spinning_friction = p.spinning_friction;
+  physics::World world(ws);
+  const std::vector<physics::ObjectBody> objects = physics::add_scene(world, scene, settled.X_WO);
+  const std::size_t n = objects.size();
+
+  const Eigen::Isometry3d X_WG_grasp = grasp.X_WG;
+  Eigen::Isometry3d X_WG_pre = X_WG_grasp;
+  X_WG_pre.translation() -= p.pregrasp_offset * X_WG_grasp.linear().col(2);
+  GripperBodies gb = build_gripper(world, gripper, X_WG_pre, grasp.opening);
+  auto* palm_state = gb.palm->getMotionState();
+
+  std::vector<Eigen::Vector3d> start(n);
+  std::vector<double> max_disp(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) start[i] = objects[i].X_WO().translation();
+
+  LiftOutcome out;
+  long steps = 0;
+  Eigen::Isometry3d X_WG = X_WG_pre;
+  Contacts last;
+  // Slider positions = y_G of each finger's centre (m), after the last step.
+  const double hold_target = grasp.opening / 2 + gripper.finger_thickness / 2;
+  std::array<double, 3> slide{};
+  for (int f = 0; f < 3; ++f) slide[f] = -gb.sign[f] * hold_target;
+  const double servo_gain = 20.0;  // 1/s, finger position servo while the gripper is open
+
+  // Moves the palm to X_WG, commands the fingers (closing or holding open),
+  // steps once and measures. Returns false on an unstable simulation.
+  auto step = [&](const Eigen::Isometry3d& X_target, bool closing) {
+    X_WG = X_target;
+    palm_state->setWorldTransform(physics::to_bt(X_WG * gb.X_GP));
+    for (int f = 0; f < 3; ++f) {
+      double v = gb.sign[f] * p.close_speed;
+      if (!closing) {
+        const double target = -gb.sign[f] * hold_target;
+        v = std::clamp(servo_gain * (target - slide[f]), -p.close_speed, p.close_speed);
+      }
+      gb.sliders[f]->setTargetLinMotorVelocity(btScalar(v));
+    }
+    world.step(dt);
+    ++steps;
+    for (int f = 0; f < 3; ++f) {
+      gb.sliders[f]->calculateTransforms(gb.palm->getCenterOfMassTransform(),
+                                         gb.fingers[f]->getCenterOfMassTransform());
+      slide[f] = gb.sliders[f]->getLinearPos();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      max_disp[i] = std::max(max_disp[i], (objects[i].X_WO().translation() - start[i]).norm());
+    }
+    last = contacts(world.dynamics(), n, p.touch_distance);
+    return !(physics::unstable(world.dynamics(), p.max_body_speed, p.max_angular_speed) ||
+             last.deepest < -p.max_penetration);
+  };
+  auto finish = [&](const std::optional<std::string>& failure) {
+    out.failure = failure;
+    out.success = !failure.has_value();
+    out.sim_s = static_cast<double>(steps) * dt;
+    double disturbance = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (static_cast<int>(i) != out.object) disturbance = std::max(disturbance, max_disp[i]);
+    }
+    out.disturbance_mm = disturbance * 1000.0;
+    out.score = 0.0;
+    if (out.success) {
+      out.score = 1.0 - 0.5 * std::min(out.slip_mm / 1000.0 / p.score_slip_scale, 1.0) -
+                  0.5 * std::min(out.tilt_deg / p.score_tilt_scale, 1.0);
+    }
+    out.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+    return out;
+  };
+  auto phase_steps = [&](double duration) { return std::lround(std::ceil(duration / dt - 1e-9)); };
+  auto nearest_object = [&]() {
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = (objects[i].X_WO().translation() - X_WG_grasp.translation()).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  };
+  const std::string unstable = "unstable simulation";
+
+  // Approach: pre-grasp to grasp along +z_G.
+  const long n_approach = phase_steps(p.pregrasp_offset / p.approach_speed);
+  for (long k = 1; k <= n_approach; ++k) {
+    Eigen::Isometry3d X = X_WG_grasp;
+    const double back = p.pregrasp_offset * (1.0 - smooth(static_cast<double>(k) / n_approach));
+    X.translation() -= back * X_WG_grasp.linear().col(2);
+    if (!step(X, false)) return finish(unstable);
+    bool pushed = last.gripper_object_depth > p.approach_max_penetration;
+    for (std::size_t i = 0; i < n; ++i) pushed = pushed || max_disp[i] > p.approach_max_push;
+    for (int f = 0; f < 3; ++f) pushed = pushed || std::abs(slide[f] + gb.sign[f] * hold_target) > p.approach_max_push;
+    if (last.gripper_static || pushed) {
+      out.object = nearest_object();
+      return finish("collision during approach");
+    }
+  }
+
+  // Close until the fingers stall on an object held from both sides, close
+  // fully, or time out.
+  auto held_object = [&]() {
+    int best = -1;
+    int best_count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int count = last.single[i] + last.pair[i];
+      if (last.single[i] > 0 && last.pair[i] > 0 && count > best_count) {
+        best = static_cast<int>(i);
+        best_count = count;
+      }
+    }
+    return best;
+  };
+  const long n_close = phase_steps(p.close_timeout);
+  // Stalled: held from both sides for the last stall_time, over which the
+  // opening changed by less than stall_speed * stall_time (a window, not the
+  // per-step speed, which chatters on curved or edge contacts).
+  const long window = std::max(1L, phase_steps(p.stall_time));
+  std::vector<double> openings;
+  long held_steps = 0;
+  for (long k = 1; k <= n_close; ++k) {
+    if (!step(X_WG_grasp, true)) return finish(unstable);
+    const double opening = slide[1] - slide[0] - gripper.finger_thickness;
+    openings.push_back(opening);
+    if (opening <= gripper.opening_min + p.missed_margin) break;
+    held_steps = held_object() >= 0 ? held_steps + 1 : 0;
+    if (held_steps > window &&
+        std::abs(opening - openings[openings.size() - 1 - static_cast<std::size_t>(window)]) <
+            p.stall_speed * p.stall_time) {
+      break;
+    }
+  }
+  out.object = held_object();
+  if (out.object < 0) {
+    out.object = nearest_object();
+    return finish("missed");
+  }
+  const std::size_t held = static_cast<std::size_t>(out.object);
+  const Eigen::Isometry3d X_GO_closed = X_WG.inverse() * objects[held].X_WO();
+
+  // Lift along +z_W, then hold.
+  int min_contacts = std::numeric_limits<int>::max();
+  const long n_lift = phase_steps(p.lift_height / p.lift_speed);
+  const long n_hold = phase_steps(p.hold_time);
+  for (long k = 1; k <= n_lift + n_hold; ++k) {
+    Eigen::Isometry3d X = X_WG_grasp;
+    const double tau = n_lift > 0 ? static_cast<double>(std::min(k, n_lift)) / n_lift : 1.0;
+    X.translation().z() += p.lift_height * smooth(tau);
+    if (!step(X, true)) return finish(unstable);
+    min_contacts = std::min(min_contacts, last.single[held] + last.pair[held]);
+  }
+  out.min_contacts = n_lift + n_hold > 0 ? min_contacts : last.single[held] + last.pair[held];
+  const Eigen::Isometry3d X_WO_end = objects[held].X_WO();
+  const Eigen::Isometry3d X_GO_end = X_WG.inverse() * X_WO_end;
+  out.lift_height = X_WO_end.translation().z() - start[held].z();
+  out.slip_mm = (X_GO_end.translation() - X_GO_closed.translation()).norm() * 1000.0;
+  out.tilt_deg = angle_deg(X_GO_closed.linear().transpose() * X_GO_end.linear());
+  const bool touching = last.single[held] > 0 && last.pair[held] > 0;
+  if (out.lift_height >= p.success_min_rise && touching) return finish(std::nullopt);
+  return finish("dropped during lift");
+}
+
+}  // namespace graspcell

@@ -1,0 +1,204 @@
+#include "physics/world.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "physics/mass_properties.hpp"
+
+namespace graspcell::physics {
+
+World::World(const WorldSettings& settings)
+    : settings_(settings),
+      config_(std::make_unique<btDefaultCollisionConfiguration>()),
+      dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
+      broadphase_(std::make_unique<btDbvtBroadphase>()),
+      solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
+      world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                        config_.get())) {
+  world_->setGravity(btVector3(0, 0, btScalar(-9.81)));
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_numIterations = settings.solver_iterations;
+  info.m_erp = btScalar(settings.joint_erp);
+  // Two friction directions per contact: decisive for force-limited grasps.
+  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+}
+
+World::~World() {
+  for (auto it = constraints_.rbegin(); it != constraints_.rend(); ++it) world_->removeConstraint(it->get());
+  for (auto it = bodies_.rbegin(); it != bodies_.rend(); ++it) world_->removeRigidBody(it->get());
+  constraints_.clear();
+  bodies_.clear();
+  motion_states_.clear();
+  while (!shapes_.empty()) shapes_.pop_back();
+}
+
+btCollisionShape* World::own_shape(std::unique_ptr<btCollisionShape> shape) {
+  shapes_.push_back(std::move(shape));
+  return shapes_.back().get();
+}
+
+btRigidBody* World::add_body(btCollisionShape* shape, double mass, const btVector3& inertia, const btTransform& X_WC,
+                             BodyKind kind, int index, double friction, bool kinematic) {
+  motion_states_.push_back(std::make_unique<btDefaultMotionState>(X_WC));
+  btRigidBody::btRigidBodyConstructionInfo ci(btScalar(mass), motion_states_.back().get(), shape, inertia);
+  ci.m_friction = btScalar(friction);
+  ci.m_restitution = 0;
+  if (kind == BodyKind::Object) {
+    ci.m_rollingFriction = btScalar(settings_.rolling_friction);
+    ci.m_spinningFriction = btScalar(settings_.spinning_friction);
+  }
+  bodies_.push_back(std::make_unique<btRigidBody>(ci));
+  btRigidBody* body = bodies_.back().get();
+  body->setUserIndex(index);
+  body->setUserIndex2(static_cast<int>(kind));
+  if (kinematic) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  }
+  if (kind == BodyKind::Object) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+  }
+  if (mass > 0.0 || kinematic) body->setActivationState(DISABLE_DEACTIVATION);
+  world_->addRigidBody(body);
+  return body;
+}
+
+btTypedConstraint* World::add_constraint(std::unique_ptr<btTypedConstraint> constraint,
+                                         bool disable_linked_collisions) {
+  constraints_.push_back(std::move(constraint));
+  world_->addConstraint(constraints_.back().get(), disable_linked_collisions);
+  return constraints_.back().get();
+}
+
+void World::step(double dt) { world_->stepSimulation(btScalar(dt), 0); }
+
+btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+
+btTransform to_bt(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.rotation());
+  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+                     to_bt(Eigen::Vector3d(X.translation())));
+}
+
+Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+Eigen::Isometry3d to_eigen(const btTransform& X) {
+  const btQuaternion q = X.getRotation();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  out.translation() = to_eigen(X.getOrigin());
+  return out;
+}
+
+Eigen::Isometry3d ObjectBody::X_WO() const { return to_eigen(body->getWorldTransform()) * X_OC.inverse(); }
+
+namespace {
+
+/// A collision shape in its centre-of-mass frame C, with X_OC and the
+/// principal inertia of the given mass (zero for static use).
+struct BuiltShape {
+  btCollisionShape* shape = nullptr;
+  Eigen::Isometry3d X_OC = Eigen::Isometry3d::Identity();
+  btVector3 inertia{0, 0, 0};
+};
+
+BuiltShape build_shape(World& world, const ShapeSpec& spec, double mass, const std::string& name) {
+  const double margin = world.settings().margin;
+  BuiltShape out;
+  switch (spec.kind) {
+    case ShapeKind::Box: {
+      if (!(spec.size.minCoeff() > 0.0)) throw std::invalid_argument(name + ": box size must be > 0");
+      auto box = std::make_unique<btBoxShape>(to_bt(spec.size / 2));
+      box->setMargin(btScalar(margin));
+      out.shape = world.own_shape(std::move(box));
+      break;
+    }
+    case ShapeKind::Cylinder: {
+      if (!(spec.radius > 0.0 && spec.height > 0.0)) throw std::invalid_argument(name + ": cylinder size must be > 0");
+      auto cyl = std::make_unique<btCylinderShapeZ>(to_bt(Eigen::Vector3d(spec.radius, spec.radius, spec.height / 2)));
+      cyl->setMargin(btScalar(margin));
+      out.shape = world.own_shape(std::move(cyl));
+      break;
+    }
+    case ShapeKind::Mesh: {
+      if (spec.mesh.vertices.size() < 4) throw std::invalid_argument(name + ": mesh needs at least 4 vertices");
+      // Density = mass / volume; the hull is expressed in the principal
+      // centre-of-mass frame C so Bullet's diagonal inertia is exact.
+      const MassProperties mp = mesh_mass_properties(spec.mesh, mass > 0.0 ? mass : 1.0);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.I_Cm_O);
+      Eigen::Matrix3d R_OC = eig.eigenvectors();
+      if (R_OC.determinant() < 0) R_OC.col(2) = -R_OC.col(2);
+      out.X_OC.linear() = R_OC;
+      out.X_OC.translation() = mp.p_OoCm_O;
+      const Eigen::Isometry3d X_CO = out.X_OC.inverse();
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& p_O : spec.mesh.vertices) hull->addPoint(to_bt(X_CO * p_O), false);
+      hull->setMargin(btScalar(margin));
+      hull->recalcLocalAabb();
+      hull->initializePolyhedralFeatures();
+      out.shape = world.own_shape(std::move(hull));
+      if (mass > 0.0) out.inertia = to_bt(eig.eigenvalues());
+      return out;
+    }
+  }
+  if (mass > 0.0) out.shape->calculateLocalInertia(btScalar(mass), out.inertia);
+  return out;
+}
+
+}  // namespace
+
+std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO) {
+  if (!X_WO.empty() && X_WO.size() != scene.objects.size()) {
+    throw std::invalid_argument("add_scene: " + std::to_string(X_WO.size()) + " poses for " +
+                                std::to_string(scene.objects.size()) + " objects");
+  }
+  const Platform& pf = scene.platform;
+  auto slab = std::make_unique<btBoxShape>(
+      to_bt(Eigen::Vector3d(pf.size.x() / 2, pf.size.y() / 2, pf.thickness / 2)));
+  slab->setMargin(btScalar(world.settings().margin));
+  btCollisionShape* slab_shape = world.own_shape(std::move(slab));
+  btTransform X_WP = btTransform::getIdentity();
+  X_WP.setOrigin(btVector3(0, 0, btScalar(-pf.thickness / 2)));
+  world.add_body(slab_shape, 0.0, btVector3(0, 0, 0), X_WP, BodyKind::Platform, -1, pf.friction);
+
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const ObstacleSpec& ob = scene.obstacles[i];
+    const BuiltShape s = build_shape(world, ob.shape, 0.0, "obstacle " + ob.name);
+    world.add_body(s.shape, 0.0, btVector3(0, 0, 0), to_bt(ob.X_WO * s.X_OC), BodyKind::Obstacle,
+                   static_cast<int>(i), ob.friction);
+  }
+
+  std::vector<ObjectBody> objects;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectSpec& ob = scene.objects[i];
+    if (!(ob.mass > 0.0)) throw std::invalid_argument("object " + ob.name + ": mass must be > 0");
+    const BuiltShape s = build_shape(world, ob.shape, ob.mass, "object " + ob.name);
+    const Eigen::Isometry3d& X = X_WO.empty() ? ob.X_WO : X_WO[i];
+    ObjectBody b;
+    b.X_OC = s.X_OC;
+    b.body = world.add_body(s.shape, ob.mass, s.inertia, to_bt(X * s.X_OC), BodyKind::Object, static_cast<int>(i),
+                            ob.friction);
+    objects.push_back(b);
+  }
+  return objects;
+}
+
+bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max_angular_speed) {
+  const btCollisionObjectArray& all = world.getCollisionObjectArray();
+  for (int i = 0; i < all.size(); ++i) {
+    const btRigidBody* body = btRigidBody::upcast(all[i]);
+    if (body == nullptr || body->isStaticObject()) continue;
+    const btTransform& X = body->getWorldTransform();
+    const btVector3 v = body->getLinearVelocity();
+    const btVector3 w = body->getAngularVelocity();
+    const btMatrix3x3& R = X.getBasis();
+    bool finite = std::isfinite(X.getOrigin().length2()) && std::isfinite(v.length2()) && std::isfinite(w.length2());
+    for (int r = 0; r < 3; ++r) finite = finite && std::isfinite(R[r].length2());
+    if (!finite || v.length() > max_speed || w.length() > max_angular_speed) return true;
+  }
+  return false;
+}
+
+}  // namespace graspcell::physics

@@ -1,0 +1,96 @@
+#pragma once
+/// Internal to graspcell_physics: the RAII Bullet world and the bodies built
+/// from a Scene. Not part of the public API (tests may use it).
+#include <btBulletDynamicsCommon.h>
+
+#include <memory>
+#include <vector>
+
+#include "geometry/geometry.hpp"
+#include "scene/scene.hpp"
+
+namespace graspcell::physics {
+
+/// Settings common to every world graspcell builds.
+struct WorldSettings {
+  int solver_iterations = 20;      ///< sequential-impulse iterations per step
+  double joint_erp = 0.8;          ///< error reduction of joints (solverInfo.m_erp)
+  double margin = 0.001;           ///< collision margin of every shape (m)
+  double rolling_friction = 1e-4;  ///< objects' rolling friction (dimensionless)
+  double spinning_friction = 0.003; ///< objects' spinning friction (m)
+};
+
+/// What a body is, stored in btCollisionObject::getUserIndex2().
+enum class BodyKind : int { Platform = 1, Obstacle, Object, Palm, SingleFinger, PairFinger };
+
+/// A Bullet dynamics world that owns everything added to it: configuration,
+/// dispatcher, broadphase, solver, the world, and every shape, motion state,
+/// body and constraint. Destruction removes constraints and bodies from the
+/// world before anything is freed. Not copyable, not movable.
+class World {
+ public:
+  explicit World(const WorldSettings& settings);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  btDiscreteDynamicsWorld& dynamics() { return *world_; }
+  const WorldSettings& settings() const { return settings_; }
+
+  /// Takes ownership of a shape (compound children too) and returns it.
+  btCollisionShape* own_shape(std::unique_ptr<btCollisionShape> shape);
+
+  /// Adds a rigid body with its centre-of-mass frame at X_WC. mass 0 makes it
+  /// static; `kinematic` makes a mass-0 body kinematic. `inertia` is the
+  /// principal inertia (kg m^2) in frame C.
+  btRigidBody* add_body(btCollisionShape* shape, double mass, const btVector3& inertia, const btTransform& X_WC,
+                        BodyKind kind, int index, double friction, bool kinematic = false);
+
+  /// Adds a constraint and takes ownership of it.
+  btTypedConstraint* add_constraint(std::unique_ptr<btTypedConstraint> constraint, bool disable_linked_collisions);
+
+  /// One fixed step of dt seconds (stepSimulation(dt, 0)).
+  void step(double dt);
+
+ private:
+  WorldSettings settings_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMotionState>> motion_states_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
+};
+
+/// Conversions between Eigen (double) and Bullet (btScalar).
+btVector3 to_bt(const Eigen::Vector3d& v);
+btTransform to_bt(const Eigen::Isometry3d& X);
+Eigen::Vector3d to_eigen(const btVector3& v);
+Eigen::Isometry3d to_eigen(const btTransform& X);
+
+/// A scene object as a body: the body's frame is C (centre of mass, principal
+/// axes); X_OC maps it back to the object's frame O (X_WO = X_WC * X_OC^-1).
+struct ObjectBody {
+  btRigidBody* body = nullptr;
+  Eigen::Isometry3d X_OC = Eigen::Isometry3d::Identity();
+
+  /// Current pose of frame O in world.
+  Eigen::Isometry3d X_WO() const;
+};
+
+/// The static platform and obstacles, and every object at the pose X_WO[i]
+/// (the scene's initial poses if X_WO is empty). Objects are dynamic with
+/// CF_HAS_FRICTION_ANCHOR, no deactivation, restitution 0; friction
+/// coefficients are the scene's per-surface values (Bullet multiplies the two
+/// bodies' coefficients at a contact). Throws std::invalid_argument on bad
+/// shapes (e.g. a mesh with non-positive volume).
+std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO);
+
+/// True if any dynamic body's state is non-finite or faster than the limits
+/// (m/s, rad/s).
+bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max_angular_speed);
+
+}  // namespace graspcell::physics

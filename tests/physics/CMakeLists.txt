@@ -1,0 +1,1 @@
+graspcell_test(test_physics SOURCES test_physics.cpp LIBS graspcell_physics)

@@ -1,0 +1,347 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/mass_properties.hpp"
+#include "physics/physics.hpp"
+
+namespace graspcell {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+ObjectSpec box_object(const std::string& name, const Eigen::Vector3d& size, double mass, const Eigen::Isometry3d& X) {
+  ObjectSpec o;
+  o.name = name;
+  o.shape.kind = ShapeKind::Box;
+  o.shape.size = size;
+  o.mass = mass;
+  o.friction = 0.6;
+  o.X_WO = X;
+  return o;
+}
+
+/// The demo scene: the box and the cylinder on the 0.6 m platform.
+Scene demo_scene() {
+  Scene s;
+  s.name = "demo";
+  s.objects.push_back(box_object("box", {0.06, 0.04, 0.05}, 0.2, at(-0.1, 0.05, 0.03)));
+  ObjectSpec cyl;
+  cyl.name = "cylinder";
+  cyl.shape.kind = ShapeKind::Cylinder;
+  cyl.shape.radius = 0.03;
+  cyl.shape.height = 0.08;
+  cyl.mass = 0.25;
+  cyl.friction = 0.6;
+  cyl.X_WO = at(0.1, -0.05, 0.045);
+  s.objects.push_back(cyl);
+  return s;
+}
+
+Scene single_box_scene(const Eigen::Vector3d& size, double mass, const Eigen::Vector3d& p) {
+  Scene s;
+  s.objects.push_back(box_object("box", size, mass, at(p.x(), p.y(), p.z())));
+  return s;
+}
+
+/// A top grasp: z_G = -z_W, y_G = +y_W (closing across the object's y
+/// side), x_G = y_G x z_G = -x_W; origin at p_WG.
+Grasp top_grasp(const Eigen::Vector3d& p_WG, double opening) {
+  Grasp g;
+  g.gripper = "default";
+  g.X_WG = Eigen::Isometry3d::Identity();
+  g.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
+  g.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
+  g.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  g.X_WG.translation() = p_WG;
+  g.opening = opening;
+  return g;
+}
+
+/// Origin height of a top grasp whose finger tips stop `clearance` above the
+/// platform.
+double top_height(const GripperSpec& g, double clearance) { return g.finger_length / 2 + clearance; }
+
+SettledScene settled(const Scene& s) {
+  const SettledScene out = settle(s, SettleParams{});
+  EXPECT_TRUE(out.at_rest);
+  return out;
+}
+
+double tilt_from_upright_deg(const Eigen::Isometry3d& X) {
+  return std::acos(std::clamp(X.linear().col(2).z(), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+TEST(Settle, BoxDroppedFromFiveMillimetresRestsUpright) {
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, 0.2, {0.0, 0.0, 0.025 + 0.005});
+  const SettledScene out = settle(s, SettleParams{});
+  ASSERT_TRUE(out.at_rest);
+  EXPECT_GT(out.settle_time, 0.0);
+  EXPECT_NEAR(out.X_WO[0].translation().z(), 0.025, 1e-3);
+  EXPECT_NEAR(out.X_WO[0].translation().x(), 0.0, 1e-3);
+  EXPECT_NEAR(out.X_WO[0].translation().y(), 0.0, 1e-3);
+  EXPECT_LT(tilt_from_upright_deg(out.X_WO[0]), 0.5);
+}
+
+TEST(Settle, CylinderRestsOnItsBase) {
+  Scene s = demo_scene();
+  s.objects.erase(s.objects.begin());
+  const SettledScene out = settle(s, SettleParams{});
+  ASSERT_TRUE(out.at_rest);
+  EXPECT_NEAR(out.X_WO[0].translation().z(), 0.04, 1e-3);
+  EXPECT_LT(tilt_from_upright_deg(out.X_WO[0]), 0.5);
+}
+
+TEST(Settle, IsBitIdenticalTwice) {
+  const Scene s = demo_scene();
+  const SettledScene a = settle(s, SettleParams{});
+  const SettledScene b = settle(s, SettleParams{});
+  ASSERT_EQ(a.X_WO.size(), 2u);
+  EXPECT_EQ(a.settle_time, b.settle_time);
+  for (std::size_t i = 0; i < a.X_WO.size(); ++i) {
+    EXPECT_TRUE(a.X_WO[i].matrix() == b.X_WO[i].matrix()) << "object " << i;
+  }
+}
+
+TEST(Lift, CentredTopGraspOnTheDemoBoxHolds) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {});
+  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_FALSE(out.failure.has_value());
+  EXPECT_EQ(out.object, 0);
+  EXPECT_LT(out.slip_mm, 1.0);
+  EXPECT_LT(out.tilt_deg, 1.0);
+  EXPECT_NEAR(out.lift_height, LiftProtocol{}.lift_height, 0.002);
+  EXPECT_GE(out.min_contacts, 2);
+  EXPECT_LT(out.disturbance_mm, 0.5);  // the cylinder is 0.2 m away
+  EXPECT_GT(out.score, 0.9);
+  EXPECT_LE(out.score, 1.0);
+  EXPECT_GT(out.sim_s, 0.0);
+}
+
+TEST(Lift, SameTrialTwiceIsIdentical) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const Grasp grasp = top_grasp({c.x() + 0.005, c.y(), top_height(g, 0.005)}, 0.06);
+  const LiftOutcome a = run_lift_trial(s, st, g, grasp, {});
+  const LiftOutcome b = run_lift_trial(s, st, g, grasp, {});
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.failure, b.failure);
+  EXPECT_EQ(a.object, b.object);
+  EXPECT_EQ(a.lift_height, b.lift_height);
+  EXPECT_EQ(a.slip_mm, b.slip_mm);
+  EXPECT_EQ(a.tilt_deg, b.tilt_deg);
+  EXPECT_EQ(a.min_contacts, b.min_contacts);
+  EXPECT_EQ(a.disturbance_mm, b.disturbance_mm);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(a.sim_s, b.sim_s);
+}
+
+TEST(Lift, GraspOnThinAirIsMissed) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.1, 0.2, top_height(g, 0.005)}, 0.06), {});
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, std::optional<std::string>("missed"));
+  EXPECT_EQ(out.score, 0.0);
+  EXPECT_LT(out.disturbance_mm, 0.5);
+}
+
+TEST(Lift, SideGraspOnATallBoxHolds) {
+  // The demo box (0.05 m tall) cannot be side-grasped: the 0.12 m palm would
+  // reach below the platform. A standing 0.05 x 0.05 x 0.12 box can.
+  const Scene s = single_box_scene({0.05, 0.05, 0.12}, 0.2, {0.0, 0.0, 0.061});
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  Grasp grasp;
+  grasp.X_WG = Eigen::Isometry3d::Identity();
+  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitZ();  // pair split vertically
+  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
+  grasp.X_WG.linear().col(2) = Eigen::Vector3d::UnitX();   // approach along +x_W
+  grasp.X_WG.translation() = Eigen::Vector3d(0.0, 0.0, 0.075);
+  grasp.opening = 0.07;
+  const LiftOutcome out = run_lift_trial(s, st, g, grasp, {});
+  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_EQ(out.object, 0);
+  EXPECT_LT(out.slip_mm, 2.0);
+  EXPECT_GE(out.lift_height, LiftProtocol{}.success_min_rise);
+}
+
+TEST(Lift, ApproachThroughAnObstacleIsACollision) {
+  Scene s = demo_scene();
+  ObstacleSpec plate;
+  plate.name = "plate";
+  plate.shape.kind = ShapeKind::Box;
+  plate.shape.size = Eigen::Vector3d(0.12, 0.12, 0.01);
+  plate.X_WO = at(-0.1, 0.05, 0.07);
+  s.obstacles.push_back(plate);
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  LiftProtocol p;
+  p.pregrasp_offset = 0.1;  // start with the tips above the plate
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), p);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+  EXPECT_EQ(out.object, 0);
+}
+
+TEST(Lift, TipsIntoThePlatformIsACollision) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.1, 0.2, top_height(g, -0.005)}, 0.06), {});
+  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+}
+
+TEST(Lift, FingersLandingOnTheObjectIsACollision) {
+  // An opening narrower than the box (0.035 < 0.04 m): the finger tips come
+  // down on its top face.
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.035), {});
+  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+  EXPECT_EQ(out.object, 0);
+}
+
+TEST(Lift, TopGraspOnTheDemoCylinderHolds) {
+  // Origin 0.07 m up keeps the palm above the cylinder's top (0.08 m).
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[1].translation();
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), 0.07}, 0.08), {});
+  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_EQ(out.object, 1);
+  EXPECT_LT(out.slip_mm, 2.0);
+  EXPECT_LT(out.tilt_deg, 5.0);
+  EXPECT_GT(out.score, 0.7);
+}
+
+TEST(Lift, HeavyBoxIsDropped) {
+  // 5 kg weighs 49 N; 20 N drives through the linkage squeeze with 30 N per
+  // side, friction 0.8 * 0.6 on two sides holds at most 28.8 N.
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, 5.0, {0.0, 0.0, 0.026});
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.0, 0.0, top_height(g, 0.005)}, 0.06), {});
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, std::optional<std::string>("dropped during lift"));
+  EXPECT_LT(out.lift_height, LiftProtocol{}.success_min_rise);
+  EXPECT_EQ(out.score, 0.0);
+}
+
+TEST(Lift, OffCentroidGraspOnALongBarTiltsMore) {
+  const Scene s = single_box_scene({0.3, 0.04, 0.04}, 1.0, {0.0, 0.0, 0.021});
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const double z = top_height(g, 0.005);
+  const LiftOutcome centred = run_lift_trial(s, st, g, top_grasp({0.0, 0.0, z}, 0.06), {});
+  const LiftOutcome offset = run_lift_trial(s, st, g, top_grasp({0.11, 0.0, z}, 0.06), {});
+  EXPECT_TRUE(centred.success) << centred.failure.value_or("");
+  EXPECT_LT(centred.tilt_deg, 1.0);
+  EXPECT_GT(offset.tilt_deg, centred.tilt_deg + 2.0);
+  EXPECT_GT(centred.score, offset.score);
+}
+
+/// A closed box mesh (12 triangles, outward CCW) of extents `size`, centred
+/// at `centre` in its own frame.
+TriangleMesh box_mesh(const Eigen::Vector3d& size, const Eigen::Vector3d& centre) {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.push_back(centre + Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+                                                  (i & 4 ? 0.5 : -0.5) * size.z()));
+  }
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    m.triangles.emplace_back(f[0], f[1], f[2]);
+    m.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  return m;
+}
+
+TEST(MassProperties, BoxMeshMatchesTheAnalyticBox) {
+  const Eigen::Vector3d size(0.06, 0.04, 0.05);
+  const MassProperties mp = mesh_mass_properties(box_mesh(size, {0.01, -0.02, 0.03}), 0.2);
+  EXPECT_NEAR(mp.volume, size.prod(), 1e-12);
+  EXPECT_NEAR((mp.p_OoCm_O - Eigen::Vector3d(0.01, -0.02, 0.03)).norm(), 0.0, 1e-12);
+  const double m = 0.2;
+  EXPECT_NEAR(mp.I_Cm_O(0, 0), m * (0.04 * 0.04 + 0.05 * 0.05) / 12, 1e-12);
+  EXPECT_NEAR(mp.I_Cm_O(1, 1), m * (0.06 * 0.06 + 0.05 * 0.05) / 12, 1e-12);
+  EXPECT_NEAR(mp.I_Cm_O(2, 2), m * (0.06 * 0.06 + 0.04 * 0.04) / 12, 1e-12);
+  EXPECT_NEAR(mp.I_Cm_O(0, 1), 0.0, 1e-12);
+  TriangleMesh inside_out = box_mesh(size, Eigen::Vector3d::Zero());
+  for (auto& t : inside_out.triangles) std::swap(t[1], t[2]);
+  EXPECT_THROW(mesh_mass_properties(inside_out, 0.2), std::invalid_argument);
+}
+
+TEST(Lift, MeshObjectWithOffsetCentreSettlesAndIsLifted) {
+  // Frame O sits 0.015 m off the mesh's centre along x_O: the reported X_WO
+  // must be of O, not of the centre of mass.
+  const Eigen::Vector3d size(0.06, 0.04, 0.05);
+  const Eigen::Vector3d p_OoCm_O(0.015, 0.0, 0.0);
+  Scene s;
+  ObjectSpec o;
+  o.name = "mesh box";
+  o.shape.kind = ShapeKind::Mesh;
+  o.shape.mesh = box_mesh(size, p_OoCm_O);
+  o.mass = 0.2;
+  o.friction = 0.6;
+  o.X_WO = at(-0.05, 0.02, 0.025 + 0.005);
+  s.objects.push_back(o);
+  const SettledScene st = settle(s, SettleParams{});
+  ASSERT_TRUE(st.at_rest);
+  // A hull's collision surface lies one margin (1 mm) outside the mesh.
+  EXPECT_NEAR(st.X_WO[0].translation().z(), 0.025, 1.5e-3);
+  EXPECT_NEAR(st.X_WO[0].translation().x(), -0.05, 1e-3);
+  EXPECT_NEAR(st.X_WO[0].translation().y(), 0.02, 1e-3);
+  EXPECT_LT(tilt_from_upright_deg(st.X_WO[0]), 0.5);
+
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[0] * p_OoCm_O;
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {});
+  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_LT(out.slip_mm, 1.0);
+}
+
+TEST(Lift, BlowUpIsReportedAsAFailure) {
+  // A speed bound below the fingers' approach speed exercises the
+  // instability path: the trial must end with a failure, not throw.
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  LiftProtocol p;
+  p.max_body_speed = 0.01;
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), p);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, std::optional<std::string>("unstable simulation"));
+  EXPECT_EQ(out.score, 0.0);
+}
+
+TEST(Lift, BadInputThrows) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  EXPECT_THROW(run_lift_trial(s, st, g, top_grasp({0, 0, 0.05}, 0.2), {}), std::invalid_argument);
+  SettledScene wrong = st;
+  wrong.X_WO.pop_back();
+  EXPECT_THROW(run_lift_trial(s, wrong, g, top_grasp({0, 0, 0.05}, 0.06), {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace graspcell
