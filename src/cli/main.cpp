@@ -1,4 +1,6 @@
 /// graspcell: the workcell loop's command line (docs/cli.md).
+#include <malloc.h>
+
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +28,10 @@ void add_run_options(CLI::App& sub, graspcell::RunRequest& request, bool allow_f
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe allocates and frees large buffers every frame; without top
+  // padding glibc returns them to the kernel and page-faults them back
+  // (bench_render: 100k-triangle frame 161 -> 16 ms of main-thread CPU).
+  mallopt(M_TOP_PAD, 64 << 20);
   CLI::App app{
       "graspcell: a stereo-vision grasp-planning workcell. Bullet settles the scene, OSMesa renders a stereo "
       "pair, OpenCV SGBM senses it, the planner ranks grasps on an extrusion model by seven criteria, and "

@@ -1,0 +1,505 @@
+#include "render/render.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "render/tessellate.hpp"
+
+namespace graspcell {
+namespace {
+
+using render_detail::Vertex;
+
+/// Lighting of every surface (dimensionless factors on the albedo). The key
+/// light is directional, from above and slightly to +x, -y so that vertical
+/// faces are not all left in ambient light.
+struct Lighting {
+  static constexpr double ambient = 0.35;
+  static constexpr double diffuse = 0.65;
+  static constexpr double specular = 0.06;  ///< white highlight strength
+  static constexpr double shininess = 20.0; ///< Phong exponent
+  static Eigen::Vector3d direction_W() { return Eigen::Vector3d(0.3, -0.2, 1.0).normalized(); }
+};
+
+/// Background colour (dark uniform grey, RGB in [0, 1]) where no surface is drawn.
+constexpr float kBackground = 0.04f;
+
+/// Size of the OSMesa default framebuffer (px); all drawing goes to an FBO.
+constexpr int kDummySize = 16;
+
+const char* const kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_p_O;
+layout(location = 1) in vec3 a_n_O;
+uniform mat4 u_P;
+uniform mat4 u_X_CO;
+out vec3 v_p_O;
+out vec3 v_n_O;
+void main() {
+  v_p_O = a_p_O;
+  v_n_O = a_n_O;
+  gl_Position = u_P * (u_X_CO * vec4(a_p_O, 1.0));
+}
+)";
+
+// Solid texture: three octaves of hashed value noise on the integer lattice
+// of p_O / feature_size (octave scales 1, 2, 4 feature sizes), each octave
+// salted from the texture seed.
+const char* const kFragmentShader = R"(#version 330 core
+in vec3 v_p_O;
+in vec3 v_n_O;
+uniform mat4 u_X_CO;
+uniform mat3 u_R_CO;
+uniform vec3 u_light_C;
+uniform vec3 u_colour;
+uniform float u_contrast;
+uniform float u_inv_feature;
+uniform uvec2 u_seed;
+uniform uint u_id;
+uniform float u_ambient;
+uniform float u_diffuse;
+uniform float u_specular;
+uniform float u_shininess;
+layout(location = 0) out vec4 o_colour;
+layout(location = 1) out float o_depth;
+layout(location = 2) out uint o_id;
+
+uint mix_bits(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du;
+  x ^= x >> 15; x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+// Lattice value in [-1, 1] from a partial hash h(x, y) and z.
+float lattice(uint hxy, int z) {
+  return float(mix_bits(hxy ^ uint(z)) >> 8) * (2.0 / 16777216.0) - 1.0;
+}
+float value_noise(vec3 x, uint salt) {
+  vec3 i = floor(x);
+  vec3 f = x - i;
+  ivec3 c = ivec3(i);
+  vec3 w = f * f * (3.0 - 2.0 * f);
+  // Hash x, then (x, y), then (x, y, z): 14 mixes for the 8 corners.
+  uint hx0 = mix_bits(uint(c.x) ^ salt), hx1 = mix_bits(uint(c.x + 1) ^ salt);
+  uint h00 = mix_bits(hx0 ^ uint(c.y)), h10 = mix_bits(hx1 ^ uint(c.y));
+  uint h01 = mix_bits(hx0 ^ uint(c.y + 1)), h11 = mix_bits(hx1 ^ uint(c.y + 1));
+  float z0 = mix(mix(lattice(h00, c.z), lattice(h10, c.z), w.x),
+                 mix(lattice(h01, c.z), lattice(h11, c.z), w.x), w.y);
+  float z1 = mix(mix(lattice(h00, c.z + 1), lattice(h10, c.z + 1), w.x),
+                 mix(lattice(h01, c.z + 1), lattice(h11, c.z + 1), w.x), w.y);
+  return mix(z0, z1, w.z);
+}
+void main() {
+  uint s = mix_bits(u_seed.x ^ mix_bits(u_seed.y ^ 0x9e3779b9u));
+  vec3 x = v_p_O * u_inv_feature;
+  float t = 0.6 * value_noise(x, mix_bits(s ^ 1u)) +
+            0.25 * value_noise(0.5 * x, mix_bits(s ^ 2u)) +
+            0.15 * value_noise(0.25 * x, mix_bits(s ^ 3u));
+  vec3 albedo = clamp(u_colour * (1.0 + u_contrast * t), 0.0, 1.0);
+  // Camera-frame position from the body-frame one (affine, so interpolating
+  // p_O is interpolating p_C); only two varyings keep llvmpipe's per-triangle
+  // setup data small.
+  vec3 p_C = (u_X_CO * vec4(v_p_O, 1.0)).xyz;
+  // Zero vertex normals (meshes) ask for the drawn triangle's own plane.
+  vec3 n_flat = cross(dFdx(v_p_O), dFdy(v_p_O));
+  vec3 n_O = dot(v_n_O, v_n_O) > 0.25 ? v_n_O : n_flat;
+  vec3 n = normalize(u_R_CO * n_O);
+  vec3 view = normalize(-p_C);
+  if (dot(n, view) < 0.0) n = -n;
+  float diffuse = max(dot(n, u_light_C), 0.0);
+  float specular = pow(max(dot(reflect(-u_light_C, n), view), 0.0), u_shininess);
+  vec3 c = albedo * (u_ambient + u_diffuse * diffuse) + vec3(u_specular * specular);
+  o_colour = vec4(clamp(c, 0.0, 1.0), 1.0);
+  o_depth = p_C.z;
+  o_id = u_id;
+}
+)";
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+struct ContextDeleter {
+  void operator()(osmesa_context* ctx) const {
+    if (OSMesaGetCurrentContext() == ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(ctx);
+  }
+};
+
+std::string gl_error_string(GLenum e) {
+  switch (e) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    default: return std::to_string(e);
+  }
+}
+
+void check_gl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw std::runtime_error(std::string("OpenGL error in ") + where + ": " + gl_error_string(e));
+}
+
+GLuint compile_shader(GLenum type, const char* source) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {};
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string("shader compile failed: ") + log);
+  }
+  return shader;
+}
+
+Eigen::Matrix4f to_float(const Eigen::Isometry3d& X) { return X.matrix().cast<float>(); }
+
+/// A body to draw: its index range, pose, texture and instance id.
+struct DrawItem {
+  std::size_t first = 0;
+  GLsizei count = 0;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  const TextureSpec* texture = nullptr;
+  int id = InstanceId::background;
+};
+
+/// Uploads `data` into `buffer`, reusing its storage when `capacity` (bytes)
+/// suffices: reallocating every frame costs page faults on large meshes.
+template <typename T>
+void upload(GLenum target, GLuint buffer, const std::vector<T>& data, GLsizeiptr& capacity) {
+  const GLsizeiptr bytes = static_cast<GLsizeiptr>(data.size() * sizeof(T));
+  glBindBuffer(target, buffer);
+  if (bytes > capacity) {
+    capacity = std::max<GLsizeiptr>(bytes, capacity + capacity / 2);
+    glBufferData(target, capacity, nullptr, GL_DYNAMIC_DRAW);
+  }
+  if (bytes > 0) glBufferSubData(target, 0, bytes, data.data());
+}
+
+}  // namespace
+
+Eigen::Matrix4d gl_projection(const CameraRig& rig) {
+  const double w = rig.width, h = rig.height, n = rig.near, f = rig.far;
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  P(0, 0) = 2.0 * rig.fx / w;
+  P(0, 2) = 2.0 * (rig.cx + 0.5) / w - 1.0;
+  P(1, 1) = 2.0 * rig.fy / h;
+  P(1, 2) = 2.0 * (rig.cy + 0.5) / h - 1.0;
+  P(2, 2) = (f + n) / (f - n);
+  P(2, 3) = -2.0 * f * n / (f - n);
+  P(3, 2) = 1.0;
+  return P;
+}
+
+struct Renderer::Impl {
+  std::unique_ptr<osmesa_context, ContextDeleter> ctx;
+  std::vector<unsigned char> dummy = std::vector<unsigned char>(4 * kDummySize * kDummySize);
+  int max_width = 0;
+  int max_height = 0;
+  GLuint fbo = 0, rb_colour = 0, rb_depth_linear = 0, rb_id = 0, rb_z = 0;
+  GLuint vao = 0, vbo = 0, ibo = 0, program = 0;
+  GLsizeiptr vbo_capacity = 0, ibo_capacity = 0;  ///< bytes allocated in vbo, ibo
+  render_detail::Geometry geometry;               ///< reused to keep its capacity
+  GLint u_P = -1, u_X_CO = -1, u_R_CO = -1, u_light_C = -1, u_colour = -1, u_contrast = -1,
+        u_inv_feature = -1, u_seed = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
+        u_shininess = -1;
+
+  void make_current() {
+    if (!OSMesaMakeCurrent(ctx.get(), dummy.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    }
+  }
+
+  void draw_view(const std::vector<DrawItem>& items, const CameraRig& rig, const Eigen::Isometry3d& X_WC,
+                 bool ground_truth) {
+    const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(ground_truth ? 3 : 1, all);
+    glViewport(0, 0, rig.width, rig.height);
+    const GLfloat bg[4] = {kBackground, kBackground, kBackground, 1.0f};
+    glClearBufferfv(GL_COLOR, 0, bg);
+    if (ground_truth) {
+      const GLfloat zero_f[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+      const GLuint zero_u[4] = {0u, 0u, 0u, 0u};
+      glClearBufferfv(GL_COLOR, 1, zero_f);
+      glClearBufferuiv(GL_COLOR, 2, zero_u);
+    }
+    const GLfloat one = 1.0f;
+    glClearBufferfv(GL_DEPTH, 0, &one);
+
+    const Eigen::Isometry3d X_CW = X_WC.inverse();
+    const Eigen::Matrix4f P = gl_projection(rig).cast<float>();
+    const Eigen::Vector3f light_C = (X_CW.linear() * Lighting::direction_W()).normalized().cast<float>();
+    glUniformMatrix4fv(u_P, 1, GL_FALSE, P.data());
+    glUniform3fv(u_light_C, 1, light_C.data());
+    for (const DrawItem& item : items) {
+      const Eigen::Isometry3d X_CO = X_CW * item.X_WO;
+      const Eigen::Matrix4f M = to_float(X_CO);
+      const Eigen::Matrix3f R = X_CO.linear().cast<float>();
+      const TextureSpec& tex = *item.texture;
+      glUniformMatrix4fv(u_X_CO, 1, GL_FALSE, M.data());
+      glUniformMatrix3fv(u_R_CO, 1, GL_FALSE, R.data());
+      glUniform3f(u_colour, static_cast<float>(tex.colour.x()), static_cast<float>(tex.colour.y()),
+                  static_cast<float>(tex.colour.z()));
+      glUniform1f(u_contrast, static_cast<float>(tex.contrast));
+      glUniform1f(u_inv_feature, static_cast<float>(1.0 / tex.feature_size));
+      glUniform2ui(u_seed, static_cast<GLuint>(tex.seed & 0xffffffffu), static_cast<GLuint>(tex.seed >> 32));
+      glUniform1ui(u_id, static_cast<GLuint>(item.id));
+      glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
+    }
+    glFinish();
+    check_gl("draw");
+  }
+};
+
+Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
+  if (width <= 0 || height <= 0) {
+    throw std::invalid_argument("Renderer size must be positive, got " + std::to_string(width) + "x" +
+                                std::to_string(height));
+  }
+  Impl& m = *impl_;
+  m.max_width = width;
+  m.max_height = height;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  m.ctx.reset(OSMesaCreateContextAttribs(attribs, nullptr));
+  if (!m.ctx) throw std::runtime_error("OSMesaCreateContextAttribs failed to create a core 3.3 context");
+  m.make_current();
+
+  GLint max_rb = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+  if (width > max_rb || height > max_rb) {
+    throw std::invalid_argument("Renderer size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " exceeds GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_rb));
+  }
+
+  glGenFramebuffers(1, &m.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  auto attach = [&](GLuint& rb, GLenum format, GLenum attachment) {
+    glGenRenderbuffers(1, &rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+  };
+  attach(m.rb_colour, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+  attach(m.rb_depth_linear, GL_R32F, GL_COLOR_ATTACHMENT1);
+  attach(m.rb_id, GL_R16UI, GL_COLOR_ATTACHMENT2);
+  attach(m.rb_z, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("OSMesa framebuffer incomplete");
+  }
+
+  const GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(GL_FRAGMENT_SHADER, kFragmentShader);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  m.program = glCreateProgram();
+  glAttachShader(m.program, vs);
+  glAttachShader(m.program, fs);
+  glLinkProgram(m.program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(m.program, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    char log[2048] = {};
+    glGetProgramInfoLog(m.program, sizeof(log), nullptr, log);
+    throw std::runtime_error(std::string("shader link failed: ") + log);
+  }
+  glUseProgram(m.program);
+  auto loc = [&](const char* name) { return glGetUniformLocation(m.program, name); };
+  m.u_P = loc("u_P");
+  m.u_X_CO = loc("u_X_CO");
+  m.u_R_CO = loc("u_R_CO");
+  m.u_light_C = loc("u_light_C");
+  m.u_colour = loc("u_colour");
+  m.u_contrast = loc("u_contrast");
+  m.u_inv_feature = loc("u_inv_feature");
+  m.u_seed = loc("u_seed");
+  m.u_id = loc("u_id");
+  m.u_ambient = loc("u_ambient");
+  m.u_diffuse = loc("u_diffuse");
+  m.u_specular = loc("u_specular");
+  m.u_shininess = loc("u_shininess");
+  glUniform1f(m.u_ambient, static_cast<float>(Lighting::ambient));
+  glUniform1f(m.u_diffuse, static_cast<float>(Lighting::diffuse));
+  glUniform1f(m.u_specular, static_cast<float>(Lighting::specular));
+  glUniform1f(m.u_shininess, static_cast<float>(Lighting::shininess));
+
+  glGenVertexArrays(1, &m.vao);
+  glBindVertexArray(m.vao);
+  glGenBuffers(1, &m.vbo);
+  glGenBuffers(1, &m.ibo);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, p)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, n)));
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_DITHER);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  check_gl("Renderer setup");
+}
+
+Renderer::~Renderer() {
+  Impl& m = *impl_;
+  if (m.ctx && OSMesaMakeCurrent(m.ctx.get(), m.dummy.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
+    glDeleteBuffers(1, &m.vbo);
+    glDeleteBuffers(1, &m.ibo);
+    glDeleteVertexArrays(1, &m.vao);
+    glDeleteProgram(m.program);
+    const GLuint rbs[4] = {m.rb_colour, m.rb_depth_linear, m.rb_id, m.rb_z};
+    glDeleteRenderbuffers(4, rbs);
+    glDeleteFramebuffers(1, &m.fbo);
+  }
+}
+
+StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects) {
+  const CameraRig& rig = scene.rig;
+  Impl& m = *impl_;
+  if (X_WO_objects.size() != scene.objects.size()) {
+    throw std::invalid_argument("render: " + std::to_string(X_WO_objects.size()) + " poses for " +
+                                std::to_string(scene.objects.size()) + " objects");
+  }
+  if (rig.width <= 0 || rig.height <= 0 || rig.width > m.max_width || rig.height > m.max_height) {
+    throw std::invalid_argument("render: image " + std::to_string(rig.width) + "x" + std::to_string(rig.height) +
+                                " outside the renderer's 1.." + std::to_string(m.max_width) + "x" +
+                                std::to_string(m.max_height));
+  }
+  if (!(rig.near > 0.0 && rig.far > rig.near)) {
+    throw std::invalid_argument("render: need 0 < near < far, got near " + std::to_string(rig.near) + ", far " +
+                                std::to_string(rig.far));
+  }
+  if (InstanceId::first_obstacle + scene.obstacles.size() > std::numeric_limits<std::uint16_t>::max()) {
+    throw std::invalid_argument("render: too many obstacles for 16-bit instance ids");
+  }
+  if (scene.objects.size() > static_cast<std::size_t>(InstanceId::first_obstacle - InstanceId::first_object)) {
+    throw std::invalid_argument("render: " + std::to_string(scene.objects.size()) +
+                                " objects overflow the object id range below first_obstacle");
+  }
+  m.make_current();
+
+  render_detail::Geometry& geometry = m.geometry;
+  geometry.clear();
+  std::vector<DrawItem> items;
+  auto check_texture = [](const TextureSpec& texture) {
+    if (!(texture.feature_size > 0.0)) {
+      throw std::invalid_argument("render: texture feature_size must be > 0, got " +
+                                  std::to_string(texture.feature_size));
+    }
+  };
+  auto add = [&](const ShapeSpec& shape, const Eigen::Isometry3d& X_WO, const TextureSpec& texture, int id) {
+    check_texture(texture);
+    DrawItem item;
+    item.first = geometry.indices.size();
+    render_detail::append_shape(shape, kCylinderSegments, geometry);
+    item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
+    item.X_WO = X_WO;
+    item.texture = &texture;
+    item.id = id;
+    items.push_back(item);
+  };
+  {
+    // The platform's own frame is W: its texture is fixed in the world.
+    DrawItem item;
+    item.first = 0;
+    const Platform& p = scene.platform;
+    check_texture(p.texture);
+    render_detail::append_box(Eigen::Vector3d(p.size.x(), p.size.y(), p.thickness),
+                              Eigen::Vector3d(0.0, 0.0, -0.5 * p.thickness), geometry);
+    item.count = static_cast<GLsizei>(geometry.indices.size());
+    item.texture = &p.texture;
+    item.id = InstanceId::platform;
+    items.push_back(item);
+  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    add(scene.objects[i].shape, X_WO_objects[i], scene.objects[i].texture,
+        InstanceId::first_object + static_cast<int>(i));
+  }
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
+    add(scene.obstacles[j].shape, scene.obstacles[j].X_WO, scene.obstacles[j].texture,
+        InstanceId::first_obstacle + static_cast<int>(j));
+  }
+  upload(GL_ARRAY_BUFFER, m.vbo, geometry.vertices, m.vbo_capacity);
+  upload(GL_ELEMENT_ARRAY_BUFFER, m.ibo, geometry.indices, m.ibo_capacity);
+  check_gl("vertex upload");
+
+  StereoFrame frame;
+  frame.left.create(rig.height, rig.width, CV_8UC3);
+  frame.right.create(rig.height, rig.width, CV_8UC3);
+  frame.depth.create(rig.height, rig.width, CV_32F);
+  frame.mask.create(rig.height, rig.width, CV_16U);
+
+  // The projection maps OpenCV pixel row v to GL window row v, so the
+  // bottom-up read-back already comes out in OpenCV's top-down row order.
+  m.draw_view(items, rig, rig.X_WL, true);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.left.data);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, rig.width, rig.height, GL_RED, GL_FLOAT, frame.depth.data);
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
+  check_gl("left read-back");
+  m.draw_view(items, rig, rig.X_WR(), false);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.right.data);
+  check_gl("right read-back");
+
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int r = 0; r < rig.height; ++r) {
+    const std::uint16_t* id = frame.mask.ptr<std::uint16_t>(r);
+    float* z = frame.depth.ptr<float>(r);
+    for (int c = 0; c < rig.width; ++c) {
+      if (id[c] == InstanceId::background) z[c] = inf;
+    }
+  }
+
+  add_sensor_noise(frame.left, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x4c454654ULL));
+  add_sensor_noise(frame.right, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x52494748ULL));
+  return frame;
+}
+
+void add_sensor_noise(cv::Mat& image, double stddev, std::uint64_t seed) {
+  if (image.type() != CV_8UC3) throw std::invalid_argument("add_sensor_noise: image must be CV_8UC3");
+  if (!(stddev >= 0.0)) throw std::invalid_argument("add_sensor_noise: stddev must be >= 0");
+  if (stddev == 0.0) return;
+  cv::RNG rng(seed);
+  cv::Mat noise(image.rows, image.cols, CV_32F);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, stddev);
+  for (int r = 0; r < image.rows; ++r) {
+    cv::Vec3b* px = image.ptr<cv::Vec3b>(r);
+    const float* n = noise.ptr<float>(r);
+    for (int c = 0; c < image.cols; ++c) {
+      for (int k = 0; k < 3; ++k) px[c][k] = cv::saturate_cast<std::uint8_t>(px[c][k] + n[c]);
+    }
+  }
+}
+
+}  // namespace graspcell

@@ -1,0 +1,1 @@
+graspcell_test(test_render SOURCES test_render.cpp LIBS graspcell_render opencv_imgproc)
