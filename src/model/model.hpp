@@ -46,24 +46,26 @@ struct SurfaceModel {
 ///    plane z_W = 0 if too few candidates. Heights h are distances above it.
 /// 2. Points with h < platform_tolerance, outside the footprint +
 ///    workspace_margin, or inside a grown obstacle are dropped.
-/// 3. Height map on world xy, cell_size cells, per cell the max h; a cell
-///    is occupied if it holds at least half the median point count of the
-///    non-empty cells (so partly covered edge cells drop out and the cells
-///    kept are about those whose centre lies on a surface); empty cells are
-///    filled from a 3x3 grey closing.
+/// 3. Height map on world xy, cell_size cells, per cell the (upper) median h
+///    of its points (the max amplified single stereo outliers); a cell is
+///    occupied if it holds at least half the median point count of the
+///    non-empty cells; empty cells are filled from a 3x3 grey closing.
 /// 4. Objects: 4-connected components whose neighbours differ by less than
 ///    params.discontinuity; smaller than min_object_area are dropped.
 ///    Objects are ordered by their first cell in row-major (y, then x) order.
 /// 5. Layers of layer_height from the object's top (its 4th highest cell,
 ///    which ignores up to 3 outlier cells) down to its base (the lowest
 ///    height in a 2-cell ring around it: the platform, or the object it rests
-///    on). Layer k's region is the cells with h >= the middle of its band;
-///    outer contours only (RETR_EXTERNAL, holes are filled), approxPolyDP
-///    with polygon_tolerance, offset outward by half a cell, CCW; polygons
-///    under 4 cells of area are dropped. Consecutive layers whose polygons
+///    on). Layer k's region: the cells with a point within 0.35 cell of the
+///    cell centre reaching the middle of the band (so a cell is in about
+///    when its centre is on the surface), closed 3x3. Outer contours only
+///    (RETR_EXTERNAL, holes are filled), approxPolyDP with polygon_tolerance
+///    for the corners, each edge refitted by least squares and moved out by
+///    half a cell, vertices at edge intersections, CCW; polygons under 4
+///    cells or min_object_area / 4 are dropped. Consecutive layers whose polygons
 ///    agree within polygon_tolerance + cell_size are merged (keeping the
-///    larger polygons). The top extrusion's z_top is the median height of its
-///    top layer's cells; the lowest extrusion reaches down to the base.
+///    upper layer's polygons). The top extrusion's z_top is the median height
+///    of its top layer's cells; the lowest extrusion reaches down to the base.
 /// Throws std::invalid_argument on non-positive sizes in `params`.
 SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
                          const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,

@@ -1,0 +1,4 @@
+add_library(graspcell_model model.cpp)
+target_include_directories(graspcell_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(graspcell_model PUBLIC graspcell_scene graspcell_stereo PRIVATE opencv_imgproc)
+graspcell_warnings(graspcell_model)

@@ -1,0 +1,602 @@
+#include "model/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+namespace graspcell {
+namespace {
+
+/// Candidate points scored per RANSAC hypothesis (a fixed, evenly strided subset).
+constexpr size_t kRansacScoreSubset = 4000;
+/// Object top for layering: this quantile of the object's cell heights, so a
+/// stereo edge artefact (a strip of cells a few mm high, as seen at the left
+/// edge of the demo box) does not start a sliver layer of its own.
+constexpr double kTopQuantile = 0.9;
+/// A cell is in a layer if its surface reaches this fraction of the band
+/// below the band's top (1 = the band bottom): low enough that measurement
+/// noise of a flat top (about 1 mm) keeps every cell of it in the top layer.
+constexpr double kLevelFraction = 0.75;
+/// Layer polygons smaller than this many cells, or than this fraction of
+/// params.min_object_area, are dropped (raster debris, stereo outlier patches).
+constexpr double kMinPolygonCells = 4.0;
+constexpr double kMinPolygonObjectFraction = 0.25;
+/// A point speaks for its cell's layer membership only if it lies within this
+/// fraction of a cell (Chebyshev) of the cell centre: a cell is then in a
+/// layer about when its centre is on the surface, and the points of a side
+/// face lying on a cell boundary do not claim the cell beyond it.
+constexpr double kCentreFraction = 0.35;
+/// Ring (cells) around an object searched for the surface it rests on.
+constexpr int kBaseRingCells = 2;
+
+/// The plane n·p + d = 0, n unit and pointing up (n.z > 0).
+struct Plane {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+  double height(const Eigen::Vector3d& p) const { return n.dot(p) + d; }
+};
+
+/// Least-squares plane (smallest principal axis); false if degenerate.
+bool fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points, Plane* plane) {
+  if (points.size() < 3) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+  Eigen::Vector3d n = solver.eigenvectors().col(0);
+  if (n.z() < 0.0) n = -n;
+  if (!(n.z() > 0.0)) return false;
+  plane->n = n;
+  plane->d = -n.dot(mean);
+  return true;
+}
+
+Plane fit_platform(const std::vector<Eigen::Vector3d>& candidates, const ModelParams& params,
+                   std::uint64_t seed) {
+  Plane best;  // z_W = 0 unless the data say otherwise
+  if (candidates.size() < 3) return best;
+  const double threshold = 0.5 * params.platform_tolerance;
+  const double min_nz = std::cos(params.max_platform_tilt);
+  const size_t stride = std::max<size_t>(1, candidates.size() / kRansacScoreSubset);
+
+  std::mt19937_64 rng(seed);
+  const auto pick = [&]() { return static_cast<size_t>(rng() % candidates.size()); };
+  size_t best_count = 0;
+  bool found = false;
+  for (int it = 0; it < params.ransac_iterations; ++it) {
+    const Eigen::Vector3d& a = candidates[pick()];
+    const Eigen::Vector3d& b = candidates[pick()];
+    const Eigen::Vector3d& c = candidates[pick()];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double norm = n.norm();
+    if (norm < 1e-12) continue;
+    n /= norm;
+    if (n.z() < 0.0) n = -n;
+    if (n.z() < min_nz) continue;
+    const Plane hypothesis{n, -n.dot(a)};
+    size_t count = 0;
+    for (size_t i = 0; i < candidates.size(); i += stride)
+      if (std::abs(hypothesis.height(candidates[i])) < threshold) ++count;
+    if (count > best_count) {
+      best_count = count;
+      best = hypothesis;
+      found = true;
+    }
+  }
+  if (!found) return Plane{};
+  // Two rounds of least squares on the inliers of the current estimate.
+  for (int round = 0; round < 2; ++round) {
+    std::vector<Eigen::Vector3d> inliers;
+    for (const auto& p : candidates)
+      if (std::abs(best.height(p)) < threshold) inliers.push_back(p);
+    Plane refined;
+    if (!fit_plane_least_squares(inliers, &refined) || refined.n.z() < min_nz) break;
+    best = refined;
+  }
+  return best;
+}
+
+bool inside_obstacle(const ObstacleSpec& obstacle, const Eigen::Vector3d& p_W, double grow) {
+  const Eigen::Vector3d p_O = obstacle.X_WO.inverse() * p_W;
+  const ShapeSpec& s = obstacle.shape;
+  switch (s.kind) {
+    case ShapeKind::Box:
+      return (p_O.cwiseAbs() - (0.5 * s.size + Eigen::Vector3d::Constant(grow))).maxCoeff() <= 0.0;
+    case ShapeKind::Cylinder:
+      return p_O.head<2>().norm() <= s.radius + grow && std::abs(p_O.z()) <= 0.5 * s.height + grow;
+    case ShapeKind::Mesh: {
+      if (s.mesh.vertices.empty()) return false;
+      Eigen::Vector3d lo = s.mesh.vertices.front(), hi = lo;
+      for (const auto& v : s.mesh.vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const Eigen::Vector3d g = Eigen::Vector3d::Constant(grow);
+      return ((p_O - (lo - g)).minCoeff() >= 0.0) && (((hi + g) - p_O).minCoeff() >= 0.0);
+    }
+  }
+  return false;
+}
+
+/// Max distance from the vertices of `a` to the boundary of `b` (m).
+double vertex_to_boundary(const Polygon2& a, const Polygon2& b) {
+  double worst = 0.0;
+  for (const auto& p : a) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < b.size(); ++i)
+      nearest = std::min(nearest, point_segment_distance(p, b[i], b[(i + 1) % b.size()]));
+    worst = std::max(worst, nearest);
+  }
+  return worst;
+}
+
+double hausdorff(const Polygon2& a, const Polygon2& b) {
+  return std::max(vertex_to_boundary(a, b), vertex_to_boundary(b, a));
+}
+
+/// True if the two polygon sets match one to one within `tol` (m).
+bool same_polygons(const std::vector<Polygon2>& a, const std::vector<Polygon2>& b, double tol) {
+  if (a.size() != b.size()) return false;
+  std::vector<bool> used(b.size(), false);
+  for (const auto& pa : a) {
+    bool matched = false;
+    for (size_t j = 0; j < b.size() && !matched; ++j) {
+      if (used[j] || hausdorff(pa, b[j]) > tol) continue;
+      used[j] = true;
+      matched = true;
+    }
+    if (!matched) return false;
+  }
+  return true;
+}
+
+/// A grid cell (row, col) and the height map around the cloud.
+struct Grid {
+  double x0 = 0.0, y0 = 0.0, cell = 0.0;
+  int rows = 0, cols = 0;
+  Eigen::Vector2d centre(double col, double row) const {
+    return {x0 + (col + 0.5) * cell, y0 + (row + 0.5) * cell};
+  }
+};
+
+/// A directed line through `point` along unit `dir` (world xy, m).
+struct Line {
+  Eigen::Vector2d point;
+  Eigen::Vector2d dir;
+  Eigen::Vector2d start;  ///< the simplified edge's first corner (m)
+  double length = 0.0;    ///< of the simplified edge it came from (m)
+};
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Intersection of two lines; false if nearly parallel (under ~10 degrees).
+bool intersect(const Line& a, const Line& b, Eigen::Vector2d* p) {
+  const double denominator = cross2(a.dir, b.dir);
+  if (std::abs(denominator) < 0.17) return false;
+  *p = a.point + a.dir * (cross2(b.point - a.point, b.dir) / denominator);
+  return true;
+}
+
+/// Least-squares line through the points, directed from `from` towards `to`.
+Line fit_line(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& from,
+              const Eigen::Vector2d& to) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+  Eigen::Vector2d dir = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(1);
+  const Eigen::Vector2d chord = to - from;
+  if (points.size() < 4 || chord.norm() < 1e-12) {
+    // Too few samples for a stable fit: the chord itself.
+    mean = 0.5 * (from + to);
+    dir = chord.norm() > 1e-12 ? Eigen::Vector2d(chord.normalized()) : Eigen::Vector2d::UnitX();
+  }
+  if (dir.dot(chord) < 0.0) dir = -dir;
+  return {mean, dir, from, chord.norm()};
+}
+
+/// Polygon of one contour: approxPolyDP picks the corners, each simplified
+/// edge is refitted by least squares to the contour cells it spans, moved
+/// outward by half a cell (contour points are boundary cell centres), and
+/// consecutive edges intersect in the vertices. A short edge between two long
+/// ones (a corner clipped by the raster) is replaced by the long edges'
+/// intersection. World xy, CCW.
+Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid,
+                         const ModelParams& params) {
+  std::vector<cv::Point> approx;
+  cv::approxPolyDP(contour, approx, params.polygon_tolerance / grid.cell, true);
+  if (approx.size() < 3) return {};
+  // approxPolyDP returns a cyclic subsequence of the contour: recover the indices.
+  const size_t m = contour.size();
+  const auto first = std::find(contour.begin(), contour.end(), approx[0]);
+  if (first == contour.end()) return {};
+  std::vector<size_t> index;
+  const size_t start = static_cast<size_t>(first - contour.begin());
+  for (size_t j = 0, k = 0; j < m && k < approx.size(); ++j)
+    if (contour[(start + j) % m] == approx[k]) {
+      index.push_back((start + j) % m);
+      ++k;
+    }
+  if (index.size() != approx.size()) return {};
+
+  const size_t n = approx.size();
+  std::vector<Eigen::Vector2d> corner(n);
+  for (size_t k = 0; k < n; ++k) corner[k] = grid.centre(approx[k].x, approx[k].y);
+  std::vector<Line> lines;
+  for (size_t k = 0; k < n; ++k) {
+    const size_t begin = index[k], end = index[(k + 1) % n];
+    std::vector<Eigen::Vector2d> samples;
+    // Interior contour points of the edge, its corners excluded.
+    for (size_t i = (begin + 1) % m; i != end; i = (i + 1) % m)
+      samples.push_back(grid.centre(contour[i].x, contour[i].y));
+    lines.push_back(fit_line(samples, corner[k], corner[(k + 1) % n]));
+  }
+  if (signed_area(Polygon2(corner.begin(), corner.end())) < 0.0) {
+    // Reverse to CCW: line k becomes line n-1-k, running from its old end.
+    std::reverse(lines.begin(), lines.end());
+    for (size_t k = 0; k < n; ++k) {
+      lines[k].dir = -lines[k].dir;
+      lines[k].start = corner[(n - k) % n];
+    }
+  }
+  // For CCW, the outward normal of direction t is (t.y, -t.x).
+  for (auto& l : lines) l.point += 0.5 * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
+
+  // Drop short edges flanked by long ones when the long ones meet nearby.
+  const double short_edge = 2.0 * (params.polygon_tolerance + grid.cell);
+  for (bool changed = true; changed && lines.size() > 3;) {
+    changed = false;
+    for (size_t k = 0; k < lines.size() && lines.size() > 3; ++k) {
+      const Line& prev = lines[(k + lines.size() - 1) % lines.size()];
+      const Line& next = lines[(k + 1) % lines.size()];
+      if (lines[k].length >= short_edge || prev.length < 2.0 * short_edge ||
+          next.length < 2.0 * short_edge)
+        continue;
+      Eigen::Vector2d p;
+      if (!intersect(prev, next, &p) || (p - lines[k].point).norm() > short_edge) continue;
+      lines.erase(lines.begin() + static_cast<long>(k));
+      changed = true;
+    }
+  }
+  Polygon2 polygon;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const Line& prev = lines[(k + lines.size() - 1) % lines.size()];
+    Eigen::Vector2d p;
+    // Nearly parallel neighbours (or a far-away meeting point): the corner
+    // itself, moved outward by half a cell.
+    const Eigen::Vector2d outward = Eigen::Vector2d(prev.dir.y() + lines[k].dir.y(),
+                                                    -prev.dir.x() - lines[k].dir.x());
+    const Eigen::Vector2d fallback =
+        lines[k].start + 0.5 * grid.cell * (outward.norm() > 1e-9 ? Eigen::Vector2d(outward.normalized())
+                                                                  : Eigen::Vector2d::Zero());
+    if (!intersect(prev, lines[k], &p) || (p - lines[k].start).norm() > short_edge) p = fallback;
+    polygon.push_back(p);
+  }
+  // Final pass: drop vertices within polygon_tolerance of their neighbours'
+  // chord (small steps left by the raster), the closest first.
+  while (polygon.size() > 3) {
+    size_t worst = 0;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < polygon.size(); ++k) {
+      const size_t m = polygon.size();
+      const double d = point_segment_distance(polygon[k], polygon[(k + m - 1) % m], polygon[(k + 1) % m]);
+      if (d < smallest) {
+        smallest = d;
+        worst = k;
+      }
+    }
+    if (smallest >= params.polygon_tolerance) break;
+    polygon.erase(polygon.begin() + static_cast<long>(worst));
+  }
+  if (signed_area(polygon) < 0.0) return {};
+  return polygon;
+}
+
+/// Outer polygons of the cells set in `region` (CV_8U, grid-sized) within
+/// `box`: world frame, CCW, bounding the cells' squares.
+std::vector<Polygon2> layer_polygons(const cv::Mat& region, const cv::Rect& box, const Grid& grid,
+                                     const ModelParams& params) {
+  // One cell of zero padding so contours never touch the crop's border.
+  const cv::Rect padded(box.x - 1, box.y - 1, box.width + 2, box.height + 2);
+  cv::Mat crop = cv::Mat::zeros(padded.size(), CV_8U);
+  region(box).copyTo(crop(cv::Rect(1, 1, box.width, box.height)));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(crop, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, padded.tl());
+
+  std::vector<Polygon2> polygons;
+  const double min_area = std::max(kMinPolygonCells * grid.cell * grid.cell,
+                                   kMinPolygonObjectFraction * params.min_object_area);
+  for (const auto& contour : contours) {
+    Polygon2 polygon = contour_polygon(contour, grid, params);
+    if (polygon.size() < 3 || signed_area(polygon) < min_area) continue;
+    polygons.push_back(std::move(polygon));
+  }
+  return polygons;
+}
+
+void validate(const ModelParams& p) {
+  if (p.cell_size > 0.0 && p.layer_height > 0.0 && p.platform_tolerance > 0.0 &&
+      p.discontinuity > 0.0 && p.polygon_tolerance >= 0.0 && p.min_object_area >= 0.0 &&
+      p.plane_search_band > 0.0 && p.ransac_iterations > 0 && p.max_platform_tilt > 0.0)
+    return;
+  std::ostringstream why;
+  why << "build_model: bad model params (cell_size " << p.cell_size << ", layer_height "
+      << p.layer_height << ", platform_tolerance " << p.platform_tolerance << ", discontinuity "
+      << p.discontinuity << ", polygon_tolerance " << p.polygon_tolerance << ", min_object_area "
+      << p.min_object_area << ", plane_search_band " << p.plane_search_band
+      << ", ransac_iterations " << p.ransac_iterations << ", max_platform_tilt "
+      << p.max_platform_tilt << ")";
+  throw std::invalid_argument(why.str());
+}
+
+}  // namespace
+
+SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
+                         const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,
+                         std::uint64_t seed) {
+  validate(params);
+  const double half_x = 0.5 * platform.size.x() + params.workspace_margin;
+  const double half_y = 0.5 * platform.size.y() + params.workspace_margin;
+  const auto in_workspace = [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= half_x && std::abs(p.y()) <= half_y;
+  };
+
+  // (1) Platform plane.
+  std::vector<Eigen::Vector3d> candidates;
+  for (const auto& pf : cloud.points_W) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (std::abs(p.z()) < params.plane_search_band && in_workspace(p)) candidates.push_back(p);
+  }
+  const Plane plane = fit_platform(candidates, params, seed);
+  SurfaceModel model;
+  model.platform_normal = plane.n;
+  model.platform_offset = plane.d;
+
+  // (2)+(3) Filter, then rasterise: per cell the point count and median height.
+  Grid grid;
+  grid.cell = params.cell_size;
+  grid.x0 = -half_x;
+  grid.y0 = -half_y;
+  grid.cols = std::max(1, static_cast<int>(std::ceil(2.0 * half_x / grid.cell)));
+  grid.rows = std::max(1, static_cast<int>(std::ceil(2.0 * half_y / grid.cell)));
+  cv::Mat count = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
+  cv::Mat height = cv::Mat::zeros(grid.rows, grid.cols, CV_32F);
+  std::vector<int> point_cell;    // row-major cell of each kept point
+  std::vector<float> point_height;
+  std::vector<bool> point_central;  // within kCentreFraction of its cell centre
+  for (const auto& pf : cloud.points_W) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (!p.allFinite() || !in_workspace(p)) continue;
+    const double h = plane.height(p);
+    if (h < params.platform_tolerance) continue;
+    bool blocked = false;
+    for (const auto& obstacle : obstacles)
+      if (inside_obstacle(obstacle, p, params.platform_tolerance)) {
+        blocked = true;
+        break;
+      }
+    if (blocked) continue;
+    const double fx = (p.x() - grid.x0) / grid.cell, fy = (p.y() - grid.y0) / grid.cell;
+    const int col = std::clamp(static_cast<int>(fx), 0, grid.cols - 1);
+    const int row = std::clamp(static_cast<int>(fy), 0, grid.rows - 1);
+    point_central.push_back(std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
+    count.at<int>(row, col) += 1;
+    point_cell.push_back(row * grid.cols + col);
+    point_height.push_back(static_cast<float>(h));
+  }
+  std::vector<int> counts;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (count.at<int>(r, c) > 0) counts.push_back(count.at<int>(r, c));
+  if (counts.empty()) return model;
+  std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+  const int median_count = counts[counts.size() / 2];
+  // Heights of the points of each cell, grouped by cell (counting sort).
+  std::vector<int> cell_start(static_cast<size_t>(grid.rows) * grid.cols + 1, 0);
+  for (int c : point_cell) ++cell_start[static_cast<size_t>(c) + 1];
+  for (size_t i = 1; i < cell_start.size(); ++i) cell_start[i] += cell_start[i - 1];
+  std::vector<float> heights_by_cell(point_height.size());
+  std::vector<float> central_heights(point_height.size(), -1.0f);  // -1: not central
+  {
+    std::vector<int> next(cell_start.begin(), cell_start.end() - 1);
+    for (size_t i = 0; i < point_cell.size(); ++i) {
+      const int slot = next[point_cell[i]]++;
+      heights_by_cell[slot] = point_height[i];
+      if (point_central[i]) central_heights[slot] = point_height[i];
+    }
+  }
+  // Cell height: the median of its points (robust to single stereo outliers;
+  // the upper median for an even count, so a cell mixing a top and a side
+  // point takes the top).
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const size_t cell = static_cast<size_t>(r) * grid.cols + c;
+      const auto begin = heights_by_cell.begin() + cell_start[cell];
+      const auto end = heights_by_cell.begin() + cell_start[cell + 1];
+      if (begin == end) continue;
+      const auto mid = begin + (end - begin) / 2;
+      std::nth_element(begin, mid, end);
+      height.at<float>(r, c) = *mid;
+    }
+  cv::Mat filled = cv::Mat::zeros(grid.rows, grid.cols, CV_8U);  // height from the closing
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (2 * count.at<int>(r, c) < median_count) height.at<float>(r, c) = 0.0f;
+  {
+    cv::Mat closed;
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+    cv::morphologyEx(height, closed, cv::MORPH_CLOSE, kernel);
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c)
+        if (height.at<float>(r, c) == 0.0f && closed.at<float>(r, c) >= params.platform_tolerance) {
+          height.at<float>(r, c) = closed.at<float>(r, c);
+          filled.at<std::uint8_t>(r, c) = 1;
+        }
+  }
+
+  // (4) Segmentation: 4-connected, split where heights jump.
+  cv::Mat label(grid.rows, grid.cols, CV_32S, cv::Scalar(-1));
+  const int dr[4] = {-1, 1, 0, 0}, dc[4] = {0, 0, -1, 1};
+  std::vector<std::vector<cv::Point>> components;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      if (height.at<float>(r, c) <= 0.0f || label.at<int>(r, c) != -1) continue;
+      std::vector<cv::Point> cells;
+      std::deque<cv::Point> queue{cv::Point(c, r)};
+      const int id = static_cast<int>(components.size());
+      label.at<int>(r, c) = id;
+      while (!queue.empty()) {
+        const cv::Point q = queue.front();
+        queue.pop_front();
+        cells.push_back(q);
+        const float hq = height.at<float>(q.y, q.x);
+        for (int k = 0; k < 4; ++k) {
+          const int nr = q.y + dr[k], nc = q.x + dc[k];
+          if (nr < 0 || nc < 0 || nr >= grid.rows || nc >= grid.cols) continue;
+          const float hn = height.at<float>(nr, nc);
+          if (hn <= 0.0f || label.at<int>(nr, nc) != -1) continue;
+          if (std::abs(hn - hq) >= params.discontinuity) continue;
+          label.at<int>(nr, nc) = id;
+          queue.emplace_back(nc, nr);
+        }
+      }
+      components.push_back(std::move(cells));
+    }
+
+  // (5)+(6) Layers, polygons, extrusions per object.
+  const double cell_area = grid.cell * grid.cell;
+  const double merge_tol = params.layer_merge_tolerance;
+  const cv::Mat close_kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  const cv::Mat ring_kernel =
+      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kBaseRingCells + 1, 2 * kBaseRingCells + 1));
+  for (size_t id = 0; id < components.size(); ++id) {
+    const auto& cells = components[id];
+    if (static_cast<double>(cells.size()) * cell_area < params.min_object_area) continue;
+    const cv::Rect box = cv::boundingRect(cells);
+    cv::Mat mask = cv::Mat::zeros(grid.rows, grid.cols, CV_8U);
+    std::vector<double> heights;
+    heights.reserve(cells.size());
+    int point_count = 0;
+    for (const auto& q : cells) {
+      mask.at<std::uint8_t>(q.y, q.x) = 1;
+      heights.push_back(height.at<float>(q.y, q.x));
+      point_count += count.at<int>(q.y, q.x);
+    }
+
+    // Base: the lowest height in a ring around the object (0 = platform).
+    cv::Rect ring_box(box.x - kBaseRingCells, box.y - kBaseRingCells, box.width + 2 * kBaseRingCells,
+                      box.height + 2 * kBaseRingCells);
+    ring_box &= cv::Rect(0, 0, grid.cols, grid.rows);
+    cv::Mat grown;
+    cv::dilate(mask(ring_box), grown, ring_kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+               cv::Scalar(0));
+    double base = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < ring_box.height; ++r)
+      for (int c = 0; c < ring_box.width; ++c)
+        if (grown.at<std::uint8_t>(r, c) && !mask(ring_box).at<std::uint8_t>(r, c))
+          base = std::min(base, static_cast<double>(height(ring_box).at<float>(r, c)));
+    const double lowest = *std::min_element(heights.begin(), heights.end());
+    if (!std::isfinite(base) || base >= lowest) base = 0.0;
+
+    std::vector<double> sorted = heights;
+    std::sort(sorted.begin(), sorted.end(), std::greater<double>());
+    const double top =
+        sorted[static_cast<size_t>((1.0 - kTopQuantile) * static_cast<double>(sorted.size() - 1))];
+
+    ModelObject object;
+    object.point_count = point_count;
+    std::vector<Polygon2> run_ref;
+    double run_top = 0.0, run_bottom = 0.0;
+    bool first_run = true;
+    const auto emit_run = [&]() {
+      for (const auto& polygon : run_ref) object.extrusions.push_back({polygon, run_bottom, run_top});
+      first_run = false;
+    };
+    cv::Mat region(grid.rows, grid.cols, CV_8U);
+    for (int k = 0; top - k * params.layer_height > base; ++k) {
+      const double band_top = top - k * params.layer_height;
+      const double band_bottom = std::max(base, band_top - params.layer_height);
+      const double level = band_top - kLevelFraction * (band_top - band_bottom);
+      region.setTo(0);
+      std::vector<double> region_heights;
+      // A measured cell belongs to the layer if one of its central points
+      // reaches the level; a filled cell if its filled height does.
+      for (const auto& q : cells) {
+        const float h = height.at<float>(q.y, q.x);
+        bool in = false;
+        if (filled.at<std::uint8_t>(q.y, q.x)) {
+          in = h >= level;
+        } else {
+          const size_t cell = static_cast<size_t>(q.y) * grid.cols + q.x;
+          for (int i = cell_start[cell]; i < cell_start[cell + 1] && !in; ++i)
+            in = central_heights[i] >= level;
+        }
+        if (in) {
+          region.at<std::uint8_t>(q.y, q.x) = 1;
+          region_heights.push_back(h);
+        }
+      }
+      // Fill the holes and notches sparse sampling leaves in the region.
+      {
+        // One cell of padding with a zero border: the closing must not grow
+        // the region to its crop's edge.
+        const cv::Rect padded = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) &
+                                cv::Rect(0, 0, grid.cols, grid.rows);
+        cv::Mat closed;
+        cv::morphologyEx(region(padded).clone(), closed, cv::MORPH_CLOSE, close_kernel, cv::Point(-1, -1),
+                         1, cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::Mat roi = region(padded);
+        cv::bitwise_and(closed, mask(padded), roi);
+      }
+      std::vector<Polygon2> polygons = layer_polygons(region, box, grid, params);
+      if (polygons.empty()) continue;
+      if (!run_ref.empty() && same_polygons(polygons, run_ref, merge_tol)) {
+        run_bottom = band_bottom;
+        continue;
+      }
+      if (!run_ref.empty()) emit_run();
+      run_top = band_top;
+      if (first_run) {
+        // The top extrusion ends at the measured surface, not the band top
+        // (which may lie above it when an outlier patch set the top).
+        std::nth_element(region_heights.begin(), region_heights.begin() + region_heights.size() / 2,
+                         region_heights.end());
+        run_top = region_heights[region_heights.size() / 2];
+      }
+      run_bottom = band_bottom;
+      run_ref = std::move(polygons);
+    }
+    if (!run_ref.empty()) {
+      run_bottom = base;
+      emit_run();
+    }
+    if (object.extrusions.empty()) continue;
+
+    double volume = 0.0;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (const auto& e : object.extrusions) {
+      const double v = signed_area(e.polygon) * (e.z_top - e.z_bottom);
+      const Eigen::Vector2d c = polygon_centroid(e.polygon);
+      moment += v * Eigen::Vector3d(c.x(), c.y(), 0.5 * (e.z_top + e.z_bottom));
+      volume += v;
+      object.z_top = std::max(object.z_top, e.z_top);
+    }
+    object.centroid_W = volume > 0.0 ? Eigen::Vector3d(moment / volume) : Eigen::Vector3d::Zero();
+    object.id = static_cast<int>(model.objects.size());
+    model.objects.push_back(std::move(object));
+  }
+  return model;
+}
+
+}  // namespace graspcell
