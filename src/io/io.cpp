@@ -119,7 +119,8 @@ cv::Mat read_pfm(const fs::path& file) {
   in >> magic;
   if (magic != "Pf") throw InputError(file, 1, "", "not a single-channel PFM (expected 'Pf', got '" + magic + "')");
   if (!(in >> width >> height)) throw InputError(file, 2, "", "missing width and height");
-  if (width <= 0 || height <= 0 || width * height > Limits::max_image_pixels)
+  // Compared by division: width * height may overflow (found by fuzz_pfm).
+  if (width <= 0 || height <= 0 || width > Limits::max_image_pixels / height)
     throw InputError(file, 2, "", "image size " + std::to_string(width) + "x" + std::to_string(height) +
                                       " out of range (1.." + std::to_string(Limits::max_image_pixels) + " pixels)");
   if (!(in >> scale) || scale == 0.0 || !std::isfinite(scale)) throw InputError(file, 3, "", "missing or zero scale");

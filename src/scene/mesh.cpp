@@ -3,15 +3,68 @@
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
+#include <string>
 #include <utility>
 
 #include "scene/load.hpp"
 #include "scene/yaml_reader.hpp"
 
 namespace graspcell {
+namespace {
+
+/// Rejects OFF and PLY files whose header declares more vertices or faces
+/// than the triangle limit, or than the file's size could hold: assimp
+/// allocates the declared counts up front (fuzz_mesh_off ran out of memory
+/// on a 20-byte file declaring a billion vertices).
+void check_declared_counts(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".off" && extension != ".ply") return;
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const double file_size = static_cast<double>(std::filesystem::file_size(file));
+  // Smallest bytes a vertex and a face can take in any encoding of the format.
+  constexpr double kMinVertexBytes = 6.0, kMinFaceBytes = 4.0;
+  double vertices = 0.0, faces = 0.0;
+  std::istringstream words(head);
+  std::string word;
+  if (extension == ".off") {
+    words >> word;  // OFF (or COFF, NOFF, ...)
+    words >> vertices >> faces;
+  } else {
+    std::string line;
+    while (std::getline(words, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream fields(line);
+      std::string keyword, name;
+      double count = 0.0;
+      if (fields >> keyword >> name >> count && keyword == "element") {
+        if (name == "vertex") vertices = count;
+        if (name == "face") faces = count;
+      }
+    }
+  }
+  if (!(vertices >= 0.0) || !(faces >= 0.0) || faces > static_cast<double>(Limits::max_mesh_triangles) ||
+      vertices > 3.0 * static_cast<double>(Limits::max_mesh_triangles))
+    throw InputError(file, 0, "", "header declares " + detail::fmt(vertices) + " vertices and " + detail::fmt(faces) +
+                                      " faces: over the limit of " + std::to_string(Limits::max_mesh_triangles) +
+                                      " triangles");
+  if (vertices * kMinVertexBytes + faces * kMinFaceBytes > file_size)
+    throw InputError(file, 0, "", "truncated: header declares " + detail::fmt(vertices) + " vertices and " +
+                                      detail::fmt(faces) + " faces, more than the file's " +
+                                      detail::fmt(file_size) + " bytes can hold");
+}
+
+}  // namespace
 
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   using detail::fmt;
@@ -23,23 +76,35 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   if (!std::filesystem::exists(status)) throw InputError(file, 0, "", "file not found");
   if (!std::filesystem::is_regular_file(status)) throw InputError(file, 0, "", "not a regular file");
 
+  check_declared_counts(file);
   Assimp::Importer importer;
   // Coordinates are taken as written, in frame O (z up), for every format:
   // assimp would otherwise rotate a Z_UP COLLADA file to y up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  // ValidateDataStructure runs first and rejects out-of-range face indices,
+  // which the other steps would otherwise trip over (assimp aborts: found by
+  // fuzz_mesh_off, regression case in tests/scene/mesh_test.cpp).
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                                              aiProcess_JoinIdenticalVertices |
+                                                              aiProcess_PreTransformVertices);
   if (scene == nullptr) {
     const std::string error = importer.GetErrorString();
-    // Post-processing rejects a file of bare vertices; read it raw to say so.
-    const aiScene* raw = importer.ReadFile(file.string(), 0);
+    // Post-processing rejects a file of bare vertices; read it again, only
+    // validated, to say so (a fresh importer: fuzz_mesh_off crashed assimp
+    // re-reading a bad file with the first one).
+    Assimp::Importer raw_importer;
+    raw_importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+    const aiScene* raw = raw_importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
     bool has_faces = false;
     for (unsigned m = 0; raw != nullptr && m < raw->mNumMeshes; ++m) {
       for (unsigned f = 0; f < raw->mMeshes[m]->mNumFaces; ++f) {
         has_faces = has_faces || raw->mMeshes[m]->mFaces[f].mNumIndices >= 3;
       }
     }
-    if (raw != nullptr && !has_faces) throw InputError(file, 0, "", "mesh has no triangles (faces)");
+    const bool validated_without_faces =
+        raw == nullptr && std::string(raw_importer.GetErrorString()).find("contains no faces") != std::string::npos;
+    if ((raw != nullptr && !has_faces) || validated_without_faces)
+      throw InputError(file, 0, "", "mesh has no triangles (faces)");
     throw InputError(file, 0, "", "assimp cannot read the mesh: " + error);
   }
 

@@ -157,3 +157,17 @@ TEST_F(IoTest, JsonSyntaxErrorNamesTheLine) {
 
 }  // namespace
 }  // namespace graspcell
+
+namespace graspcell {
+namespace {
+
+// fuzz_pfm: width * height overflowed a long before the size check.
+TEST_F(IoTest, PfmWithHugeDimensionsIsAnInputError) {
+  std::ofstream(dir_ / "huge.pfm", std::ios::binary) << "Pf\n9223372036854775807 9223372036854775807\n-1\n";
+  EXPECT_THROW(read_pfm(dir_ / "huge.pfm"), InputError);
+  std::ofstream(dir_ / "wide.pfm", std::ios::binary) << "Pf\n5000000 5000000\n-1\n";
+  EXPECT_THROW(read_pfm(dir_ / "wide.pfm"), InputError);
+}
+
+}  // namespace
+}  // namespace graspcell

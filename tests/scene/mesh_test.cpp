@@ -163,3 +163,40 @@ TEST(MeshTopology, EdgeSharedByThreeTrianglesIsNonManifold) {
 
 }  // namespace
 }  // namespace graspcell
+
+namespace graspcell {
+namespace {
+
+// Fuzzing regressions: inputs that once crashed the loaders.
+TEST(LoadMeshFuzzRegression, OffFaceIndexOutOfRangeIsAnInputError) {
+  // fuzz_mesh_off: a face naming vertex 30 of 4 made assimp abort in post-processing.
+  testing::TempDir dir;
+  const std::string off = "OFF\n4 4 6\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n3 0 2 1\n3 0 1 3\n3 0 30 2 11 2 3\n";
+  EXPECT_THROW(load_mesh(dir.write("crash.off", off), 1.0), InputError);
+  // fuzz_mesh_off: one vertex, faces naming vertices 1..3, and garbage; assimp
+  // crashed re-reading it unvalidated to look for faces.
+  const std::string garbled = "OFF\n1 2 6\n0 0 0\n0>05 0 0\n0 0.05 0\n0 0 0$mat.shadingm 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  EXPECT_THROW(load_mesh(dir.write("crash2.off", garbled), 1.0), InputError);
+}
+
+TEST(LoadMeshFuzzRegression, DeclaredCountsBeyondTheFileAreRejectedBeforeAllocating) {
+  // fuzz_mesh_off: a tiny OFF declaring a billion vertices made assimp allocate them.
+  testing::TempDir dir;
+  try {
+    load_mesh(dir.write("bomb.off", "OFF\n1000000000 1 0\n0 0 0\n3 0 0 0\n"), 1.0);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.message().find("over the limit"), std::string::npos) << e.what();
+  }
+  try {
+    load_mesh(dir.write("short.ply", "ply\nformat ascii 1.0\nelement vertex 100000\nproperty float x\n"
+                                     "property float y\nproperty float z\nend_header\n0 0 0\n"),
+              1.0);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.message().find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace graspcell
