@@ -208,6 +208,24 @@ std::vector<GripperBox> gripper_boxes_W(const GripperSpec& gripper, const Eigen:
   return boxes;
 }
 
+int reachable_extrusions(const ModelObject& object, const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                         double opening) {
+  OrientedBox volume;
+  volume.X_WB = X_WG;
+  volume.half_extents = Eigen::Vector3d(gripper.finger_spacing / 2 + gripper.finger_width / 2, opening / 2,
+                                        gripper.finger_length / 2) +
+                        Eigen::Vector3d::Constant(kReachMargin);
+  int n = 0;
+  for (const auto& e : object.extrusions) n += box_extrusion_overlap(volume, e);
+  return n;
+}
+
+bool below_platform(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
+  for (const auto& part : gripper_boxes_W(gripper, X_WG, opening))
+    if (box_below_platform(part.box)) return true;
+  return false;
+}
+
 bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
   for (const auto& part : gripper_boxes_W(gripper, X_WG, opening)) {

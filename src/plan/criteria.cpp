@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -190,6 +191,55 @@ int surface_contact(const std::vector<FaceProbe>& faces, double tolerance) {
   return static_cast<int>(touched.size());
 }
 
+namespace {
+
+/// Smallest gap of each side (single, pair); +inf for a side without hits.
+std::array<double, 2> side_min_gaps(const std::vector<FaceProbe>& faces) {
+  std::array<double, 2> side_min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit& hit) {
+    side_min[face.side] = std::min(side_min[face.side], hit.gap);
+  });
+  return side_min;
+}
+
+}  // namespace
+
+double friction_alignment(const std::vector<FaceProbe>& faces, double friction, double tolerance) {
+  const std::array<double, 2> side_min = side_min_gaps(faces);
+  double worst = 0.0;
+  for_each_hit(faces, [&](const FaceProbe& face, const RayHit& hit) {
+    if (hit.gap <= side_min[face.side] + tolerance)
+      worst = std::max(worst, std::abs(contact_angle(hit, face.direction_W)));
+  });
+  if (worst == 0.0) return 0.0;
+  const double cone = std::atan(std::max(friction, 0.0));
+  return cone > 0.0 ? worst / cone : std::numeric_limits<double>::infinity();
+}
+
+double gravity_torque(const ModelObject& object, const Eigen::Isometry3d& X_WG) {
+  const Vector3d arm = object.centroid_W - X_WG.translation();
+  return std::abs(arm.cross(-Vector3d::UnitZ()).dot(X_WG.linear().col(1)));
+}
+
+CriteriaValues pose_criteria(const ModelObject& object, const Eigen::Isometry3d& X_WG) {
+  CriteriaValues v;
+  v.centroid_distance = centroid_distance(object, X_WG);
+  v.height = grasp_height(X_WG);
+  v.gravity_torque = gravity_torque(object, X_WG);
+  return v;
+}
+
+double score_upper_bound(const CriteriaValues& pose_values, int extrusion_count, const CriteriaWeights& weights,
+                         FingerInterface interface) {
+  CriteriaValues v;  // angle_stddev, clearance_deviation, friction_alignment 0: their best scores
+  v.height = pose_values.height;
+  v.centroid_distance = pose_values.centroid_distance;
+  v.gravity_torque = pose_values.gravity_torque;
+  v.clearance = weights.clearance_max;  // the peak of the clearance score (exactly 1)
+  v.surface_contact = extrusion_count;
+  return weighted_score(normalise(v, weights, interface), weights.weights);
+}
+
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
                                  const std::vector<ObstacleSpec>& obstacles,
                                  const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
@@ -197,14 +247,14 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& objec
                                  double contact_tolerance) {
   Evaluation result;
   CriteriaValues& v = result.values;
+  v = pose_criteria(object, X_WG);
   v.collision = collision(model, obstacles, gripper, X_WG, opening);
   const auto faces = probe_pads(object, gripper, X_WG, opening, params);
   v.clearance = clearance(faces);
-  v.centroid_distance = centroid_distance(object, X_WG);
-  v.height = grasp_height(X_WG);
   v.angle_stddev = angle_stddev(faces);
   v.clearance_deviation = clearance_deviation(faces);
   v.surface_contact = surface_contact(faces, contact_tolerance);
+  v.friction_alignment = friction_alignment(faces, gripper.friction, contact_tolerance);
   result.contact = has_contact(faces);
   return result;
 }
@@ -212,25 +262,37 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& objec
 }  // namespace plan_detail
 
 CriteriaScores normalise(const CriteriaValues& v, const CriteriaWeights& w) {
+  return normalise(v, w, FingerInterface::Flat);
+}
+
+CriteriaScores normalise(const CriteriaValues& v, const CriteriaWeights& w, FingerInterface interface) {
   auto unit = [](double x) { return std::clamp(x, 0.0, 1.0); };
+  const double angle_scale =
+      w.angle_stddev_scale * (interface == FingerInterface::Grooved ? w.grooved_angle_stddev_factor : 1.0);
+  const double deviation_scale =
+      w.clearance_deviation_scale * (interface == FingerInterface::Padded ? w.padded_clearance_deviation_factor : 1.0);
   CriteriaScores s;
   const double c = v.clearance / w.clearance_max;
   s.clearance = std::isfinite(c) ? unit(c <= 1.0 ? c : 2.0 - c) : 0.0;
   s.centroid_distance = 1.0 - unit(v.centroid_distance / w.centroid_distance_scale);
   s.height = unit(v.height / w.height_scale);
-  s.angle_stddev = 1.0 - unit(v.angle_stddev / w.angle_stddev_scale);
-  s.clearance_deviation = 1.0 - unit(v.clearance_deviation / w.clearance_deviation_scale);
+  s.angle_stddev = 1.0 - unit(v.angle_stddev / angle_scale);
+  s.clearance_deviation = 1.0 - unit(v.clearance_deviation / deviation_scale);
   s.surface_contact = unit(v.surface_contact / w.surface_contact_scale);
+  const double f = v.friction_alignment / w.friction_alignment_scale;
+  s.friction_alignment = std::isnan(f) ? 0.0 : 1.0 - unit(f);
+  s.gravity_torque = 1.0 - unit(v.gravity_torque / w.gravity_torque_scale);
   return s;
 }
 
 double weighted_score(const CriteriaScores& s, const CriterionWeights& w) {
   const double sum = w.clearance + w.centroid_distance + w.height + w.angle_stddev +
-                     w.clearance_deviation + w.surface_contact;
+                     w.clearance_deviation + w.surface_contact + w.friction_alignment + w.gravity_torque;
   if (!(sum > 0.0)) throw std::invalid_argument("criterion weights must sum to > 0, got " + std::to_string(sum));
   return (w.clearance * s.clearance + w.centroid_distance * s.centroid_distance + w.height * s.height +
           w.angle_stddev * s.angle_stddev + w.clearance_deviation * s.clearance_deviation +
-          w.surface_contact * s.surface_contact) /
+          w.surface_contact * s.surface_contact + w.friction_alignment * s.friction_alignment +
+          w.gravity_torque * s.gravity_torque) /
          sum;
 }
 

@@ -106,14 +106,57 @@ double clearance_deviation(const std::vector<FaceProbe>& faces);
 /// touched when the fingers close until their first contact.
 int surface_contact(const std::vector<FaceProbe>& faces, double tolerance);
 
-/// The seven raw criteria of a grasp and whether both sides meet the object.
+/// Criterion 8 (dimensionless, >= 0): friction-cone alignment. Over the
+/// contact hits (those surface_contact counts: gap within `tolerance` (m) of
+/// the smallest gap of their side), the largest |contact_angle| between the
+/// closing direction and the touched face's inward normal, divided by the
+/// friction-cone half-angle atan(`friction`): 0 pushes along the normal, 1 at
+/// the cone's edge, > 1 the contact slips. 0 without hits; +inf if
+/// friction = 0 and the worst angle is > 0.
+double friction_alignment(const std::vector<FaceProbe>& faces, double friction, double tolerance);
+
+/// Criterion 9 (m, >= 0): gravity lever arm about the closing axis,
+/// |((centroid_W - p_WGo) x (-z_W)) . y_G|: the torque of the object's weight
+/// about the grasp axis divided by m g (the planner does not know the mass).
+double gravity_torque(const ModelObject& object, const Eigen::Isometry3d& X_WG);
+
+/// The criteria that need only the pose (height, centroid_distance,
+/// gravity_torque); the others keep their defaults.
+CriteriaValues pose_criteria(const ModelObject& object, const Eigen::Isometry3d& X_WG);
+
+/// True if a box of the gripper at `opening` lies below the platform top
+/// (the cheap, exact part of criterion 1).
+bool below_platform(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening);
+
+/// Margin (m) by which reachable_extrusions grows the pads' closing volume,
+/// so that a ray touching an extrusion exactly at the volume's boundary counts.
+inline constexpr double kReachMargin = 1e-6;
+
+/// Extrusions of the object that overlap the closing volume of the open
+/// gripper (in G: |x| <= spacing/2 + width/2, |y| <= opening/2,
+/// |z| <= length/2, grown by kReachMargin): every pad ray lies in it, so
+/// this bounds surface_contact from above without casting a ray.
+int reachable_extrusions(const ModelObject& object, const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                         double opening);
+
+/// An upper bound of the weighted score of any grasp whose pose-only criteria
+/// are `pose_values`, with at most `extrusion_count` extrusions in reach
+/// (reachable_extrusions): the exact pose-only scores, surface_contact at
+/// most `extrusion_count`, every other
+/// score 1. Computed with the same arithmetic as the score, so (IEEE rounding
+/// being monotone) never below the score of the full evaluation.
+double score_upper_bound(const CriteriaValues& pose_values, int extrusion_count, const CriteriaWeights& weights,
+                         FingerInterface interface);
+
+/// The raw criteria of a grasp and whether both sides meet the object.
 struct Evaluation {
   CriteriaValues values;
   bool contact = false;  ///< has_contact() of the pad rays
 };
 
-/// All seven raw criteria of a grasp of `object` (an element of model.objects)
-/// at `opening` (m); `contact_tolerance` (m) as in surface_contact.
+/// All raw criteria of a grasp of `object` (an element of model.objects)
+/// at `opening` (m); `contact_tolerance` (m) as in surface_contact and
+/// friction_alignment (with the gripper's friction).
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
                                  const std::vector<ObstacleSpec>& obstacles,
                                  const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,

@@ -1,7 +1,9 @@
 #pragma once
 /// Grasp planning after the paper: for every segment of every extrusion
 /// polygon, a top (Grasp 1) and a side (Grasp 2) candidate per gripper, the
-/// seven criteria at the gripper's widest opening, and a weighted rank.
+/// seven criteria (and two more, weight 0 by default) at the gripper's widest
+/// opening, and a weighted rank.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,8 +27,11 @@ struct Grasp {
   double opening = 0.0;
 };
 
-/// Raw values of the seven criteria (units as documented per field), at the
-/// gripper's widest opening. Every candidate gets all seven, eliminated or not.
+/// Raw values of the seven criteria and the two extra ones (units as documented
+/// per field), at the gripper's widest opening. Every fully evaluated candidate
+/// gets all of them, eliminated or not; a `pruned` candidate (or one eliminated
+/// by the cheap platform test when pruning) only the pose-only ones: height,
+/// centroid_distance, gravity_torque.
 struct CriteriaValues {
   bool collision = false;            ///< any overlap of the open gripper with the model, obstacles or platform
   double clearance = 0.0;            ///< m, [0, opening] (+inf if no pad ray meets the object): smallest gap between an open finger face and the object
@@ -35,6 +40,8 @@ struct CriteriaValues {
   double angle_stddev = 0.0;         ///< rad, [0, pi/2]: population stddev of the signed edge-to-finger-face angles at the ray hits
   double clearance_deviation = 0.0;  ///< m, [0, opening]: max over finger faces of (max - min) ray gap on that face
   int surface_contact = 0;           ///< count, >= 0: extrusions within contact_tolerance of the first contact of either side
+  double friction_alignment = 0.0;   ///< dimensionless, >= 0 (+inf for a frictionless pad at an angle): worst angle between the closing direction and a touched face's inward normal, over the friction-cone half-angle atan(friction)
+  double gravity_torque = 0.0;       ///< m, >= 0: lever arm of gravity about the closing axis, |((centroid - G origin) x -z_W) . y_G| (torque / (m g); the mass is unknown)
 };
 
 /// The same criteria normalised to [0, 1], 1 best (docs/criteria.md).
@@ -45,6 +52,8 @@ struct CriteriaScores {
   double angle_stddev = 0.0;
   double clearance_deviation = 0.0;
   double surface_contact = 0.0;
+  double friction_alignment = 0.0;
+  double gravity_torque = 0.0;
 };
 
 /// One candidate, eliminated or not.
@@ -60,18 +69,36 @@ struct Candidate {
   CriteriaScores scores;
   double score = 0.0;       ///< weighted sum of the scores
   std::optional<std::string> eliminated;  ///< null, or (first that applies) "degenerate_segment",
-                                          ///< "collision", "no_contact", "clearance", "below_min_score"
+                                          ///< "collision", "no_contact", "clearance", "below_min_score",
+                                          ///< or "pruned" (its score bound cannot beat its gripper's best)
+};
+
+/// How much work plan() did. `ms` is wall time and the only non-deterministic
+/// field of a PlanResult.
+struct PlanTiming {
+  int candidates_evaluated = 0;  ///< candidates whose collision and pad-ray criteria were computed
+  int candidates_pruned = 0;     ///< candidates eliminated as "pruned"
+  double ms = 0.0;               ///< wall time of plan(), ms
 };
 
 /// All candidates and the chosen one.
 struct PlanResult {
   std::vector<Candidate> candidates;
   std::optional<int> best;  ///< id of the best accepted candidate, if any
+  std::vector<std::optional<int>> best_per_gripper;  ///< per gripper given to plan(): id of its best accepted candidate
+  std::map<int, std::optional<int>> best_per_object; ///< ModelObject::id -> id of its best accepted evaluated candidate
+  std::map<int, bool> best_per_object_exact;         ///< ModelObject::id -> best_per_object is certainly the exhaustive plan's (always true if exhaustive)
+  PlanTiming timing;
 };
 
 /// Plans over a read-only surface model. `obstacles` are the workcell's
 /// known static objects. Deterministic; candidates are ordered by object,
-/// extrusion, segment, gripper, kind.
+/// extrusion, segment, gripper, kind. Unless `params.exhaustive`, candidates
+/// are fully evaluated in order of an upper bound of their score and those
+/// that cannot beat the best so far of their gripper are eliminated as
+/// "pruned": best and best_per_gripper are identical to an exhaustive plan;
+/// best_per_object is, wherever best_per_object_exact says so
+/// (docs/criteria.md, Pruning).
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights);
 
@@ -83,8 +110,13 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
                 const PlanParams& params);
 
-/// Normalised criterion scores (pure; docs/criteria.md).
+/// Normalised criterion scores for flat fingers (pure; docs/criteria.md).
 CriteriaScores normalise(const CriteriaValues& values, const CriteriaWeights& weights);
+
+/// Normalised criterion scores for a finger interface: grooved fingers divide
+/// the angle_stddev penalty by `grooved_angle_stddev_factor`, padded ones the
+/// clearance_deviation penalty by `padded_clearance_deviation_factor`.
+CriteriaScores normalise(const CriteriaValues& values, const CriteriaWeights& weights, FingerInterface interface);
 
 /// Weighted mean of normalised scores: sum(w_i s_i) / sum(w_i), in [0, 1].
 /// Throws std::invalid_argument if the weights sum to <= 0.

@@ -1,6 +1,7 @@
 #pragma once
 /// Hand-built surface models and poses shared by the plan tests.
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "plan/criteria.hpp"
@@ -71,6 +72,83 @@ inline SurfaceModel demo_model() {
   SurfaceModel m;
   m.objects.push_back(box_object(0, -0.1, 0.05, 0.06, 0.04, 0.05));
   m.objects.push_back(make_object(1, {Extrusion{regular_polygon(0.1, -0.05, 0.03, 24), 0.0, 0.08}}));
+  return m;
+}
+
+/// Polygon p turned by `angle` (rad) about (cx, cy).
+inline Polygon2 turned(Polygon2 p, double cx, double cy, double angle) {
+  const Eigen::Rotation2Dd R(angle);
+  const Eigen::Vector2d c(cx, cy);
+  for (auto& v : p) v = c + R * (v - c);
+  return p;
+}
+
+/// An object as the model stage makes it from a range image: `layers`
+/// extrusions of height `layer` (m) stacked from z = 0, each a rectangle
+/// sx x sy centred at (cx, cy) turned by `angle`, every vertex jittered by up
+/// to `jitter` (m) in x and y, as contour tracing on a noisy height map does.
+inline ModelObject layered_object(int id, double cx, double cy, double sx, double sy, double angle, int layers,
+                                  double layer, double jitter, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> j(-jitter, jitter);
+  std::vector<Extrusion> extrusions;
+  for (int k = 0; k < layers; ++k) {
+    Polygon2 p = turned(rectangle(cx, cy, sx, sy), cx, cy, angle);
+    for (auto& v : p) v += Eigen::Vector2d(j(rng), j(rng));
+    extrusions.push_back(Extrusion{p, k * layer, (k + 1) * layer});
+  }
+  return make_object(id, std::move(extrusions));
+}
+
+/// A seeded random model of 1 to 5 objects on a 3 x 2 grid of cells 0.22 m
+/// apart (so no two overlap): turned boxes, regular prisms (3 to 10 sides),
+/// two-extrusion stacks and layered, jittered boxes, 0.02 to 0.15 m tall.
+inline SurfaceModel random_model(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  SurfaceModel m;
+  const int n = pick(1, 5);
+  for (int k = 0; k < n; ++k) {
+    const double cx = -0.22 + 0.22 * (k % 3) + u(-0.01, 0.01);
+    const double cy = -0.11 + 0.22 * (k / 3) + u(-0.01, 0.01);
+    const double h = u(0.02, 0.15);
+    const double angle = u(0.0, M_PI);
+    switch (pick(0, 3)) {
+      case 0:
+        m.objects.push_back(make_object(
+            k, {Extrusion{turned(rectangle(cx, cy, u(0.02, 0.12), u(0.02, 0.12)), cx, cy, angle), 0.0, h}}));
+        break;
+      case 1:
+        m.objects.push_back(
+            make_object(k, {Extrusion{turned(regular_polygon(cx, cy, u(0.015, 0.06), pick(3, 10)), cx, cy, angle),
+                                      0.0, h}}));
+        break;
+      case 2: {
+        const double sx = u(0.03, 0.1);
+        const double sy = u(0.03, 0.1);
+        m.objects.push_back(make_object(
+            k, {Extrusion{turned(rectangle(cx, cy, sx, sy), cx, cy, angle), 0.0, h / 2},
+                Extrusion{turned(rectangle(cx + u(-0.01, 0.01), cy, sx / 2, sy / 2), cx, cy, angle), h / 2, h}}));
+        break;
+      }
+      default:
+        m.objects.push_back(layered_object(k, cx, cy, u(0.03, 0.1), u(0.03, 0.1), angle,
+                                           std::max(2, static_cast<int>(h / 0.01)), 0.01, 0.002, rng));
+    }
+  }
+  return m;
+}
+
+/// Five objects as the model stage makes them (layered_object, 1 cm layers,
+/// 2 mm jitter): boxes of 4 to 12 cm, 3 to 12 cm tall, in a 3 x 2 grid.
+inline SurfaceModel five_object_model() {
+  std::mt19937_64 rng(5);
+  SurfaceModel m;
+  const double size[5][3] = {{0.06, 0.04, 0.05}, {0.05, 0.05, 0.08}, {0.09, 0.04, 0.03},
+                             {0.04, 0.04, 0.12}, {0.07, 0.06, 0.06}};
+  for (int k = 0; k < 5; ++k)
+    m.objects.push_back(layered_object(k, -0.22 + 0.22 * (k % 3), -0.11 + 0.22 * (k / 3), size[k][0], size[k][1],
+                                       0.3 * k, static_cast<int>(std::lround(size[k][2] / 0.01)), 0.01, 0.002, rng));
   return m;
 }
 

@@ -250,5 +250,125 @@ TEST(WeightedScore, Table) {
   EXPECT_THROW(weighted_score(s, w), std::invalid_argument);
 }
 
+TEST(FrictionAlignment, Table) {
+  // Worst |contact angle| over the touched hits, over atan(friction).
+  const PadRig s;
+  const auto square = s.probe(box_object(0, 0, 0, 0.10, 0.04, 0.05));  // faces parallel to the pads: 0
+  EXPECT_NEAR(friction_alignment(square, 0.8, 0.003), 0.0, kTol);
+  EXPECT_NEAR(friction_alignment(square, 0.0, 0.003), 0.0, kTol);  // aligned needs no friction
+  // The box of ClearanceDeviation turned 10 deg: every hit at 10 deg.
+  Polygon2 p = rectangle(0, 0, 0.20, 0.04);
+  const Eigen::Rotation2Dd R(10 * kDeg);
+  for (auto& v : p) v = R * v;
+  const auto turned = s.probe(test::make_object(0, {Extrusion{p, 0.0, 0.05}}));
+  EXPECT_NEAR(friction_alignment(turned, 0.8, 0.003), 10 * kDeg / std::atan(0.8), 1e-12);
+  EXPECT_NEAR(friction_alignment(turned, std::tan(10 * kDeg), 0.003), 1.0, 1e-12);  // on the cone's edge
+  EXPECT_EQ(friction_alignment(turned, 0.0, 0.003), std::numeric_limits<double>::infinity());
+  // No hits at all: 0.
+  EXPECT_EQ(friction_alignment(s.probe(box_object(0, 0.5, 0.5, 0.02, 0.02, 0.05)), 0.8, 0.003), 0.0);
+}
+
+TEST(FrictionAlignment, OnlyTouchedHitsCount) {
+  // The saw of AngleStddev.JaggedFace: the single side's first contacts
+  // (gap 0.0325, rays x = -0.01, -0.005, 0.01) are on +-45 deg teeth; the
+  // pair side is flat. Worst 45 deg, over atan(1) = 45 deg: 1.
+  Polygon2 p;
+  for (int k = -2; k <= 2; ++k) {
+    p.emplace_back(-0.0075 + 0.02 * k, -0.02);
+    p.emplace_back(0.0025 + 0.02 * k, -0.01);
+  }
+  p.emplace_back(0.0525, -0.02);
+  p.emplace_back(0.0525, 0.02);
+  p.emplace_back(-0.0475, 0.02);
+  PadRig s;
+  s.params.pad_rays_along = 1;
+  const auto jagged = s.probe(test::make_object(0, {Extrusion{p, 0.0, 0.05}}));
+  EXPECT_NEAR(friction_alignment(jagged, 1.0, 0.003), 1.0, 1e-12);
+  // Flat first contacts (lower extrusion 0.10 x 0.04, z [0, 0.025], gap
+  // 0.03 both sides) under a diamond (a square turned 45 deg, half-diagonal
+  // 0.012, z [0.025, 0.05]) that only single rays meet, at gaps 0.038 to
+  // 0.048: touched, at 45 deg, only when the tolerance reaches 0.008.
+  const Polygon2 diamond{{0, -0.012}, {0.012, 0}, {0, 0.012}, {-0.012, 0}};
+  const ModelObject stack = test::make_object(
+      0, {Extrusion{rectangle(0, 0, 0.10, 0.04), 0, 0.025}, Extrusion{diamond, 0.025, 0.05}});
+  const auto faces = PadRig{}.probe(stack);
+  EXPECT_NEAR(friction_alignment(faces, 1.0, 0.003), 0.0, kTol);  // the diamond is not touched
+  EXPECT_NEAR(friction_alignment(faces, 1.0, 0.05), 1.0, 1e-12);  // with a 5 cm tolerance it is: 45 deg
+}
+
+TEST(GravityTorque, Table) {
+  // Box centroid (0, 0, 0.025); lever arm a = centroid - origin; torque of
+  // -z_W about y_G over m g: |(a x -z_W) . y_G| = |(-a_y, a_x, 0) . y_G|.
+  const ModelObject box = box_object(0, 0, 0, 0.04, 0.04, 0.05);
+  struct {
+    const char* name;
+    Vector3d p;
+    Vector2d closing;
+    double expected;
+  } cases[] = {
+      {"above the centroid", {0, 0, 0.04}, {0, 1}, 0.0},
+      {"off by 0.03 across the closing axis", {0.03, 0, 0.04}, {0, 1}, 0.03},
+      {"off along the closing axis: no torque about it", {0, 0.03, 0.04}, {0, 1}, 0.0},
+      {"closing along x, off by 0.02 in y", {0, 0.02, 0.04}, {1, 0}, 0.02},
+      {"height does not matter", {0.03, 0.04, 0.3}, {0, 1}, 0.03},
+      {"closing diagonal, off (0.03, 0) -> 0.03 / sqrt 2", {0.03, 0, 0.04}, Vector2d(1, 1).normalized(),
+       0.03 / std::sqrt(2.0)},
+  };
+  for (const auto& c : cases)
+    EXPECT_NEAR(gravity_torque(box, test::top_pose(c.p, c.closing)), c.expected, kTol) << c.name;
+}
+
+TEST(Normalise, ExtraCriteriaAndInterfaces) {
+  const CriteriaWeights w;  // friction_alignment_scale 1, gravity_torque_scale 0.05 m, factors 2
+  CriteriaValues v;
+  v.friction_alignment = 0.25;
+  v.gravity_torque = 0.0125;
+  v.angle_stddev = 0.25;          // 0.5 rad scale: 0.5 flat, 1 - 0.25 / 1.0 = 0.75 grooved
+  v.clearance_deviation = 0.015;  // 0.03 m scale: 0.5 flat, 1 - 0.015 / 0.06 = 0.75 padded
+  const CriteriaScores flat = normalise(v, w);
+  EXPECT_NEAR(flat.friction_alignment, 0.75, kTol);
+  EXPECT_NEAR(flat.gravity_torque, 0.75, kTol);
+  EXPECT_NEAR(flat.angle_stddev, 0.5, kTol);
+  EXPECT_NEAR(flat.clearance_deviation, 0.5, kTol);
+  const CriteriaScores grooved = normalise(v, w, FingerInterface::Grooved);
+  EXPECT_NEAR(grooved.angle_stddev, 0.75, kTol);
+  EXPECT_NEAR(grooved.clearance_deviation, 0.5, kTol);
+  const CriteriaScores padded = normalise(v, w, FingerInterface::Padded);
+  EXPECT_NEAR(padded.angle_stddev, 0.5, kTol);
+  EXPECT_NEAR(padded.clearance_deviation, 0.75, kTol);
+  v.friction_alignment = 1.5;  // outside the cone
+  v.gravity_torque = 0.2;
+  EXPECT_NEAR(normalise(v, w).friction_alignment, 0.0, kTol);
+  EXPECT_NEAR(normalise(v, w).gravity_torque, 0.0, kTol);
+  v.friction_alignment = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(normalise(v, w).friction_alignment, 0.0);
+}
+
+TEST(WeightedScore, ExtraCriteria) {
+  CriteriaScores s;
+  s.friction_alignment = 0.2;
+  s.gravity_torque = 0.6;
+  s.height = 1.0;
+  CriterionWeights w{0, 0, 0, 0, 0, 0, 1, 1};  // (0.2 + 0.6) / 2
+  EXPECT_NEAR(weighted_score(s, w), 0.4, kTol);
+  w = CriterionWeights{};  // the extra two default to 0: (1) / 6
+  EXPECT_NEAR(weighted_score(s, w), 1.0 / 6.0, kTol);
+}
+
+TEST(ScoreUpperBound, Table) {
+  const CriteriaWeights w;  // weights 1 on the seven, 0 on the extra two
+  CriteriaValues pose;
+  pose.height = 0.15;             // 0.5
+  pose.centroid_distance = 0.05;  // 0.5
+  pose.gravity_torque = 0.05;     // 0, but weight 0
+  // (clearance 1 + 0.5 + 0.5 + angle 1 + deviation 1 + contact 2 / 10) / 6 = 4.2 / 6
+  EXPECT_NEAR(score_upper_bound(pose, 2, w, FingerInterface::Flat), 0.7, kTol);
+  CriteriaWeights g = w;
+  g.weights = CriterionWeights{0, 0, 0, 0, 0, 0, 1, 1};  // friction (bound 1) + gravity (0): 0.5
+  EXPECT_NEAR(score_upper_bound(pose, 2, g, FingerInterface::Flat), 0.5, kTol);
+  pose.gravity_torque = 0.0125;  // 0.75: (1 + 0.75) / 2
+  EXPECT_NEAR(score_upper_bound(pose, 2, g, FingerInterface::Padded), 0.875, kTol);
+}
+
 }  // namespace
 }  // namespace graspcell::plan_detail
