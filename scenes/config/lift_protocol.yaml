@@ -23,6 +23,15 @@ max_penetration: 0.01           # m: any deeper contact is an unstable simulatio
 score_slip_scale: 0.01          # m of slip that costs the full slip half of the score
 score_tilt_scale: 20.0          # deg of tilt that costs the full tilt half of the score
 approach_max_penetration: 0.001 # m: a gripper body deeper in an object during approach fails
+shake_enabled: true             # after hold, five tugs on the held object (docs/physics.md, Shake)
+shake_force_g: 1.0              # tug force, multiples of the held object's weight m g
+shake_lateral: 2.0              # L of the tug directions (0,0,1), (0,+-L,1), (+-L,0,1) in frame G (normalised)
+shake_tug_time: 0.5             # s per tug, ramps included
+shake_ramp_time: 0.05           # s, minimum-jerk force ramp at each end of a tug (<= shake_tug_time / 2)
+groove_depth: 0.003             # m a grooved pad's V (full pad width) is cut into the face (interface: grooved)
+pad_stiffness: 20000.0          # N/m, contact stiffness of padded fingers (interface: padded)
+pad_damping: 100.0              # N s/m, contact damping of padded fingers
+pad_friction_scale: 1.5         # padded pads' friction = gripper friction x this
 settle:                         # dropping the objects before rendering
   time_step: 0.004166666666666667 # s (1/240)
   max_time: 4.0                 # s

@@ -73,19 +73,66 @@ struct GripperBodies {
   std::array<double, 3> sign{};  ///< +1 if closing moves the finger along +y_G
 };
 
+/// A finger's collision shape in its box frame B (axes along G's): a flat
+/// box, or for a grooved interface a compound of two convex prisms (the
+/// finger's halves at x_B < 0 and x_B > 0) whose pad faces form a V of depth
+/// `groove_depth` across the full pad width, the groove running along z_G.
+/// `pad_y` (+1 or -1) is the side of the pad face along y_B. The compound
+/// keeps the box's envelope, so the planner's box geometry still bounds it.
+btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& half, double pad_y,
+                               FingerInterface interface, const LiftProtocol& p) {
+  const double margin = world.settings().margin;
+  if (interface != FingerInterface::Grooved) {
+    auto box = std::make_unique<btBoxShape>(physics::to_bt(half));
+    box->setMargin(btScalar(margin));
+    return world.own_shape(std::move(box));
+  }
+  // A hull's surface lies one margin outside its points: inset them by it.
+  const double w2 = half.x() - margin;
+  const double t2 = half.y() - margin;
+  const double z2 = half.z() - margin;
+  auto compound = std::make_unique<btCompoundShape>();
+  for (const double side : {-1.0, 1.0}) {
+    // Cross-section (x, y): back corners, the ridge at the pad face's edge,
+    // the groove bottom at the centre line.
+    const std::array<Eigen::Vector2d, 4> section = {
+        Eigen::Vector2d(0.0, -pad_y * t2), Eigen::Vector2d(side * w2, -pad_y * t2),
+        Eigen::Vector2d(side * w2, pad_y * t2), Eigen::Vector2d(0.0, pad_y * (t2 - p.groove_depth))};
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector2d& v : section) {
+      for (const double z : {-z2, z2}) hull->addPoint(physics::to_bt(Eigen::Vector3d(v.x(), v.y(), z)), false);
+    }
+    hull->setMargin(btScalar(margin));
+    hull->recalcLocalAabb();
+    hull->initializePolyhedralFeatures();
+    compound->addChildShape(btTransform::getIdentity(), world.own_shape(std::move(hull)));
+  }
+  return world.own_shape(std::move(compound));
+}
+
 GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const Eigen::Isometry3d& X_WG,
-                            double opening) {
+                            double opening, const LiftProtocol& p) {
   GripperBodies gb;
   const double margin = world.settings().margin;
   const Eigen::Isometry3d slide_R(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));  // x -> +y_G
   int next_pair = 1;  // the single finger is index 0, the pair 1 and 2
   std::vector<GripperBox> boxes = gripper_boxes(g, opening);
   std::stable_partition(boxes.begin(), boxes.end(), [](const GripperBox& b) { return b.part == GripperPart::Palm; });
+  const bool padded = g.interface == FingerInterface::Padded;
+  const double pad_friction = padded ? g.friction * p.pad_friction_scale : g.friction;
   for (const GripperBox& b : boxes) {
-    auto shape = std::make_unique<btBoxShape>(physics::to_bt(b.box.half_extents));
-    shape->setMargin(btScalar(margin));
-    btCollisionShape* s = world.own_shape(std::move(shape));
     const Eigen::Isometry3d& X_GB = b.box.X_WB;
+    const bool single_side = b.part == GripperPart::SingleFinger;
+    btCollisionShape* s = nullptr;
+    if (b.part == GripperPart::Palm) {
+      auto shape = std::make_unique<btBoxShape>(physics::to_bt(b.box.half_extents));
+      shape->setMargin(btScalar(margin));
+      s = world.own_shape(std::move(shape));
+    } else {
+      // The single finger's pad faces +y_G, the pair's -y_G.
+      const double pad_y = (X_GB.linear().transpose() * Eigen::Vector3d::UnitY()).y() * (single_side ? 1.0 : -1.0);
+      s = finger_shape(world, b.box.half_extents, pad_y, g.interface, p);
+    }
     if (b.part == GripperPart::Palm) {
       if (gb.palm != nullptr) throw std::logic_error("gripper_boxes() gave two palms");
       gb.X_GP = X_GB;
@@ -101,7 +148,8 @@ GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const E
       throw std::logic_error("gripper_boxes() must give a palm, one single and two paired fingers");
     }
     btRigidBody* finger = world.add_body(s, g.finger_mass, inertia, physics::to_bt(X_WG * X_GB),
-                                         single ? BodyKind::SingleFinger : BodyKind::PairFinger, f, g.friction);
+                                         single ? BodyKind::SingleFinger : BodyKind::PairFinger, f, pad_friction);
+    if (padded) finger->setContactStiffnessAndDamping(btScalar(p.pad_stiffness), btScalar(p.pad_damping));
     // Slider frame A on the palm at the finger's (x, z) with its x axis along
     // +y_G, frame B at the finger's centre: the slider position is y_G of the
     // finger's centre.
@@ -197,6 +245,17 @@ void validate(const Scene& scene, const SettledScene& settled, const GripperSpec
   if (!(g.finger_force > 0.0 && g.finger_mass > 0.0 && g.opening_max >= g.opening_min)) {
     fail("gripper " + g.name + ": finger_force and finger_mass must be > 0, opening_max >= opening_min");
   }
+  if (!(p.shake_force_g >= 0.0 && p.shake_lateral >= 0.0 && p.shake_tug_time > 0.0 && p.shake_ramp_time >= 0.0 &&
+        p.shake_ramp_time <= p.shake_tug_time / 2)) {
+    fail("shake: force_g, lateral, ramp_time must be >= 0, tug_time > 0, ramp_time <= tug_time / 2");
+  }
+  if (g.interface == FingerInterface::Grooved && !(p.groove_depth > 0.0 && p.groove_depth < g.finger_thickness)) {
+    fail("gripper " + g.name + ": groove_depth must be in (0, finger_thickness)");
+  }
+  if (g.interface == FingerInterface::Padded && !(p.pad_stiffness > 0.0 && p.pad_damping >= 0.0 &&
+                                                  p.pad_friction_scale > 0.0)) {
+    fail("padded gripper " + g.name + ": pad_stiffness and pad_friction_scale must be > 0, pad_damping >= 0");
+  }
   if (!(grasp.opening >= g.opening_min - 1e-9 && grasp.opening <= g.opening_max + 1e-9)) {
     fail("grasp opening " + std::to_string(grasp.opening) + " m outside the gripper's [" +
          std::to_string(g.opening_min) + ", " + std::to_string(g.opening_max) + "]");
@@ -225,7 +284,7 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
   const Eigen::Isometry3d X_WG_grasp = grasp.X_WG;
   Eigen::Isometry3d X_WG_pre = X_WG_grasp;
   X_WG_pre.translation() -= p.pregrasp_offset * X_WG_grasp.linear().col(2);
-  GripperBodies gb = build_gripper(world, gripper, X_WG_pre, grasp.opening);
+  GripperBodies gb = build_gripper(world, gripper, X_WG_pre, grasp.opening, p);
   auto* palm_state = gb.palm->getMotionState();
 
   std::vector<Eigen::Vector3d> start(n);
@@ -241,6 +300,9 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
   std::array<double, 3> slide{};
   for (int f = 0; f < 3; ++f) slide[f] = -gb.sign[f] * hold_target;
   const double servo_gain = 20.0;  // 1/s, finger position servo while the gripper is open
+  // Shake: a force on one object's centre of mass, applied every step.
+  btRigidBody* tug_body = nullptr;
+  Eigen::Vector3d tug_W = Eigen::Vector3d::Zero();
 
   // Moves the palm to X_WG, commands the fingers (closing or holding open),
   // steps once and measures. Returns false on an unstable simulation.
@@ -255,6 +317,7 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
       }
       gb.sliders[f]->setTargetLinMotorVelocity(btScalar(v));
     }
+    if (tug_body != nullptr) tug_body->applyCentralForce(physics::to_bt(tug_W));
     world.step(dt);
     ++steps;
     for (int f = 0; f < 3; ++f) {
@@ -370,14 +433,47 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
     min_contacts = std::min(min_contacts, last.single[held] + last.pair[held]);
   }
   out.min_contacts = n_lift + n_hold > 0 ? min_contacts : last.single[held] + last.pair[held];
-  const Eigen::Isometry3d X_WO_end = objects[held].X_WO();
-  const Eigen::Isometry3d X_GO_end = X_WG.inverse() * X_WO_end;
-  out.lift_height = X_WO_end.translation().z() - start[held].z();
-  out.slip_mm = (X_GO_end.translation() - X_GO_closed.translation()).norm() * 1000.0;
-  out.tilt_deg = angle_deg(X_GO_closed.linear().transpose() * X_GO_end.linear());
-  const bool touching = last.single[held] > 0 && last.pair[held] > 0;
-  if (out.lift_height >= p.success_min_rise && touching) return finish(std::nullopt);
-  return finish("dropped during lift");
+  // Measures the held object against the gripper now; true if it is still
+  // raised and touches both finger sides.
+  auto still_held = [&]() {
+    const Eigen::Isometry3d X_WO_end = objects[held].X_WO();
+    const Eigen::Isometry3d X_GO_end = X_WG.inverse() * X_WO_end;
+    out.lift_height = X_WO_end.translation().z() - start[held].z();
+    out.slip_mm = (X_GO_end.translation() - X_GO_closed.translation()).norm() * 1000.0;
+    out.tilt_deg = angle_deg(X_GO_closed.linear().transpose() * X_GO_end.linear());
+    return out.lift_height >= p.success_min_rise && last.single[held] > 0 && last.pair[held] > 0;
+  };
+  if (!still_held()) return finish("dropped during lift");
+  if (!p.shake_enabled) return finish(std::nullopt);
+
+  // Shake (GraspDataGen's tug test): with the palm still, five tugs on the
+  // held object's centre of mass along (0,0,1), (0,±L,1), (±L,0,1) in frame G
+  // (normalised; +z_G pulls the object out past the finger tips), each of
+  // peak shake_force_g × m g with minimum-jerk ramps at both ends.
+  const double peak = p.shake_force_g * scene.objects[held].mass * physics::kGravity;
+  const double L = p.shake_lateral;
+  const std::array<Eigen::Vector3d, 5> tugs_G = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, L, 1),
+                                                 Eigen::Vector3d(0, -L, 1), Eigen::Vector3d(L, 0, 1),
+                                                 Eigen::Vector3d(-L, 0, 1)};
+  const long n_tug = phase_steps(p.shake_tug_time);
+  const Eigen::Isometry3d X_WG_lifted = X_WG;
+  tug_body = objects[held].body;
+  for (const Eigen::Vector3d& d_G : tugs_G) {
+    const Eigen::Vector3d d_W = X_WG_lifted.linear() * d_G.normalized();
+    for (long k = 1; k <= n_tug; ++k) {
+      const double t = (static_cast<double>(k) - 0.5) * dt;  // mid-step time into the tug (s)
+      const double envelope = p.shake_ramp_time > 0.0 ? std::min(smooth(t / p.shake_ramp_time),
+                                                                 smooth((p.shake_tug_time - t) / p.shake_ramp_time))
+                                                      : 1.0;
+      tug_W = peak * envelope * d_W;
+      if (!step(X_WG_lifted, true)) return finish(unstable);
+      out.min_contacts = std::min(out.min_contacts, last.single[held] + last.pair[held]);
+    }
+    if (last.single[held] == 0 || last.pair[held] == 0) break;  // already lost
+  }
+  tug_body = nullptr;
+  if (!still_held()) return finish("dropped during shake");
+  return finish(std::nullopt);
 }
 
 }  // namespace graspcell

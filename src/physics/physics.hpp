@@ -27,12 +27,12 @@ SettledScene settle(const Scene& scene, const SettleParams& params);
 struct LiftOutcome {
   bool success = false;          ///< object held between the fingers, raised with the gripper
   std::optional<std::string> failure; ///< null, or "collision during approach", "missed",
-                                      ///< "dropped during lift", "unstable simulation"
+                                      ///< "dropped during lift", "dropped during shake", "unstable simulation"
   int object = -1;               ///< scene object held (or the nearest to the grasp), -1 if none
   double lift_height = 0.0;      ///< m the object rose
-  double slip_mm = 0.0;          ///< object displacement in frame G, end of closing to end (mm)
+  double slip_mm = 0.0;          ///< object displacement in frame G, end of closing to end (of hold, or of shake) (mm)
   double tilt_deg = 0.0;         ///< object rotation in frame G, end of closing to end (deg)
-  int min_contacts = 0;          ///< fewest finger-object contact points during lift and hold
+  int min_contacts = 0;          ///< fewest finger-object contact points during lift, hold and shake
   double disturbance_mm = 0.0;   ///< largest displacement of any other object (mm)
   double score = 0.0;            ///< stability in [0, 1] (docs/physics.md)
   double sim_s = 0.0;            ///< simulated time (s)

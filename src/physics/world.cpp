@@ -18,7 +18,7 @@ World::World(const WorldSettings& settings)
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
       world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                         config_.get())) {
-  world_->setGravity(btVector3(0, 0, btScalar(-9.81)));
+  world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
   info.m_erp = btScalar(settings.joint_erp);

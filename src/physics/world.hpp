@@ -11,6 +11,9 @@
 
 namespace graspcell::physics {
 
+/// Gravitational acceleration of every world, along -z_W (m/s^2).
+inline constexpr double kGravity = 9.81;
+
 /// Settings common to every world graspcell builds.
 struct WorldSettings {
   int solver_iterations = 20;      ///< sequential-impulse iterations per step

@@ -333,6 +333,141 @@ TEST(Lift, BlowUpIsReportedAsAFailure) {
   EXPECT_EQ(out.score, 0.0);
 }
 
+TEST(Shake, GoodGraspSurvivesTheFiveTugs) {
+  const Scene s = demo_scene();
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const Grasp grasp = top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06);
+  LiftProtocol no_shake;
+  no_shake.shake_enabled = false;
+  const LiftOutcome with = run_lift_trial(s, st, g, grasp, {});
+  const LiftOutcome without = run_lift_trial(s, st, g, grasp, no_shake);
+  EXPECT_TRUE(with.success) << with.failure.value_or("");
+  EXPECT_TRUE(without.success) << without.failure.value_or("");
+  // Five tugs of shake_tug_time each follow the hold.
+  const LiftProtocol p;
+  EXPECT_NEAR(with.sim_s - without.sim_s, 5 * p.shake_tug_time, 2 * p.time_step);
+  EXPECT_GE(with.min_contacts, 2);
+  EXPECT_LT(with.slip_mm, 1.0);
+}
+
+TEST(Shake, MarginalGraspHoldsTheLiftButDropsInTheShake) {
+  // 2 kg: lifting needs m (g + a_max) = 20.8 N of friction, the first tug
+  // (1 g along +z_G, i.e. down for a top grasp) 2 m g = 39.2 N; the default
+  // gripper gives 2 sides x 0.48 x 30 N = 28.8 N.
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, 2.0, {0.0, 0.0, 0.026});
+  const SettledScene st = settled(s);
+  const GripperSpec g;
+  const Grasp grasp = top_grasp({0.0, 0.0, top_height(g, 0.005)}, 0.06);
+  LiftProtocol no_shake;
+  no_shake.shake_enabled = false;
+  const LiftOutcome held = run_lift_trial(s, st, g, grasp, no_shake);
+  EXPECT_TRUE(held.success) << held.failure.value_or("");
+  const LiftOutcome shaken = run_lift_trial(s, st, g, grasp, {});
+  EXPECT_FALSE(shaken.success);
+  EXPECT_EQ(shaken.failure, std::optional<std::string>("dropped during shake"));
+  EXPECT_EQ(shaken.score, 0.0);
+  // A gentler shake (0.25 g: 24.5 N needed) is survived.
+  LiftProtocol gentle;
+  gentle.shake_force_g = 0.25;
+  const LiftOutcome survived = run_lift_trial(s, st, g, grasp, gentle);
+  EXPECT_TRUE(survived.success) << survived.failure.value_or("");
+}
+
+TEST(Coulomb, GripForceAtWhichTheLiftFailsMatchesThePrediction) {
+  // Coulomb with the linkage: each side is squeezed with N = (1 + 2) F / 2
+  // = 1.5 F (F = finger_force), two sides carry 2 mu N = 3 mu F, and lifting
+  // needs m (g + a_max), a_max = 10 / sqrt(3) h / T^2 the minimum-jerk peak
+  // (h = lift_height, T = h / lift_speed). So F* = m (g + a_max) / (3 mu).
+  const double m = 0.5;
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, m, {0.0, 0.0, 0.026});
+  const SettledScene st = settled(s);
+  LiftProtocol p;
+  p.shake_enabled = false;
+  p.hold_time = 0.25;
+  GripperSpec g;
+  const double mu = g.friction * s.objects[0].friction;
+  const double T = p.lift_height / p.lift_speed;
+  const double a_max = 10.0 / std::sqrt(3.0) * p.lift_height / (T * T);
+  const double predicted = m * (9.81 + a_max) / (3.0 * mu);
+  const Grasp grasp = top_grasp({0.0, 0.0, top_height(g, 0.005)}, 0.06);
+  // Held: lifted with under 1 mm of slip. Bisection between a force that
+  // fails and one that holds.
+  auto holds = [&](double force) {
+    g.finger_force = force;
+    const LiftOutcome out = run_lift_trial(s, st, g, grasp, p);
+    return out.success && out.slip_mm < 1.0;
+  };
+  double lo = 0.5 * predicted;
+  double hi = 2.0 * predicted;
+  ASSERT_FALSE(holds(lo));
+  ASSERT_TRUE(holds(hi));
+  for (int k = 0; k < 7; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (holds(mid) ? hi : lo) = mid;
+  }
+  const double measured = 0.5 * (lo + hi);
+  RecordProperty("measured_N", std::to_string(measured));
+  RecordProperty("predicted_N", std::to_string(predicted));
+  EXPECT_NEAR(measured / predicted, 1.0, 0.15) << "measured " << measured << " N, predicted " << predicted << " N";
+}
+
+/// A standing cylinder of radius 0.03 m, height 0.08 m, mass 0.25 kg, at
+/// the origin.
+Scene cylinder_scene(double friction) {
+  Scene s = demo_scene();
+  s.objects.erase(s.objects.begin());
+  s.objects[0].friction = friction;
+  s.objects[0].X_WO = at(0.0, 0.0, 0.041);
+  return s;
+}
+
+TEST(Interface, GroovedPadsHoldAStandingCylinderThroughTheShakeBetterThanFlat) {
+  // Flat pads touch a standing cylinder along one line each and resist the
+  // x_G tugs by friction only; each grooved pad's V touches it along two
+  // lines and centres it. Over three object frictions the grooved gripper
+  // must hold every time and tilt the cylinder less than flat pads do
+  // (a dropped cylinder counts as 90 deg).
+  int flat_held = 0;
+  double flat_tilt = 0.0;
+  double grooved_tilt = 0.0;
+  for (const double friction : {0.3, 0.4, 0.6}) {
+    const Scene s = cylinder_scene(friction);
+    const SettledScene st = settled(s);
+    GripperSpec flat;
+    GripperSpec grooved;
+    grooved.interface = FingerInterface::Grooved;
+    const Grasp grasp = top_grasp({0.0, 0.0, 0.07}, 0.08);
+    const LiftOutcome f = run_lift_trial(s, st, flat, grasp, {});
+    const LiftOutcome v = run_lift_trial(s, st, grooved, grasp, {});
+    EXPECT_TRUE(v.success) << "friction " << friction << ": " << v.failure.value_or("");
+    EXPECT_LT(v.tilt_deg, 5.0) << "friction " << friction;
+    flat_held += f.success ? 1 : 0;
+    flat_tilt += f.success ? f.tilt_deg : 90.0;
+    grooved_tilt += v.success ? v.tilt_deg : 90.0;
+  }
+  EXPECT_LT(flat_held, 3);
+  EXPECT_LT(grooved_tilt, flat_tilt);
+}
+
+TEST(Interface, PaddedPadsHoldABoxThatSlipsOutOfFlatPads) {
+  // 3.5 kg needs 36.3 N of friction while lifting: flat pads give 28.8 N,
+  // padded ones 1.5 x that (pad_friction_scale).
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, 3.5, {0.0, 0.0, 0.026});
+  const SettledScene st = settled(s);
+  LiftProtocol p;
+  p.shake_enabled = false;
+  GripperSpec flat;
+  GripperSpec padded;
+  padded.interface = FingerInterface::Padded;
+  const Grasp grasp = top_grasp({0.0, 0.0, top_height(flat, 0.005)}, 0.06);
+  const LiftOutcome f = run_lift_trial(s, st, flat, grasp, p);
+  const LiftOutcome pd = run_lift_trial(s, st, padded, grasp, p);
+  EXPECT_EQ(f.failure, std::optional<std::string>("dropped during lift"));
+  EXPECT_TRUE(pd.success) << pd.failure.value_or("");
+}
+
 TEST(Lift, BadInputThrows) {
   const Scene s = demo_scene();
   const SettledScene st = settled(s);
