@@ -7,3 +7,9 @@ foreach(stage render stereo model plan physics)
     graspcell_warnings(bench_${stage})
   endif()
 endforeach()
+
+# Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
+add_executable(bench_middlebury bench_middlebury.cpp)
+target_link_libraries(bench_middlebury PRIVATE graspcell_stereo graspcell_io opencv_imgproc benchmark::benchmark)
+target_compile_definitions(bench_middlebury PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspcell_warnings(bench_middlebury)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/pipeline.hpp"
+#include "cli/stereo_command.hpp"
 #include "scene/load.hpp"
 
 namespace {
@@ -61,9 +62,38 @@ int main(int argc, char** argv) {
   for (const Command& c : commands) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
     add_run_options(*sub, request, c.allow_from);
+    if (c.stage >= graspcell::Stage::Plan)
+      sub->add_flag("--exhaustive", request.exhaustive,
+                    "Evaluate every grasp candidate fully instead of pruning those that cannot be a best");
     const graspcell::Stage stage = c.stage;
     sub->callback([&request, stage] { request.last = stage; });
   }
+  // execute --grasps: a batch of lift trials instead of the plan's best (docs/physics.md).
+  CLI::App* execute_cmd = app.get_subcommand("execute");
+  CLI::Option* grasps_opt = execute_cmd->add_option(
+      "--grasps", request.grasps,
+      "Execute these grasps (grasps.json or CSV, docs/physics.md) instead of planning: OUT/trials.jsonl");
+  execute_cmd->add_option("--top", request.top, "With --grasps: only the first K (grasps.json: the K best)")
+      ->check(CLI::PositiveNumber)
+      ->needs(grasps_opt);
+  execute_cmd->add_option("--jobs", request.jobs, "With --grasps: trial threads (rows do not depend on it)")
+      ->check(CLI::PositiveNumber)
+      ->needs(grasps_opt)
+      ->capture_default_str();
+  execute_cmd->add_flag_callback("--no-timing", [&request] { request.timing = false; },
+                                 "With --grasps: omit wall_ms, so rows are byte-identical between runs")
+      ->needs(grasps_opt);
+
+  graspcell::StereoRequest stereo;
+  CLI::App* stereo_cmd = app.add_subcommand(
+      "stereo", "Disparity of an external rectified pair: disparity.pfm, and cloud.ply with --camera");
+  stereo_cmd->add_option("--left", stereo.left, "Left image (reference)")->required();
+  stereo_cmd->add_option("--right", stereo.right, "Right image")->required();
+  stereo_cmd->add_option("--num-disparities", stereo.num_disparities, "Search range, px, multiple of 16")
+      ->required();
+  stereo_cmd->add_option("--min-disparity", stereo.min_disparity, "Smallest disparity, px")->capture_default_str();
+  stereo_cmd->add_option("--camera", stereo.camera, "OpenCV FileStorage camera file (as camera.yaml)");
+  stereo_cmd->add_option("--out", stereo.out, "Output directory")->required();
 
   try {
     app.parse(argc, argv);
@@ -77,7 +107,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    graspcell::run_pipeline(request, std::cout, std::cerr);
+    if (stereo_cmd->parsed())
+      graspcell::run_stereo(stereo, std::cerr);
+    else
+      graspcell::run_pipeline(request, std::cout, std::cerr);
   } catch (const graspcell::InputError& e) {
     std::cerr << "graspcell: error: " << e.what() << "\n";
     return exit_bad_input;

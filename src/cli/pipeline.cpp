@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "cli/execute_grasps.hpp"
 #include "cli/sensing_report.hpp"
 #include "cli/serialize.hpp"
 #include "io/io.hpp"
@@ -27,7 +28,9 @@ struct Inputs {
   Scene scene;
   std::vector<GripperSpec> grippers;
   CriteriaWeights weights;
+  PlanParams plan_params;
   LiftProtocol protocol;
+  SettleParams settle;
 };
 
 Inputs load_inputs(const RunRequest& request) {
@@ -42,7 +45,10 @@ Inputs load_inputs(const RunRequest& request) {
         throw InputError(file, 0, "name", "gripper name '" + in.grippers.back().name + "' is used twice");
   }
   in.weights = load_weights(request.weights);
+  in.plan_params = load_plan_params(request.weights);
+  if (request.exhaustive) in.plan_params.exhaustive = true;
   in.protocol = load_protocol(request.protocol);
+  in.settle = load_settle(request.protocol);
   return in;
 }
 
@@ -102,6 +108,23 @@ Reused read_reused(const RunRequest& request, const Scene& scene) {
   return reused;
 }
 
+/// The gripper a stored grasp names. Throws InputError if the run has none of that name.
+const GripperSpec& gripper_named(const std::vector<GripperSpec>& grippers, const std::string& name,
+                                 const fs::path& file) {
+  const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == name; });
+  if (g == grippers.end())
+    throw InputError(file, 0, "gripper", "the grasp uses gripper '" + name + "', which this run does not load");
+  return *g;
+}
+
+/// Removes temporary files that a killed earlier run left in `dir`.
+void remove_stale_temporaries(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos) fs::remove(entry.path());
+  }
+}
+
 std::string format_pose(const Eigen::Isometry3d& X) {
   std::ostringstream s;
   const Eigen::Vector3d p = X.translation();
@@ -115,10 +138,19 @@ std::string format_pose(const Eigen::Isometry3d& X) {
 
 void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& log) {
   const Inputs in = load_inputs(request);
+  if (request.grasps) {
+    execute_grasp_file(request, in.scene, in.grippers, in.protocol, in.settle, out, log);
+    return;
+  }
   const Reused reused = read_reused(request, in.scene);
   const Scene& scene = in.scene;
+  if (reused.grasps) {
+    const fs::path file = *request.from / "grasps.json";
+    if (const auto best = best_grasp_from_json(*reused.grasps, file)) gripper_named(in.grippers, best->grasp.gripper, file);
+  }
 
   fs::create_directories(request.out);
+  remove_stale_temporaries(request.out);
   json timing = json::object();
   json summary = {{"scene", scene.name}, {"scene_file", fs::absolute(request.scene).string()}, {"seed", scene.seed}};
 
@@ -127,7 +159,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
   if (reused.settled) {
     settled = *reused.settled;
   } else {
-    settled = settle(scene, SettleParams{});
+    settled = settle(scene, in.settle);
   }
   write_json(request.out / "settled.json", settled_to_json(settled, scene));
   timing["settle"] = ms_since(stage_start);
@@ -180,7 +212,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
   std::optional<json> grasps = reused.grasps;
   if (request.last >= Stage::Plan && !grasps) {
     stage_start = std::chrono::steady_clock::now();
-    const PlanResult result = plan(*model, in.grippers, scene.obstacles, in.weights);
+    const PlanResult result = plan(*model, in.grippers, scene.obstacles, in.weights, in.plan_params);
     timing["plan"] = ms_since(stage_start);
     grasps = plan_to_json(result, in.grippers);
     if (!left.empty())
@@ -205,12 +237,8 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       stage_start = std::chrono::steady_clock::now();
       LiftOutcome outcome;
       if (best) {
-        const auto g = std::find_if(in.grippers.begin(), in.grippers.end(),
-                                    [&](const GripperSpec& spec) { return spec.name == best->grasp.gripper; });
-        if (g == in.grippers.end())
-          throw InputError(request.out / "grasps.json", 0, "gripper",
-                           "grasp uses gripper '" + best->grasp.gripper + "', which this run does not load");
-        outcome = run_lift_trial(scene, settled, *g, best->grasp, in.protocol);
+        const GripperSpec& gripper = gripper_named(in.grippers, best->grasp.gripper, request.out / "grasps.json");
+        outcome = run_lift_trial(scene, settled, gripper, best->grasp, in.protocol);
       } else {
         outcome.failure = "no grasp";
       }
@@ -220,10 +248,14 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       write_json(request.out / "trial.json", trial);
       summary["success"] = outcome.success;
       summary["failure"] = trial["failure"];
-      out << (outcome.success ? "lifted" : "not lifted");
-      if (outcome.failure) out << ": " << *outcome.failure;
-      out << std::fixed << std::setprecision(2) << " (rose " << outcome.lift_height * 1000 << " mm, slip "
-          << outcome.slip_mm << " mm, tilt " << outcome.tilt_deg << " deg)\n";
+      if (!best) {
+        out << "not executed: no grasp\n";
+      } else {
+        out << (outcome.success ? "lifted" : "not lifted");
+        if (outcome.failure) out << ": " << *outcome.failure;
+        out << std::fixed << std::setprecision(2) << " (rose " << outcome.lift_height * 1000 << " mm, slip "
+            << outcome.slip_mm << " mm, tilt " << outcome.tilt_deg << " deg)\n";
+      }
     }
   }
   summary["timing_ms"] = timing;

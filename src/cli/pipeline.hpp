@@ -20,6 +20,11 @@ struct RunRequest {
   std::vector<std::filesystem::path> grippers; ///< overrides the scene's `grippers`
   std::filesystem::path weights;               ///< criteria weights file
   std::filesystem::path protocol;              ///< lift protocol file
+  std::optional<std::filesystem::path> grasps; ///< execute: run these grasps (CSV or grasps.json) instead of the plan's best
+  std::optional<int> top;                      ///< with grasps: only the first K (grasps.json: the K best)
+  int jobs = 1;                                ///< with grasps: trial worker threads, >= 1 (rows never depend on it)
+  bool timing = true;                          ///< with grasps: write each row's wall_ms
+  bool exhaustive = false;                     ///< plan every candidate fully (overrides the weights file's plan.exhaustive)
 };
 
 /// Runs the request; prints progress to `log` and the result to `out`.

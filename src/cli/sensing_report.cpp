@@ -51,6 +51,88 @@ void draw_box_outline(cv::Mat& image, const CameraRig& rig, const Eigen::Isometr
   for (const auto& e : edges) cv::line(image, corners[e[0]], corners[e[1]], colour, thickness, cv::LINE_AA);
 }
 
+/// World-xy footprint (convex hull of the corners) of a box placed at X_WB.
+std::vector<cv::Point2d> footprint_xy(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& half) {
+  std::vector<cv::Point2f> corners;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d c = X_WB * Eigen::Vector3d((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(),
+                                                     (i & 4 ? 1 : -1) * half.z());
+    corners.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(corners, hull);
+  return {hull.begin(), hull.end()};
+}
+
+/// A square panel `size` px wide: the model's extrusion polygons seen from
+/// above (orthographic, world x right, y up), the listed candidates' finger
+/// footprints (yellow, the chosen one green and thicker) and a scale bar.
+cv::Mat draw_top_view(int size, int type, const SurfaceModel& model, const std::vector<const Candidate*>& shown,
+                      const Candidate* chosen, const std::vector<GripperSpec>& grippers) {
+  cv::Mat panel(size, size, type, cv::Scalar(40, 40, 40));
+  struct Finger {
+    std::vector<cv::Point2d> outline;
+    cv::Scalar colour;
+    int thickness;
+  };
+  std::vector<Finger> fingers;
+  auto add_fingers = [&](const Candidate& c, const cv::Scalar& colour, int thickness) {
+    for (const GripperBox& b : gripper_boxes(grippers.at(static_cast<size_t>(c.gripper)), c.grasp.opening))
+      if (b.part != GripperPart::Palm)
+        fingers.push_back({footprint_xy(c.grasp.X_WG * b.box.X_WB, b.box.half_extents), colour, thickness});
+  };
+  for (const Candidate* c : shown) add_fingers(*c, cv::Scalar(0, 220, 255), 1);
+  if (chosen) add_fingers(*chosen, cv::Scalar(0, 255, 0), 2);
+  // Bounds of everything drawn, 2 cm margin, at least 10 cm across.
+  double lo_x = 1e9, lo_y = 1e9, hi_x = -1e9, hi_y = -1e9;
+  auto grow = [&](double x, double y) {
+    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+  };
+  for (const ModelObject& o : model.objects)
+    for (const Extrusion& e : o.extrusions)
+      for (const Eigen::Vector2d& v : e.polygon) grow(v.x(), v.y());
+  for (const Finger& f : fingers)
+    for (const cv::Point2d& p : f.outline) grow(p.x, p.y);
+  if (lo_x > hi_x) grow(0.0, 0.0);
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 0.1}) + 0.04;
+  const double px_per_m = size / span;
+  const double mid_x = 0.5 * (lo_x + hi_x), mid_y = 0.5 * (lo_y + hi_y);
+  auto to_px = [&](double x, double y) {
+    return cv::Point(static_cast<int>(std::lround(size / 2.0 + (x - mid_x) * px_per_m)),
+                     static_cast<int>(std::lround(size / 2.0 - (y - mid_y) * px_per_m)));
+  };
+  for (const ModelObject& o : model.objects) {
+    for (const Extrusion& e : o.extrusions) {
+      std::vector<cv::Point> outline;
+      for (const Eigen::Vector2d& v : e.polygon) outline.push_back(to_px(v.x(), v.y()));
+      cv::polylines(panel, outline, true, cv::Scalar(255, 160, 0), 1, cv::LINE_AA);
+    }
+    cv::putText(panel, std::to_string(o.id), to_px(o.centroid_W.x(), o.centroid_W.y()), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+  for (const Finger& f : fingers) {
+    std::vector<cv::Point> outline;
+    for (const cv::Point2d& p : f.outline) outline.push_back(to_px(p.x, p.y));
+    cv::polylines(panel, outline, true, f.colour, f.thickness, cv::LINE_AA);
+  }
+  // Scale bar: the largest of 1, 2, 5 x 10^k m that fits in a quarter of the panel.
+  double bar = 0.001;
+  for (double b = 0.001; b < 10.0; b *= 10.0)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * b * px_per_m <= size / 4.0) bar = m * b;
+  const int bar_px = static_cast<int>(std::lround(bar * px_per_m));
+  const cv::Point a(10, size - 12), b(10 + bar_px, size - 12);
+  cv::line(panel, a, b, cv::Scalar(255, 255, 255), 2);
+  const std::string label = bar >= 1.0 ? std::to_string(static_cast<int>(bar)) + " m"
+                            : bar >= 0.01 ? std::to_string(static_cast<int>(std::lround(bar * 100))) + " cm"
+                                          : std::to_string(static_cast<int>(std::lround(bar * 1000))) + " mm";
+  cv::putText(panel, label, cv::Point(14 + bar_px, size - 8), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(panel, "top view (world xy)", cv::Point(8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return panel;
+}
+
 }  // namespace
 
 json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask) {
@@ -98,10 +180,17 @@ cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceMod
       draw_box_outline(image, rig, c.grasp.X_WG * b.box.X_WB, b.box.half_extents, colour, thickness);
     }
   };
-  for (size_t i = 0; i < accepted.size() && static_cast<int>(i) < top_k; ++i)
+  std::vector<const Candidate*> shown;
+  for (size_t i = 0; i < accepted.size() && static_cast<int>(i) < top_k; ++i) {
     draw_candidate(*accepted[i], cv::Scalar(0, 220, 255), 1);
-  if (plan.best) draw_candidate(plan.candidates.at(static_cast<size_t>(*plan.best)), cv::Scalar(0, 255, 0), 2);
-  return image;
+    shown.push_back(accepted[i]);
+  }
+  const Candidate* chosen = plan.best ? &plan.candidates.at(static_cast<size_t>(*plan.best)) : nullptr;
+  if (chosen) draw_candidate(*chosen, cv::Scalar(0, 255, 0), 2);
+  // Beside the camera view: the same model and grasps from above.
+  cv::Mat both;
+  cv::hconcat(image, draw_top_view(image.rows, image.type(), model, shown, chosen, grippers), both);
+  return both;
 }
 
 }  // namespace graspcell

@@ -20,7 +20,8 @@ nlohmann::json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt
 
 /// The left image with the model's extrusion outlines (at their tops), the
 /// best `top_k` accepted candidates' finger footprints (yellow) and the chosen
-/// grasp (green), projected through the rig.
+/// grasp (green), projected through the rig; beside it a top view (world xy,
+/// orthographic) of the same with a scale bar.
 cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceModel& model, const PlanResult& plan,
                      const std::vector<GripperSpec>& grippers, int top_k);
 

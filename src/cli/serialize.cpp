@@ -147,23 +147,42 @@ json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grip
            {"height", v.height},
            {"angle_stddev", v.angle_stddev},
            {"clearance_deviation", v.clearance_deviation},
-           {"surface_contact", v.surface_contact}}},
+           {"surface_contact", v.surface_contact},
+           {"friction_alignment", v.friction_alignment},
+           {"gravity_torque", v.gravity_torque}}},
          {"normalised",
           {{"clearance", s.clearance},
            {"centroid_distance", s.centroid_distance},
            {"height", s.height},
            {"angle_stddev", s.angle_stddev},
            {"clearance_deviation", s.clearance_deviation},
-           {"surface_contact", s.surface_contact}}},
+           {"surface_contact", s.surface_contact},
+           {"friction_alignment", s.friction_alignment},
+           {"gravity_torque", s.gravity_torque}}},
          {"score", c.score},
          {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)}});
   }
   json names = json::array();
   for (const GripperSpec& g : grippers) names.push_back(g.name);
+  const auto id_or_null = [](const std::optional<int>& id) { return id ? json(*id) : json(nullptr); };
+  json per_gripper = json::object();
+  for (size_t g = 0; g < grippers.size() && g < result.best_per_gripper.size(); ++g)
+    per_gripper[grippers[g].name] = id_or_null(result.best_per_gripper[g]);
+  json per_object = json::object();
+  for (const auto& [object, id] : result.best_per_object) per_object[std::to_string(object)] = id_or_null(id);
+  json per_object_exact = json::object();
+  for (const auto& [object, exact] : result.best_per_object_exact) per_object_exact[std::to_string(object)] = exact;
   return {{"frame", "world"},
           {"grippers", names},
           {"candidates", candidates},
-          {"best", result.best ? json(*result.best) : json(nullptr)}};
+          {"best", id_or_null(result.best)},
+          {"best_per_gripper", per_gripper},
+          {"best_per_object", per_object},
+          {"best_per_object_exact", per_object_exact},
+          {"timing",
+           {{"candidates_evaluated", result.timing.candidates_evaluated},
+            {"candidates_pruned", result.timing.candidates_pruned},
+            {"ms", result.timing.ms}}}};
 }
 
 std::optional<StoredGrasp> best_grasp_from_json(const json& j, const fs::path& file) {

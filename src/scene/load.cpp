@@ -19,7 +19,7 @@ std::string format_what(const std::filesystem::path& file, int line, const std::
                         const std::string& message) {
   std::string what = file.string();
   if (line > 0) what += ":" + std::to_string(line);
-  what += ": ";
+  if (!what.empty()) what += ": ";
   if (!key.empty()) what += key + ": ";
   return what + message;
 }
@@ -317,7 +317,7 @@ ModelParams read_model(const std::optional<Reader>& r) {
   ModelParams m;
   if (!r) return m;
   r->keys({"cell_size", "platform_tolerance", "discontinuity", "layer_height", "polygon_tolerance", "min_object_area",
-           "workspace_margin", "plane_search_band", "ransac_iterations", "max_platform_tilt"});
+           "workspace_margin", "plane_search_band", "ransac_iterations", "max_platform_tilt", "layer_merge_tolerance"});
   m.cell_size = r->number("cell_size", m.cell_size, Range::positive(1.0));
   m.platform_tolerance = r->number("platform_tolerance", m.platform_tolerance, Range::positive(1.0));
   m.discontinuity = r->number("discontinuity", m.discontinuity, Range::positive(1.0));
@@ -328,6 +328,7 @@ ModelParams read_model(const std::optional<Reader>& r) {
   m.plane_search_band = r->number("plane_search_band", m.plane_search_band, Range::positive(1.0));
   m.ransac_iterations = r->integer("ransac_iterations", m.ransac_iterations, 1, 1000000);
   m.max_platform_tilt = r->number("max_platform_tilt", m.max_platform_tilt, Range::positive(EIGEN_PI / 2));
+  m.layer_merge_tolerance = r->number("layer_merge_tolerance", m.layer_merge_tolerance, Range::non_negative(1.0));
   return m;
 }
 
@@ -348,7 +349,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
           "lift_height", "lift_speed", "hold_time", "success_min_rise", "approach_max_push", "stall_speed",
           "stall_time", "missed_margin", "touch_distance", "rolling_friction", "spinning_friction", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
-          "settle"});
+          "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
+          "pad_stiffness", "pad_damping", "pad_friction_scale", "settle"});
   LiftProtocol p;
   p.time_step = r.number("time_step", p.time_step, Range::positive(0.1));
   p.solver_iterations = r.integer("solver_iterations", p.solver_iterations, 1, 10000);
@@ -379,6 +381,24 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   p.score_tilt_scale = r.number("score_tilt_scale", p.score_tilt_scale, Range::positive(180.0));
   p.approach_max_penetration =
       r.number("approach_max_penetration", p.approach_max_penetration, Range::non_negative(1.0));
+  if (r.has("shake_enabled")) {
+    const std::string v = r.at("shake_enabled").as_string();
+    if (v != "true" && v != "false") r.fail_at("shake_enabled", "expected true or false, got '" + v + "'");
+    p.shake_enabled = v == "true";
+  }
+  p.shake_force_g = r.number("shake_force_g", p.shake_force_g, Range::non_negative(100.0));
+  p.shake_lateral = r.number("shake_lateral", p.shake_lateral, Range::non_negative(100.0));
+  p.shake_tug_time = r.number("shake_tug_time", p.shake_tug_time, Range::positive(60.0));
+  p.shake_ramp_time = r.number("shake_ramp_time", p.shake_ramp_time, Range::non_negative(30.0));
+  if (p.shake_ramp_time > p.shake_tug_time / 2) {
+    r.fail_at(r.has("shake_ramp_time") ? "shake_ramp_time" : "shake_tug_time",
+              "shake_ramp_time (" + fmt(p.shake_ramp_time) + ") must be <= shake_tug_time / 2 (" +
+                  fmt(p.shake_tug_time / 2) + ")");
+  }
+  p.groove_depth = r.number("groove_depth", p.groove_depth, Range::positive(0.1));
+  p.pad_stiffness = r.number("pad_stiffness", p.pad_stiffness, Range::positive());
+  p.pad_damping = r.number("pad_damping", p.pad_damping, Range::non_negative());
+  p.pad_friction_scale = r.number("pad_friction_scale", p.pad_friction_scale, Range::positive(10.0));
   SettleParams s;
   if (const auto st = r.find("settle")) {
     st->keys({"time_step", "max_time", "rest_speed", "rest_angular_speed", "rest_duration", "solver_iterations",
@@ -506,10 +526,12 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
   const Reader r = Reader::open(file);
   r.keys({"weights", "clearance_min", "clearance_max", "centroid_distance_scale", "height_scale",
           "angle_stddev_scale", "clearance_deviation_scale", "surface_contact_scale", "contact_tolerance",
-          "min_score", "plan"});
+          "min_score", "friction_alignment_scale", "gravity_torque_scale", "grooved_angle_stddev_factor",
+          "padded_clearance_deviation_factor", "plan"});
   CriteriaWeights c;
   if (const auto w = r.find("weights")) {
-    w->keys({"clearance", "centroid_distance", "height", "angle_stddev", "clearance_deviation", "surface_contact"});
+    w->keys({"clearance", "centroid_distance", "height", "angle_stddev", "clearance_deviation", "surface_contact",
+             "friction_alignment", "gravity_torque"});
     CriterionWeights& k = c.weights;
     k.clearance = w->number("clearance", k.clearance, Range::non_negative());
     k.centroid_distance = w->number("centroid_distance", k.centroid_distance, Range::non_negative());
@@ -517,8 +539,10 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
     k.angle_stddev = w->number("angle_stddev", k.angle_stddev, Range::non_negative());
     k.clearance_deviation = w->number("clearance_deviation", k.clearance_deviation, Range::non_negative());
     k.surface_contact = w->number("surface_contact", k.surface_contact, Range::non_negative());
+    k.friction_alignment = w->number("friction_alignment", k.friction_alignment, Range::non_negative());
+    k.gravity_torque = w->number("gravity_torque", k.gravity_torque, Range::non_negative());
     const double sum = k.clearance + k.centroid_distance + k.height + k.angle_stddev + k.clearance_deviation +
-                       k.surface_contact;
+                       k.surface_contact + k.friction_alignment + k.gravity_torque;
     if (!(sum > 0.0)) w->fail("the sum of weights must be > 0 (all weights are 0)");
   }
   c.clearance_min = r.number("clearance_min", c.clearance_min, Range::non_negative(1.0));
@@ -534,13 +558,23 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
   c.surface_contact_scale = r.number("surface_contact_scale", c.surface_contact_scale, Range::positive());
   c.contact_tolerance = r.number("contact_tolerance", c.contact_tolerance, Range::non_negative(1.0));
   c.min_score = r.number("min_score", c.min_score, Range::any());
+  c.friction_alignment_scale = r.number("friction_alignment_scale", c.friction_alignment_scale, Range::positive());
+  c.gravity_torque_scale = r.number("gravity_torque_scale", c.gravity_torque_scale, Range::positive());
+  c.grooved_angle_stddev_factor = r.number("grooved_angle_stddev_factor", c.grooved_angle_stddev_factor, Range::positive());
+  c.padded_clearance_deviation_factor =
+      r.number("padded_clearance_deviation_factor", c.padded_clearance_deviation_factor, Range::positive());
   PlanParams p;
   if (const auto pl = r.find("plan")) {
-    pl->keys({"tip_clearance", "pad_rays_across", "pad_rays_along", "threads"});
+    pl->keys({"tip_clearance", "pad_rays_across", "pad_rays_along", "threads", "exhaustive"});
     p.tip_clearance = pl->number("tip_clearance", p.tip_clearance, Range::non_negative(1.0));
     p.pad_rays_across = pl->integer("pad_rays_across", p.pad_rays_across, 1, 1000);
     p.pad_rays_along = pl->integer("pad_rays_along", p.pad_rays_along, 1, 1000);
     p.threads = pl->integer("threads", p.threads, 0, 1024);
+    if (const auto ex = pl->find("exhaustive")) {
+      const std::string v = ex->as_string();
+      if (v != "true" && v != "false") pl->fail_at("exhaustive", "expected true or false, got '" + v + "'");
+      p.exhaustive = v == "true";
+    }
   }
   return {c, p};
 }

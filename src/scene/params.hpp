@@ -32,6 +32,8 @@ struct ModelParams {
   double plane_search_band = 0.02;   ///< RANSAC platform candidates: points with |z_W| below this (m), > 0
   int ransac_iterations = 200;       ///< RANSAC hypotheses for the platform plane, > 0
   double max_platform_tilt = 0.2;    ///< rad: plane hypotheses tilted more than this from z_W are rejected
+  double layer_merge_tolerance = 0.006; ///< m: consecutive layers whose polygons differ by less than this merge
+                                        ///< into one extrusion (absorbs SGBM edge fattening, about a block)
 };
 
 /// One weight per criterion (dimensionless, >= 0) of the weighted rank.
@@ -42,6 +44,8 @@ struct CriterionWeights {
   double angle_stddev = 1.0;
   double clearance_deviation = 1.0;
   double surface_contact = 1.0;
+  double friction_alignment = 0.0;  ///< beyond the paper's seven; 0 reproduces its ranking
+  double gravity_torque = 0.0;      ///< beyond the paper's seven; 0 reproduces its ranking
 };
 
 /// Weights, thresholds and normalisation scales of the seven criteria
@@ -57,6 +61,10 @@ struct CriteriaWeights {
   double surface_contact_scale = 10.0;  ///< extrusions at which the normalised value reaches 1
   double contact_tolerance = 0.003;     ///< m: an extrusion this close to a closed finger face touches it
   double min_score = 0.0;               ///< accept only candidates scoring above this
+  double friction_alignment_scale = 1.0; ///< dimensionless: worst contact angle / friction-cone half-angle at which the normalised value reaches 0
+  double gravity_torque_scale = 0.05;   ///< m: gravity lever arm about the closing axis at which the normalised value reaches 0
+  double grooved_angle_stddev_factor = 2.0;       ///< > 0 (> 1 forgives): angle_stddev_scale multiplier for grooved fingers (a V-groove centres round and angled faces)
+  double padded_clearance_deviation_factor = 2.0; ///< > 0 (> 1 forgives): clearance_deviation_scale multiplier for padded fingers (a pad conforms to uneven faces)
 };
 
 /// The lift trial (a protocol YAML file; see docs/physics.md).
@@ -84,6 +92,15 @@ struct LiftProtocol {
   double score_slip_scale = 0.01;  ///< m of slip that costs the full slip half of the score
   double score_tilt_scale = 20.0;  ///< deg of tilt that costs the full tilt half of the score
   double approach_max_penetration = 0.001; ///< m: a gripper body deeper in an object during approach fails the trial
+  bool shake_enabled = true;       ///< after hold, five tugs on the held object (docs/physics.md, "Shake")
+  double shake_force_g = 1.0;      ///< tug force in multiples of the held object's weight m g (dimensionless), >= 0
+  double shake_lateral = 2.0;      ///< lateral part L of the tug directions (0,0,1), (0,±L,1), (±L,0,1) in frame G, >= 0
+  double shake_tug_time = 0.5;     ///< s each tug lasts, ramps included
+  double shake_ramp_time = 0.05;   ///< s of minimum-jerk force ramp at each end of a tug, <= shake_tug_time / 2
+  double groove_depth = 0.003;     ///< m a grooved pad's V (across the full pad width) is cut into the pad face, in (0, 0.1], < finger_thickness
+  double pad_stiffness = 20000.0;  ///< N/m, contact stiffness of a padded finger (interface: padded)
+  double pad_damping = 100.0;      ///< N s/m, contact damping of a padded finger
+  double pad_friction_scale = 1.5; ///< padded pads' friction = gripper friction × this (rubber), > 0
 };
 
 /// Settling of the scene before rendering (Bullet).
@@ -104,6 +121,7 @@ struct PlanParams {
   int pad_rays_across = 5;      ///< rays per finger pad along its width (x_G), >= 1; samples include both pad edges
   int pad_rays_along = 7;       ///< rays per finger pad along its length (z_G), >= 1; samples include both pad edges
   int threads = 0;              ///< evaluation threads, >= 0; 0 = hardware concurrency capped at 2 (results never depend on it)
+  bool exhaustive = false;      ///< evaluate every candidate fully; false prunes those that cannot be their gripper's best (docs/criteria.md, Pruning)
 };
 
 }  // namespace graspcell

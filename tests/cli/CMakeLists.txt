@@ -1,3 +1,7 @@
 graspcell_test(test_cli SOURCES cli_test.cpp LIBS graspcell_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
 add_dependencies(test_cli graspcell)
+
+graspcell_test(test_execute SOURCES execute_test.cpp LIBS graspcell_io nlohmann_json::nlohmann_json)
+target_compile_definitions(test_execute PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
+add_dependencies(test_execute graspcell)

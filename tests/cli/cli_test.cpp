@@ -1,11 +1,13 @@
 // End-to-end tests of the graspcell executable: the real loop on real files.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -160,8 +162,39 @@ TEST_F(DemoRun, FromReusesTheModelAndPlansTheSameGrasps) {
                              *dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(slurp(again / "model.json"), slurp(run() / "model.json"));
-  EXPECT_EQ(slurp(again / "grasps.json"), slurp(run() / "grasps.json"));
+  // Identical but for the planner's own timing section.
+  json first = read_json(run() / "grasps.json"), second = read_json(again / "grasps.json");
+  first.erase("timing");
+  second.erase("timing");
+  EXPECT_EQ(first, second);
   EXPECT_FALSE(fs::exists(again / "trial.json"));
+}
+
+TEST_F(DemoRun, StereoCommandMatchesTheRenderersGroundTruth) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const fs::path out = *dir_ / "stereo";
+  const Result r = graspcell("stereo --left " + (run() / "left.png").string() + " --right " +
+                                 (run() / "right.png").string() + " --num-disparities 64 --min-disparity 16" +
+                                 " --camera " + (run() / "camera.yaml").string() + " --out " + out.string(),
+                             *dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat disparity = read_pfm(out / "disparity.pfm");
+  const cv::Mat depth = read_pfm(run() / "depth_gt.pfm");
+  const CameraRig rig = read_camera(run() / "camera.yaml");
+  // Ground-truth disparity fx * b / z; count pixels within half a pixel.
+  long known = 0, close = 0;
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth.at<float>(v, u);
+      if (!std::isfinite(z)) continue;
+      ++known;
+      const double expected = rig.fx * rig.baseline / z;
+      if (std::abs(disparity.at<float>(v, u) - expected) < 0.5) ++close;
+    }
+  ASSERT_GT(known, 100000);
+  EXPECT_GT(static_cast<double>(close) / static_cast<double>(known), 0.95);
+  EXPECT_TRUE(fs::is_regular_file(out / "cloud.ply"));
+  EXPECT_GT(read_ply(out / "cloud.ply").points_W.size(), 100000u);
 }
 
 class CliInput : public ::testing::Test {
@@ -203,10 +236,95 @@ TEST_F(CliInput, FromADirectoryWithoutTheFilesExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
 }
 
+TEST_F(CliInput, StereoPairOfDifferentSizesExitsTwoAndWritesNothing) {
+  cv::Mat left(40, 64, CV_8UC1, cv::Scalar(10)), right(40, 80, CV_8UC1, cv::Scalar(10));
+  write_image(dir_ / "l.png", left);
+  write_image(dir_ / "r.png", right);
+  const Result r = graspcell("stereo --left " + (dir_ / "l.png").string() + " --right " + (dir_ / "r.png").string() +
+                                 " --num-disparities 16 --out " + (dir_ / "o").string(),
+                             dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("r.png: --right: size 80x40 differs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+  const Result bad = graspcell("stereo --left " + (dir_ / "l.png").string() + " --right " +
+                                   (dir_ / "l.png").string() + " --num-disparities 20 --out " + (dir_ / "o").string(),
+                               dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--num-disparities: 20 is not a positive multiple of 16"), std::string::npos) << bad.err;
+}
+
+/// The demo scene with its objects replaced by `objects_yaml` (a YAML list body).
+std::string demo_with_objects(const std::string& objects_yaml) {
+  std::string scene = slurp(kDemo);
+  const size_t begin = scene.find("\nobjects:");
+  const size_t end = scene.find("\ngrippers:");
+  scene.replace(begin + 1, end - begin, "objects:" + objects_yaml + "\n");
+  const size_t grippers = scene.find("grippers: [");
+  scene.replace(grippers, std::string("grippers: [").size(), "grippers: [" + (kSource / "scenes").string() + "/");
+  return scene;
+}
+
+TEST_F(CliInput, EmptySceneIsANormalResultWithNoGrasp) {
+  std::ofstream(dir_ / "empty.yaml") << demo_with_objects(" []");
+  const Result r = graspcell("run " + (dir_ / "empty.yaml").string() + " --out " + (dir_ / "o").string(), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("no grasp"), std::string::npos) << r.out;
+  EXPECT_TRUE(read_json(dir_ / "o/grasps.json")["best"].is_null());
+  const json trial = read_json(dir_ / "o/trial.json");
+  EXPECT_FALSE(trial["success"].get<bool>());
+  EXPECT_EQ(trial["failure"], "no grasp");
+}
+
+TEST_F(CliInput, ObjectTooWideForTheGripperGivesNoGrasp) {
+  // A 0.16 m wide drum: every chord through it is wider than the 0.10 m opening.
+  std::ofstream(dir_ / "wide.yaml") << demo_with_objects(
+      "\n  - shape: {type: cylinder, radius: 0.08, height: 0.05}\n    pose: {position: [0, 0, 0.03]}\n"
+      "    mass: 1.0");
+  const Result r = graspcell("run " + (dir_ / "wide.yaml").string() + " --out " + (dir_ / "o").string(), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("no grasp"), std::string::npos) << r.out;
+  const json grasps = read_json(dir_ / "o/grasps.json");
+  EXPECT_FALSE(grasps["candidates"].empty());
+  for (const json& c : grasps["candidates"]) EXPECT_FALSE(c["eliminated"].is_null()) << c.dump();
+}
+
+TEST_F(CliInput, FiftyObjectPileRunsEndToEndUnderOneGigabyte) {
+  std::mt19937_64 rng(50);
+  std::uniform_real_distribution<double> xy(-0.12, 0.12), size(0.02, 0.06), angle(0.0, 3.14);
+  std::ostringstream objects;
+  for (int i = 0; i < 50; ++i) {
+    objects << "\n  - shape: ";
+    if (i % 2 == 0)
+      objects << "{type: box, size: [" << size(rng) << ", " << size(rng) << ", " << size(rng) << "]}";
+    else
+      objects << "{type: cylinder, radius: " << size(rng) / 2 << ", height: " << size(rng) << "}";
+    objects << "\n    pose: {position: [" << xy(rng) << ", " << xy(rng) << ", " << 0.05 + 0.04 * i << "], rpy: ["
+            << angle(rng) << ", " << angle(rng) << ", " << angle(rng) << "]}\n    mass: 0.1";
+  }
+  std::ofstream(dir_ / "pile.yaml") << demo_with_objects(objects.str());
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    const std::string scene = (dir_ / "pile.yaml").string(), out = (dir_ / "o").string();
+    ::execl(GRASPCELL_EXE, GRASPCELL_EXE, "run", scene.c_str(), "--out", out.c_str(), nullptr);
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  ASSERT_EQ(::wait4(pid, &status, 0, &usage), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak RSS in kB";
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o/trial.json"));
+}
+
 TEST_F(CliInput, HelpListsEverySubcommand) {
   const Result r = graspcell("--help", dir_);
   EXPECT_EQ(r.status, 0);
-  for (const char* sub : {"run", "render", "sense", "plan", "execute"})
+  for (const char* sub : {"run", "render", "sense", "plan", "execute", "stereo"})
     EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
 }
 
@@ -232,10 +350,15 @@ TEST_F(CliInput, KilledRunsNeverLeaveATornFile) {
       const fs::path p = e.path();
       if (p.filename().string().find(".tmp-") != std::string::npos) continue;  // never renamed: not an output
       const std::string ext = p.extension().string();
-      if (ext == ".json") EXPECT_NO_THROW(read_json(p)) << p << " after " << delay_ms << " ms";
-      if (ext == ".png") EXPECT_NO_THROW(read_image(p)) << p;
-      if (ext == ".pfm") EXPECT_NO_THROW(read_pfm(p)) << p;
-      if (ext == ".ply") EXPECT_NO_THROW(read_ply(p)) << p;
+      if (ext == ".json") {
+        EXPECT_NO_THROW(read_json(p)) << p << " after " << delay_ms << " ms";
+      } else if (ext == ".png") {
+        EXPECT_NO_THROW(read_image(p)) << p << " after " << delay_ms << " ms";
+      } else if (ext == ".pfm") {
+        EXPECT_NO_THROW(read_pfm(p)) << p << " after " << delay_ms << " ms";
+      } else if (ext == ".ply") {
+        EXPECT_NO_THROW(read_ply(p)) << p << " after " << delay_ms << " ms";
+      }
     }
   }
 }

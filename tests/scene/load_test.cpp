@@ -117,6 +117,14 @@ TEST(LoadWeights, ShippedFileEqualsDefaults) {
   EXPECT_EQ(w.weights.angle_stddev, d.weights.angle_stddev);
   EXPECT_EQ(w.weights.clearance_deviation, d.weights.clearance_deviation);
   EXPECT_EQ(w.weights.surface_contact, d.weights.surface_contact);
+  EXPECT_EQ(w.weights.friction_alignment, d.weights.friction_alignment);
+  EXPECT_EQ(w.weights.gravity_torque, d.weights.gravity_torque);
+  EXPECT_EQ(w.weights.friction_alignment, 0.0);  // the paper's ranking by default
+  EXPECT_EQ(w.weights.gravity_torque, 0.0);
+  EXPECT_EQ(w.friction_alignment_scale, d.friction_alignment_scale);
+  EXPECT_EQ(w.gravity_torque_scale, d.gravity_torque_scale);
+  EXPECT_EQ(w.grooved_angle_stddev_factor, d.grooved_angle_stddev_factor);
+  EXPECT_EQ(w.padded_clearance_deviation_factor, d.padded_clearance_deviation_factor);
   EXPECT_EQ(w.clearance_min, d.clearance_min);
   EXPECT_EQ(w.clearance_max, d.clearance_max);
   EXPECT_EQ(w.centroid_distance_scale, d.centroid_distance_scale);
@@ -132,6 +140,7 @@ TEST(LoadWeights, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.pad_rays_across, pd.pad_rays_across);
   EXPECT_EQ(p.pad_rays_along, pd.pad_rays_along);
   EXPECT_EQ(p.threads, pd.threads);
+  EXPECT_EQ(p.exhaustive, pd.exhaustive);
 }
 
 TEST(LoadWeights, ValuesAreRead) {
@@ -176,6 +185,15 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.score_slip_scale, d.score_slip_scale);
   EXPECT_EQ(p.score_tilt_scale, d.score_tilt_scale);
   EXPECT_EQ(p.approach_max_penetration, d.approach_max_penetration);
+  EXPECT_EQ(p.shake_enabled, d.shake_enabled);
+  EXPECT_EQ(p.shake_force_g, d.shake_force_g);
+  EXPECT_EQ(p.shake_lateral, d.shake_lateral);
+  EXPECT_EQ(p.shake_tug_time, d.shake_tug_time);
+  EXPECT_EQ(p.shake_ramp_time, d.shake_ramp_time);
+  EXPECT_EQ(p.groove_depth, d.groove_depth);
+  EXPECT_EQ(p.pad_stiffness, d.pad_stiffness);
+  EXPECT_EQ(p.pad_damping, d.pad_damping);
+  EXPECT_EQ(p.pad_friction_scale, d.pad_friction_scale);
   const SettleParams s = load_settle(file);
   const SettleParams sd;
   EXPECT_EQ(s.time_step, sd.time_step);
@@ -198,6 +216,19 @@ TEST(LoadProtocol, ValuesAreRead) {
   EXPECT_EQ(p.score_tilt_scale, 10.0);
   EXPECT_EQ(load_settle(file).max_time, 2.5);
   EXPECT_EQ(load_settle(file).solver_iterations, 7);
+}
+
+TEST(LoadProtocol, ShakeValuesAreReadAndChecked) {
+  TempDir dir;
+  const LiftProtocol p = load_protocol(
+      dir.write("p.yaml", "shake_enabled: false\nshake_force_g: 2\nshake_tug_time: 0.4\nshake_ramp_time: 0.2\n"));
+  EXPECT_FALSE(p.shake_enabled);
+  EXPECT_EQ(p.shake_force_g, 2.0);
+  EXPECT_EQ(p.shake_tug_time, 0.4);
+  EXPECT_EQ(p.shake_ramp_time, 0.2);
+  EXPECT_THROW(load_protocol(dir.write("b.yaml", "shake_enabled: maybe\n")), InputError);
+  EXPECT_THROW(load_protocol(dir.write("c.yaml", "shake_tug_time: 0.2\nshake_ramp_time: 0.15\n")), InputError);
+  EXPECT_THROW(load_protocol(dir.write("d.yaml", "groove_depth: 0\n")), InputError);
 }
 
 TEST(LoadScene, ZeroObjectsIsLegal) {
