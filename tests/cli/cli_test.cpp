@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_harness.hpp"
 #include "io/io.hpp"
 
 namespace graspcell {
@@ -25,31 +26,10 @@ using nlohmann::json;
 const fs::path kSource = GRASPCELL_SOURCE_DIR;
 const fs::path kDemo = kSource / "scenes/demo.yaml";
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using testing::Result;
+using testing::slurp;
 
-/// Runs graspcell with `args`, capturing stdout and stderr.
-Result graspcell(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string(GRASPCELL_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-  Result r;
-  const int raw = std::system(command.c_str());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+Result graspcell(const std::string& args, const fs::path& dir) { return testing::run_graspcell(args, dir); }
 
 fs::path make_temp_dir() {
   char pattern[] = "/tmp/graspcell_cli_XXXXXX";

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_harness.hpp"
 #include "io/grasp_file.hpp"
 #include "scene/load.hpp"
 
@@ -22,10 +23,7 @@ const fs::path kSource = GRASPCELL_SOURCE_DIR;
 const fs::path kDemo = kSource / "scenes/demo.yaml";
 const fs::path kDemoGrasps = kSource / "scenes/examples/demo_grasps.csv";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::slurp;
 
 /// A temporary directory, removed with its contents on destruction.
 class TempDir {
@@ -50,11 +48,9 @@ class TempDir {
 
 /// Runs graspcell with `args`; returns the exit status, stderr in `err`.
 int graspcell(const std::string& args, const fs::path& dir, std::string* err = nullptr) {
-  const std::string command =
-      std::string(GRASPCELL_EXE) + " " + args + " >" + (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
-  const int raw = std::system(command.c_str());
-  if (err != nullptr) *err = slurp(dir / "stderr.txt");
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const testing::Result r = testing::run_graspcell(args, dir);
+  if (err != nullptr) *err = r.err;
+  return r.status;
 }
 
 std::vector<json> rows(const fs::path& file) {
