@@ -6,31 +6,13 @@
 #include <cmath>
 
 #include "render/render.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {
 
-Scene demo_scene() {
-  Scene scene;
-  scene.name = "demo";
-  scene.seed = 1;
-  scene.rig.X_WL.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  scene.rig.X_WL.translation() = Eigen::Vector3d(0.0, 0.0, 0.75);
-  scene.sensor.noise_stddev = 2.0;
-  ObjectSpec box;
-  box.shape.kind = ShapeKind::Box;
-  box.shape.size = Eigen::Vector3d(0.06, 0.04, 0.05);
-  box.X_WO.translation() = Eigen::Vector3d(-0.1, 0.05, 0.025);
-  box.texture.seed = 2;
-  ObjectSpec cyl;
-  cyl.shape.kind = ShapeKind::Cylinder;
-  cyl.shape.radius = 0.03;
-  cyl.shape.height = 0.08;
-  cyl.X_WO.translation() = Eigen::Vector3d(0.1, -0.05, 0.04);
-  cyl.texture.seed = 3;
-  scene.objects = {box, cyl};
-  return scene;
-}
+/// The shipped demo scene, as `graspcell run scenes/demo.yaml` loads it.
+Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }
 
 /// A UV sphere of radius r with `rings` x `sectors` quads (2 triangles each).
 TriangleMesh sphere_mesh(double r, int rings, int sectors) {
