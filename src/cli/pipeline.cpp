@@ -211,6 +211,14 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
 
   std::optional<json> grasps = reused.grasps;
   if (request.last >= Stage::Plan && !grasps) {
+    long candidates = 0;
+    for (const ModelObject& o : model->objects)
+      for (const Extrusion& e : o.extrusions) candidates += 2 * static_cast<long>(e.polygon.size() * in.grippers.size());
+    if (candidates > Limits::max_candidates)
+      throw InputError(request.scene, 0, "model",
+                       "the surface model gives " + std::to_string(candidates) + " grasp candidates, over the limit of " +
+                           std::to_string(Limits::max_candidates) +
+                           " (coarser model settings: layer_height, polygon_tolerance; or fewer grippers)");
     stage_start = std::chrono::steady_clock::now();
     const PlanResult result = plan(*model, in.grippers, scene.obstacles, in.weights, in.plan_params);
     timing["plan"] = ms_since(stage_start);

@@ -36,6 +36,7 @@ struct Limits {
   static constexpr long max_mesh_triangles = 500000;
   static constexpr int max_image_pixels = 4096 * 4096;
   static constexpr double max_extent = 10.0;  ///< m: largest extent of any body or mesh after scaling
+  static constexpr long max_candidates = 200000;  ///< grasp candidates per plan (segments x 2 x grippers)
 };
 
 /// Load a scene file; mesh paths and gripper paths resolve relative to it.
