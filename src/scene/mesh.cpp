@@ -36,12 +36,17 @@ void check_declared_counts(const std::filesystem::path& file) {
   // Smallest bytes a vertex and a face can take in any encoding of the format.
   constexpr double kMinVertexBytes = 6.0, kMinFaceBytes = 4.0;
   double vertices = 0.0, faces = 0.0;
-  std::istringstream words(head);
-  std::string word;
   if (extension == ".off") {
-    words >> word;  // OFF (or COFF, NOFF, ...)
-    words >> vertices >> faces;
+    // The counts follow the keyword (OFF, COFF, NOFF, ...), possibly on the
+    // same line with no space (fuzz_mesh_off: "OFF888...8" was read by
+    // assimp as a 95-digit vertex count).
+    std::string text = head;
+    const size_t keyword = text.find("OFF");
+    if (keyword != std::string::npos && keyword < 4) text.replace(0, keyword + 3, " ");
+    std::istringstream counts(text);
+    counts >> vertices >> faces;
   } else {
+    std::istringstream words(head);
     std::string line;
     while (std::getline(words, line) && line.rfind("end_header", 0) != 0) {
       std::istringstream fields(line);

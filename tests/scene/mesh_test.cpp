@@ -188,6 +188,12 @@ TEST(LoadMeshFuzzRegression, DeclaredCountsBeyondTheFileAreRejectedBeforeAllocat
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("over the limit"), std::string::npos) << e.what();
   }
+  // fuzz_mesh_off: counts glued to the keyword, "OFF888...8", read by assimp as
+  // a 95-digit vertex count.
+  EXPECT_THROW(load_mesh(dir.write("glued.off", "OFF" + std::string(95, '8') + "\n4 4 6\n0 0 0\n0.05 0 0\n"
+                                                "0 0.05 0\n0 0 0.05\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"),
+                         1.0),
+               InputError);
   try {
     load_mesh(dir.write("short.ply", "ply\nformat ascii 1.0\nelement vertex 100000\nproperty float x\n"
                                      "property float y\nproperty float z\nend_header\n0 0 0\n"),
