@@ -139,6 +139,21 @@ TEST(ClearanceDeviation, FaceTurnedTenDegrees) {
   EXPECT_NEAR(std::abs(contact_angle(faces[1].rays.back().value(), faces[1].direction_W)), 10 * kDeg, 1e-12);
 }
 
+/// A box whose face toward the single finger is a saw of 45-degree teeth:
+/// outer vertices (y = -0.02) at x = -0.0075 + 0.02k, inner (y = -0.01) at
+/// x = 0.0025 + 0.02k; the pair side is flat at y = 0.02.
+Polygon2 saw_polygon() {
+  Polygon2 p;
+  for (int k = -2; k <= 2; ++k) {
+    p.emplace_back(-0.0075 + 0.02 * k, -0.02);
+    p.emplace_back(0.0025 + 0.02 * k, -0.01);
+  }
+  p.emplace_back(0.0525, -0.02);
+  p.emplace_back(0.0525, 0.02);
+  p.emplace_back(-0.0475, 0.02);
+  return p;
+}
+
 TEST(AngleStddev, JaggedFace) {
   // The face toward the single finger is a saw of 45-degree teeth: outer
   // vertices (y = -0.02) at x = -0.0075 + 0.02k, inner (y = -0.01) at
@@ -148,14 +163,7 @@ TEST(AngleStddev, JaggedFace) {
   // 0.0375, 0.0375, 0.0325 (deviation 0.005); the 10 pair rays see 0 deg,
   // gap 0.03. Angles: 3 x a, 2 x (-a), 10 x 0 with a = 45 deg:
   // mean = a/15 = 3 deg, variance = 5 a^2/15 - 9 = 666 deg^2.
-  Polygon2 p;
-  for (int k = -2; k <= 2; ++k) {
-    p.emplace_back(-0.0075 + 0.02 * k, -0.02);
-    p.emplace_back(0.0025 + 0.02 * k, -0.01);
-  }
-  p.emplace_back(0.0525, -0.02);
-  p.emplace_back(0.0525, 0.02);
-  p.emplace_back(-0.0475, 0.02);
+  const Polygon2 p = saw_polygon();
   ASSERT_GT(signed_area(p), 0.0);
   PadRig s;
   s.params.pad_rays_along = 1;
@@ -272,14 +280,7 @@ TEST(FrictionAlignment, OnlyTouchedHitsCount) {
   // The saw of AngleStddev.JaggedFace: the single side's first contacts
   // (gap 0.0325, rays x = -0.01, -0.005, 0.01) are on +-45 deg teeth; the
   // pair side is flat. Worst 45 deg, over atan(1) = 45 deg: 1.
-  Polygon2 p;
-  for (int k = -2; k <= 2; ++k) {
-    p.emplace_back(-0.0075 + 0.02 * k, -0.02);
-    p.emplace_back(0.0025 + 0.02 * k, -0.01);
-  }
-  p.emplace_back(0.0525, -0.02);
-  p.emplace_back(0.0525, 0.02);
-  p.emplace_back(-0.0475, 0.02);
+  const Polygon2 p = saw_polygon();
   PadRig s;
   s.params.pad_rays_along = 1;
   const auto jagged = s.probe(test::make_object(0, {Extrusion{p, 0.0, 0.05}}));
