@@ -1,4 +1,10 @@
-add_library(graspcell_cli pipeline.cpp serialize.cpp sensing_report.cpp stereo_command.cpp execute_grasps.cpp)
+add_library(graspcell_cli
+  pipeline.cpp
+  serialize.cpp
+  sensing_report.cpp
+  stereo_command.cpp
+  execute_grasps.cpp
+)
 target_include_directories(graspcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(graspcell_cli PUBLIC graspcell_io graspcell_render graspcell_stereo graspcell_model
                       graspcell_plan graspcell_physics nlohmann_json::nlohmann_json ${OpenCV_LIBS})

@@ -1,6 +1,7 @@
 /// graspcell: the workcell loop's command line (docs/cli.md).
 #include <malloc.h>
 
+#include <functional>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
   stereo_cmd->add_option("--camera", stereo.camera, "OpenCV FileStorage camera file (as camera.yaml)");
   stereo_cmd->add_option("--out", stereo.out, "Output directory")->required();
 
+  // Commands defined in their own files (src/cli/*_command.hpp) register here:
+  // each adds its subcommand to `app` and, when parsed, sets `run_command`.
+  std::function<void()> run_command;
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -107,7 +112,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (stereo_cmd->parsed())
+    if (run_command)
+      run_command();
+    else if (stereo_cmd->parsed())
       graspcell::run_stereo(stereo, std::cerr);
     else
       graspcell::run_pipeline(request, std::cout, std::cerr);

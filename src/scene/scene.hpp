@@ -3,6 +3,7 @@
 /// obstacles. Loaded once, then const (each stage reads it, none changes it).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,19 +22,40 @@ struct TextureSpec {
 };
 
 /// The shape of a body, in the body's frame O.
-enum class ShapeKind { Box, Cylinder, Mesh };
+enum class ShapeKind { Box, Cylinder, Mesh, Compound };
+
+/// One convex piece of a compound shape: the vertices of its hull (m, frame O).
+struct ConvexPiece {
+  std::vector<Eigen::Vector3d> points;
+};
 
 /// A rigid body's shape. Box: `size` full extents (m) centred at O. Cylinder:
 /// `radius`, `height` (m), axis along O's z, centred at O. Mesh: `mesh` in O
-/// (already scaled), loaded from `mesh_path`.
+/// (already scaled), loaded from `mesh_path`; `pieces` is its convex
+/// decomposition for physics. Compound (a procedural generator's output):
+/// `pieces` for physics and `mesh`, the closed surface the camera sees.
 struct ShapeSpec {
   ShapeKind kind = ShapeKind::Box;
+  std::string generator;  ///< the scene file's shape kind: box, cylinder, mesh, or a generator's name
   Eigen::Vector3d size{0.05, 0.05, 0.05};
   double radius = 0.03;
   double height = 0.06;
   std::filesystem::path mesh_path;
   double mesh_scale = 1.0;
   TriangleMesh mesh;
+  std::vector<ConvexPiece> pieces;
+};
+
+/// Plastic-bag wrapping of an object (`bag:` in a scene file): a thin,
+/// wrinkled, loosely fitting shell around the item.
+struct BagSpec {
+  double clearance = 0.006;   ///< m, mean gap between the item's hull and the bag, >= 0
+  double wrinkle = 0.003;     ///< m, amplitude of the folds, >= 0
+  double mass = 0.005;        ///< kg, > 0
+  double friction = 0.3;      ///< Coulomb coefficient of the film, >= 0
+  std::uint64_t seed = 0;     ///< fold pattern seed (derived from the scene seed if not given)
+  TriangleMesh shell;         ///< derived at load: the bag's closed surface in the item's frame O (m)
+  std::vector<ConvexPiece> pieces; ///< derived at load: the shell's convex pieces for physics (frame O)
 };
 
 /// An object to be grasped (a waste item of unknown shape to the planner).
@@ -44,6 +66,7 @@ struct ObjectSpec {
   double mass = 0.1;       ///< kg, > 0 (from `mass`, or `density` × volume)
   double friction = 0.6;   ///< Coulomb coefficient, >= 0
   TextureSpec texture;
+  std::optional<BagSpec> bag;  ///< wrapped in a plastic bag, if set
 };
 
 /// A static interference object of the workcell (known to the planner).

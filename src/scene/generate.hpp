@@ -1,0 +1,33 @@
+#pragma once
+/// Seeded scene generation (`graspcell generate`): random "unknown objects"
+/// from the procedural generators or from a mesh directory, placed apart or
+/// dropped into a pile, some wrapped in plastic bags.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace graspcell {
+
+/// What to generate. Every field has a usable default.
+struct GenerateOptions {
+  std::uint64_t seed = 0;        ///< fixes everything: same options, same file
+  int objects = 1;               ///< number of objects, >= 1
+  bool pile = false;             ///< drop them from above into one pile (else placed apart, not touching)
+  double bagged_fraction = 0.0;  ///< share of objects wrapped in a bag, [0, 1]
+  std::vector<std::string> kinds;   ///< generator kinds drawn from (empty: all of them)
+  std::filesystem::path mesh_dir;   ///< if not empty: meshes drawn from every assimp-readable file in it (metres)
+  double mesh_fraction = 1.0;       ///< with mesh_dir: share of objects that are meshes, [0, 1]
+  std::vector<std::filesystem::path> grippers;  ///< gripper files written into the scene (empty: the default set)
+};
+
+/// The procedural generator kinds: box, cylinder, shattered_cylinder, blob,
+/// l_bracket, tube, bottle.
+const std::vector<std::string>& generator_kinds();
+
+/// The scene file text (YAML, docs/formats.md) for `options`; deterministic.
+/// Throws InputError (scene/load.hpp) naming the option on bad options or an
+/// unreadable mesh directory.
+std::string generate_scene_yaml(const GenerateOptions& options);
+
+}  // namespace graspcell
