@@ -5,40 +5,19 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <thread>
 #include <vector>
 
 #include "physics/physics.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
-/// The demo scene: box 0.06 x 0.04 x 0.05 m, 0.2 kg, and cylinder r 0.03 m,
-/// h 0.08 m, 0.25 kg, on the 0.6 m platform.
-Scene demo_scene() {
-  Scene s;
-  ObjectSpec box;
-  box.name = "box";
-  box.shape.size = Eigen::Vector3d(0.06, 0.04, 0.05);
-  box.mass = 0.2;
-  box.X_WO = at(-0.1, 0.05, 0.03);
-  s.objects.push_back(box);
-  ObjectSpec cyl;
-  cyl.name = "cylinder";
-  cyl.shape.kind = ShapeKind::Cylinder;
-  cyl.shape.radius = 0.03;
-  cyl.shape.height = 0.08;
-  cyl.mass = 0.25;
-  cyl.X_WO = at(0.1, -0.05, 0.045);
-  s.objects.push_back(cyl);
-  return s;
-}
+/// The shipped demo scene (scenes/demo.yaml): box 0.06 x 0.04 x 0.05 m,
+/// 0.2 kg, and cylinder r 0.03 m, h 0.08 m, 0.25 kg, on the 0.6 m platform.
+Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }
 
 /// Centred top grasp on the demo box, tips 5 mm above the platform.
 Grasp box_grasp(const SettledScene& st, const GripperSpec& g) {

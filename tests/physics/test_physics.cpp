@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {
@@ -27,22 +29,9 @@ ObjectSpec box_object(const std::string& name, const Eigen::Vector3d& size, doub
   return o;
 }
 
-/// The demo scene: the box and the cylinder on the 0.6 m platform.
-Scene demo_scene() {
-  Scene s;
-  s.name = "demo";
-  s.objects.push_back(box_object("box", {0.06, 0.04, 0.05}, 0.2, at(-0.1, 0.05, 0.03)));
-  ObjectSpec cyl;
-  cyl.name = "cylinder";
-  cyl.shape.kind = ShapeKind::Cylinder;
-  cyl.shape.radius = 0.03;
-  cyl.shape.height = 0.08;
-  cyl.mass = 0.25;
-  cyl.friction = 0.6;
-  cyl.X_WO = at(0.1, -0.05, 0.045);
-  s.objects.push_back(cyl);
-  return s;
-}
+/// The shipped demo scene (scenes/demo.yaml): the box 0.06 x 0.04 x 0.05 m
+/// at (-0.1, 0.05) and the cylinder r 0.03 m, h 0.08 m at (0.1, -0.05).
+Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }
 
 Scene single_box_scene(const Eigen::Vector3d& size, double mass, const Eigen::Vector3d& p) {
   Scene s;
