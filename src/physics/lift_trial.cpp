@@ -196,6 +196,9 @@ bool is_gripper(BodyKind k) {
   return k == BodyKind::Palm || k == BodyKind::SingleFinger || k == BodyKind::PairFinger;
 }
 
+/// An object or its bag shell: a touch on object i's bag is a touch on object i.
+bool is_object(BodyKind k) { return k == BodyKind::Object || k == BodyKind::Bag; }
+
 Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double touch_distance) {
   Contacts c;
   c.single.assign(n_objects, 0);
@@ -207,7 +210,7 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
     const btCollisionObject* b = pm->getBody1();
     auto ka = static_cast<BodyKind>(a->getUserIndex2());
     auto kb = static_cast<BodyKind>(b->getUserIndex2());
-    if (kb == BodyKind::Object) {
+    if (is_object(kb)) {
       std::swap(a, b);
       std::swap(ka, kb);
     }
@@ -221,8 +224,8 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
       penetrating += dist < 0.0 ? 1 : 0;
     }
     c.deepest = std::min(c.deepest, pair_deepest);
-    if (ka == BodyKind::Object && is_gripper(kb)) c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
-    if (ka == BodyKind::Object && (kb == BodyKind::SingleFinger || kb == BodyKind::PairFinger)) {
+    if (is_object(ka) && is_gripper(kb)) c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
+    if (is_object(ka) && (kb == BodyKind::SingleFinger || kb == BodyKind::PairFinger)) {
       auto& count = kb == BodyKind::SingleFinger ? c.single : c.pair;
       count[static_cast<std::size_t>(a->getUserIndex())] += touching;
     }

@@ -18,4 +18,9 @@ struct MassProperties {
 /// Throws std::invalid_argument if the volume is not positive or mass <= 0.
 MassProperties mesh_mass_properties(const TriangleMesh& mesh, double mass);
 
+/// Mass properties of a thin shell: `mass` (kg) spread evenly over the area of
+/// `mesh`'s triangles (open or closed; a plastic bag's film). `volume` is
+/// left 0. Throws std::invalid_argument if the area is not positive or mass <= 0.
+MassProperties surface_mass_properties(const TriangleMesh& mesh, double mass);
+
 }  // namespace graspcell

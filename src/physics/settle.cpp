@@ -34,6 +34,9 @@ SettledScene settle(const Scene& scene, const SettleParams& params) {
     for (const physics::ObjectBody& o : objects) {
       still = still && o.body->getLinearVelocity().length() < params.rest_speed &&
               o.body->getAngularVelocity().length() < params.rest_angular_speed;
+      // A bagged object is at rest only with its bag.
+      still = still && (o.bag == nullptr || (o.bag->getLinearVelocity().length() < params.rest_speed &&
+                                              o.bag->getAngularVelocity().length() < params.rest_angular_speed));
     }
     quiet = still ? quiet + params.time_step : 0.0;
     if (quiet >= params.rest_duration - 1e-9) {

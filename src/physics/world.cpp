@@ -1,5 +1,6 @@
 #include "physics/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,6 +8,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "physics/mass_properties.hpp"
+#include "scene/convex.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell::physics {
 
@@ -104,6 +107,39 @@ struct BuiltShape {
   btVector3 inertia{0, 0, 0};
 };
 
+/// Convex pieces (frame O) as one hull or a btCompoundShape of hulls, in
+/// the principal centre-of-mass frame C of `mp` (computed from geometry: not
+/// calculatePrincipalAxisTransform, which takes child origins for centres).
+BuiltShape build_pieces(World& world, const std::vector<ConvexPiece>& pieces, const MassProperties& mp, double mass) {
+  const double margin = world.settings().margin;
+  BuiltShape out;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.I_Cm_O);
+  Eigen::Matrix3d R_OC = eig.eigenvectors();
+  if (R_OC.determinant() < 0) R_OC.col(2) = -R_OC.col(2);
+  out.X_OC.linear() = R_OC;
+  out.X_OC.translation() = mp.p_OoCm_O;
+  const Eigen::Isometry3d X_CO = out.X_OC.inverse();
+  std::vector<btCollisionShape*> hulls;
+  for (const ConvexPiece& piece : pieces) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector3d& p_O : piece.points) hull->addPoint(to_bt(X_CO * p_O), false);
+    hull->setMargin(btScalar(margin));
+    hull->recalcLocalAabb();
+    hull->initializePolyhedralFeatures();
+    hulls.push_back(world.own_shape(std::move(hull)));
+  }
+  if (hulls.size() == 1) {
+    out.shape = hulls.front();
+  } else {
+    auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(hulls.size()));
+    for (btCollisionShape* h : hulls) compound->addChildShape(btTransform::getIdentity(), h);
+    compound->setMargin(btScalar(margin));
+    out.shape = world.own_shape(std::move(compound));
+  }
+  if (mass > 0.0) out.inertia = to_bt(eig.eigenvalues());
+  return out;
+}
+
 BuiltShape build_shape(World& world, const ShapeSpec& spec, double mass, const std::string& name) {
   const double margin = world.settings().margin;
   BuiltShape out;
@@ -124,27 +160,74 @@ BuiltShape build_shape(World& world, const ShapeSpec& spec, double mass, const s
     }
     case ShapeKind::Mesh: {
       if (spec.mesh.vertices.size() < 4) throw std::invalid_argument(name + ": mesh needs at least 4 vertices");
+      if (!spec.pieces.empty()) {
+        // Mass properties from the surface when it is closed, else from the pieces.
+        const TriangleMesh& solid = mesh_open_edges(spec.mesh) == 0 ? spec.mesh : pieces_mesh(spec.pieces);
+        return build_pieces(world, spec.pieces, mesh_mass_properties(solid, mass > 0.0 ? mass : 1.0), mass);
+      }
       // Density = mass / volume; the hull is expressed in the principal
       // centre-of-mass frame C so Bullet's diagonal inertia is exact.
       const MassProperties mp = mesh_mass_properties(spec.mesh, mass > 0.0 ? mass : 1.0);
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.I_Cm_O);
-      Eigen::Matrix3d R_OC = eig.eigenvectors();
-      if (R_OC.determinant() < 0) R_OC.col(2) = -R_OC.col(2);
-      out.X_OC.linear() = R_OC;
-      out.X_OC.translation() = mp.p_OoCm_O;
-      const Eigen::Isometry3d X_CO = out.X_OC.inverse();
-      auto hull = std::make_unique<btConvexHullShape>();
-      for (const Eigen::Vector3d& p_O : spec.mesh.vertices) hull->addPoint(to_bt(X_CO * p_O), false);
-      hull->setMargin(btScalar(margin));
-      hull->recalcLocalAabb();
-      hull->initializePolyhedralFeatures();
-      out.shape = world.own_shape(std::move(hull));
-      if (mass > 0.0) out.inertia = to_bt(eig.eigenvalues());
-      return out;
+      return build_pieces(world, {ConvexPiece{spec.mesh.vertices}}, mp, mass);
+    }
+    case ShapeKind::Compound: {
+      if (spec.pieces.empty()) throw std::invalid_argument(name + ": compound shape has no pieces");
+      const MassProperties mp = mesh_mass_properties(pieces_mesh(spec.pieces), mass > 0.0 ? mass : 1.0);
+      return build_pieces(world, spec.pieces, mp, mass);
     }
   }
   if (mass > 0.0) out.shape->calculateLocalInertia(btScalar(mass), out.inertia);
   return out;
+}
+
+}  // namespace
+
+namespace {
+
+/// The bag shell of object `index` (at X_WO) as its own body, sprung to the
+/// object's body `b.body`; sets b.bag and b.X_OB.
+void add_bag(World& world, const ObjectSpec& ob, int index, const Eigen::Isometry3d& X_WO, ObjectBody& b) {
+  const BagSpec& bag = *ob.bag;
+  const WorldSettings& ws = world.settings();
+  if (bag.pieces.empty() || bag.shell.triangles.empty()) {
+    throw std::invalid_argument("object " + ob.name + ": bag has no shell (build_bag was not run)");
+  }
+  if (!(bag.mass > 0.0)) throw std::invalid_argument("object " + ob.name + ": bag mass must be > 0");
+  // A film's mass lies on its surface: inertia of the shell, not of a solid.
+  const double inertial_mass = std::max(bag.mass, ws.bag_min_inertial_mass);
+  const BuiltShape s = build_pieces(world, bag.pieces, surface_mass_properties(bag.shell, inertial_mass), inertial_mass);
+  b.X_OB = s.X_OC;
+  btRigidBody* shell = world.add_body(s.shape, inertial_mass, s.inertia, to_bt(X_WO * b.X_OB), BodyKind::Bag, index,
+                                      bag.friction);
+  shell->setFlags(shell->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+  shell->setGravity(btVector3(0, 0, btScalar(-kGravity * bag.mass / inertial_mass)));
+  shell->setCollisionFlags(shell->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+  shell->setRollingFriction(btScalar(ws.rolling_friction));
+  shell->setSpinningFriction(btScalar(ws.spinning_friction));
+  shell->setContactStiffnessAndDamping(btScalar(ws.bag_contact_stiffness), btScalar(ws.bag_contact_damping));
+  // Both constraint frames at the object's centre of mass, axes of its C.
+  const btTransform frame_in_item = btTransform::getIdentity();
+  const btTransform frame_in_shell = to_bt(b.X_OB.inverse() * b.X_OC);
+  auto spring = std::make_unique<btGeneric6DofSpring2Constraint>(*b.body, *shell, frame_in_item, frame_in_shell);
+  const btScalar lin = btScalar(ws.bag_travel), ang = btScalar(ws.bag_angular_travel);
+  spring->setLinearLowerLimit(btVector3(-lin, -lin, -lin));
+  spring->setLinearUpperLimit(btVector3(lin, lin, lin));
+  spring->setAngularLowerLimit(btVector3(-ang, -ang, -ang));
+  spring->setAngularUpperLimit(btVector3(ang, ang, ang));
+  const double inertia = std::min({s.inertia.x(), s.inertia.y(), s.inertia.z()});
+  for (int k = 0; k < 6; ++k) {
+    const double m = k < 3 ? inertial_mass : inertia;  // kg, or kg m^2 (the shell is the light side)
+    const double stiffness = ws.bag_spring_rate * m;
+    const double damping = 2.0 * ws.bag_spring_damping_ratio * std::sqrt(stiffness * m);
+    spring->enableSpring(k, true);
+    // limitIfNeeded = false: Bullet otherwise silently softens springs on
+    // light bodies.
+    spring->setStiffness(k, btScalar(stiffness), false);
+    spring->setDamping(k, btScalar(damping), false);
+  }
+  spring->setEquilibriumPoint();
+  world.add_constraint(std::move(spring), true);
+  b.bag = shell;
 }
 
 }  // namespace
@@ -180,6 +263,7 @@ std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::v
     b.X_OC = s.X_OC;
     b.body = world.add_body(s.shape, ob.mass, s.inertia, to_bt(X * s.X_OC), BodyKind::Object, static_cast<int>(i),
                             ob.friction);
+    if (ob.bag) add_bag(world, ob, static_cast<int>(i), X, b);
     objects.push_back(b);
   }
   return objects;

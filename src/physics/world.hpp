@@ -21,10 +21,28 @@ struct WorldSettings {
   double margin = 0.001;           ///< collision margin of every shape (m)
   double rolling_friction = 1e-4;  ///< objects' rolling friction (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction (m)
+  // Plastic bags (docs/physics.md, "Plastic bags"): a rigid shell with
+  // compliant contact, held to its item by a 6-DOF spring with small limits.
+  double bag_contact_stiffness = 10000.0;  ///< N/m, shell contacts (the loose film taking up its gap)
+  double bag_contact_damping = 50.0;       ///< N s/m, shell contacts
+  /// 1/s^2: shell-item spring stiffness per unit shell mass (linear, N/m per kg) and
+  /// per unit shell inertia (angular, N m/rad per kg m^2). A fixed natural
+  /// frequency (sqrt(2e4) = 141 rad/s, 22 Hz) keeps the light shell stable at
+  /// 240 Hz steps whatever its mass: 100 N/m for a 5 g bag.
+  double bag_spring_rate = 20000.0;
+  /// kg: the shell is simulated with at least this inertial mass (its
+  /// gravity scaled down so its weight stays bag.mass x g): a 5 g body between
+  /// 50 g fingers and a heavy item is the sequential-impulse solver's worst case.
+  double bag_min_inertial_mass = 0.05;
+  double bag_spring_damping_ratio = 1.0;   ///< damping of the shell-item springs, fraction of critical
+  double bag_travel = 0.003;               ///< m, shell-item translation limit, each axis (±)
+  double bag_angular_travel = 0.05;        ///< rad, shell-item rotation limit, each axis (±)
 };
 
 /// What a body is, stored in btCollisionObject::getUserIndex2().
-enum class BodyKind : int { Platform = 1, Obstacle, Object, Palm, SingleFinger, PairFinger };
+/// A Bag is the plastic-bag shell of the object whose index it carries in
+/// getUserIndex().
+enum class BodyKind : int { Platform = 1, Obstacle, Object, Palm, SingleFinger, PairFinger, Bag };
 
 /// A Bullet dynamics world that owns everything added to it: configuration,
 /// dispatcher, broadphase, solver, the world, and every shape, motion state,
@@ -79,6 +97,8 @@ Eigen::Isometry3d to_eigen(const btTransform& X);
 struct ObjectBody {
   btRigidBody* body = nullptr;
   Eigen::Isometry3d X_OC = Eigen::Isometry3d::Identity();
+  btRigidBody* bag = nullptr;  ///< the object's bag shell (BodyKind::Bag), if it is bagged
+  Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< the bag body's frame at rest, in O
 
   /// Current pose of frame O in world.
   Eigen::Isometry3d X_WO() const;
@@ -88,8 +108,12 @@ struct ObjectBody {
 /// (the scene's initial poses if X_WO is empty). Objects are dynamic with
 /// CF_HAS_FRICTION_ANCHOR, no deactivation, restitution 0; friction
 /// coefficients are the scene's per-surface values (Bullet multiplies the two
-/// bodies' coefficients at a contact). Throws std::invalid_argument on bad
-/// shapes (e.g. a mesh with non-positive volume).
+/// bodies' coefficients at a contact). A bagged object also gets its shell:
+/// a dynamic compound of the bag's pieces (mass bag.mass spread over the
+/// shell's surface, friction bag.friction, compliant contact) joined to the
+/// object by a btGeneric6DofSpring2Constraint, shell-object collisions off.
+/// Throws std::invalid_argument on bad shapes (e.g. a mesh with non-positive
+/// volume).
 std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO);
 
 /// True if any dynamic body's state is non-finite or faster than the limits

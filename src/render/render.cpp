@@ -31,6 +31,30 @@ struct Lighting {
   static Eigen::Vector3d direction_W() { return Eigen::Vector3d(0.3, -0.2, 1.0).normalized(); }
 };
 
+/// How a plastic bag's film looks (docs/render.md, "Plastic bags"): the
+/// item's colour washed out towards the film's milky white (a translucent
+/// film over the item), its texture contrast reduced, and a strong, tight
+/// specular sheen.
+struct FilmLook {
+  static constexpr double white = 0.85;          ///< the film's own albedo (grey level in [0, 1])
+  static constexpr double whiteness = 0.45;      ///< weight of the film's white over the item's colour
+  static constexpr double contrast_factor = 0.25; ///< film texture contrast = item contrast x this
+  static constexpr double ambient = 0.6;         ///< light scattered in the translucent film: flatter shading
+  static constexpr double diffuse = 0.4;
+  static constexpr double specular = 0.25;       ///< white highlight strength
+  static constexpr double shininess = 20.0;      ///< Phong exponent
+};
+
+/// The film's texture over an item of texture `item`; the pattern is the
+/// bag's own (seed `bag_seed`).
+TextureSpec film_texture(const TextureSpec& item, std::uint64_t bag_seed) {
+  TextureSpec t = item;
+  t.colour = (1.0 - FilmLook::whiteness) * item.colour + FilmLook::whiteness * Eigen::Vector3d::Constant(FilmLook::white);
+  t.contrast = item.contrast * FilmLook::contrast_factor;
+  t.seed = bag_seed;
+  return t;
+}
+
 /// Background colour (dark uniform grey, RGB in [0, 1]) where no surface is drawn.
 constexpr float kBackground = 0.04f;
 
@@ -178,6 +202,10 @@ struct DrawItem {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   const TextureSpec* texture = nullptr;
   int id = InstanceId::background;
+  double ambient = Lighting::ambient;     ///< ambient factor of this surface
+  double diffuse = Lighting::diffuse;     ///< diffuse factor
+  double specular = Lighting::specular;   ///< highlight strength of this surface
+  double shininess = Lighting::shininess; ///< its Phong exponent
 };
 
 /// Uploads `data` into `buffer`, reusing its storage when `capacity` (bytes)
@@ -261,6 +289,10 @@ struct Renderer::Impl {
       glUniform1f(u_inv_feature, static_cast<float>(1.0 / tex.feature_size));
       glUniform2ui(u_seed, static_cast<GLuint>(tex.seed & 0xffffffffu), static_cast<GLuint>(tex.seed >> 32));
       glUniform1ui(u_id, static_cast<GLuint>(item.id));
+      glUniform1f(u_ambient, static_cast<float>(item.ambient));
+      glUniform1f(u_diffuse, static_cast<float>(item.diffuse));
+      glUniform1f(u_specular, static_cast<float>(item.specular));
+      glUniform1f(u_shininess, static_cast<float>(item.shininess));
       glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
                      reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
     }
@@ -439,9 +471,30 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     item.id = InstanceId::platform;
     items.push_back(item);
   }
+  // A bagged object is drawn as its bag: the camera, the depth and the mask
+  // see the film (the item inside is hidden by it).
+  std::vector<TextureSpec> films(scene.objects.size());  // sized once: items point into it
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    add(scene.objects[i].shape, X_WO_objects[i], scene.objects[i].texture,
-        InstanceId::first_object + static_cast<int>(i));
+    const ObjectSpec& ob = scene.objects[i];
+    const int id = InstanceId::first_object + static_cast<int>(i);
+    if (!ob.bag) {
+      add(ob.shape, X_WO_objects[i], ob.texture, id);
+      continue;
+    }
+    check_texture(ob.texture);
+    films[i] = film_texture(ob.texture, ob.bag->seed);
+    DrawItem item;
+    item.first = geometry.indices.size();
+    render_detail::append_smooth_mesh(ob.bag->shell, geometry);
+    item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
+    item.X_WO = X_WO_objects[i];
+    item.texture = &films[i];
+    item.id = id;
+    item.ambient = FilmLook::ambient;
+    item.diffuse = FilmLook::diffuse;
+    item.specular = FilmLook::specular;
+    item.shininess = FilmLook::shininess;
+    items.push_back(item);
   }
   for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
     add(scene.obstacles[j].shape, scene.obstacles[j].X_WO, scene.obstacles[j].texture,

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace graspcell::render_detail {
 namespace {
@@ -97,6 +98,34 @@ void append_mesh(const TriangleMesh& mesh, Geometry& out) {
   }
 }
 
+void append_smooth_mesh(const TriangleMesh& mesh, Geometry& out) {
+  const long nv = static_cast<long>(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < 0 || t[k] >= nv) {
+        throw std::invalid_argument("mesh triangle index " + std::to_string(t[k]) + " outside [0, " +
+                                    std::to_string(nv) + ")");
+      }
+    }
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    // Cross product length is twice the area: area-weighted.
+    const Eigen::Vector3d n = (mesh.vertices[static_cast<std::size_t>(t[1])] - a)
+                                  .cross(mesh.vertices[static_cast<std::size_t>(t[2])] - a);
+    for (int k = 0; k < 3; ++k) normals[static_cast<std::size_t>(t[k])] += n;
+  }
+  const unsigned base = static_cast<unsigned>(out.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const double len = normals[i].norm();
+    // A vertex of no triangle keeps a zero normal (flat shading if ever used).
+    push(out, mesh.vertices[i], len > 0.0 ? Eigen::Vector3d(normals[i] / len) : Eigen::Vector3d::Zero());
+  }
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    triangle(out, base + static_cast<unsigned>(t[0]), base + static_cast<unsigned>(t[1]),
+             base + static_cast<unsigned>(t[2]));
+  }
+}
+
 void append_shape(const ShapeSpec& shape, int cylinder_segments, Geometry& out) {
   switch (shape.kind) {
     case ShapeKind::Box:
@@ -106,6 +135,7 @@ void append_shape(const ShapeSpec& shape, int cylinder_segments, Geometry& out) 
       append_cylinder(shape.radius, shape.height, cylinder_segments, out);
       return;
     case ShapeKind::Mesh:
+    case ShapeKind::Compound:  // its closed render mesh
       append_mesh(shape.mesh, out);
       return;
   }

@@ -38,7 +38,13 @@ void append_cylinder(double radius, double height, int segments, Geometry& out);
 /// out-of-range index.
 void append_mesh(const TriangleMesh& mesh, Geometry& out);
 
-/// Appends a ShapeSpec (box, cylinder with `cylinder_segments`, or mesh).
+/// Appends a triangle mesh with area-weighted vertex normals (smooth
+/// shading: a bag's film). Throws std::invalid_argument on an out-of-range
+/// index.
+void append_smooth_mesh(const TriangleMesh& mesh, Geometry& out);
+
+/// Appends a ShapeSpec (box, cylinder with `cylinder_segments`, mesh, or a
+/// compound's render mesh).
 void append_shape(const ShapeSpec& shape, int cylinder_segments, Geometry& out);
 
 }  // namespace graspcell::render_detail

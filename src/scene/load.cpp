@@ -3,8 +3,12 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
+#include "scene/bag.hpp"
+#include "scene/convex.hpp"
+#include "scene/generators.hpp"
 #include "scene/yaml_reader.hpp"
 
 namespace graspcell {
@@ -87,13 +91,28 @@ Eigen::Isometry3d read_pose(const Reader& r) {
   return X;
 }
 
-/// `type: box | cylinder | mesh` and its dimensions; mesh paths resolve
-/// relative to the file being read.
+/// A generator's parameters as a shape, failing at `r` on its message.
+template <typename Make>
+ShapeSpec generated(const Reader& r, const Make& make) {
+  try {
+    return make();
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  return {};
+}
+
+/// `type: box | cylinder | mesh | <generator>` and its dimensions; mesh and
+/// collision paths resolve relative to the file being read. Objects only
+/// (`allow_mesh`) may be meshes or generated shapes.
 ShapeSpec read_shape(const Reader& r, bool allow_mesh) {
-  r.keys({"type", "size", "radius", "height", "file", "scale"});  // typos first, then per type
+  r.keys({"type", "size", "radius", "height", "file", "scale", "collision", "wall", "wedges", "break_depth",
+          "seed", "roughness", "points", "thickness", "segments", "neck_radius", "neck_height",
+          "shoulder_height"});  // typos first, then per type
   const Reader type_node = r.at("type");
   const std::string type = type_node.as_string();
   const Range extent = Range::positive(Limits::max_extent);
+  const Range radius = Range::positive(Limits::max_extent / 2);
   ShapeSpec s;
   if (type == "box") {
     r.keys({"type", "size"});
@@ -102,10 +121,10 @@ ShapeSpec read_shape(const Reader& r, bool allow_mesh) {
   } else if (type == "cylinder") {
     r.keys({"type", "radius", "height"});
     s.kind = ShapeKind::Cylinder;
-    s.radius = r.number("radius", Range::positive(Limits::max_extent / 2));
+    s.radius = r.number("radius", radius);
     s.height = r.number("height", extent);
   } else if (type == "mesh" && allow_mesh) {
-    r.keys({"type", "file", "scale"});
+    r.keys({"type", "file", "scale", "collision"});
     s.kind = ShapeKind::Mesh;
     const Reader file_node = r.at("file");
     s.mesh_path = resolve(r.file(), file_node.as_string());
@@ -115,15 +134,101 @@ ShapeSpec read_shape(const Reader& r, bool allow_mesh) {
     } catch (const InputError& e) {
       file_node.fail("mesh " + s.mesh_path.string() + ": " + e.message());
     }
+    if (const auto collision = r.find("collision")) {
+      const std::filesystem::path path = resolve(r.file(), collision->as_string());
+      try {
+        s.pieces = pieces_from_components(load_mesh(path, s.mesh_scale));
+      } catch (const InputError& e) {
+        collision->fail("mesh " + path.string() + ": " + e.message());
+      }
+      if (s.pieces.empty()) collision->fail("mesh " + path.string() + " has no part that spans a volume");
+    } else {
+      try {
+        s.pieces = decompose_mesh(s.mesh);
+      } catch (const std::invalid_argument&) {
+        s.pieces.clear();  // a flat mesh: physics reports it if it is used
+      }
+    }
+  } else if (type == "shattered_cylinder" && allow_mesh) {
+    r.keys({"type", "radius", "height", "wall", "wedges", "break_depth", "seed"});
+    ShatteredCylinderParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.wall = r.number("wall", p.wall, Range::non_negative(0.5));
+    p.wedges = r.integer("wedges", p.wedges, 3, 64);
+    p.break_depth = r.number("break_depth", p.break_depth, Range::closed(0.0, 0.9));
+    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
+    s = generated(r, [&] { return make_shattered_cylinder(p); });
+  } else if (type == "blob" && allow_mesh) {
+    r.keys({"type", "size", "roughness", "points", "seed"});
+    BlobParams p;
+    p.size = vec3(r, "size", Range::positive(1.0));
+    p.roughness = r.number("roughness", p.roughness, Range::closed(0.0, 0.5));
+    p.points = r.integer("points", p.points, 8, 2000);
+    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
+    s = generated(r, [&] { return make_blob(p); });
+  } else if (type == "l_bracket" && allow_mesh) {
+    r.keys({"type", "size", "thickness"});
+    LBracketParams p;
+    p.size = vec3(r, "size", Range::positive(1.0));
+    p.thickness = r.number("thickness", p.thickness, Range::positive(1.0));
+    s = generated(r, [&] { return make_l_bracket(p); });
+  } else if (type == "tube" && allow_mesh) {
+    r.keys({"type", "radius", "height", "wall", "segments"});
+    TubeParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.wall = r.number("wall", p.wall, Range::positive(0.5));
+    p.segments = r.integer("segments", p.segments, 3, 256);
+    s = generated(r, [&] { return make_tube(p); });
+  } else if (type == "bottle" && allow_mesh) {
+    r.keys({"type", "radius", "height", "neck_radius", "neck_height", "shoulder_height", "segments"});
+    BottleParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.neck_radius = r.number("neck_radius", 0.4 * p.radius, Range::positive(0.5));
+    p.neck_height = r.number("neck_height", 0.2 * p.height, Range::positive(1.0));
+    p.shoulder_height = r.number("shoulder_height", 0.2 * p.height, Range::positive(1.0));
+    p.segments = r.integer("segments", p.segments, 3, 256);
+    s = generated(r, [&] { return make_bottle(p); });
   } else {
     type_node.fail("unknown shape type '" + type + "' (allowed: " +
-                   (allow_mesh ? "box, cylinder, mesh" : "box, cylinder") + ")");
+                   (allow_mesh ? "box, cylinder, mesh, shattered_cylinder, blob, l_bracket, tube, bottle"
+                               : "box, cylinder") +
+                   ")");
   }
+  s.generator = type;
   return s;
 }
 
+/// `bag: {clearance, wrinkle, mass, friction, seed}` (all optional), its
+/// shell and pieces built around `item`. Default seed: stream
+/// 1 + max_objects + max_obstacles + index.
+BagSpec read_bag(const Reader& r, const ShapeSpec& item, int index, std::uint64_t scene_seed) {
+  r.require_mapping();
+  r.keys({"clearance", "wrinkle", "mass", "friction", "seed"});
+  BagSpec b;
+  b.seed = texture_seed(scene_seed, 1 + Limits::max_objects + Limits::max_obstacles + static_cast<std::uint64_t>(index));
+  b.clearance = r.number("clearance", b.clearance, Range::non_negative(0.1));
+  b.wrinkle = r.number("wrinkle", b.wrinkle, Range::non_negative(0.1));
+  if (b.wrinkle > b.clearance) {
+    r.fail_at(r.has("wrinkle") ? "wrinkle" : "clearance",
+              "wrinkle (" + fmt(b.wrinkle) + ") must be <= clearance (" + fmt(b.clearance) +
+                  "): deeper folds would cut into the item");
+  }
+  b.mass = r.number("mass", b.mass, Range::positive(10.0));
+  b.friction = r.number("friction", b.friction, Range::non_negative());
+  if (const auto s = r.find("seed")) b.seed = s->as_uint64();
+  try {
+    build_bag(item, b);
+  } catch (const std::invalid_argument& e) {
+    r.fail(std::string("cannot wrap the shape: ") + e.what());
+  }
+  return b;
+}
+
 ObjectSpec read_object(const Reader& r, int index, std::uint64_t scene_seed) {
-  r.keys({"name", "shape", "pose", "mass", "density", "friction", "texture"});
+  r.keys({"name", "shape", "pose", "mass", "density", "friction", "texture", "bag"});
   ObjectSpec o;
   o.name = r.string("name", "object" + std::to_string(index));
   o.shape = read_shape(r.at("shape"), true);
@@ -152,6 +257,7 @@ ObjectSpec read_object(const Reader& r, int index, std::uint64_t scene_seed) {
   }
   o.friction = r.number("friction", o.friction, Range::non_negative());
   o.texture = read_texture(r.find("texture"), texture_seed(scene_seed, 1 + static_cast<std::uint64_t>(index)));
+  if (const auto bag = r.find("bag")) o.bag = read_bag(*bag, o.shape, index, scene_seed);
   return o;
 }
 
@@ -278,7 +384,8 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   SensorParams s;
   if (!r) return s;
   r->keys({"noise_stddev", "num_disparities", "min_disparity", "block_size", "p1_per_channel", "p2_per_channel",
-           "uniqueness", "speckle_window", "speckle_range", "disp12_max_diff", "pre_filter_cap"});
+           "uniqueness", "speckle_window", "speckle_range", "disp12_max_diff", "pre_filter_cap", "subpixel_window",
+           "max_hole_fill"});
   s.noise_stddev = r->number("noise_stddev", s.noise_stddev, Range::closed(0.0, 255.0));
   if (const auto n = r->find("num_disparities")) {
     const long long v = n->as_integer(-(1LL << 31), 1LL << 31);
@@ -305,6 +412,12 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   s.speckle_range = r->integer("speckle_range", s.speckle_range, 0, 100000);
   s.disp12_max_diff = r->integer("disp12_max_diff", s.disp12_max_diff, -100000, 100000);
   s.pre_filter_cap = r->integer("pre_filter_cap", s.pre_filter_cap, 1, 63);
+  if (const auto w = r->find("subpixel_window")) {
+    const long long v = w->as_integer(0, 31);
+    if (v != 0 && v % 2 == 0) w->fail(std::to_string(v) + " must be 0 (off) or odd (1, 3, ..., 31)");
+    s.subpixel_window = static_cast<int>(v);
+  }
+  s.max_hole_fill = r->integer("max_hole_fill", s.max_hole_fill, 0, 1000);
   if (s.min_disparity + s.num_disparities >= rig.width) {
     r->fail_at("num_disparities", "min_disparity + num_disparities (" +
                                       std::to_string(s.min_disparity + s.num_disparities) +

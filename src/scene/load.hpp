@@ -75,7 +75,7 @@ double mesh_volume(const TriangleMesh& mesh);
 /// edge-manifold mesh).
 long mesh_open_edges(const TriangleMesh& mesh);
 
-/// Volume of a box, cylinder or closed mesh shape (m^3).
+/// Volume of a box, cylinder, closed mesh or compound (its pieces' hulls) shape (m^3).
 double shape_volume(const ShapeSpec& shape);
 
 }  // namespace graspcell

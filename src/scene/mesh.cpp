@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "scene/convex.hpp"
 #include "scene/load.hpp"
 #include "scene/yaml_reader.hpp"
 
@@ -208,6 +209,8 @@ double shape_volume(const ShapeSpec& shape) {
       return EIGEN_PI * shape.radius * shape.radius * shape.height;
     case ShapeKind::Mesh:
       return std::abs(mesh_volume(shape.mesh));
+    case ShapeKind::Compound:
+      return mesh_volume(pieces_mesh(shape.pieces));
   }
   return 0.0;
 }

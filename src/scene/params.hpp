@@ -18,6 +18,8 @@ struct SensorParams {
   int speckle_range = 2;       ///< px
   int disp12_max_diff = 1;     ///< px, left-right consistency; < 0 disables
   int pre_filter_cap = 63;     ///< SGBM x-derivative prefilter clip, 1..63 (OpenCV preFilterCap)
+  int subpixel_window = 15;    ///< px, odd, 0 = off: window of the gradient sub-pixel re-fit after SGBM (docs/sensing.md)
+  int max_hole_fill = 6;       ///< px, >= 0: invalid row/column runs up to this long between two valid pixels are filled (0 = off)
 };
 
 /// Surface-model construction (`model:` in a scene file).

@@ -5,3 +5,7 @@ add_dependencies(test_cli graspcell)
 graspcell_test(test_execute SOURCES execute_test.cpp LIBS graspcell_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_execute PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
 add_dependencies(test_execute graspcell)
+
+graspcell_test(test_generate_cli SOURCES generate_cli_test.cpp LIBS graspcell_io)
+target_compile_definitions(test_generate_cli PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
+add_dependencies(test_generate_cli graspcell)

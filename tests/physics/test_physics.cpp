@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
+#include "scene/generators.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -465,6 +467,29 @@ TEST(Lift, BadInputThrows) {
   SettledScene wrong = st;
   wrong.X_WO.pop_back();
   EXPECT_THROW(run_lift_trial(s, wrong, g, top_grasp({0, 0, 0.05}, 0.06), {}), std::invalid_argument);
+}
+
+// A compound (the shattered cylinder's base disc and broken wedges) dropped
+// 3 cm onto the platform comes to rest upright on its flat bottom: lowest
+// surface point one margin (1 mm) above z = 0 at most, axis vertical.
+TEST(Compound, ShatteredCylinderDroppedOnThePlatformComesToRestOnItsBase) {
+  ShatteredCylinderParams p;
+  p.seed = 3;
+  ObjectSpec o;
+  o.name = "shattered";
+  o.shape = make_shattered_cylinder(p);
+  o.mass = 0.15;
+  o.X_WO = at(0.02, -0.01, p.height / 2 + 0.03);
+  Scene s;
+  s.objects.push_back(o);
+  const SettledScene r = settle(s, SettleParams{});
+  EXPECT_TRUE(r.at_rest);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& v : o.shape.mesh.vertices) lowest = std::min(lowest, (r.X_WO[0] * v).z());
+  EXPECT_GT(lowest, -0.0005);
+  EXPECT_LT(lowest, 0.0015);
+  EXPECT_GT(r.X_WO[0].linear().col(2).z(), std::cos(1.0 * kPi / 180));
+  EXPECT_LT((r.X_WO[0].translation().head<2>() - Eigen::Vector2d(0.02, -0.01)).norm(), 0.005);
 }
 
 }  // namespace

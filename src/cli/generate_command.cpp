@@ -1,0 +1,61 @@
+#include "cli/generate_command.hpp"
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "io/io.hpp"
+#include "scene/generate.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+
+namespace {
+
+struct GenerateRequest {
+  GenerateOptions options;
+  std::string kinds;  ///< comma-separated
+  std::filesystem::path out;
+};
+
+void run_generate(GenerateRequest request) {
+  std::stringstream list(request.kinds);
+  for (std::string kind; std::getline(list, kind, ',');) {
+    if (!kind.empty()) request.options.kinds.push_back(kind);
+  }
+  if (request.out.empty()) throw InputError("", 0, "--out", "missing output file");
+  const std::string yaml = generate_scene_yaml(request.options);  // throws before anything is written
+  write_text(request.out, yaml);
+  std::cout << "wrote " << request.out.string() << " (" << request.options.objects << " objects"
+            << (request.options.pile ? ", pile" : "") << ")\n";
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app, std::function<void()>& run_command) {
+  auto request = std::make_shared<GenerateRequest>();
+  CLI::App* sub = app.add_subcommand(
+      "generate", "Write a seeded random scene file: procedural objects (and meshes from --mesh-dir) placed apart "
+                  "or dropped into a pile, some in plastic bags");
+  sub->add_option("--seed", request->options.seed, "Seed: same options and seed, same file")->capture_default_str();
+  sub->add_option("--objects", request->options.objects, "Number of objects, 1..200")->capture_default_str();
+  sub->add_flag("--pile", request->options.pile, "Stack them above the platform centre to settle into one pile");
+  sub->add_option("--bagged", request->options.bagged_fraction, "Share of objects wrapped in a bag, [0, 1]")
+      ->capture_default_str();
+  sub->add_option("--kinds", request->kinds,
+                  "Comma-separated generator kinds to draw from (default: box, cylinder, shattered_cylinder, "
+                  "blob, l_bracket, tube, bottle)");
+  sub->add_option("--mesh-dir", request->options.mesh_dir,
+                  "Also draw meshes (metres) from every assimp-readable file under DIR (collision_vhacd.obj "
+                  "beside one is its decomposition)");
+  sub->add_option("--mesh-fraction", request->options.mesh_fraction,
+                  "With --mesh-dir: share of objects that are meshes, [0, 1]")
+      ->capture_default_str();
+  sub->add_option("--gripper", request->options.grippers,
+                  "Gripper file written into the scene (repeatable; default: the three in grippers/)");
+  sub->add_option("--out", request->out, "Scene file to write (atomically)")->required();
+  sub->callback([request, &run_command] { run_command = [request] { run_generate(*request); }; });
+}
+
+}  // namespace graspcell

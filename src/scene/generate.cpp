@@ -1,0 +1,394 @@
+#include "scene/generate.hpp"
+
+#include <assimp/Importer.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+
+#include "scene/generators.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& generator_kinds() {
+  static const std::vector<std::string> kinds{"box",  "cylinder", "shattered_cylinder", "blob",
+                                              "l_bracket", "tube", "bottle"};
+  return kinds;
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The workcell of scenes/demo.yaml: platform 0.6 x 0.6 m, camera 0.75 m
+// above its centre looking down. Objects apart are placed with their
+// footprint circles inside this rectangle (m), which both cameras see whole
+// up to 0.15 m above the platform.
+constexpr double kPlaceHalfX = 0.20;
+constexpr double kPlaceHalfY = 0.16;
+constexpr double kGap = 0.012;            ///< m between footprint circles (>= 1 cm after rounding)
+constexpr double kDropClearance = 0.002;  ///< m above the platform (or the pile) before settling
+constexpr double kPileJitter = 0.005;     ///< m, xy jitter of a pile's objects
+constexpr double kPileGap = 0.003;        ///< m between a pile's objects and layers
+constexpr int kPileLayer = 3;             ///< objects in a pile's bottom ring
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  /// Uniform in [0, 1) from the top 53 bits (portable formula).
+  double unit() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * unit(); }
+  /// Uniform integer in [0, n).
+  std::size_t index(std::size_t n) { return static_cast<std::size_t>(unit() * static_cast<double>(n)); }
+  std::uint64_t bits() { return engine_(); }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+/// Rounded to 10 µm (5 decimals), the precision written to the file.
+double mm5(double v) { return std::round(v * 1e5) / 1e5; }
+
+std::string num(double v, int decimals = 5) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  std::string s = buffer;
+  // Trim trailing zeros (keep one digit after the point).
+  while (s.size() > 2 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
+  if (s == "-0.0") s = "0.0";
+  return s;
+}
+
+std::string vec(const Eigen::VectorXd& v, int decimals = 5) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i], decimals);
+  return s + "]";
+}
+
+InputError option_error(const std::string& option, const std::string& message) {
+  return InputError("", 0, option, message);
+}
+
+/// One object to write: its shape text and the geometry placement needs.
+struct Item {
+  std::string kind;        ///< generator kind or mesh file stem
+  std::string shape_yaml;  ///< the `shape:` mapping
+  std::string mass_yaml;   ///< `density: ..` or `mass: ..`
+  TriangleMesh surface;    ///< in frame O, for footprint and bounding sphere (empty for box / cylinder)
+  Eigen::Vector3d box{0, 0, 0};  ///< box full extents (box kind)
+  double radius = 0.0, height = 0.0;  ///< cylinder kind
+};
+
+Item make_item(const std::string& kind, Rng& rng) {
+  Item it;
+  it.kind = kind;
+  const double density = mm5(rng.uniform(300.0, 800.0));
+  it.mass_yaml = "density: " + num(density, 1);
+  if (kind == "box") {
+    // The narrower side fits every shipped gripper (max opening 0.08 m or more).
+    it.box = Eigen::Vector3d(mm5(rng.uniform(0.03, 0.06)), mm5(rng.uniform(0.03, 0.09)), mm5(rng.uniform(0.04, 0.10)));
+    it.shape_yaml = "{type: box, size: " + vec(it.box) + "}";
+  } else if (kind == "cylinder") {
+    it.radius = mm5(rng.uniform(0.015, 0.03));
+    it.height = mm5(rng.uniform(0.04, 0.12));
+    it.shape_yaml = "{type: cylinder, radius: " + num(it.radius) + ", height: " + num(it.height) + "}";
+  } else if (kind == "shattered_cylinder") {
+    ShatteredCylinderParams p;
+    p.radius = mm5(rng.uniform(0.018, 0.03));
+    p.height = mm5(rng.uniform(0.05, 0.13));
+    p.wall = rng.unit() < 0.5 ? 0.0 : mm5(rng.uniform(0.003, 0.006));
+    p.wedges = 6 + static_cast<int>(rng.index(7));
+    p.break_depth = std::round(rng.uniform(0.2, 0.5) * 100) / 100;
+    p.seed = rng.bits() >> 1;
+    it.surface = make_shattered_cylinder(p).mesh;
+    it.shape_yaml = "{type: shattered_cylinder, radius: " + num(p.radius) + ", height: " + num(p.height) +
+                    ", wall: " + num(p.wall) + ", wedges: " + std::to_string(p.wedges) +
+                    ", break_depth: " + num(p.break_depth, 2) + ", seed: " + std::to_string(p.seed) + "}";
+  } else if (kind == "blob") {
+    BlobParams p;
+    p.size = Eigen::Vector3d(mm5(rng.uniform(0.03, 0.06)), mm5(rng.uniform(0.03, 0.08)), mm5(rng.uniform(0.04, 0.08)));
+    p.roughness = std::round(rng.uniform(0.05, 0.25) * 100) / 100;
+    p.seed = rng.bits() >> 1;
+    it.surface = make_blob(p).mesh;
+    it.shape_yaml = "{type: blob, size: " + vec(p.size) + ", roughness: " + num(p.roughness, 2) +
+                    ", seed: " + std::to_string(p.seed) + "}";
+  } else if (kind == "l_bracket") {
+    LBracketParams p;
+    p.size = Eigen::Vector3d(mm5(rng.uniform(0.05, 0.09)), mm5(rng.uniform(0.025, 0.05)), mm5(rng.uniform(0.04, 0.08)));
+    p.thickness = mm5(rng.uniform(0.006, 0.012));
+    it.surface = make_l_bracket(p).mesh;
+    it.shape_yaml = "{type: l_bracket, size: " + vec(p.size) + ", thickness: " + num(p.thickness) + "}";
+  } else if (kind == "tube") {
+    TubeParams p;
+    p.radius = mm5(rng.uniform(0.015, 0.03));
+    p.height = mm5(rng.uniform(0.04, 0.12));
+    p.wall = mm5(rng.uniform(0.003, 0.006));
+    it.surface = make_tube(p).mesh;
+    it.shape_yaml = "{type: tube, radius: " + num(p.radius) + ", height: " + num(p.height) + ", wall: " +
+                    num(p.wall) + "}";
+  } else if (kind == "bottle") {
+    BottleParams p;
+    p.radius = mm5(rng.uniform(0.018, 0.03));
+    p.height = mm5(rng.uniform(0.08, 0.15));
+    p.neck_radius = mm5(p.radius * rng.uniform(0.3, 0.5));
+    p.neck_height = mm5(p.height * rng.uniform(0.15, 0.25));
+    p.shoulder_height = mm5(p.height * rng.uniform(0.15, 0.25));
+    it.surface = make_bottle(p).mesh;
+    it.shape_yaml = "{type: bottle, radius: " + num(p.radius) + ", height: " + num(p.height) +
+                    ", neck_radius: " + num(p.neck_radius) + ", neck_height: " + num(p.neck_height) +
+                    ", shoulder_height: " + num(p.shoulder_height) + "}";
+  }
+  return it;
+}
+
+/// Points bounding an item in frame O (mesh vertices, or box / cylinder corners).
+std::vector<Eigen::Vector3d> hull_points(const Item& it) {
+  if (!it.surface.vertices.empty()) return it.surface.vertices;
+  std::vector<Eigen::Vector3d> points;
+  if (it.box.prod() > 0.0) {
+    for (int i = 0; i < 8; ++i) {
+      points.emplace_back((i & 1 ? 0.5 : -0.5) * it.box.x(), (i & 2 ? 0.5 : -0.5) * it.box.y(),
+                          (i & 4 ? 0.5 : -0.5) * it.box.z());
+    }
+  } else {
+    for (int k = 0; k < 64; ++k) {
+      const double a = 2 * kPi * k / 64;
+      for (const double z : {-it.height / 2, it.height / 2})
+        points.emplace_back(it.radius * std::cos(a), it.radius * std::sin(a), z);
+    }
+  }
+  return points;
+}
+
+struct MeshFile {
+  fs::path path;
+  fs::path collision;  ///< sibling collision_vhacd.obj, or empty
+};
+
+std::vector<MeshFile> list_meshes(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw option_error("--mesh-dir", dir.string() + " is not a directory");
+  Assimp::Importer importer;
+  std::vector<fs::path> files;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const fs::path& p = it->path();
+    if (p.filename() == "collision_vhacd.obj" || p.extension().empty()) continue;
+    if (importer.IsExtensionSupported(p.extension().string())) files.push_back(fs::absolute(p).lexically_normal());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<MeshFile> out;
+  for (const auto& f : files) {
+    MeshFile m{f, {}};
+    if (fs::is_regular_file(f.parent_path() / "collision_vhacd.obj", ec)) m.collision = f.parent_path() / "collision_vhacd.obj";
+    out.push_back(m);
+  }
+  if (out.empty()) throw option_error("--mesh-dir", "no mesh file that assimp reads in " + dir.string());
+  return out;
+}
+
+/// `file` under `dir` drawn as an object (named after its folder when it has
+/// one of its own, as YCB's <Name>/textured_simple_reoriented.obj).
+Item mesh_item(const MeshFile& file, const fs::path& dir, std::map<fs::path, TriangleMesh>& cache) {
+  auto found = cache.find(file.path);
+  if (found == cache.end()) {
+    TriangleMesh mesh;
+    try {
+      mesh = load_mesh(file.path, 1.0);
+    } catch (const InputError& e) {
+      throw option_error("--mesh-dir", file.path.string() + ": " + e.message());
+    }
+    found = cache.emplace(file.path, std::move(mesh)).first;
+  }
+  Item it;
+  const bool own_folder = (fs::absolute(dir) / "x").lexically_normal().parent_path() != file.path.parent_path();
+  it.kind = own_folder ? file.path.parent_path().filename().string() : file.path.stem().string();
+  it.surface = found->second;
+  it.shape_yaml = "{type: mesh, file: \"" + file.path.string() + "\"";
+  if (!file.collision.empty()) it.shape_yaml += ", collision: \"" + file.collision.string() + "\"";
+  it.shape_yaml += "}";
+  // A closed mesh has a volume for `density`; an open one gets a mass.
+  it.mass_yaml = mesh_open_edges(it.surface) == 0 && mesh_volume(it.surface) > 0.0 ? "density: 500.0" : "mass: 0.2";
+  return it;
+}
+
+/// A uniformly distributed rotation (Shoemake 1992) as [x, y, z, w].
+Eigen::Vector4d random_quaternion(Rng& rng) {
+  const double u1 = rng.unit(), u2 = rng.unit(), u3 = rng.unit();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  return Eigen::Vector4d(a * std::sin(2 * kPi * u2), a * std::cos(2 * kPi * u2), b * std::sin(2 * kPi * u3),
+                         b * std::cos(2 * kPi * u3));
+}
+
+}  // namespace
+
+std::string generate_scene_yaml(const GenerateOptions& options) {
+  if (options.objects < 1 || options.objects > Limits::max_objects) {
+    throw option_error("--objects", std::to_string(options.objects) + " is out of range: must be in [1, " +
+                                        std::to_string(Limits::max_objects) + "]");
+  }
+  if (!(options.bagged_fraction >= 0.0 && options.bagged_fraction <= 1.0)) {
+    throw option_error("--bagged", num(options.bagged_fraction) + " is out of range: must be in [0, 1]");
+  }
+  if (!(options.mesh_fraction >= 0.0 && options.mesh_fraction <= 1.0)) {
+    throw option_error("--mesh-fraction", num(options.mesh_fraction) + " is out of range: must be in [0, 1]");
+  }
+  std::vector<std::string> kinds = options.kinds;
+  for (const std::string& k : kinds) {
+    if (std::find(generator_kinds().begin(), generator_kinds().end(), k) == generator_kinds().end()) {
+      std::string allowed;
+      for (const auto& g : generator_kinds()) allowed += (allowed.empty() ? "" : ", ") + g;
+      throw option_error("--kinds", "unknown kind '" + k + "' (allowed: " + allowed + ")");
+    }
+  }
+  if (kinds.empty()) kinds = generator_kinds();
+  std::vector<MeshFile> meshes;
+  if (!options.mesh_dir.empty()) meshes = list_meshes(options.mesh_dir);
+  std::vector<fs::path> grippers = options.grippers;
+  if (grippers.empty()) {
+    for (const char* g : {"two_one_flat.yaml", "two_one_grooved.yaml", "two_one_padded.yaml"})
+      grippers.push_back(fs::path(GRASPCELL_DATA_DIR) / "grippers" / g);
+  }
+
+  Rng rng(options.seed);
+  std::map<fs::path, TriangleMesh> cache;
+  std::vector<Item> items;
+  for (int i = 0; i < options.objects; ++i) {
+    const bool mesh = !meshes.empty() && rng.unit() < options.mesh_fraction;
+    items.push_back(mesh ? mesh_item(meshes[rng.index(meshes.size())], options.mesh_dir, cache)
+                         : make_item(kinds[rng.index(kinds.size())], rng));
+  }
+  // A pile puts round kinds at the bottom (upright, random yaw): on the
+  // platform's low rolling friction they roll away when they land on a side.
+  auto is_round = [](const Item& it) {
+    return it.kind == "cylinder" || it.kind == "tube" || it.kind == "bottle" || it.kind == "shattered_cylinder";
+  };
+  if (options.pile) std::stable_partition(items.begin(), items.end(), is_round);
+  // Exactly round(fraction x N) bagged objects, chosen by a partial shuffle.
+  std::vector<int> order(static_cast<size_t>(options.objects));
+  for (int i = 0; i < options.objects; ++i) order[static_cast<size_t>(i)] = i;
+  const int bagged = static_cast<int>(std::lround(options.bagged_fraction * options.objects));
+  for (int i = 0; i < bagged; ++i) {
+    std::swap(order[static_cast<size_t>(i)],
+              order[static_cast<size_t>(i) + rng.index(static_cast<size_t>(options.objects - i))]);
+  }
+  const std::set<int> bag_set(order.begin(), order.begin() + bagged);
+
+  std::string objects_yaml;
+  std::vector<std::pair<Eigen::Vector2d, double>> placed;  // footprint circles
+  double pile_top = 0.0, layer_phase = 0.0;
+  for (int i = 0; i < options.objects; ++i) {
+    const Item& it = items[static_cast<size_t>(i)];
+    const std::vector<Eigen::Vector3d> points = hull_points(it);
+    Eigen::Vector3d position;
+    Eigen::Vector4d quaternion;
+    if (options.pile) {
+      // A ring of three around the centre, each in its own 120-degree sector
+      // (so they do not overlap), the rest stacked above the centre: they fall
+      // into the ring's pocket.
+      // The bottom layer and round kinds stand on their stable faces (random
+      // yaw); the others fall at random orientations.
+      if (i < kPileLayer || is_round(it)) {
+        const double yaw = rng.uniform(-kPi, kPi);
+        quaternion = Eigen::Vector4d(0, 0, std::sin(yaw / 2), std::cos(yaw / 2));
+      } else {
+        quaternion = random_quaternion(rng);
+      }
+      const Eigen::Quaterniond q(quaternion[3], quaternion[0], quaternion[1], quaternion[2]);
+      const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+      double lo_z = std::numeric_limits<double>::infinity(), hi_z = -lo_z;
+      Eigen::Vector2d lo(lo_z, lo_z), hi(hi_z, hi_z);
+      for (const auto& p : points) {
+        const Eigen::Vector3d r = R * p;
+        lo_z = std::min(lo_z, r.z());
+        hi_z = std::max(hi_z, r.z());
+        lo = lo.cwiseMin(r.head<2>());
+        hi = hi.cwiseMax(r.head<2>());
+      }
+      const Eigen::Vector2d c_R = (lo + hi) / 2;  // footprint centre, rotated frame
+      double r = 0.0;
+      for (const auto& p : points) r = std::max(r, ((R * p).head<2>() - c_R).norm());
+      Eigen::Vector2d xy = Eigen::Vector2d(rng.uniform(-kPileJitter, kPileJitter), rng.uniform(-kPileJitter, kPileJitter));
+      double base = pile_top;
+      if (i < kPileLayer && options.objects > 1) {
+        // Bottom ring: footprint circle inside its own sector, kPileGap off its sides.
+        if (i == 0) layer_phase = rng.uniform(0.0, 2 * kPi);
+        const double angle = layer_phase + 2 * kPi * i / kPileLayer;
+        const double reach = (r + kPileGap + kPileJitter) / std::sin(kPi / kPileLayer);
+        xy += reach * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+        base = 0.0;
+      }
+      xy -= c_R;
+      position = Eigen::Vector3d(xy.x(), xy.y(), base + kDropClearance - lo_z);
+      pile_top = std::max(pile_top, base + kDropClearance + hi_z - lo_z + kPileGap);
+    } else {
+      const double yaw = rng.uniform(-kPi, kPi);
+      quaternion = Eigen::Vector4d(0, 0, std::sin(yaw / 2), std::cos(yaw / 2));
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      double lo_z = points.front().z();
+      Eigen::Vector2d lo = points.front().head<2>(), hi = lo;
+      for (const auto& p : points) {
+        lo_z = std::min(lo_z, p.z());
+        lo = lo.cwiseMin(p.head<2>());
+        hi = hi.cwiseMax(p.head<2>());
+      }
+      const Eigen::Vector2d c_O = (lo + hi) / 2;  // footprint centre in O
+      double r = 0.0;
+      for (const auto& p : points) r = std::max(r, (p.head<2>() - c_O).norm());
+      bool ok = false;
+      Eigen::Vector2d c;
+      for (int attempt = 0; attempt < 5000 && !ok; ++attempt) {
+        c = Eigen::Vector2d(rng.uniform(-kPlaceHalfX + r, kPlaceHalfX - r), rng.uniform(-kPlaceHalfY + r, kPlaceHalfY - r));
+        ok = r < kPlaceHalfX && r < kPlaceHalfY;
+        for (const auto& [other, other_r] : placed) ok = ok && (c - other).norm() >= r + other_r + kGap;
+      }
+      if (!ok) {
+        throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
+                                            num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
+                                            " m the cameras see; give fewer objects or --pile");
+      }
+      placed.emplace_back(c, r);
+      const Eigen::Vector3d c3(c.x(), c.y(), 0.0), cO3(c_O.x(), c_O.y(), 0.0);
+      position = c3 - R * cO3 + Eigen::Vector3d(0, 0, kDropClearance - lo_z);
+    }
+    objects_yaml += "  - name: " + it.kind + "_" + std::to_string(i) + "\n";
+    objects_yaml += "    shape: " + it.shape_yaml + "\n";
+    objects_yaml += "    pose: {position: " + vec(position) + ", quaternion: " + vec(quaternion, 6) + "}\n";
+    objects_yaml += "    " + it.mass_yaml + "\n";
+    objects_yaml += "    friction: 0.6\n";
+    const Eigen::Vector3d colour(rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9));
+    objects_yaml += "    texture: {colour: " + vec(colour, 2) + "}\n";
+    if (bag_set.count(i)) objects_yaml += "    bag: {seed: " + std::to_string(rng.bits() >> 1) + "}\n";
+  }
+
+  std::string kinds_text;
+  for (const auto& k : options.kinds) kinds_text += (kinds_text.empty() ? "" : ",") + k;
+  std::string y;
+  y += "# Generated by graspcell generate --seed " + std::to_string(options.seed) + " --objects " +
+       std::to_string(options.objects) + (options.pile ? " --pile" : "") +
+       (options.bagged_fraction > 0 ? " --bagged " + num(options.bagged_fraction, 3) : "") +
+       (kinds_text.empty() ? "" : " --kinds " + kinds_text) +
+       (options.mesh_dir.empty() ? "" : " --mesh-dir " + options.mesh_dir.string()) +
+       ". Format: docs/formats.md.\n";
+  y += "name: generated_" + std::to_string(options.seed) + "\n";
+  y += "seed: " + std::to_string(options.seed) + "\n\n";
+  y += "platform: {size: [0.6, 0.6], thickness: 0.02, friction: 0.6, "
+       "texture: {colour: [0.35, 0.35, 0.38], contrast: 0.7, feature_size: 0.004}}\n\n";
+  y += "camera:\n  width: 640\n  height: 480\n  focal_length: 600\n  baseline: 0.06\n  near: 0.05\n  far: 3.0\n"
+       "  pose: {position: [0, 0, 0.75], quaternion: [1, 0, 0, 0]}\n\n";
+  y += "sensor: {num_disparities: 64, min_disparity: 16, noise_stddev: 2}\n\n";
+  y += "objects:\n" + objects_yaml + "\n";
+  y += "grippers:\n";
+  for (const auto& g : grippers) y += "  - \"" + fs::absolute(g).lexically_normal().string() + "\"\n";
+  return y;
+}
+
+}  // namespace graspcell

@@ -1,0 +1,223 @@
+// Scene generation (scene/generate.hpp): deterministic bytes, loadable
+// scenes, objects apart that stay apart after settling, piles that touch.
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <btBulletCollisionCommon.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "physics/physics.hpp"
+#include "scene/generate.hpp"
+#include "scene/load.hpp"
+#include "test_files.hpp"
+
+namespace graspcell {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Convex pieces (frame O) of any shape, primitives as corner points.
+std::vector<std::vector<Eigen::Vector3d>> convex_parts(const ShapeSpec& s) {
+  std::vector<std::vector<Eigen::Vector3d>> parts;
+  if (s.kind == ShapeKind::Box) {
+    parts.emplace_back();
+    for (int i = 0; i < 8; ++i)
+      parts.back().emplace_back((i & 1 ? 0.5 : -0.5) * s.size.x(), (i & 2 ? 0.5 : -0.5) * s.size.y(),
+                                (i & 4 ? 0.5 : -0.5) * s.size.z());
+  } else if (s.kind == ShapeKind::Cylinder) {
+    parts.emplace_back();
+    for (int k = 0; k < 64; ++k) {
+      for (const double z : {-s.height / 2, s.height / 2})
+        parts.back().emplace_back(s.radius * std::cos(2 * kPi * k / 64), s.radius * std::sin(2 * kPi * k / 64), z);
+    }
+  } else {
+    for (const ConvexPiece& p : s.pieces) parts.push_back(p.points);
+  }
+  return parts;
+}
+
+btTransform bt(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.rotation());
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()),
+                     btVector3(X.translation().x(), X.translation().y(), X.translation().z()));
+}
+
+/// Smallest distance between two objects at their poses (m, < 0 if they
+/// overlap), by GJK over their convex parts.
+double distance(const ObjectSpec& a, const Eigen::Isometry3d& X_WA, const ObjectSpec& b,
+                const Eigen::Isometry3d& X_WB) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& pa : convex_parts(a.shape)) {
+    btConvexHullShape ha;
+    for (const auto& p : pa) ha.addPoint(btVector3(p.x(), p.y(), p.z()), false);
+    ha.recalcLocalAabb();
+    ha.setMargin(0);
+    for (const auto& pb : convex_parts(b.shape)) {
+      btConvexHullShape hb;
+      for (const auto& p : pb) hb.addPoint(btVector3(p.x(), p.y(), p.z()), false);
+      hb.recalcLocalAabb();
+      hb.setMargin(0);
+      btVoronoiSimplexSolver simplex;
+      btGjkEpaPenetrationDepthSolver epa;
+      btGjkPairDetector gjk(&ha, &hb, &simplex, &epa);
+      btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+      input.m_transformA = bt(X_WA);
+      input.m_transformB = bt(X_WB);
+      btPointCollector out;
+      gjk.getClosestPoints(input, out, nullptr);
+      if (out.m_hasResult) best = std::min(best, static_cast<double>(out.m_distance));
+    }
+  }
+  return best;
+}
+
+Scene load_generated(const GenerateOptions& o, const testing::TempDir& dir, const std::string& name) {
+  return load_scene(dir.write(name, generate_scene_yaml(o)));
+}
+
+TEST(Generate, SameSeedSameBytesOtherSeedOtherBytes) {
+  GenerateOptions o;
+  o.seed = 42;
+  o.objects = 6;
+  const std::string a = generate_scene_yaml(o), b = generate_scene_yaml(o);
+  EXPECT_EQ(a, b);
+  o.seed = 43;
+  EXPECT_NE(generate_scene_yaml(o), a);
+  o.pile = true;
+  EXPECT_EQ(generate_scene_yaml(o), generate_scene_yaml(o));
+}
+
+TEST(Generate, EveryGeneratedSceneLoadsWithItsObjectsKindsAndBags) {
+  const testing::TempDir dir;
+  for (const bool pile : {false, true}) {
+    for (std::uint64_t seed = 0; seed < 6; ++seed) {
+      GenerateOptions o;
+      o.seed = seed;
+      o.objects = 5;
+      o.pile = pile;
+      o.bagged_fraction = 0.4;
+      SCOPED_TRACE("seed " + std::to_string(seed) + (pile ? " pile" : ""));
+      const Scene s = load_generated(o, dir, "s.yaml");
+      ASSERT_EQ(s.objects.size(), 5u);
+      EXPECT_EQ(s.grippers.size(), 3u);
+      EXPECT_EQ(s.seed, seed);
+      int bagged = 0;
+      for (const ObjectSpec& ob : s.objects) {
+        bagged += ob.bag ? 1 : 0;
+        EXPECT_GT(ob.mass, 0.0);
+        EXPECT_NE(std::find(generator_kinds().begin(), generator_kinds().end(), ob.shape.generator),
+                  generator_kinds().end());
+      }
+      EXPECT_EQ(bagged, 2);
+    }
+  }
+  GenerateOptions only;
+  only.objects = 4;
+  only.kinds = {"tube", "l_bracket"};
+  for (const ObjectSpec& ob : load_generated(only, dir, "k.yaml").objects)
+    EXPECT_TRUE(ob.shape.generator == "tube" || ob.shape.generator == "l_bracket") << ob.shape.generator;
+}
+
+TEST(Generate, BadOptionsAreInputErrorsNamingTheOption) {
+  GenerateOptions o;
+  o.objects = 0;
+  try {
+    generate_scene_yaml(o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--objects");
+  }
+  o.objects = 2;
+  o.kinds = {"teapot"};
+  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  o.kinds.clear();
+  o.bagged_fraction = 1.5;
+  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  o.bagged_fraction = 0;
+  o.mesh_dir = "/nonexistent/meshes";
+  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  o.mesh_dir.clear();
+  o.objects = 60;  // cannot be placed apart in view
+  EXPECT_THROW(generate_scene_yaml(o), InputError);
+}
+
+TEST(Generate, MeshDirectoryMeshesAreDrawnWithTheirCollisionFiles) {
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir.path() / "meshes" / "cube");
+  const std::string cube =
+      "v -0.02 -0.02 -0.02\nv 0.02 -0.02 -0.02\nv 0.02 0.02 -0.02\nv -0.02 0.02 -0.02\n"
+      "v -0.02 -0.02 0.02\nv 0.02 -0.02 0.02\nv 0.02 0.02 0.02\nv -0.02 0.02 0.02\n"
+      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  dir.write("meshes/cube/textured.obj", cube);
+  dir.write("meshes/cube/collision_vhacd.obj", cube);
+  dir.write("meshes/notes.txt", "not a mesh");
+  GenerateOptions o;
+  o.seed = 3;
+  o.objects = 3;
+  o.mesh_dir = dir.path() / "meshes";
+  const std::string yaml = generate_scene_yaml(o);
+  EXPECT_NE(yaml.find("collision: "), std::string::npos);
+  const Scene s = load_scene(dir.write("m.yaml", yaml));
+  ASSERT_EQ(s.objects.size(), 3u);
+  for (const ObjectSpec& ob : s.objects) {
+    EXPECT_EQ(ob.shape.kind, ShapeKind::Mesh);
+    EXPECT_EQ(ob.shape.mesh_path.filename(), "textured.obj");  // never collision_vhacd.obj itself
+    EXPECT_EQ(ob.shape.pieces.size(), 1u);
+    EXPECT_NEAR(ob.mass, 500.0 * 0.04 * 0.04 * 0.04, 1e-6 * ob.mass);  // assimp stores floats
+  }
+}
+
+TEST(Generate, ObjectsPlacedApartDoNotTouchAfterSettling) {
+  const testing::TempDir dir;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    GenerateOptions o;
+    o.seed = seed;
+    o.objects = 6;
+    const Scene s = load_generated(o, dir, "apart.yaml");
+    const SettledScene settled = settle(s, SettleParams{});
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+      EXPECT_GT(settled.X_WO[i].translation().z(), 0.0);
+      for (size_t j = i + 1; j < s.objects.size(); ++j) {
+        EXPECT_GT(distance(s.objects[i], settled.X_WO[i], s.objects[j], settled.X_WO[j]), 0.005)
+            << "seed " << seed << ": " << s.objects[i].name << " and " << s.objects[j].name;
+      }
+    }
+  }
+}
+
+// Bullet's hull surfaces lie one 1 mm margin outside the pieces, so objects
+// resting on each other have their pieces ~2 mm apart: "touching" is within
+// 2 mm between those collision surfaces.
+constexpr double kTouch = 0.002 + 2 * 0.001;
+
+// Settling is chaotic (objects falling at random orientations bounce and
+// slide), so this asks for what a pile is in most seeds: objects in contact.
+TEST(Generate, PiledObjectsTouchAfterSettling) {
+  const testing::TempDir dir;
+  int piles_touching = 0;
+  for (const std::uint64_t seed : {5u, 6u, 7u, 8u}) {
+    GenerateOptions o;
+    o.seed = seed;
+    o.objects = 6;
+    o.pile = true;
+    const Scene s = load_generated(o, dir, "pile.yaml");
+    const SettledScene settled = settle(s, SettleParams{});
+    int touching = 0;
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+      for (size_t j = i + 1; j < s.objects.size(); ++j)
+        touching += distance(s.objects[i], settled.X_WO[i], s.objects[j], settled.X_WO[j]) < kTouch ? 1 : 0;
+    }
+    piles_touching += touching > 0 ? 1 : 0;
+  }
+  EXPECT_GE(piles_touching, 3) << "of 4 piles";
+}
+
+}  // namespace
+}  // namespace graspcell
