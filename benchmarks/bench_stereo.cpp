@@ -1,12 +1,22 @@
 // Stereo stage timings at the demo resolution (640x480, 64 disparities from
-// 16) on a seeded synthetic textured pair with a constant 40 px disparity.
+// 16) on a seeded synthetic textured pair with a constant 40 px disparity,
+// and the whole sensing stage on the rendered demo frame beside the raw SGBM
+// call on the same frame (BM_Sense / BM_Sgbm3WayDemoFrame is the issue's
+// sensing-cost ratio).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <chrono>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "model/model.hpp"
+#include "render/render.hpp"
 #include "stereo/stereo.hpp"
+
+#include "../tests/stereo/demo_scene.hpp"
 
 namespace {
 
@@ -85,6 +95,108 @@ void BM_Triangulate(benchmark::State& state) {
   label(state);
 }
 BENCHMARK(BM_Triangulate)->Unit(benchmark::kMillisecond);
+
+/// The demo scene (tests/stereo/demo_scene.hpp = scenes/demo.yaml) with one
+/// renderer, created once (its set-up is not part of a frame).
+struct DemoFrame {
+  graspcell::Scene scene = graspcell::testing::demo_scene();
+  std::vector<Eigen::Isometry3d> X_WO{scene.objects[0].X_WO, scene.objects[1].X_WO};
+  graspcell::Renderer renderer{scene.rig.width, scene.rig.height};
+  graspcell::StereoFrame frame = renderer.render(scene, X_WO);
+};
+
+DemoFrame& demo() {
+  static DemoFrame& d = [] () -> DemoFrame& {
+    // graspcell's own allocator setting (src/cli/main.cpp): keep freed heap
+    // at the top instead of returning it to the kernel and faulting it back.
+    mallopt(M_TOP_PAD, 64 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    static DemoFrame frame;
+    return frame;
+  }();
+  return d;
+}
+
+/// Baseline of the sensing ratio: the raw StereoSGBM (MODE_SGBM_3WAY) call
+/// with the demo scene's sensor settings on the rendered demo pair.
+void BM_Sgbm3WayDemoFrame(benchmark::State& state) {
+  DemoFrame& d = demo();
+  const graspcell::SensorParams& p = d.scene.sensor;
+  const int block = p.block_size, channels = 3;
+  auto sgbm = cv::StereoSGBM::create(p.min_disparity, p.num_disparities, block,
+                                     p.p1_per_channel * channels * block * block,
+                                     p.p2_per_channel * channels * block * block, p.disp12_max_diff,
+                                     p.pre_filter_cap, p.uniqueness, p.speckle_window, p.speckle_range,
+                                     cv::StereoSGBM::MODE_SGBM_3WAY);
+  cv::Mat disparity;
+  for (auto _ : state) {
+    sgbm->compute(d.frame.left, d.frame.right, disparity);
+    benchmark::DoNotOptimize(disparity.data);
+  }
+  label(state);
+}
+BENCHMARK(BM_Sgbm3WayDemoFrame)->Unit(benchmark::kMillisecond);
+
+cv::Ptr<cv::StereoSGBM> raw_sgbm(const graspcell::SensorParams& p) {
+  const int block = p.block_size, channels = 3;
+  return cv::StereoSGBM::create(p.min_disparity, p.num_disparities, block,
+                                p.p1_per_channel * channels * block * block,
+                                p.p2_per_channel * channels * block * block, p.disp12_max_diff,
+                                p.pre_filter_cap, p.uniqueness, p.speckle_window, p.speckle_range,
+                                cv::StereoSGBM::MODE_SGBM_3WAY);
+}
+
+/// The whole sensing stage of `graspcell sense` on the demo frame: render the
+/// pair (and ground truth) + compute_disparity (SGBM, sub-pixel re-fit, hole
+/// filling) + triangulate + build_model. Counters: mean ms per stage, and
+/// (untimed, between the iterations) the raw SGBM call on the same frame:
+/// `sgbm_ms` and `ratio` = sense / raw SGBM, measured side by side so that
+/// load changes on a shared machine hit both alike.
+void BM_Sense(benchmark::State& state) {
+  DemoFrame& d = demo();
+  auto sgbm = raw_sgbm(d.scene.sensor);
+  cv::Mat raw;
+  double sgbm_ms = 0.0;
+  using clock = std::chrono::steady_clock;
+  const auto ms = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  double render_ms = 0.0, disparity_ms = 0.0, cloud_ms = 0.0, model_ms = 0.0;
+  size_t objects = 0;
+  for (auto _ : state) {
+    const auto t0 = clock::now();
+    const graspcell::StereoFrame frame = d.renderer.render(d.scene, d.X_WO);
+    const auto t1 = clock::now();
+    const cv::Mat disparity = graspcell::compute_disparity(frame.left, frame.right, d.scene.sensor);
+    const auto t2 = clock::now();
+    const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, d.scene.rig);
+    const auto t3 = clock::now();
+    const graspcell::SurfaceModel model =
+        graspcell::build_model(cloud, d.scene.platform, d.scene.obstacles, d.scene.model, d.scene.seed);
+    const auto t4 = clock::now();
+    render_ms += ms(t0, t1);
+    disparity_ms += ms(t1, t2);
+    cloud_ms += ms(t2, t3);
+    model_ms += ms(t3, t4);
+    objects = model.objects.size();
+    benchmark::DoNotOptimize(model.objects.data());
+    state.PauseTiming();
+    const auto s0 = clock::now();
+    sgbm->compute(frame.left, frame.right, raw);
+    sgbm_ms += ms(s0, clock::now());
+    state.ResumeTiming();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["sgbm_ms"] = sgbm_ms / n;
+  state.counters["ratio"] = (render_ms + disparity_ms + cloud_ms + model_ms) / sgbm_ms;
+  state.counters["render_ms"] = render_ms / n;
+  state.counters["disparity_ms"] = disparity_ms / n;
+  state.counters["cloud_ms"] = cloud_ms / n;
+  state.counters["model_ms"] = model_ms / n;
+  state.counters["objects"] = static_cast<double>(objects);
+  label(state);
+}
+BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #include "cli/pipeline.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -134,12 +135,75 @@ std::string format_pose(const Eigen::Isometry3d& X) {
   return s.str();
 }
 
+void check_candidate_limit(const SurfaceModel& model, size_t grippers, const fs::path& scene) {
+  long candidates = 0;
+  for (const ModelObject& o : model.objects)
+    for (const Extrusion& e : o.extrusions) candidates += 2 * static_cast<long>(e.polygon.size() * grippers);
+  if (candidates > Limits::max_candidates)
+    throw InputError(scene, 0, "model",
+                     "the surface model gives " + std::to_string(candidates) + " grasp candidates, over the limit of " +
+                         std::to_string(Limits::max_candidates) +
+                         " (coarser model settings: layer_height, polygon_tolerance; or fewer grippers)");
+}
+
+/// Records the plan's best candidate in summary.json and prints it.
+void report_best(const std::optional<StoredGrasp>& best, json& summary, std::ostream& out) {
+  summary["best"] = best ? json(best->id) : json(nullptr);
+  if (!best) {
+    out << "no grasp: no candidate passed the criteria\n";
+  } else {
+    out << "chosen grasp " << best->id << " (" << best->grasp.gripper << "): " << format_pose(best->grasp.X_WG)
+        << ", opening " << best->grasp.opening << " m\n";
+  }
+}
+
+/// `plan --cloud`: model and plan an external point cloud (world frame, z up,
+/// the platform top at z = 0 within model.plane_search_band); the scene file
+/// supplies the platform size, obstacles, model settings and grippers.
+void plan_on_cloud(const RunRequest& request, const Inputs& in, std::ostream& out, std::ostream& log) {
+  const fs::path& file = *request.cloud;
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".ply" && ext != ".pcd") throw InputError(file, 0, "--cloud", "expected a .ply or .pcd file");
+  const PointCloud cloud = ext == ".ply" ? read_ply(file) : read_pcd(file);
+  const Scene& scene = in.scene;
+  fs::create_directories(request.out);
+  remove_stale_temporaries(request.out);
+  json timing = json::object();
+  json summary = {{"scene", scene.name},
+                  {"scene_file", fs::absolute(request.scene).string()},
+                  {"cloud_file", fs::absolute(file).string()},
+                  {"seed", scene.seed}};
+  auto stage_start = std::chrono::steady_clock::now();
+  const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  timing["model"] = ms_since(stage_start);
+  write_json(request.out / "model.json", model_to_json(model));
+  std::vector<int> surfaces;
+  for (const ModelObject& o : model.objects) surfaces.push_back(surface_count(o));
+  summary["model"] = {{"points", cloud.points_W.size()}, {"objects", model.objects.size()}, {"surfaces", surfaces}};
+  log << "model: " << cloud.points_W.size() << " points, " << model.objects.size() << " objects\n";
+  check_candidate_limit(model, in.grippers.size(), request.scene);
+  stage_start = std::chrono::steady_clock::now();
+  const PlanResult result = plan(model, in.grippers, scene.obstacles, in.weights, in.plan_params);
+  timing["plan"] = ms_since(stage_start);
+  const json grasps = plan_to_json(result, in.grippers);
+  write_json(request.out / "grasps.json", grasps);
+  const std::optional<StoredGrasp> best = best_grasp_from_json(grasps, request.out / "grasps.json");
+  report_best(best, summary, out);
+  summary["timing_ms"] = timing;
+  write_json(request.out / "summary.json", summary);
+}
+
 }  // namespace
 
 void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& log) {
   const Inputs in = load_inputs(request);
   if (request.grasps) {
     execute_grasp_file(request, in.scene, in.grippers, in.protocol, in.settle, out, log);
+    return;
+  }
+  if (request.cloud) {
+    plan_on_cloud(request, in, out, log);
     return;
   }
   const Reused reused = read_reused(request, in.scene);
@@ -200,25 +264,32 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
     stage_start = std::chrono::steady_clock::now();
     model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
     timing["model"] = ms_since(stage_start);
+    if (!mask_gt.empty()) {
+      std::vector<std::string> names;
+      for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
+      json segmentation = segmentation_report(*model, scene.rig, mask_gt, names);
+      write_json(request.out / "segmentation.json", segmentation);
+      summary["segmentation"] = {{"mean_iou", segmentation["mean_iou"]},
+                                 {"ground_truth_objects", segmentation["ground_truth_objects"]},
+                                 {"model_objects", segmentation["model_objects"]},
+                                 {"merged_model_objects", segmentation["merged_model_objects"]}};
+    }
     log << "sense: " << cloud.points_W.size() << " points, " << model->objects.size() << " objects\n";
   }
   if (model) {
     write_json(request.out / "model.json", model_to_json(*model));
     size_t extrusions = 0;
-    for (const ModelObject& o : model->objects) extrusions += o.extrusions.size();
-    summary["model"] = {{"objects", model->objects.size()}, {"extrusions", extrusions}};
+    std::vector<int> surfaces;
+    for (const ModelObject& o : model->objects) {
+      extrusions += o.extrusions.size();
+      surfaces.push_back(surface_count(o));
+    }
+    summary["model"] = {{"objects", model->objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}};
   }
 
   std::optional<json> grasps = reused.grasps;
   if (request.last >= Stage::Plan && !grasps) {
-    long candidates = 0;
-    for (const ModelObject& o : model->objects)
-      for (const Extrusion& e : o.extrusions) candidates += 2 * static_cast<long>(e.polygon.size() * in.grippers.size());
-    if (candidates > Limits::max_candidates)
-      throw InputError(request.scene, 0, "model",
-                       "the surface model gives " + std::to_string(candidates) + " grasp candidates, over the limit of " +
-                           std::to_string(Limits::max_candidates) +
-                           " (coarser model settings: layer_height, polygon_tolerance; or fewer grippers)");
+    check_candidate_limit(*model, in.grippers.size(), request.scene);
     stage_start = std::chrono::steady_clock::now();
     const PlanResult result = plan(*model, in.grippers, scene.obstacles, in.weights, in.plan_params);
     timing["plan"] = ms_since(stage_start);
@@ -234,13 +305,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
 
   if (request.last >= Stage::Plan) {
     const std::optional<StoredGrasp> best = best_grasp_from_json(*grasps, request.out / "grasps.json");
-    summary["best"] = best ? json(best->id) : json(nullptr);
-    if (!best) {
-      out << "no grasp: no candidate passed the criteria\n";
-    } else {
-      out << "chosen grasp " << best->id << " (" << best->grasp.gripper << "): " << format_pose(best->grasp.X_WG)
-          << ", opening " << best->grasp.opening << " m\n";
-    }
+    report_best(best, summary, out);
     if (request.last == Stage::Execute) {
       stage_start = std::chrono::steady_clock::now();
       LiftOutcome outcome;

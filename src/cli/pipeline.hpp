@@ -25,6 +25,7 @@ struct RunRequest {
   int jobs = 1;                                ///< with grasps: trial worker threads, >= 1 (rows never depend on it)
   bool timing = true;                          ///< with grasps: write each row's wall_ms
   bool exhaustive = false;                     ///< plan every candidate fully (overrides the weights file's plan.exhaustive)
+  std::optional<std::filesystem::path> cloud;  ///< plan: model and plan this point cloud (.ply/.pcd, world frame) instead of settle/render/stereo
 };
 
 /// Runs the request; prints progress to `log` and the result to `out`.

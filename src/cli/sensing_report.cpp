@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -18,6 +19,9 @@ json error_stats(std::vector<float>& errors, long truth_pixels) {
   j["matched_pixels"] = errors.size();
   j["density"] = truth_pixels > 0 ? static_cast<double>(errors.size()) / static_cast<double>(truth_pixels) : 0.0;
   if (errors.empty()) {
+    j["valid_fraction"] = j["density"];
+    j["median_abs_mm"] = nullptr;
+    j["percentiles_abs_mm"] = nullptr;
     j["median_abs_error_m"] = nullptr;
     j["p95_abs_error_m"] = nullptr;
     j["within_5mm"] = 0.0;
@@ -25,6 +29,10 @@ json error_stats(std::vector<float>& errors, long truth_pixels) {
   }
   std::sort(errors.begin(), errors.end());
   const auto at = [&](double q) { return errors[static_cast<size_t>(q * static_cast<double>(errors.size() - 1))]; };
+  j["valid_fraction"] = j["density"];
+  j["median_abs_mm"] = 1000.0 * at(0.5);
+  j["percentiles_abs_mm"] = {{"p50", 1000.0 * at(0.5)}, {"p75", 1000.0 * at(0.75)}, {"p90", 1000.0 * at(0.9)},
+                             {"p95", 1000.0 * at(0.95)}, {"p99", 1000.0 * at(0.99)}};
   j["median_abs_error_m"] = at(0.5);
   j["p95_abs_error_m"] = at(0.95);
   const auto within = std::upper_bound(errors.begin(), errors.end(), 0.005f) - errors.begin();
@@ -154,6 +162,89 @@ json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, co
   }
   return {{"objects", error_stats(object_errors, object_truth)},
           {"platform", error_stats(platform_errors, platform_truth)}};
+}
+
+json segmentation_report(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& gt_mask,
+                         const std::vector<std::string>& object_names) {
+  const int rows = gt_mask.rows, cols = gt_mask.cols;
+  const cv::Mat filled = project_model_labels(model, rig);
+  if (filled.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
+  const size_t n_model = model.objects.size(), n_truth = object_names.size();
+  std::vector<long> model_pixels(n_model, 0), truth_pixels(n_truth, 0);
+  std::vector<long> overlap(n_model * n_truth, 0);
+  for (int v = 0; v < rows; ++v)
+    for (int u = 0; u < cols; ++u) {
+      const int m = filled.at<int>(v, u);
+      const int g = static_cast<int>(gt_mask.at<std::uint16_t>(v, u)) - InstanceId::first_object;
+      const bool truth = g >= 0 && static_cast<size_t>(g) < n_truth;
+      if (m >= 0 && static_cast<size_t>(m) < n_model) ++model_pixels[static_cast<size_t>(m)];
+      if (truth) ++truth_pixels[static_cast<size_t>(g)];
+      if (truth && m >= 0 && static_cast<size_t>(m) < n_model)
+        ++overlap[static_cast<size_t>(m) * n_truth + static_cast<size_t>(g)];
+    }
+  const auto iou = [&](size_t m, size_t g) {
+    const long inter = overlap[m * n_truth + g];
+    const long uni = model_pixels[m] + truth_pixels[g] - inter;
+    return uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
+  };
+  struct Pair {
+    double iou;
+    size_t m, g;
+  };
+  std::vector<Pair> pairs;
+  for (size_t m = 0; m < n_model; ++m)
+    for (size_t g = 0; g < n_truth; ++g)
+      if (overlap[m * n_truth + g] > 0) pairs.push_back({iou(m, g), m, g});
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
+  std::vector<int> model_match(n_model, -1), truth_match(n_truth, -1);
+  for (const Pair& p : pairs)
+    if (model_match[p.m] < 0 && truth_match[p.g] < 0) {
+      model_match[p.m] = static_cast<int>(p.g);
+      truth_match[p.g] = static_cast<int>(p.m);
+    }
+
+  json objects = json::array();
+  int merged = 0;
+  for (size_t m = 0; m < n_model; ++m) {
+    json covers = json::array();
+    for (size_t g = 0; g < n_truth; ++g)
+      if (truth_pixels[g] > 0 && 2 * overlap[m * n_truth + g] > truth_pixels[g]) covers.push_back(object_names[g]);
+    if (covers.size() > 1) ++merged;
+    const int g = model_match[m];
+    objects.push_back({{"model_object", m},
+                       {"pixels", model_pixels[m]},
+                       {"ground_truth", g >= 0 ? json(object_names[static_cast<size_t>(g)]) : json(nullptr)},
+                       {"iou", g >= 0 ? iou(m, static_cast<size_t>(g)) : 0.0},
+                       {"covers", covers}});
+  }
+  json truth = json::array();
+  double iou_sum = 0.0;
+  int counted = 0, matched = 0;
+  for (size_t g = 0; g < n_truth; ++g) {
+    if (truth_pixels[g] == 0) continue;
+    const int m = truth_match[g];
+    const double value = m >= 0 ? iou(static_cast<size_t>(m), g) : 0.0;
+    const bool in_mean = truth_pixels[g] >= kMinSegmentationPixels;
+    truth.push_back({{"name", object_names[g]},
+                     {"instance_id", InstanceId::first_object + static_cast<int>(g)},
+                     {"pixels", truth_pixels[g]},
+                     {"model_object", m >= 0 ? json(m) : json(nullptr)},
+                     {"iou", value},
+                     {"in_mean", in_mean}});
+    if (in_mean) {
+      iou_sum += value;
+      ++counted;
+      matched += m >= 0 ? 1 : 0;
+    }
+  }
+  return {{"mean_iou", counted > 0 ? json(iou_sum / counted) : json(nullptr)},
+          {"ground_truth_objects", counted},
+          {"matched", matched},
+          {"model_objects", n_model},
+          {"merged_model_objects", merged},
+          {"min_pixels", kMinSegmentationPixels},
+          {"objects", objects},
+          {"ground_truth", truth}};
 }
 
 cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceModel& model, const PlanResult& plan,

@@ -1,6 +1,7 @@
 #pragma once
 /// Reports that compare a stage's output with ground truth or show it to a
 /// person: depth error of stereo against the renderer, and the plan overlay.
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -16,7 +17,27 @@ namespace graspcell {
 /// Stereo depth (CV_32F m, inf = none) against ground truth depth and mask of
 /// the same left camera: density, median and 95th percentile absolute error
 /// (m) and the share within 5 mm, over object pixels and platform pixels.
+/// Each region also has `valid_fraction` (= density), `median_abs_mm` and
+/// `percentiles_abs_mm` {p50, p75, p90, p95, p99} (null when nothing matched).
 nlohmann::json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask);
+
+/// Ground-truth objects with fewer visible pixels than this are listed in
+/// segmentation.json but left out of its mean IoU (an item almost hidden
+/// under others cannot be segmented from one view).
+inline constexpr int kMinSegmentationPixels = 200;
+
+/// The model's segmentation against the ground-truth instance mask
+/// (CV_16U, InstanceId values, the rig's image size) of the left camera. A
+/// model object's pixels are where the left camera sees its extrusions
+/// (project_model_labels: tops, bottoms and sides). Model and ground-truth
+/// objects are matched one to one, greedily by IoU (highest first, IoU > 0).
+/// `mean_iou` averages over ground-truth objects with at least
+/// kMinSegmentationPixels visible pixels, unmatched ones counting 0;
+/// `covers` lists, per model object, the ground-truth objects of which it
+/// holds more than half the pixels (two or more: a merge). `object_names`:
+/// the scene's objects, index i = instance id first_object + i.
+nlohmann::json segmentation_report(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& gt_mask,
+                                   const std::vector<std::string>& object_names);
 
 /// The left image with the model's extrusion outlines (at their tops), the
 /// best `top_k` accepted candidates' finger footprints (yellow) and the chosen

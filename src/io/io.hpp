@@ -52,6 +52,12 @@ void write_ply(const std::filesystem::path& target, const PointCloud& cloud);
 /// optional uchar red green blue). Throws InputError on malformed input.
 PointCloud read_ply(const std::filesystem::path& file);
 
+/// Reads a PCD point cloud (PCL format 0.7, DATA ascii or binary; not
+/// binary_compressed): fields x y z of TYPE F, SIZE 4 or 8, COUNT 1, any other
+/// fields skipped; NaN points (an organised cloud's holes) are dropped. No
+/// colours or pixels. Throws InputError on malformed input.
+PointCloud read_pcd(const std::filesystem::path& file);
+
 /// Writes the rig as OpenCV FileStorage YAML: image_width, image_height,
 /// camera_matrix (K), distortion_coefficients (zeros), baseline (m),
 /// projection matrices P1/P2 of the rectified pair, and the left camera pose

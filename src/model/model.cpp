@@ -1,6 +1,7 @@
 #include "model/model.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -17,6 +18,10 @@ namespace {
 
 /// Candidate points scored per RANSAC hypothesis (a fixed, evenly strided subset).
 constexpr size_t kRansacScoreSubset = 4000;
+/// Platform candidates kept for RANSAC and the least-squares refit (an evenly
+/// strided subset of the points near z_W = 0): 20k points fix a plane far
+/// better than the stereo noise, at a tenth of the cost of all of them.
+constexpr size_t kPlaneCandidates = 20000;
 /// Object top for layering: this quantile of the object's cell heights, so a
 /// stereo edge artefact (a strip of cells a few mm high, as seen at the left
 /// edge of the demo box) does not start a sliver layer of its own.
@@ -34,6 +39,13 @@ constexpr double kMinPolygonObjectFraction = 0.25;
 /// layer about when its centre is on the surface, and the points of a side
 /// face lying on a cell boundary do not claim the cell beyond it.
 constexpr double kCentreFraction = 0.35;
+/// Cells beyond a boundary between two segments, on either side, whose
+/// heights are compared: a stereo edge ramps over about a matching block
+/// (5 px, ~3 cells at 0.7 m).
+constexpr int kEdgeRadius = 3;
+/// Height-map slope (dimensionless, dz per dx; 1 = 45 degrees) above which a
+/// cell is a rim or a ramp rather than a surface a segment grows over.
+constexpr double kSteepSlope = 1.0;
 /// Ring (cells) around an object searched for the surface it rests on.
 constexpr int kBaseRingCells = 2;
 
@@ -44,24 +56,35 @@ struct Plane {
   double height(const Eigen::Vector3d& p) const { return n.dot(p) + d; }
 };
 
-/// Least-squares plane (smallest principal axis); false if degenerate.
-bool fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points, Plane* plane) {
-  if (points.size() < 3) return false;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+/// Least-squares plane (smallest principal axis) of the points with
+/// |height| < threshold under `plane`, from their first and second moments;
+/// false if degenerate.
+bool refit_plane(const std::vector<Eigen::Vector3f>& points, const Plane& plane, double threshold, Plane* refined) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  size_t count = 0;
+  for (const auto& pf : points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (std::abs(plane.height(p)) >= threshold) continue;
+    sum += p;
+    outer += p * p.transpose();
+    ++count;
+  }
+  if (count < 3) return false;
+  const Eigen::Vector3d mean = sum / static_cast<double>(count);
+  const Eigen::Matrix3d scatter = outer - static_cast<double>(count) * mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
   Eigen::Vector3d n = solver.eigenvectors().col(0);
   if (n.z() < 0.0) n = -n;
   if (!(n.z() > 0.0)) return false;
-  plane->n = n;
-  plane->d = -n.dot(mean);
+  refined->n = n;
+  refined->d = -n.dot(mean);
   return true;
 }
 
-Plane fit_platform(const std::vector<Eigen::Vector3d>& candidates, const ModelParams& params,
+/// `candidates`: an evenly strided subset (at most kPlaneCandidates) of the
+/// points near z_W = 0.
+Plane fit_platform(const std::vector<Eigen::Vector3f>& candidates, const ModelParams& params,
                    std::uint64_t seed) {
   Plane best;  // z_W = 0 unless the data say otherwise
   if (candidates.size() < 3) return best;
@@ -70,13 +93,11 @@ Plane fit_platform(const std::vector<Eigen::Vector3d>& candidates, const ModelPa
   const size_t stride = std::max<size_t>(1, candidates.size() / kRansacScoreSubset);
 
   std::mt19937_64 rng(seed);
-  const auto pick = [&]() { return static_cast<size_t>(rng() % candidates.size()); };
+  const auto pick = [&]() { return candidates[static_cast<size_t>(rng() % candidates.size())].cast<double>(); };
   size_t best_count = 0;
   bool found = false;
   for (int it = 0; it < params.ransac_iterations; ++it) {
-    const Eigen::Vector3d& a = candidates[pick()];
-    const Eigen::Vector3d& b = candidates[pick()];
-    const Eigen::Vector3d& c = candidates[pick()];
+    const Eigen::Vector3d a = pick(), b = pick(), c = pick();
     Eigen::Vector3d n = (b - a).cross(c - a);
     const double norm = n.norm();
     if (norm < 1e-12) continue;
@@ -86,7 +107,7 @@ Plane fit_platform(const std::vector<Eigen::Vector3d>& candidates, const ModelPa
     const Plane hypothesis{n, -n.dot(a)};
     size_t count = 0;
     for (size_t i = 0; i < candidates.size(); i += stride)
-      if (std::abs(hypothesis.height(candidates[i])) < threshold) ++count;
+      if (std::abs(hypothesis.height(candidates[i].cast<double>())) < threshold) ++count;
     if (count > best_count) {
       best_count = count;
       best = hypothesis;
@@ -96,11 +117,8 @@ Plane fit_platform(const std::vector<Eigen::Vector3d>& candidates, const ModelPa
   if (!found) return Plane{};
   // Two rounds of least squares on the inliers of the current estimate.
   for (int round = 0; round < 2; ++round) {
-    std::vector<Eigen::Vector3d> inliers;
-    for (const auto& p : candidates)
-      if (std::abs(best.height(p)) < threshold) inliers.push_back(p);
     Plane refined;
-    if (!fit_plane_least_squares(inliers, &refined) || refined.n.z() < min_nz) break;
+    if (!refit_plane(candidates, best, threshold, &refined) || refined.n.z() < min_nz) break;
     best = refined;
   }
   return best;
@@ -114,7 +132,8 @@ bool inside_obstacle(const ObstacleSpec& obstacle, const Eigen::Vector3d& p_W, d
       return (p_O.cwiseAbs() - (0.5 * s.size + Eigen::Vector3d::Constant(grow))).maxCoeff() <= 0.0;
     case ShapeKind::Cylinder:
       return p_O.head<2>().norm() <= s.radius + grow && std::abs(p_O.z()) <= 0.5 * s.height + grow;
-    case ShapeKind::Mesh: {
+    case ShapeKind::Mesh:
+    case ShapeKind::Compound: {  // bounding box of the surface (obstacles are boxes or cylinders when loaded)
       if (s.mesh.vertices.empty()) return false;
       Eigen::Vector3d lo = s.mesh.vertices.front(), hi = lo;
       for (const auto& v : s.mesh.vertices) {
@@ -353,15 +372,24 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
   };
 
   // (1) Platform plane.
-  std::vector<Eigen::Vector3d> candidates;
-  for (const auto& pf : cloud.points_W) {
-    const Eigen::Vector3d p = pf.cast<double>();
-    if (std::abs(p.z()) < params.plane_search_band && in_workspace(p)) candidates.push_back(p);
+  std::vector<Eigen::Vector3f> candidates;
+  {
+    size_t near_plane = 0;
+    const auto is_candidate = [&](const Eigen::Vector3f& p) {
+      return std::abs(p.z()) < params.plane_search_band && in_workspace(p.cast<double>());
+    };
+    for (const auto& p : cloud.points_W) near_plane += is_candidate(p) ? 1 : 0;
+    const size_t keep_every = std::max<size_t>(1, (near_plane + kPlaneCandidates - 1) / kPlaneCandidates);
+    candidates.reserve(near_plane / keep_every + 1);
+    size_t seen = 0;
+    for (const auto& p : cloud.points_W)
+      if (is_candidate(p) && seen++ % keep_every == 0) candidates.push_back(p);
   }
   const Plane plane = fit_platform(candidates, params, seed);
   SurfaceModel model;
   model.platform_normal = plane.n;
   model.platform_offset = plane.d;
+  model.point_object.assign(cloud.points_W.size(), -1);
 
   // (2)+(3) Filter, then rasterise: per cell the point count and median height.
   Grid grid;
@@ -375,8 +403,13 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
   std::vector<int> point_cell;    // row-major cell of each kept point
   std::vector<float> point_height;
   std::vector<bool> point_central;  // within kCentreFraction of its cell centre
-  for (const auto& pf : cloud.points_W) {
-    const Eigen::Vector3d p = pf.cast<double>();
+  std::vector<int> point_index;     // in the cloud
+  point_cell.reserve(cloud.points_W.size());
+  point_height.reserve(cloud.points_W.size());
+  point_central.reserve(cloud.points_W.size());
+  point_index.reserve(cloud.points_W.size());
+  for (size_t index = 0; index < cloud.points_W.size(); ++index) {
+    const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
     if (!p.allFinite() || !in_workspace(p)) continue;
     const double h = plane.height(p);
     if (h < params.platform_tolerance) continue;
@@ -394,6 +427,7 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
     count.at<int>(row, col) += 1;
     point_cell.push_back(row * grid.cols + col);
     point_height.push_back(static_cast<float>(h));
+    point_index.push_back(static_cast<int>(index));
   }
   std::vector<int> counts;
   for (int r = 0; r < grid.rows; ++r)
@@ -445,36 +479,121 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
         }
   }
 
-  // (4) Segmentation: 4-connected, split where heights jump.
+  // (4) Segmentation: 4-connected, split where heights jump. A stereo edge
+  // is a ramp over a few cells (the matching windows smooth it) whose single
+  // steps may each stay under `discontinuity`. So: (a) cores: components of
+  // the cells no steeper than kSteepSlope, neighbours joined when their
+  // heights differ by less than `discontinuity`; (b) the steep cells (ramps,
+  // rims, seen sides) join the core they touch first (breadth first, the same
+  // height rule); (c) steep cells no core reached (a thin object that is all
+  // rim) form components by the plain rule; (d) touching components merge
+  // when, across their shared boundary, the heights kEdgeRadius cells beyond
+  // it on either side differ by less than `discontinuity` (the median over
+  // the boundary): a small step within one object is no ramp between two.
+  const auto occupied = [&](const cv::Point& p) {
+    return p.x >= 0 && p.y >= 0 && p.x < grid.cols && p.y < grid.rows && height.at<float>(p.y, p.x) > 0.0f;
+  };
+  cv::Mat steep;
+  {
+    cv::Mat gx, gy;
+    cv::Sobel(height, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(height, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    const double limit = kSteepSlope * grid.cell;
+    steep = (gx.mul(gx) + gy.mul(gy) > limit * limit) & (height > 0.0f);
+  }
   cv::Mat label(grid.rows, grid.cols, CV_32S, cv::Scalar(-1));
-  const int dr[4] = {-1, 1, 0, 0}, dc[4] = {0, 0, -1, 1};
-  std::vector<std::vector<cv::Point>> components;
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
-      if (height.at<float>(r, c) <= 0.0f || label.at<int>(r, c) != -1) continue;
-      std::vector<cv::Point> cells;
-      std::deque<cv::Point> queue{cv::Point(c, r)};
-      const int id = static_cast<int>(components.size());
-      label.at<int>(r, c) = id;
-      while (!queue.empty()) {
-        const cv::Point q = queue.front();
-        queue.pop_front();
-        cells.push_back(q);
-        const float hq = height.at<float>(q.y, q.x);
-        for (int k = 0; k < 4; ++k) {
-          const int nr = q.y + dr[k], nc = q.x + dc[k];
-          if (nr < 0 || nc < 0 || nr >= grid.rows || nc >= grid.cols) continue;
-          const float hn = height.at<float>(nr, nc);
-          if (hn <= 0.0f || label.at<int>(nr, nc) != -1) continue;
-          if (std::abs(hn - hq) >= params.discontinuity) continue;
-          label.at<int>(nr, nc) = id;
-          queue.emplace_back(nc, nr);
+  const cv::Point steps[4] = {{0, -1}, {0, 1}, {-1, 0}, {1, 0}};
+  const auto joins = [&](const cv::Point& q, const cv::Point& n) {
+    return occupied(n) && label.at<int>(n.y, n.x) == -1 &&
+           std::abs(height.at<float>(n.y, n.x) - height.at<float>(q.y, q.x)) < params.discontinuity;
+  };
+  int next_id = 0;
+  const auto flood = [&](const cv::Point& seed, bool cores_only) {
+    std::deque<cv::Point> queue{seed};
+    label.at<int>(seed.y, seed.x) = next_id;
+    while (!queue.empty()) {
+      const cv::Point q = queue.front();
+      queue.pop_front();
+      for (const cv::Point& step : steps) {
+        const cv::Point n = q + step;
+        if (!joins(q, n) || (cores_only && steep.at<std::uint8_t>(n.y, n.x))) continue;
+        label.at<int>(n.y, n.x) = next_id;
+        queue.push_back(n);
+      }
+    }
+    ++next_id;
+  };
+  for (int r = 0; r < grid.rows; ++r)  // (a)
+    for (int c = 0; c < grid.cols; ++c)
+      if (occupied({c, r}) && !steep.at<std::uint8_t>(r, c) && label.at<int>(r, c) == -1) flood({c, r}, true);
+  {  // (b)
+    std::deque<cv::Point> queue;
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c)
+        if (label.at<int>(r, c) >= 0) queue.emplace_back(c, r);
+    while (!queue.empty()) {
+      const cv::Point q = queue.front();
+      queue.pop_front();
+      for (const cv::Point& step : steps) {
+        const cv::Point n = q + step;
+        if (!joins(q, n)) continue;
+        label.at<int>(n.y, n.x) = label.at<int>(q.y, q.x);
+        queue.push_back(n);
+      }
+    }
+  }
+  for (int r = 0; r < grid.rows; ++r)  // (c)
+    for (int c = 0; c < grid.cols; ++c)
+      if (occupied({c, r}) && label.at<int>(r, c) == -1) flood({c, r}, false);
+  std::vector<int> parent(static_cast<size_t>(next_id));  // (d)
+  for (int i = 0; i < next_id; ++i) parent[static_cast<size_t>(i)] = i;
+  const std::function<int(int)> root = [&](int i) {
+    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+    return i;
+  };
+  {
+    std::map<std::pair<int, int>, std::vector<float>> across;
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        const int a = label.at<int>(r, c);
+        if (a < 0) continue;
+        for (const cv::Point& step : {cv::Point(1, 0), cv::Point(0, 1)}) {
+          const cv::Point q(c, r), n = q + step;
+          if (!occupied(n)) continue;
+          const int b = label.at<int>(n.y, n.x);
+          if (b < 0 || b == a) continue;
+          cv::Point qa = q, nb = n;
+          for (int k = 1; k <= kEdgeRadius; ++k) {
+            if (occupied(q - k * step) && label.at<int>((q - k * step).y, (q - k * step).x) == a) qa = q - k * step;
+            if (occupied(n + k * step) && label.at<int>((n + k * step).y, (n + k * step).x) == b) nb = n + k * step;
+          }
+          across[{std::min(a, b), std::max(a, b)}].push_back(
+              std::abs(height.at<float>(nb.y, nb.x) - height.at<float>(qa.y, qa.x)));
         }
       }
-      components.push_back(std::move(cells));
+    for (auto& [pair, jumps] : across) {
+      std::nth_element(jumps.begin(), jumps.begin() + jumps.size() / 2, jumps.end());
+      if (jumps[jumps.size() / 2] < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
     }
+  }
+  std::vector<std::vector<cv::Point>> components;
+  {
+    std::vector<int> component_of(static_cast<size_t>(next_id), -1);
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        const int l = label.at<int>(r, c);
+        if (l < 0) continue;
+        int& index = component_of[static_cast<size_t>(root(l))];
+        if (index < 0) {
+          index = static_cast<int>(components.size());
+          components.emplace_back();
+        }
+        components[static_cast<size_t>(index)].emplace_back(c, r);
+      }
+  }
 
   // (5)+(6) Layers, polygons, extrusions per object.
+  std::vector<int> cell_object(static_cast<size_t>(grid.rows) * grid.cols, -1);
   const double cell_area = grid.cell * grid.cell;
   const double merge_tol = params.layer_merge_tolerance;
   const cv::Mat close_kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
@@ -594,9 +713,77 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
     }
     object.centroid_W = volume > 0.0 ? Eigen::Vector3d(moment / volume) : Eigen::Vector3d::Zero();
     object.id = static_cast<int>(model.objects.size());
+    for (const auto& q : cells) cell_object[static_cast<size_t>(q.y) * grid.cols + q.x] = object.id;
     model.objects.push_back(std::move(object));
   }
+  // A point in a cell of no object (a seen side's cells just outside the
+  // footprint form slivers that are dropped) goes to an object of a
+  // neighbouring cell, the first in row-major order.
+  for (size_t i = 0; i < point_cell.size(); ++i) {
+    const int cell = point_cell[i];
+    int object = cell_object[static_cast<size_t>(cell)];
+    const int r = cell / grid.cols, c = cell % grid.cols;
+    for (int nr = std::max(0, r - 1); object < 0 && nr <= std::min(grid.rows - 1, r + 1); ++nr)
+      for (int nc = std::max(0, c - 1); object < 0 && nc <= std::min(grid.cols - 1, c + 1); ++nc)
+        object = cell_object[static_cast<size_t>(nr) * grid.cols + nc];
+    model.point_object[static_cast<size_t>(point_index[i])] = object;
+  }
   return model;
+}
+
+}  // namespace graspcell
+
+namespace graspcell {
+
+int surface_count(const ModelObject& object) {
+  int surfaces = 0;
+  for (const Extrusion& e : object.extrusions) surfaces += static_cast<int>(e.polygon.size()) + 2;
+  return surfaces;
+}
+
+}  // namespace graspcell
+
+namespace graspcell {
+
+cv::Mat project_model_labels(const SurfaceModel& model, const CameraRig& rig) {
+  cv::Mat labels(rig.height, rig.width, CV_32S, cv::Scalar(-1));
+  const Eigen::Isometry3d X_LW = rig.X_WL.inverse();
+  struct Item {
+    double distance;
+    int object;
+    const Extrusion* extrusion;
+  };
+  std::vector<Item> items;
+  for (const ModelObject& o : model.objects)
+    for (const Extrusion& e : o.extrusions) {
+      const Eigen::Vector2d c = polygon_centroid(e.polygon);
+      items.push_back({(X_LW * Eigen::Vector3d(c.x(), c.y(), e.z_top)).norm(), o.id, &e});
+    }
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.distance > b.distance; });
+  // Sub-pixel vertex positions (8 fractional bits) for cv::fillPoly.
+  constexpr int kShift = 8;
+  const auto project = [&](const Eigen::Vector2d& xy, double z, cv::Point* out) {
+    const Eigen::Vector3d p_L = X_LW * Eigen::Vector3d(xy.x(), xy.y(), z);
+    if (p_L.z() <= 1e-6) return false;
+    const double u = rig.fx * p_L.x() / p_L.z() + rig.cx, v = rig.fy * p_L.y() / p_L.z() + rig.cy;
+    *out = cv::Point(static_cast<int>(std::lround(u * (1 << kShift))), static_cast<int>(std::lround(v * (1 << kShift))));
+    return true;
+  };
+  for (const Item& item : items) {
+    const Polygon2& polygon = item.extrusion->polygon;
+    const size_t n = polygon.size();
+    std::vector<cv::Point> top(n), bottom(n);
+    bool visible = true;
+    for (size_t i = 0; i < n && visible; ++i)
+      visible = project(polygon[i], item.extrusion->z_top, &top[i]) &&
+                project(polygon[i], item.extrusion->z_bottom, &bottom[i]);
+    if (!visible) continue;
+    std::vector<std::vector<cv::Point>> faces{top, bottom};
+    for (size_t i = 0; i < n; ++i) faces.push_back({top[i], top[(i + 1) % n], bottom[(i + 1) % n], bottom[i]});
+    for (const auto& face : faces)
+      cv::fillPoly(labels, std::vector<std::vector<cv::Point>>{face}, cv::Scalar(item.object), cv::LINE_8, kShift);
+  }
+  return labels;
 }
 
 }  // namespace graspcell

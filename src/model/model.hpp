@@ -3,6 +3,8 @@
 /// the world xy plane extruded along z), built from a point cloud only.
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "geometry/geometry.hpp"
 #include "scene/params.hpp"
 #include "scene/scene.hpp"
@@ -31,7 +33,23 @@ struct SurfaceModel {
   Eigen::Vector3d platform_normal = Eigen::Vector3d::UnitZ();
   double platform_offset = 0.0;
   std::vector<ModelObject> objects;
+  /// Per point of the cloud the model was built from: the id of the object
+  /// whose height-map cells it fell in, or -1 (platform, dropped, noise).
+  /// Not written to model.json (segmentation.json uses it).
+  std::vector<int> point_object;
 };
+
+/// The model seen by the rig's left camera: CV_32S, rig.height x rig.width,
+/// per pixel the id of the object whose extrusion (top, bottom and side
+/// faces, filled as projected polygons) is seen there, or -1. Extrusions are
+/// painted far to near by the camera distance of their top's centroid, so a
+/// nearer one hides a farther one (exact for separated objects, a
+/// painter's approximation where extrusions overlap in the image).
+cv::Mat project_model_labels(const SurfaceModel& model, const CameraRig& rig);
+
+/// The paper's surface count of an object: per extrusion its polygon's sides
+/// plus top and bottom.
+int surface_count(const ModelObject& object);
 
 /// Builds the model: fits the platform plane (RANSAC), removes it, segments
 /// objects on a height map (connected components split at depth

@@ -1,17 +1,141 @@
 #include "stereo/stereo.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace graspcell {
 namespace {
 
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument(message);
+}
+
+/// One Gauss-Newton step of the grey-level match L(u, v) = R(u - d - delta, v)
+/// per pixel, summed over a window x window box: each window pixel is warped
+/// by its own disparity (bicubic), so one box filter gives every pixel's sums.
+/// delta = -sum(G e) / sum(G^2) with e = L - R_warped and G the warped x
+/// gradient of R. SGBM's parabola over its aggregated cost pulls sub-pixel
+/// values towards whole pixels (pixel locking); this re-fit on the images
+/// does not. Pixels whose 5x5 SGBM disparities spread by more than
+/// kMaxSpread (a seen side, an edge) and updates over kMaxStep are left alone.
+void refine_subpixel(const cv::Mat& left, const cv::Mat& right, int window, cv::Mat& disparity) {
+  // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
+  // locking); larger steps come from windows whose residuals disagree.
+  constexpr float kMaxStep = 0.3f;
+  constexpr float kMaxSpread = 0.5f;  // px, standard deviation of SGBM's disparities around a pixel
+  constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
+  constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
+  const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
+  cv::Mat grey_left, grey_right;
+  if (left.channels() == 3) {
+    cv::cvtColor(left, grey_left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
+  } else {
+    grey_left = left;
+    grey_right = right;
+  }
+  grey_left.convertTo(grey_left, CV_32F);
+  grey_right.convertTo(grey_right, CV_32F);
+  cv::Mat gradient;
+  cv::Sobel(grey_right, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Mat right_and_gradient;
+  cv::merge(std::vector<cv::Mat>{grey_right, gradient}, right_and_gradient);
+
+  const int rows = disparity.rows, cols = disparity.cols;
+  cv::Mat map(rows, cols, CV_32FC2);
+  for (int v = 0; v < rows; ++v) {
+    const float* d = disparity.ptr<float>(v);
+    cv::Vec2f* m = map.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < cols; ++u) m[u] = cv::Vec2f(std::isfinite(d[u]) ? u - d[u] : -1.0f, static_cast<float>(v));
+  }
+  cv::Mat warped;
+  cv::remap(right_and_gradient, warped, map, cv::noArray(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  // Per pixel: G e, G^2, and (for the window's disparity spread) the
+  // disparity relative to the pixel's SGBM value rounded, its square and 1.
+  cv::Mat sums(rows, cols, CV_32FC4), spread(rows, cols, CV_32FC3);
+  for (int v = 0; v < rows; ++v) {
+    const float* d = disparity.ptr<float>(v);
+    const float* l = grey_left.ptr<float>(v);
+    const cv::Vec2f* w = warped.ptr<cv::Vec2f>(v);
+    cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
+    cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < cols; ++u) {
+      const bool usable = std::isfinite(d[u]) && u - d[u] >= 1.0f;
+      const float g = w[u][1];
+      out[u] = usable ? cv::Vec4f(g * (l[u] - w[u][0]), g * g, 0.0f, 0.0f) : cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
+      moments[u] = usable ? cv::Vec3f(d[u], d[u] * d[u], 1.0f) : cv::Vec3f(0.0f, 0.0f, 0.0f);
+    }
+  }
+  cv::boxFilter(sums, sums, -1, cv::Size(window, window), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::boxFilter(spread, spread, -1, cv::Size(kSpreadWindow, kSpreadWindow), cv::Point(-1, -1), false,
+                cv::BORDER_CONSTANT);
+  for (int v = 0; v < rows; ++v) {
+    float* d = disparity.ptr<float>(v);
+    const cv::Vec4f* sum = sums.ptr<cv::Vec4f>(v);
+    const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < cols; ++u) {
+      if (!std::isfinite(d[u]) || sum[u][1] < min_energy || moments[u][2] < 1.0f) continue;
+      // Steep or broken neighbourhoods (a seen side, an edge): the window's
+      // residuals disagree there, so the SGBM value is kept.
+      const float mean = moments[u][0] / moments[u][2];
+      if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
+      // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
+      const float step = -sum[u][0] / sum[u][1];
+      if (std::abs(step) <= kMaxStep) d[u] += step;
+    }
+  }
+}
+
+/// 5x5 median of the valid disparities, kept where it is within half a pixel
+/// of the pixel's own value (edges stay where they are). Averages the
+/// per-pixel noise of the re-fit.
+void median_smooth(cv::Mat& disparity) {
+  constexpr float kMaxChange = 0.5f;  // px
+  cv::Mat zeroed = disparity.clone();
+  zeroed.setTo(0.0f, disparity == std::numeric_limits<float>::infinity());
+  cv::Mat median;
+  cv::medianBlur(zeroed, median, 5);
+  for (int v = 0; v < disparity.rows; ++v) {
+    float* d = disparity.ptr<float>(v);
+    const float* m = median.ptr<float>(v);
+    for (int u = 0; u < disparity.cols; ++u)
+      if (std::isfinite(d[u]) && std::abs(m[u] - d[u]) < kMaxChange) d[u] = m[u];
+  }
+}
+
+/// Fills runs of at most max_run invalid pixels between two valid ones along
+/// one line (stride between elements). A row run whose right neighbour is
+/// nearer (larger d) is an occlusion in the left view: it takes the farther
+/// (left) value, what the left camera sees there. Any other run is split at
+/// its middle, each half taking its nearer neighbour's value.
+void fill_line(float* line, int length, std::ptrdiff_t stride, int max_run, bool is_row) {
+  int i = 0;
+  while (i < length) {
+    if (std::isfinite(line[i * stride])) {
+      ++i;
+      continue;
+    }
+    const int start = i;
+    while (i < length && !std::isfinite(line[i * stride])) ++i;
+    if (start == 0 || i == length || i - start > max_run) continue;
+    const float before = line[(start - 1) * stride], after = line[i * stride];
+    const int middle = (is_row && after > before) ? i : start + (i - start + 1) / 2;
+    for (int k = start; k < i; ++k) line[k * stride] = k < middle ? before : after;
+  }
+}
+
+void fill_holes(cv::Mat& disparity, int max_run) {
+  CV_Assert(disparity.isContinuous());
+  float* data = disparity.ptr<float>(0);
+  for (int v = 0; v < disparity.rows; ++v) fill_line(data + v * disparity.cols, disparity.cols, 1, max_run, true);
+  for (int u = 0; u < disparity.cols; ++u) fill_line(data + u, disparity.rows, disparity.cols, max_run, false);
 }
 
 }  // namespace
@@ -25,11 +149,14 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
     std::ostringstream why;
     why << "compute_disparity: bad sensor params (num_disparities " << params.num_disparities
         << ", block_size " << params.block_size << ", p1 " << params.p1_per_channel << ", p2 "
-        << params.p2_per_channel << ", pre_filter_cap " << params.pre_filter_cap << ")";
+        << params.p2_per_channel << ", pre_filter_cap " << params.pre_filter_cap << ", subpixel_window "
+        << params.subpixel_window << ", max_hole_fill " << params.max_hole_fill << ")";
     require(params.num_disparities > 0 && params.num_disparities % 16 == 0 &&
                 params.block_size >= 1 && params.block_size <= 11 && params.block_size % 2 == 1 &&
                 params.p1_per_channel >= 0 && params.p2_per_channel > params.p1_per_channel &&
-                params.pre_filter_cap >= 1 && params.pre_filter_cap <= 63,
+                params.pre_filter_cap >= 1 && params.pre_filter_cap <= 63 &&
+                params.subpixel_window >= 0 && (params.subpixel_window == 0 || params.subpixel_window % 2 == 1) &&
+                params.max_hole_fill >= 0,
             why.str());
   }
   const int channels = left.channels();
@@ -54,6 +181,11 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
                                  : static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE;
     }
   }
+  if (params.subpixel_window > 0) {
+    refine_subpixel(left, right, params.subpixel_window, disparity);
+    median_smooth(disparity);
+  }
+  if (params.max_hole_fill > 0) fill_holes(disparity, params.max_hole_fill);
   return disparity;
 }
 

@@ -59,7 +59,7 @@ Result* DemoRun::result_ = nullptr;
 TEST_F(DemoRun, WritesEveryStageFile) {
   ASSERT_EQ(result_->status, 0) << result_->err;
   for (const char* name : {"settled.json", "left.png", "right.png", "camera.yaml", "depth_gt.pfm", "mask_gt.png",
-                           "disparity.pfm", "cloud.ply", "depth_error.json", "model.json", "grasps.json",
+                           "disparity.pfm", "cloud.ply", "depth_error.json", "segmentation.json", "model.json", "grasps.json",
                            "overlay.png", "trial.json", "summary.json"})
     EXPECT_TRUE(fs::is_regular_file(run() / name)) << name;
   const json summary = read_json(run() / "summary.json");
@@ -106,6 +106,25 @@ TEST_F(DemoRun, StereoDepthOnObjectsMatchesGroundTruth) {
   EXPECT_GT(report["objects"]["density"].get<double>(), 0.8) << report.dump(2);
   EXPECT_LT(report["objects"]["median_abs_error_m"].get<double>(), 0.004) << report.dump(2);
   EXPECT_GT(report["objects"]["within_5mm"].get<double>(), 0.8) << report.dump(2);
+}
+
+TEST_F(DemoRun, SegmentationMatchesBothDemoObjects) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const json seg = read_json(run() / "segmentation.json");
+  EXPECT_EQ(seg["ground_truth_objects"], 2) << seg.dump(2);
+  EXPECT_EQ(seg["matched"], 2) << seg.dump(2);
+  EXPECT_GT(seg["mean_iou"].get<double>(), 0.9) << seg.dump(2);
+}
+
+TEST_F(DemoRun, PlanOnTheSensedCloudFindsBothObjects) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const fs::path out = run().parent_path() / "cloud_plan";
+  const Result r = graspcell("plan " + kDemo.string() + " --cloud " + (run() / "cloud.ply").string() + " --out " +
+                                 out.string(),
+                             run().parent_path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_json(out / "model.json")["objects"].size(), 2u);
+  EXPECT_FALSE(read_json(out / "grasps.json")["best"].is_null());
 }
 
 TEST_F(DemoRun, ModelOfTheDemoBoxMatchesItsFootprint) {

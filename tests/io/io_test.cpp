@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 
@@ -87,6 +88,35 @@ TEST_F(IoTest, AsciiPlyWithDoublesIsRead) {
   ASSERT_EQ(back.points_W.size(), 2u);
   EXPECT_FLOAT_EQ(back.points_W[1].y(), 0.5f);
   EXPECT_TRUE(back.rgb.empty());
+}
+
+TEST_F(IoTest, PcdAsciiAndBinaryAreReadSkippingOtherFieldsAndNaNs) {
+  const std::string header = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                             "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\n";
+  std::ofstream(dir_ / "a.pcd") << header << "DATA ascii\n1 2 3 255\nnan nan nan 0\n-1 0.5 7 9\n";
+  const PointCloud ascii = read_pcd(dir_ / "a.pcd");
+  ASSERT_EQ(ascii.points_W.size(), 2u);  // the NaN point (an organised cloud's hole) is dropped
+  EXPECT_FLOAT_EQ(ascii.points_W[1].x(), -1.0f);
+  EXPECT_FLOAT_EQ(ascii.points_W[1].z(), 7.0f);
+  {
+    std::ofstream out(dir_ / "b.pcd", std::ios::binary);
+    out << header << "DATA binary\n";
+    const float points[3][3] = {{1, 2, 3}, {4, 5, 6}, {-1, 0.5f, 7}};
+    for (const auto& p : points) {
+      const std::uint32_t rgb = 0x00ff00;
+      out.write(reinterpret_cast<const char*>(p), sizeof(p));
+      out.write(reinterpret_cast<const char*>(&rgb), sizeof(rgb));
+    }
+  }
+  const PointCloud binary = read_pcd(dir_ / "b.pcd");
+  ASSERT_EQ(binary.points_W.size(), 3u);
+  EXPECT_FLOAT_EQ(binary.points_W[1].y(), 5.0f);
+  EXPECT_FLOAT_EQ(binary.points_W[2].y(), 0.5f);
+  std::ofstream(dir_ / "c.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 2\n"
+                                   "DATA binary_compressed\n";
+  EXPECT_THROW(read_pcd(dir_ / "c.pcd"), InputError);
+  std::ofstream(dir_ / "d.pcd", std::ios::binary) << header << "DATA binary\nabc";
+  EXPECT_THROW(read_pcd(dir_ / "d.pcd"), InputError);
 }
 
 TEST_F(IoTest, MalformedPlyIsAnInputError) {

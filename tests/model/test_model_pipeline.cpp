@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "model/model.hpp"
 #include "render/render.hpp"
@@ -42,6 +43,85 @@ TEST(ModelPipeline, DemoSceneGivesTheBoxAndTheCylinder) {
   double box_area = 0.0;
   for (const auto& e : box.extrusions) box_area = std::max(box_area, signed_area(e.polygon));
   EXPECT_NEAR(box_area / (0.06 * 0.04), 1.0, 0.10);
+}
+
+/// IoU of each ground-truth object (index i: InstanceId first_object + i)
+/// with its best-overlapping model object over left-image pixels, the model
+/// object's pixels being its projected extrusions (project_model_labels).
+std::vector<double> best_ious(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& mask,
+                              size_t truth_objects) {
+  const cv::Mat labels = project_model_labels(model, rig);
+  const size_t n_model = model.objects.size();
+  std::vector<long> model_pixels(n_model, 0), truth_pixels(truth_objects, 0),
+      overlap(n_model * truth_objects, 0);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      const int m = labels.at<int>(v, u);
+      const int g = mask.at<std::uint16_t>(v, u) - InstanceId::first_object;
+      const bool truth = g >= 0 && static_cast<size_t>(g) < truth_objects;
+      if (m >= 0) ++model_pixels[static_cast<size_t>(m)];
+      if (truth) ++truth_pixels[static_cast<size_t>(g)];
+      if (m >= 0 && truth) ++overlap[static_cast<size_t>(m) * truth_objects + static_cast<size_t>(g)];
+    }
+  std::vector<double> best(truth_objects, 0.0);
+  for (size_t g = 0; g < truth_objects; ++g)
+    for (size_t m = 0; m < n_model; ++m) {
+      const long inter = overlap[m * truth_objects + g];
+      best[g] = std::max(best[g], static_cast<double>(inter) / (model_pixels[m] + truth_pixels[g] - inter));
+    }
+  return best;
+}
+
+struct Sensed {
+  StereoFrame frame;
+  PointCloud cloud;
+  SurfaceModel model;
+};
+
+Sensed sense(const Scene& scene) {
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  std::vector<Eigen::Isometry3d> X_WO;
+  for (const auto& o : scene.objects) X_WO.push_back(o.X_WO);
+  Sensed s;
+  s.frame = renderer.render(scene, X_WO);
+  s.cloud = triangulate(compute_disparity(s.frame.left, s.frame.right, scene.sensor), s.frame.left, scene.rig);
+  s.model = build_model(s.cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  return s;
+}
+
+TEST(ModelPipeline, SeparatedObjectsAreSegmentedWithIouAboveNinetyPercent) {
+  const Scene scene = testing::demo_scene();
+  const Sensed s = sense(scene);
+  ASSERT_EQ(s.model.point_object.size(), s.cloud.points_W.size());
+  ASSERT_EQ(s.model.objects.size(), 2u);
+  // Lost to IoU: polygons bound the height-map cells (up to a cell, 2 mm
+  // ~ 1.7 px, outward) and SGBM's edge fattening of about a pixel.
+  for (double iou : best_ious(s.model, scene.rig, s.frame.mask, scene.objects.size())) {
+    EXPECT_GT(iou, 0.9);
+  }
+}
+
+TEST(ModelPipeline, TouchingBoxesAreTwoObjects) {
+  Scene scene = testing::demo_scene();
+  // Touching along x = 0 (tops 30 and 50 mm: the step exceeds the 12 mm discontinuity).
+  scene.objects[0].shape.size = Eigen::Vector3d(0.06, 0.05, 0.03);
+  scene.objects[0].X_WO.translation() = Eigen::Vector3d(-0.03, 0.0, 0.015);
+  scene.objects[1].shape.kind = ShapeKind::Box;
+  scene.objects[1].shape.size = Eigen::Vector3d(0.05, 0.05, 0.05);
+  scene.objects[1].X_WO.translation() = Eigen::Vector3d(0.025, 0.0, 0.025);
+  const Sensed s = sense(scene);
+  ASSERT_EQ(s.model.objects.size(), 2u);
+  // Touching objects lose more IoU than separated ones (measured down to
+  // 0.848): besides the outward cell of each polygon, SGBM smears the 20 mm
+  // step across the shared edge.
+  const std::vector<double> ious = best_ious(s.model, scene.rig, s.frame.mask, 2);
+  for (double iou : ious) {
+    EXPECT_GT(iou, 0.8);
+  }
+  std::vector<double> tops{s.model.objects[0].z_top, s.model.objects[1].z_top};
+  std::sort(tops.begin(), tops.end());
+  EXPECT_NEAR(tops[0], 0.03, 0.002);
+  EXPECT_NEAR(tops[1], 0.05, 0.002);
 }
 
 }  // namespace

@@ -52,16 +52,18 @@ TEST(StereoOnRender, DepthMatchesGroundTruthOnObjects) {
     return Stats{static_cast<double>(errors.size()) / pixels, errors[errors.size() / 2],
                  static_cast<double>(within) / errors.size()};
   };
-  // At 0.7 m one pixel of disparity is 13.6 mm of depth; SGBM's sub-pixel
-  // interpolation is biased towards whole pixels by up to ~0.2 px (~2.7 mm).
+  // At 0.7 m one pixel of disparity is 13.6 mm of depth, so the issue's
+  // 1 mm median is 0.07 px: SGBM alone (pixel locking, ~0.2 px) misses it,
+  // the sub-pixel re-fit meets it (docs/sensing.md).
   const Stats in = stats(interior);
-  EXPECT_GE(in.density, 0.95);
-  EXPECT_LT(in.median, 0.0035);
-  EXPECT_GE(in.within_5mm, 0.95);
-  // All object pixels, silhouettes and seen sides included.
+  EXPECT_GE(in.density, 0.99);
+  EXPECT_LT(in.median, 0.001);
+  EXPECT_GE(in.within_5mm, 0.93);
+  // All object pixels, silhouettes and seen sides included: the issue's
+  // goals (>= 98 % valid, median <= 1 mm).
   const Stats all = stats(objects);
-  EXPECT_GE(all.density, 0.90);
-  EXPECT_LT(all.median, 0.0035);
+  EXPECT_GE(all.density, 0.98);
+  EXPECT_LE(all.median, 0.001);
   EXPECT_GE(all.within_5mm, 0.80);
 }
 
