@@ -8,6 +8,12 @@ foreach(stage render stereo model plan physics)
   endif()
 endforeach()
 
+# BM_Sense (render + stereo + model) beside the raw SGBM call in one process.
+target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model)
+
+# bench_plan builds its real five-object model through render + stereo + model.
+target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model)
+
 # Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
 add_executable(bench_middlebury bench_middlebury.cpp)
 target_link_libraries(bench_middlebury PRIVATE graspcell_stereo graspcell_io opencv_imgproc benchmark::benchmark)

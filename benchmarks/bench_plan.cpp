@@ -1,13 +1,22 @@
-/// Plan-stage benchmarks on the demo model (box + 24-gon cylinder, default
+/// Plan-stage benchmarks. On the demo model (box + 24-gon cylinder, default
 /// gripper): whole plan() in candidates per second, candidate generation, and
-/// the cost of each criterion on one top grasp of the cylinder; on the
-/// five-object model of the tests (layered, jittered boxes): the cost of one
-/// candidate's full evaluation and plan() with and without pruning.
+/// the cost of each criterion on one top grasp of the cylinder. On the
+/// five-object model of the tests (layered, jittered boxes): one candidate's
+/// full evaluation and plan() with and without pruning. On a real
+/// five-object model (tests/plan/real_scenes.hpp, seed 1: rendered, SGBM,
+/// modelled once, outside the timed loops) with the three shipped grippers:
+/// candidates per second of each criterion function over all its
+/// candidates, plan() pruned vs exhaustive on 1 and 2 threads, and the stereo
+/// stage on the same frame (for the plan / stereo ratio). Finally the worker
+/// pool against spawning threads per batch, as plan() did before.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <thread>
 
 #include "../tests/plan/fixtures.hpp"
+#include "../tests/plan/real_scenes.hpp"
+#include "plan/pool.hpp"
 
 namespace graspcell {
 namespace {
@@ -109,6 +118,7 @@ struct FiveObjects {
   SurfaceModel model = test::five_object_model();
   std::vector<GripperSpec> grippers{test::default_gripper()};
   std::vector<Candidate> candidates = generate_candidates(model, grippers, PlanParams{});
+  ModelBounds bounds = model_bounds(model);
 };
 
 const FiveObjects& five() {
@@ -133,8 +143,8 @@ void BM_CandidateCost(benchmark::State& state) {
         benchmark::DoNotOptimize(score_upper_bound(v, reach, w, g.interface));
         benchmark::DoNotOptimize(below_platform(g, c.grasp.X_WG, c.grasp.opening));
       } else {
-        benchmark::DoNotOptimize(
-            evaluate_criteria(f.model, o, {}, g, c.grasp.X_WG, c.grasp.opening, p, w.contact_tolerance));
+        benchmark::DoNotOptimize(evaluate_criteria(f.model, f.bounds, o, {}, g, c.grasp.X_WG, c.grasp.opening, p,
+                                                   w.contact_tolerance, nullptr));
       }
     }
   }
@@ -173,6 +183,213 @@ void BM_PlanPruningRatio(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanPruningRatio)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// The real five-object model, its stereo frame and its candidates.
+struct RealFive {
+  test::SensedScene sensed;
+  StereoFrame frame;
+  std::vector<GripperSpec> grippers = test::shipped_grippers();
+  std::vector<Candidate> candidates;  ///< not eliminated as degenerate or by the platform test
+  ModelBounds bounds;
+  RealFive() {
+    const Scene scene = test::load_scene_text(test::seeded_scene_yaml(1), "bench_plan");
+    Renderer renderer(scene.rig.width, scene.rig.height);
+    sensed = test::sense_scene(scene, renderer);
+    std::vector<Eigen::Isometry3d> X_WO;
+    for (const auto& o : scene.objects) X_WO.push_back(o.X_WO);
+    frame = renderer.render(scene, X_WO);
+    bounds = model_bounds(sensed.model);
+    for (const Candidate& c : generate_candidates(sensed.model, grippers, PlanParams{}))
+      if (!c.eliminated && !below_platform(grippers[c.gripper], c.grasp.X_WG, c.grasp.opening)) candidates.push_back(c);
+  }
+  const ModelObject& object(const Candidate& c) const { return sensed.model.objects[c.object]; }
+  const GripperSpec& gripper(const Candidate& c) const { return grippers[c.gripper]; }
+};
+
+const RealFive& real_five() {
+  static const RealFive f;
+  return f;
+}
+
+/// Runs `f` on every candidate of the real model per iteration: items/s =
+/// candidates per second of that function.
+template <typename F>
+void per_candidate(benchmark::State& state, F&& f) {
+  const RealFive& r = real_five();
+  for (auto _ : state)
+    for (const Candidate& c : r.candidates) f(r, c);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * r.candidates.size()));
+  state.counters["candidates"] = static_cast<double>(r.candidates.size());
+}
+
+/// Full pad probes of every candidate, kept for the ray-reading criteria.
+const std::vector<std::vector<FaceProbe>>& real_probes() {
+  static const std::vector<std::vector<FaceProbe>> probes = [] {
+    const RealFive& r = real_five();
+    std::vector<std::vector<FaceProbe>> p;
+    for (const Candidate& c : r.candidates)
+      p.push_back(probe_pads(r.object(c), r.gripper(c), c.grasp.X_WG, c.grasp.opening, PlanParams{}));
+    return p;
+  }();
+  return probes;
+}
+
+template <typename F>
+void per_probe(benchmark::State& state, F&& f) {
+  const auto& probes = real_probes();
+  for (auto _ : state)
+    for (const auto& faces : probes) benchmark::DoNotOptimize(f(faces));
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * probes.size()));
+}
+
+void BM_Real_PoseCriteria(benchmark::State& state) {
+  per_candidate(state, [](const RealFive& r, const Candidate& c) {
+    benchmark::DoNotOptimize(pose_criteria(r.object(c), c.grasp.X_WG));
+  });
+}
+BENCHMARK(BM_Real_PoseCriteria);
+
+void BM_Real_ReachableExtrusions(benchmark::State& state) {
+  per_candidate(state, [](const RealFive& r, const Candidate& c) {
+    benchmark::DoNotOptimize(reachable_extrusions(r.object(c), r.gripper(c), c.grasp.X_WG, c.grasp.opening));
+  });
+}
+BENCHMARK(BM_Real_ReachableExtrusions);
+
+void BM_Real_Collision(benchmark::State& state) {
+  // Arg 1: with the model's bounds precomputed (as plan() does); 0: without.
+  const bool indexed = state.range(0) == 1;
+  per_candidate(state, [indexed](const RealFive& r, const Candidate& c) {
+    benchmark::DoNotOptimize(indexed ? collision(r.sensed.model, r.bounds, {}, r.gripper(c), c.grasp.X_WG,
+                                                 c.grasp.opening)
+                                     : collision(r.sensed.model, {}, r.gripper(c), c.grasp.X_WG, c.grasp.opening));
+  });
+}
+BENCHMARK(BM_Real_Collision)->Arg(0)->Arg(1)->ArgName("bounds");
+
+void BM_Real_ProbePads(benchmark::State& state) {
+  // Arg 1: the coarse 3 x 3 samples per pad; 0: the full 5 x 7.
+  const PadSamples samples = state.range(0) == 1 ? PadSamples::Coarse : PadSamples::All;
+  per_candidate(state, [samples](const RealFive& r, const Candidate& c) {
+    benchmark::DoNotOptimize(probe_pads(r.object(c), r.gripper(c), c.grasp.X_WG, c.grasp.opening, PlanParams{}, samples));
+  });
+}
+BENCHMARK(BM_Real_ProbePads)->Arg(0)->Arg(1)->ArgName("coarse");
+
+void BM_Real_Clearance(benchmark::State& state) { per_probe(state, [](const auto& f) { return clearance(f); }); }
+BENCHMARK(BM_Real_Clearance);
+
+void BM_Real_AngleStddev(benchmark::State& state) { per_probe(state, [](const auto& f) { return angle_stddev(f); }); }
+BENCHMARK(BM_Real_AngleStddev);
+
+void BM_Real_ClearanceDeviation(benchmark::State& state) {
+  per_probe(state, [](const auto& f) { return clearance_deviation(f); });
+}
+BENCHMARK(BM_Real_ClearanceDeviation);
+
+void BM_Real_SurfaceContact(benchmark::State& state) {
+  per_probe(state, [](const auto& f) { return surface_contact(f, 0.003); });
+}
+BENCHMARK(BM_Real_SurfaceContact);
+
+void BM_Real_FrictionAlignment(benchmark::State& state) {
+  per_probe(state, [](const auto& f) { return friction_alignment(f, 0.8, 0.003); });
+}
+BENCHMARK(BM_Real_FrictionAlignment);
+
+void BM_Real_CoarseStage(benchmark::State& state) {
+  const CriteriaWeights w;
+  per_candidate(state, [&w](const RealFive& r, const Candidate& c) {
+    const CriteriaValues cheap = cheap_optimistic(pose_criteria(r.object(c), c.grasp.X_WG), 1000, w);
+    benchmark::DoNotOptimize(coarse_stage(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
+                                          c.grasp.opening, PlanParams{}, w.contact_tolerance, cheap));
+  });
+}
+BENCHMARK(BM_Real_CoarseStage);
+
+void BM_Real_FullEvaluation(benchmark::State& state) {
+  per_candidate(state, [](const RealFive& r, const Candidate& c) {
+    benchmark::DoNotOptimize(evaluate_criteria(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
+                                               c.grasp.opening, PlanParams{}, 0.003, nullptr));
+  });
+}
+BENCHMARK(BM_Real_FullEvaluation);
+
+/// plan() on the real model, pruned and exhaustive in the same iteration
+/// (same load), on `threads` threads; counters: work counts, ms of each and
+/// their ratio, and the per-candidate cost (pruned ms / all candidates).
+void BM_Real_Plan(benchmark::State& state) {
+  const RealFive& r = real_five();
+  PlanParams pruned, exhaustive;
+  pruned.threads = exhaustive.threads = static_cast<int>(state.range(0));
+  exhaustive.exhaustive = true;
+  double pruned_s = 0.0, exhaustive_s = 0.0;
+  PlanTiming pt, et;
+  size_t n = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult a = plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, pruned);
+    const auto t1 = std::chrono::steady_clock::now();
+    const PlanResult b = plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, exhaustive);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (a.best != b.best || a.best_per_gripper != b.best_per_gripper)
+      state.SkipWithError("pruned and exhaustive bests differ");
+    pruned_s += std::chrono::duration<double>(t1 - t0).count();
+    exhaustive_s += std::chrono::duration<double>(t2 - t1).count();
+    pt = a.timing;
+    et = b.timing;
+    n = a.candidates.size();
+  }
+  const double k = static_cast<double>(state.iterations());
+  state.counters["candidates"] = static_cast<double>(n);
+  state.counters["coarse_pruned"] = pt.candidates_coarse;
+  state.counters["evaluated_pruned"] = pt.candidates_evaluated;
+  state.counters["evaluated_exhaustive"] = et.candidates_evaluated;
+  state.counters["pruned_ms"] = 1e3 * pruned_s / k;
+  state.counters["exhaustive_ms"] = 1e3 * exhaustive_s / k;
+  state.counters["time_ratio"] = pruned_s / exhaustive_s;
+  state.counters["us_per_candidate_pruned"] = 1e6 * pruned_s / k / static_cast<double>(n);
+  state.counters["us_per_candidate_exhaustive"] = 1e6 * exhaustive_s / k / static_cast<double>(n);
+}
+BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The stereo stage on the same frame (compute_disparity + triangulate, as
+/// summary.json's timing_ms.stereo), for the plan / stereo ratio.
+void BM_Real_Stereo(benchmark::State& state) {
+  const RealFive& r = real_five();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(triangulate(compute_disparity(r.frame.left, r.frame.right, r.sensed.scene.sensor),
+                                         r.frame.left, r.sensed.scene.rig));
+}
+BENCHMARK(BM_Real_Stereo)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Overhead of one batch of 16 jobs of ~`range(0)` us each on 2 threads:
+/// the worker pool (threads made once) against two threads spawned and
+/// joined per batch (the former for_each_parallel).
+void BM_BatchDispatch(benchmark::State& state) {
+  const bool spawn = state.range(1) == 1;
+  const auto work = std::chrono::microseconds(state.range(0));
+  auto job = [&](size_t) {
+    const auto until = std::chrono::steady_clock::now() + work;
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  };
+  WorkerPool pool(2);
+  for (auto _ : state) {
+    if (spawn) {
+      std::thread t([&] {
+        for (size_t i = 1; i < 16; i += 2) job(i);
+      });
+      for (size_t i = 0; i < 16; i += 2) job(i);
+      t.join();
+    } else {
+      pool.run(16, job);
+    }
+  }
+}
+BENCHMARK(BM_BatchDispatch)
+    ->Args({0, 0})->Args({0, 1})->Args({30, 0})->Args({30, 1})
+    ->ArgNames({"job_us", "spawn"})->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 void BM_NormaliseAndScore(benchmark::State& state) {
   const Demo& d = demo();
   const CriteriaValues v = evaluate_criteria(d.model, d.model.objects[1], {}, d.gripper, d.X_WG,
@@ -191,6 +408,8 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("model", "demo: box 0.06x0.04x0.05 + cylinder r0.03 h0.08 as a 24-gon");
   benchmark::AddCustomContext("gripper", "default (scene/gripper.hpp), 5x7 rays per pad");
   benchmark::AddCustomContext("five_object_model", "tests/plan/fixtures.hpp five_object_model(), seed 5");
+  benchmark::AddCustomContext("real_five_object_model",
+                              "tests/plan/real_scenes.hpp seeded_scene_yaml(1): render + SGBM + model; grippers/two_one_*.yaml");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

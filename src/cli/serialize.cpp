@@ -86,6 +86,7 @@ json model_to_json(const SurfaceModel& model) {
                        {"centroid", vec(o.centroid_W)},
                        {"z_top", o.z_top},
                        {"point_count", o.point_count},
+                       {"surfaces", surface_count(o)},
                        {"extrusions", extrusions}});
   }
   return {{"frame", "world"},
@@ -126,11 +127,35 @@ SurfaceModel model_from_json(const json& j, const fs::path& file) {
   return model;
 }
 
+json criteria_to_json(const CriteriaValues& v, bool bound) {
+  // A candidate pruning did not fully evaluate has only its pose-only
+  // values (and a collision that eliminated it); the rest are null.
+  const auto computed = [bound](const json& value) { return bound ? json(nullptr) : value; };
+  return {{"collision", bound && !v.collision ? json(nullptr) : json(v.collision)},
+          {"clearance", computed(v.clearance)},
+          {"centroid_distance", v.centroid_distance},
+          {"height", v.height},
+          {"angle_stddev", computed(v.angle_stddev)},
+          {"clearance_deviation", computed(v.clearance_deviation)},
+          {"surface_contact", computed(v.surface_contact)},
+          {"friction_alignment", computed(v.friction_alignment)},
+          {"gravity_torque", v.gravity_torque}};
+}
+
+json scores_to_json(const CriteriaScores& s) {
+  return {{"clearance", s.clearance},
+          {"centroid_distance", s.centroid_distance},
+          {"height", s.height},
+          {"angle_stddev", s.angle_stddev},
+          {"clearance_deviation", s.clearance_deviation},
+          {"surface_contact", s.surface_contact},
+          {"friction_alignment", s.friction_alignment},
+          {"gravity_torque", s.gravity_torque}};
+}
+
 json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers) {
   json candidates = json::array();
   for (const Candidate& c : result.candidates) {
-    const CriteriaValues& v = c.values;
-    const CriteriaScores& s = c.scores;
     candidates.push_back(
         {{"id", c.id},
          {"gripper", grippers.at(static_cast<size_t>(c.gripper)).name},
@@ -140,26 +165,10 @@ json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grip
          {"segment", c.segment},
          {"pose", pose_to_json(c.grasp.X_WG)},
          {"opening", c.grasp.opening},
-         {"criteria",
-          {{"collision", v.collision},
-           {"clearance", v.clearance},
-           {"centroid_distance", v.centroid_distance},
-           {"height", v.height},
-           {"angle_stddev", v.angle_stddev},
-           {"clearance_deviation", v.clearance_deviation},
-           {"surface_contact", v.surface_contact},
-           {"friction_alignment", v.friction_alignment},
-           {"gravity_torque", v.gravity_torque}}},
-         {"normalised",
-          {{"clearance", s.clearance},
-           {"centroid_distance", s.centroid_distance},
-           {"height", s.height},
-           {"angle_stddev", s.angle_stddev},
-           {"clearance_deviation", s.clearance_deviation},
-           {"surface_contact", s.surface_contact},
-           {"friction_alignment", s.friction_alignment},
-           {"gravity_torque", s.gravity_torque}}},
+         {"criteria", criteria_to_json(c.values, c.bound)},
+         {"normalised", scores_to_json(c.scores)},
          {"score", c.score},
+         {"bound", c.bound},
          {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)}});
   }
   json names = json::array();
@@ -181,6 +190,7 @@ json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grip
           {"best_per_object_exact", per_object_exact},
           {"timing",
            {{"candidates_evaluated", result.timing.candidates_evaluated},
+            {"candidates_coarse", result.timing.candidates_coarse},
             {"candidates_pruned", result.timing.candidates_pruned},
             {"ms", result.timing.ms}}}};
 }
@@ -207,18 +217,19 @@ std::optional<StoredGrasp> best_grasp_from_json(const json& j, const fs::path& f
   throw InputError(file, 0, "best", "no candidate has id " + std::to_string(best.get<int>()));
 }
 
-json outcome_to_json(const LiftOutcome& o) {
-  return {{"success", o.success},
-          {"failure", o.failure ? json(*o.failure) : json(nullptr)},
-          {"object", o.object},
-          {"lift_height", o.lift_height},
-          {"slip_mm", o.slip_mm},
-          {"tilt_deg", o.tilt_deg},
-          {"min_contacts", o.min_contacts},
-          {"disturbance_mm", o.disturbance_mm},
-          {"score", o.score},
-          {"sim_s", o.sim_s},
-          {"wall_ms", o.wall_ms}};
+json outcome_to_json(const LiftOutcome& o, bool timing) {
+  json j = {{"success", o.success},
+            {"failure", o.failure ? json(*o.failure) : json(nullptr)},
+            {"object", o.object},
+            {"lift_height", o.lift_height},
+            {"slip_mm", o.slip_mm},
+            {"tilt_deg", o.tilt_deg},
+            {"min_contacts", o.min_contacts},
+            {"disturbance_mm", o.disturbance_mm},
+            {"score", o.score},
+            {"sim_s", o.sim_s}};
+  if (timing) j["wall_ms"] = o.wall_ms;
+  return j;
 }
 
 }  // namespace graspcell

@@ -25,6 +25,12 @@ SettledScene settled_from_json(const nlohmann::json& j, const Scene& scene, cons
 nlohmann::json model_to_json(const SurfaceModel& model);
 SurfaceModel model_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
+/// A candidate's raw criteria (units as CriteriaValues; +inf becomes null).
+/// With `bound` (pruning never evaluated it fully) the criteria it lacks are null.
+nlohmann::json criteria_to_json(const CriteriaValues& values, bool bound);
+/// Normalised criterion scores, each in [0, 1].
+nlohmann::json scores_to_json(const CriteriaScores& scores);
+
 nlohmann::json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers);
 
 /// One candidate of a grasps.json, as needed to execute it.
@@ -36,7 +42,8 @@ struct StoredGrasp {
 /// The candidate `best` of a grasps.json (nullopt when `best` is null).
 std::optional<StoredGrasp> best_grasp_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-nlohmann::json outcome_to_json(const LiftOutcome& outcome);
+/// Every LiftOutcome field; `wall_ms` (the only timing field) only if `timing`.
+nlohmann::json outcome_to_json(const LiftOutcome& outcome, bool timing = true);
 
 const char* kind_name(GraspKind kind);
 

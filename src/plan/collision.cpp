@@ -226,16 +226,47 @@ bool below_platform(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, d
   return false;
 }
 
+ModelBounds model_bounds(const SurfaceModel& model) {
+  ModelBounds bounds;
+  for (const auto& object : model.objects) {
+    Eigen::AlignedBox3d all;
+    std::vector<Eigen::AlignedBox3d> per_extrusion;
+    for (const auto& e : object.extrusions) {
+      Eigen::AlignedBox3d b;
+      for (const auto& v : e.polygon) {
+        b.extend(Vector3d(v.x(), v.y(), e.z_bottom));
+        b.extend(Vector3d(v.x(), v.y(), e.z_top));
+      }
+      all.extend(b);
+      per_extrusion.push_back(b);
+    }
+    bounds.objects.push_back(all);
+    bounds.extrusions.push_back(std::move(per_extrusion));
+  }
+  return bounds;
+}
+
 bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obstacles,
+               const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
+  return collision(model, model_bounds(model), obstacles, gripper, X_WG, opening);
+}
+
+bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
   for (const auto& part : gripper_boxes_W(gripper, X_WG, opening)) {
     const OrientedBox& box = part.box;
     if (box_below_platform(box)) return true;
     for (const auto& obstacle : obstacles)
       if (box_obstacle_overlap(box, obstacle)) return true;
-    for (const auto& object : model.objects)
-      for (const auto& extrusion : object.extrusions)
-        if (box_extrusion_overlap(box, extrusion)) return true;
+    // A box overlaps an extrusion only if their world bounds meet (closed test: touching bounds go on).
+    Eigen::AlignedBox3d box_bounds;
+    for (const auto& c : box_corners(box)) box_bounds.extend(c);
+    for (size_t o = 0; o < model.objects.size(); ++o) {
+      if (!bounds.objects[o].intersects(box_bounds)) continue;
+      const auto& extrusions = model.objects[o].extrusions;
+      for (size_t k = 0; k < extrusions.size(); ++k)
+        if (bounds.extrusions[o][k].intersects(box_bounds) && box_extrusion_overlap(box, extrusions[k])) return true;
+    }
   }
   return false;
 }

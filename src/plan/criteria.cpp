@@ -95,9 +95,13 @@ std::optional<RayHit> cast_ray(const ModelObject& object, const Vector3d& p_W, c
   return best;
 }
 
-std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& gripper,
-                                  const Eigen::Isometry3d& X_WG, double opening,
-                                  const PlanParams& params) {
+namespace {
+
+/// The pad probe over the grid (or its coarse subset); rays of `reuse` (a
+/// coarse probe) are copied instead of cast.
+std::vector<FaceProbe> probe(const ModelObject& object, const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
+                             double opening, const PlanParams& params, PadSamples samples,
+                             const std::vector<FaceProbe>* reuse) {
   struct Face {
     int side;
     double x_centre;
@@ -109,13 +113,23 @@ std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& 
   const int nx = params.pad_rays_across;
   const int nz = params.pad_rays_along;
   std::vector<FaceProbe> faces;
-  for (const Face& f : layout) {
+  faces.reserve(3);
+  for (size_t f = 0; f < 3; ++f) {
+    const Face& face = layout[f];
     FaceProbe probe;
-    probe.side = f.side;
-    probe.direction_W = X_WG.linear() * Vector3d(0.0, f.y_direction, 0.0);
+    probe.side = face.side;
+    probe.direction_W = X_WG.linear() * Vector3d(0.0, face.y_direction, 0.0);
+    probe.rays.reserve(static_cast<size_t>(nx * nz));
+    size_t reused = 0;
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < nz; ++j) {
-        const Vector3d p_G(f.x_centre + sample(gripper.finger_width / 2, i, nx), f.y_face,
+        const bool coarse = coarse_sample(i, nx) && coarse_sample(j, nz);
+        if (samples == PadSamples::Coarse && !coarse) continue;
+        if (reuse && coarse) {
+          probe.rays.push_back((*reuse)[f].rays.at(reused++));
+          continue;
+        }
+        const Vector3d p_G(face.x_centre + sample(gripper.finger_width / 2, i, nx), face.y_face,
                            sample(gripper.finger_length / 2, j, nz));
         probe.rays.push_back(cast_ray(object, X_WG * p_G, probe.direction_W, opening));
       }
@@ -123,6 +137,20 @@ std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& 
     faces.push_back(std::move(probe));
   }
   return faces;
+}
+
+}  // namespace
+
+std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& gripper,
+                                  const Eigen::Isometry3d& X_WG, double opening,
+                                  const PlanParams& params, PadSamples samples) {
+  return probe(object, gripper, X_WG, opening, params, samples, nullptr);
+}
+
+std::vector<FaceProbe> complete_probe(const ModelObject& object, const GripperSpec& gripper,
+                                      const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                                      const std::vector<FaceProbe>& coarse) {
+  return probe(object, gripper, X_WG, opening, params, PadSamples::All, &coarse);
 }
 
 bool has_contact(const std::vector<FaceProbe>& faces) {
@@ -229,27 +257,109 @@ CriteriaValues pose_criteria(const ModelObject& object, const Eigen::Isometry3d&
   return v;
 }
 
-double score_upper_bound(const CriteriaValues& pose_values, int extrusion_count, const CriteriaWeights& weights,
-                         FingerInterface interface) {
+double bound_score(const CriteriaValues& optimistic, const CriteriaWeights& weights, FingerInterface interface) {
+  return weighted_score(normalise(optimistic, weights, interface), weights.weights);
+}
+
+CriteriaValues cheap_optimistic(const CriteriaValues& pose_values, int extrusion_count,
+                                const CriteriaWeights& weights) {
   CriteriaValues v;  // angle_stddev, clearance_deviation, friction_alignment 0: their best scores
   v.height = pose_values.height;
   v.centroid_distance = pose_values.centroid_distance;
   v.gravity_torque = pose_values.gravity_torque;
   v.clearance = weights.clearance_max;  // the peak of the clearance score (exactly 1)
   v.surface_contact = extrusion_count;
-  return weighted_score(normalise(v, weights, interface), weights.weights);
+  return v;
+}
+
+double score_upper_bound(const CriteriaValues& pose_values, int extrusion_count, const CriteriaWeights& weights,
+                         FingerInterface interface) {
+  return bound_score(cheap_optimistic(pose_values, extrusion_count, weights), weights, interface);
+}
+
+double angle_stddev_lower_bound(const std::vector<FaceProbe>& coarse, int max_hits) {
+  std::vector<double> angles;
+  for_each_hit(coarse, [&](const FaceProbe& face, const RayHit& hit) {
+    angles.push_back(contact_angle(hit, face.direction_W));
+  });
+  const double k = static_cast<double>(angles.size());
+  if (angles.size() < 2 || max_hits < 2) return 0.0;
+  double mean = 0.0;
+  for (double a : angles) mean += a;
+  mean /= k;
+  double squares = 0.0;  // k times the coarse variance
+  for (double a : angles) squares += (a - mean) * (a - mean);
+  // Rounding: the full stddev may come out exactly 0 where the subset's leaves a residue.
+  return std::max(0.0, (1.0 - 1e-9) * std::sqrt(squares / std::max(k, static_cast<double>(max_hits))) - 1e-12);
+}
+
+int surface_contact_upper_bound(const ModelObject& object, const GripperSpec& gripper,
+                                const Eigen::Isometry3d& X_WG, double opening,
+                                const std::vector<FaceProbe>& coarse, double tolerance) {
+  const std::array<double, 2> side_min = side_min_gaps(coarse);
+  // Depth (along the closing direction, from the face) within which a touched hit lies.
+  auto depth = [&](int side) { return std::min(side_min[side] + tolerance, opening); };
+  const double half_x[2] = {gripper.finger_width / 2, gripper.finger_spacing / 2 + gripper.finger_width / 2};
+  OrientedBox swept[2];
+  for (int side = 0; side < 2; ++side) {
+    const double d = depth(side);
+    const double y_centre = side == 0 ? -opening / 2 + d / 2 : opening / 2 - d / 2;
+    swept[side].X_WB = X_WG * Eigen::Translation3d(0.0, y_centre, 0.0);
+    swept[side].half_extents =
+        Vector3d(half_x[side], d / 2, gripper.finger_length / 2) + Vector3d::Constant(kReachMargin);
+  }
+  int n = 0;
+  for (const auto& e : object.extrusions) n += box_extrusion_overlap(swept[0], e) || box_extrusion_overlap(swept[1], e);
+  return n;
+}
+
+CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
+                         const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                         const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                         double contact_tolerance, const CriteriaValues& cheap) {
+  CoarseStage stage;
+  stage.collision = collision(model, bounds, obstacles, gripper, X_WG, opening);
+  stage.faces = probe_pads(object, gripper, X_WG, opening, params, PadSamples::Coarse);
+  stage.contact = has_contact(stage.faces);
+  stage.clearance_upper = clearance(stage.faces);
+  CriteriaValues& v = stage.optimistic;
+  v = cheap;
+  v.clearance = std::min(cheap.clearance, stage.clearance_upper);
+  v.clearance_deviation = std::max(cheap.clearance_deviation, clearance_deviation(stage.faces));
+  int coarse_rays = 0;
+  int coarse_hits = 0;
+  for (const auto& face : stage.faces)
+    for (const auto& ray : face.rays) {
+      ++coarse_rays;
+      coarse_hits += ray.has_value();
+    }
+  // The full probe's hits: the coarse hits and at most every ray not yet cast.
+  const int max_hits = coarse_hits + 3 * params.pad_rays_across * params.pad_rays_along - coarse_rays;
+  v.angle_stddev = std::max(cheap.angle_stddev, angle_stddev_lower_bound(stage.faces, max_hits));
+  v.surface_contact = std::min(
+      cheap.surface_contact,
+      surface_contact_upper_bound(object, gripper, X_WG, opening, stage.faces, contact_tolerance));
+  return stage;
 }
 
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
-                                 const std::vector<ObstacleSpec>& obstacles,
-                                 const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
-                                 double opening, const PlanParams& params,
-                                 double contact_tolerance) {
+                             const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                             const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                             double contact_tolerance) {
+  return evaluate_criteria(model, model_bounds(model), object, obstacles, gripper, X_WG, opening, params,
+                           contact_tolerance, nullptr);
+}
+
+Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
+                             const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                             const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                             double contact_tolerance, const CoarseStage* coarse) {
   Evaluation result;
   CriteriaValues& v = result.values;
   v = pose_criteria(object, X_WG);
-  v.collision = collision(model, obstacles, gripper, X_WG, opening);
-  const auto faces = probe_pads(object, gripper, X_WG, opening, params);
+  v.collision = coarse ? coarse->collision : collision(model, bounds, obstacles, gripper, X_WG, opening);
+  const auto faces = coarse ? complete_probe(object, gripper, X_WG, opening, params, coarse->faces)
+                            : probe_pads(object, gripper, X_WG, opening, params);
   v.clearance = clearance(faces);
   v.angle_stddev = angle_stddev(faces);
   v.clearance_deviation = clearance_deviation(faces);

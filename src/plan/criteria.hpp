@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "plan/plan.hpp"
 
 namespace graspcell::plan_detail {
@@ -37,9 +39,25 @@ bool box_below_platform(const OrientedBox& box);
 std::vector<GripperBox> gripper_boxes_W(const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
                                         double opening);
 
+/// World axis-aligned bounds of every object and extrusion of a model: the
+/// exact pre-test of collision (a box can only overlap an extrusion whose
+/// bounds it overlaps). Built once per plan().
+struct ModelBounds {
+  std::vector<Eigen::AlignedBox3d> objects;                  ///< per ModelObject, all its extrusions
+  std::vector<std::vector<Eigen::AlignedBox3d>> extrusions;  ///< per object, per extrusion
+};
+
+/// The bounds of `model` (empty boxes for objects without extrusions).
+ModelBounds model_bounds(const SurfaceModel& model);
+
 /// Criterion 1: true if any gripper box at `opening` overlaps any extrusion of
 /// any model object (the grasped one included), any obstacle, or the platform.
 bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obstacles,
+               const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening);
+
+/// The same with the model's bounds precomputed (`bounds` = model_bounds(model)):
+/// identical results, extrusions whose bounds the box misses are skipped.
+bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening);
 
 /// Convex hull (CCW, no collinear points) of 2D points; Andrew's monotone chain.
@@ -68,13 +86,30 @@ struct FaceProbe {
   std::vector<std::optional<RayHit>> rays;
 };
 
+/// Which of a pad's sample points a probe casts.
+enum class PadSamples {
+  All,     ///< the whole pad_rays_across x pad_rays_along grid
+  Coarse,  ///< its corners, edge midpoints and centre: indices {0, (n-1)/2, n-1} each way (3 x 3 by default)
+};
+
+/// True if grid index i of n belongs to the coarse samples.
+inline bool coarse_sample(int i, int n) { return i == 0 || i == n - 1 || i == (n - 1) / 2; }
+
 /// Rays from the three pad faces of the open gripper toward the opposite
 /// face, over a grid of pad_rays_across x pad_rays_along points including the
-/// pad edges; each ray is as long as the opening. Faces: single, pair at
-/// -x_G, pair at +x_G.
+/// pad edges (or its coarse subset); each ray is as long as the opening.
+/// Faces: single, pair at -x_G, pair at +x_G; rays in grid order (across
+/// outer, along inner). A coarse probe's rays are bit-identical to the same
+/// samples of the full probe.
 std::vector<FaceProbe> probe_pads(const ModelObject& object, const GripperSpec& gripper,
                                   const Eigen::Isometry3d& X_WG, double opening,
-                                  const PlanParams& params);
+                                  const PlanParams& params, PadSamples samples = PadSamples::All);
+
+/// The full probe, reusing the rays of `coarse` (a PadSamples::Coarse probe of
+/// the same grasp): identical to probe_pads(..., PadSamples::All).
+std::vector<FaceProbe> complete_probe(const ModelObject& object, const GripperSpec& gripper,
+                                      const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                                      const std::vector<FaceProbe>& coarse);
 
 /// True if the single finger's face and at least one paired finger's face
 /// each have a ray that meets the object.
@@ -139,14 +174,65 @@ inline constexpr double kReachMargin = 1e-6;
 int reachable_extrusions(const ModelObject& object, const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
                          double opening);
 
-/// An upper bound of the weighted score of any grasp whose pose-only criteria
-/// are `pose_values`, with at most `extrusion_count` extrusions in reach
-/// (reachable_extrusions): the exact pose-only scores, surface_contact at
-/// most `extrusion_count`, every other
-/// score 1. Computed with the same arithmetic as the score, so (IEEE rounding
-/// being monotone) never below the score of the full evaluation.
+/// Optimistic raw values: each on the side of the true value that scores at
+/// least as well (exact pose-only values, clearance at most clearance_max,
+/// lower bounds of angle_stddev, clearance_deviation, friction_alignment, an
+/// upper bound of surface_contact). Their weighted score is an upper bound of
+/// the true score: normalise() is monotone in each (clearance up to
+/// clearance_max) and the score uses the same arithmetic, IEEE rounding being
+/// monotone.
+double bound_score(const CriteriaValues& optimistic, const CriteriaWeights& weights, FingerInterface interface);
+
+/// The cheap stage's optimistic values: `pose_values`' pose-only criteria,
+/// clearance at its peak clearance_max, angle_stddev, clearance_deviation and
+/// friction_alignment 0, surface_contact = `extrusion_count`
+/// (reachable_extrusions).
+CriteriaValues cheap_optimistic(const CriteriaValues& pose_values, int extrusion_count,
+                                const CriteriaWeights& weights);
+
+/// bound_score(cheap_optimistic(pose_values, extrusion_count, weights), weights, interface).
 double score_upper_bound(const CriteriaValues& pose_values, int extrusion_count, const CriteriaWeights& weights,
                          FingerInterface interface);
+
+/// Lower bound (rad) of angle_stddev of any probe containing the hits of
+/// `coarse` among at most `max_hits` hits: the population variance of n
+/// values is at least k/n times that of any k of them (the sum of squared
+/// deviations from the full mean exceeds that of the k from their own mean),
+/// so stddev >= sqrt(k var_k / max_hits); shrunk by 1e-9 relative and 1e-12
+/// rad absolute for rounding. 0 with fewer than two coarse hits.
+double angle_stddev_lower_bound(const std::vector<FaceProbe>& coarse, int max_hits);
+
+/// Upper bound of surface_contact of any probe extending `coarse` (its rays
+/// among the full probe's): a touched extrusion is met by a ray whose gap is
+/// at most its side's smallest gap + `tolerance`, and the full probe's
+/// smallest gap of a side is at most the coarse one, g. So the hit lies in
+/// the face's rectangle swept g + tolerance toward the other side (single:
+/// |x_G| <= width/2; pair: |x_G| <= spacing/2 + width/2; the whole opening for
+/// a side without coarse hits), grown by kReachMargin: the count of the
+/// object's extrusions overlapping either swept box.
+int surface_contact_upper_bound(const ModelObject& object, const GripperSpec& gripper,
+                                const Eigen::Isometry3d& X_WG, double opening,
+                                const std::vector<FaceProbe>& coarse, double tolerance);
+
+/// The coarse stage of a candidate: the exact collision test, the coarse pad
+/// rays and what they bound.
+struct CoarseStage {
+  bool collision = false;       ///< criterion 1, exact
+  std::vector<FaceProbe> faces; ///< the PadSamples::Coarse probe
+  bool contact = false;         ///< both sides hit among the coarse rays (then has_contact of the full probe too)
+  double clearance_upper = 0.0; ///< m: clearance of the coarse rays, >= the full clearance (+inf without hits)
+  CriteriaValues optimistic;    ///< optimistic raw values (see bound_score)
+};
+
+/// The coarse stage of a grasp of `object`; `optimistic` tightens
+/// `cheap` (the cheap stage's optimistic values) with the coarse rays:
+/// clearance <= clearance_upper, clearance_deviation >= that of the coarse
+/// rays (the same gaps, fewer of them), angle_stddev_lower_bound,
+/// surface_contact_upper_bound.
+CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
+                         const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                         const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                         double contact_tolerance, const CriteriaValues& cheap);
 
 /// The raw criteria of a grasp and whether both sides meet the object.
 struct Evaluation {
@@ -161,6 +247,13 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& objec
                                  const std::vector<ObstacleSpec>& obstacles,
                                  const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
                                  double opening, const PlanParams& params, double contact_tolerance);
+
+/// The same, identical results, with the model's bounds precomputed and, if
+/// `coarse` is given, its collision and rays reused.
+Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
+                             const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                             const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                             double contact_tolerance, const CoarseStage* coarse);
 
 // ------------------------------------------------------------- candidates
 

@@ -2,16 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "plan/criteria.hpp"
+#include "plan/pool.hpp"
 
 namespace graspcell {
 namespace {
 
-/// Candidates fully evaluated together between two updates of the bests when
+/// Candidates refined together between two updates of the bests when
 /// pruning. A constant (not the thread count), so which candidates are pruned
 /// never depends on the threads; the bests do not depend on it at all.
 constexpr size_t kPruneBatch = 16;
@@ -24,23 +27,12 @@ bool ranks_above(const std::vector<Candidate>& candidates, int id, double score,
   return score > s || (score == s && id < *best);
 }
 
-/// Runs f on every candidate index in `ids`, on up to `threads` threads; each
-/// call writes only its own candidate.
-template <typename F>
-void for_each_parallel(const std::vector<int>& ids, size_t threads, const F& f) {
-  threads = std::min(threads, ids.size());
-  if (threads <= 1) {
-    for (int id : ids) f(id);
-    return;
+/// Queue order: higher bound first, ties to the lower id.
+struct BoundOrder {
+  bool operator()(const std::pair<double, int>& a, const std::pair<double, int>& b) const {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
   }
-  std::vector<std::thread> pool;
-  for (size_t t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (size_t i = t; i < ids.size(); i += threads) f(ids[i]);
-    });
-  }
-  for (auto& th : pool) th.join();
-}
+};
 
 }  // namespace
 
@@ -64,18 +56,24 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
   PlanResult result;
   result.candidates = plan_detail::generate_candidates(model, grippers, params);
   std::vector<Candidate>& candidates = result.candidates;
+  const plan_detail::ModelBounds bounds = plan_detail::model_bounds(model);
+  // Coarse stages of candidates waiting for their full evaluation (pruning only).
+  std::vector<std::unique_ptr<plan_detail::CoarseStage>> coarse(candidates.size());
 
-  // Each candidate is evaluated on its own and written to its own slot, so
-  // the result does not depend on the thread count or the schedule.
+  // Each candidate is refined on its own and written to its own slot, so the
+  // result does not depend on the thread count or the schedule.
   auto evaluate = [&](int id) {
     Candidate& c = candidates[static_cast<size_t>(id)];
     const GripperSpec& gripper = grippers[c.gripper];
-    const plan_detail::Evaluation e = plan_detail::evaluate_criteria(
-        model, model.objects[c.object], obstacles, gripper, c.grasp.X_WG, c.grasp.opening, params,
-        weights.contact_tolerance);
+    const plan_detail::Evaluation e =
+        plan_detail::evaluate_criteria(model, bounds, model.objects[c.object], obstacles, gripper, c.grasp.X_WG,
+                                       c.grasp.opening, params, weights.contact_tolerance, coarse[id].get());
+    coarse[id].reset();
+    c.bound = false;
     c.values = e.values;
     c.scores = normalise(c.values, weights, gripper.interface);
     c.score = weighted_score(c.scores, weights.weights);
+    c.eliminated.reset();
     if (c.values.collision) {
       c.eliminated = "collision";
     } else if (!e.contact) {
@@ -88,62 +86,98 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const size_t threads = params.threads > 0 ? static_cast<size_t>(params.threads) : std::min(hw, 2u);
+  plan_detail::WorkerPool pool(threads);
 
   std::vector<int> live;
   for (const auto& c : candidates)
     if (!c.eliminated) live.push_back(c.id);
 
   if (params.exhaustive) {
-    for_each_parallel(live, threads, evaluate);
-    result.timing.candidates_evaluated = static_cast<int>(live.size());
+    pool.run(live.size(), [&](size_t i) { evaluate(live[i]); });
+    result.timing.candidates_evaluated = result.timing.candidates_coarse = static_cast<int>(live.size());
   } else {
-    // Cheap stage: the pose-only criteria give each candidate an upper bound
-    // of its score (recorded as its scores and score until it is evaluated);
-    // a gripper below the platform is a collision without further work.
-    std::vector<int> order;
-    for (int id : live) {
-      Candidate& c = candidates[static_cast<size_t>(id)];
+    // Cheap stage: the pose-only criteria and the extrusions in reach bound
+    // each candidate's score (recorded as its scores and score until it is
+    // refined); a gripper below the platform is a collision without further work.
+    std::vector<CriteriaValues> cheap(candidates.size());
+    pool.run(live.size(), [&](size_t i) {
+      Candidate& c = candidates[static_cast<size_t>(live[i])];
       const ModelObject& object = model.objects[c.object];
       const GripperSpec& gripper = grippers[c.gripper];
+      c.bound = true;
       c.values = plan_detail::pose_criteria(object, c.grasp.X_WG);
       const int reach = plan_detail::reachable_extrusions(object, gripper, c.grasp.X_WG, c.grasp.opening);
-      c.score = plan_detail::score_upper_bound(c.values, reach, weights, gripper.interface);
-      CriteriaValues optimistic = c.values;
-      optimistic.clearance = weights.clearance_max;
-      optimistic.surface_contact = reach;
+      CriteriaValues& optimistic = cheap[static_cast<size_t>(c.id)];
+      optimistic = plan_detail::cheap_optimistic(c.values, reach, weights);
       c.scores = normalise(optimistic, weights, gripper.interface);
+      c.score = weighted_score(c.scores, weights.weights);
       if (plan_detail::below_platform(gripper, c.grasp.X_WG, c.grasp.opening)) {
         c.values.collision = true;
         c.eliminated = "collision";
-      } else {
-        order.push_back(id);
       }
-    }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return candidates[static_cast<size_t>(a)].score > candidates[static_cast<size_t>(b)].score;
     });
-    // Bound order, fixed batches: a candidate is evaluated only if its bound
-    // could rank above the best so far of its gripper; otherwise neither that
-    // best nor the overall best can be it.
+    // The coarse stage: exact collision, coarse rays, a tighter bound; exact
+    // eliminations where the coarse rays already decide them.
+    auto refine = [&](int id) {
+      Candidate& c = candidates[static_cast<size_t>(id)];
+      const GripperSpec& gripper = grippers[c.gripper];
+      auto stage = std::make_unique<plan_detail::CoarseStage>(plan_detail::coarse_stage(
+          model, bounds, model.objects[c.object], obstacles, gripper, c.grasp.X_WG, c.grasp.opening, params,
+          weights.contact_tolerance, cheap[static_cast<size_t>(id)]));
+      c.scores = normalise(stage->optimistic, weights, gripper.interface);
+      c.score = weighted_score(c.scores, weights.weights);
+      if (stage->collision) {
+        c.values.collision = true;
+        c.eliminated = "collision";
+      } else if (stage->contact && stage->clearance_upper < weights.clearance_min) {
+        c.eliminated = "clearance";  // contact is certain and the clearance can only be smaller
+      } else {
+        coarse[id] = std::move(stage);
+      }
+    };
+    std::set<std::pair<double, int>, BoundOrder> queue;
+    for (int id : live)
+      if (!candidates[static_cast<size_t>(id)].eliminated) queue.emplace(candidates[static_cast<size_t>(id)].score, id);
+    // Best bound first, in fixed batches: a candidate is refined one stage
+    // (coarse, then full) only if its bound could rank above the best so far
+    // of its gripper; otherwise neither that best nor the overall best can be it.
     std::vector<std::optional<int>> best_gripper(grippers.size());
     std::vector<int> batch;
-    for (size_t k = 0; k < order.size(); k += kPruneBatch) {
+    std::vector<char> was_coarse;
+    while (!queue.empty()) {
       batch.clear();
-      for (size_t i = k; i < std::min(order.size(), k + kPruneBatch); ++i) {
-        Candidate& c = candidates[static_cast<size_t>(order[i])];
-        if (ranks_above(candidates, c.id, c.score, best_gripper[c.gripper])) {
-          batch.push_back(c.id);
+      while (batch.size() < kPruneBatch && !queue.empty()) {
+        const int id = queue.begin()->second;
+        queue.erase(queue.begin());
+        Candidate& c = candidates[static_cast<size_t>(id)];
+        if (c.score > weights.min_score && ranks_above(candidates, id, c.score, best_gripper[c.gripper])) {
+          batch.push_back(id);
         } else {
           c.eliminated = "pruned";
+          coarse[id].reset();
           ++result.timing.candidates_pruned;
         }
       }
-      for_each_parallel(batch, threads, evaluate);
-      result.timing.candidates_evaluated += static_cast<int>(batch.size());
-      for (int id : batch) {
+      was_coarse.assign(batch.size(), 0);
+      for (size_t i = 0; i < batch.size(); ++i) was_coarse[i] = coarse[batch[i]] != nullptr;
+      pool.run(batch.size(), [&](size_t i) {
+        if (was_coarse[i]) {
+          evaluate(batch[i]);
+        } else {
+          refine(batch[i]);
+        }
+      });
+      for (size_t i = 0; i < batch.size(); ++i) {
+        const int id = batch[i];
         const Candidate& c = candidates[static_cast<size_t>(id)];
-        if (c.eliminated) continue;
-        if (ranks_above(candidates, id, c.score, best_gripper[c.gripper])) best_gripper[c.gripper] = id;
+        if (was_coarse[i]) {
+          ++result.timing.candidates_evaluated;
+          if (!c.eliminated && ranks_above(candidates, id, c.score, best_gripper[c.gripper]))
+            best_gripper[c.gripper] = id;
+        } else {
+          ++result.timing.candidates_coarse;
+          if (!c.eliminated) queue.emplace(c.score, id);
+        }
       }
     }
   }
@@ -162,9 +196,10 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
     if (ranks_above(candidates, c.id, c.score, o)) o = c.id;
   }
   // An object's best is certified if none of its pruned candidates' bounds
-  // ranks above it (always so for the overall best's object).
+  // ranks above it (always so for the overall best's object); a bound at or
+  // below min_score cannot be accepted at all.
   for (const auto& c : candidates) {
-    if (c.eliminated != std::optional<std::string>("pruned")) continue;
+    if (c.eliminated != std::optional<std::string>("pruned") || c.score <= weights.min_score) continue;
     const int object = model.objects[static_cast<size_t>(c.object)].id;
     if (ranks_above(candidates, c.id, c.score, result.best_per_object[object]))
       result.best_per_object_exact[object] = false;

@@ -29,9 +29,9 @@ struct Grasp {
 
 /// Raw values of the seven criteria and the two extra ones (units as documented
 /// per field), at the gripper's widest opening. Every fully evaluated candidate
-/// gets all of them, eliminated or not; a `pruned` candidate (or one eliminated
-/// by the cheap platform test when pruning) only the pose-only ones: height,
-/// centroid_distance, gravity_torque.
+/// gets all of them, eliminated or not; a candidate that was not (Candidate::bound)
+/// only the pose-only ones: height, centroid_distance, gravity_torque (and
+/// collision, if that eliminated it).
 struct CriteriaValues {
   bool collision = false;            ///< any overlap of the open gripper with the model, obstacles or platform
   double clearance = 0.0;            ///< m, [0, opening] (+inf if no pad ray meets the object): smallest gap between an open finger face and the object
@@ -71,12 +71,17 @@ struct Candidate {
   std::optional<std::string> eliminated;  ///< null, or (first that applies) "degenerate_segment",
                                           ///< "collision", "no_contact", "clearance", "below_min_score",
                                           ///< or "pruned" (its score bound cannot beat its gripper's best)
+  /// True if the candidate was not fully evaluated (pruning: "pruned", or
+  /// eliminated by a cheap exact test): then `scores` and `score` are upper
+  /// bounds, and of `values` only the pose-only ones (and collision) are computed.
+  bool bound = false;
 };
 
 /// How much work plan() did. `ms` is wall time and the only non-deterministic
 /// field of a PlanResult.
 struct PlanTiming {
-  int candidates_evaluated = 0;  ///< candidates whose collision and pad-ray criteria were computed
+  int candidates_evaluated = 0;  ///< candidates fully evaluated: collision and every pad ray
+  int candidates_coarse = 0;     ///< candidates whose collision and coarse pad rays were computed (the evaluated ones included)
   int candidates_pruned = 0;     ///< candidates eliminated as "pruned"
   double ms = 0.0;               ///< wall time of plan(), ms
 };
@@ -94,10 +99,10 @@ struct PlanResult {
 /// Plans over a read-only surface model. `obstacles` are the workcell's
 /// known static objects. Deterministic; candidates are ordered by object,
 /// extrusion, segment, gripper, kind. Unless `params.exhaustive`, candidates
-/// are fully evaluated in order of an upper bound of their score and those
-/// that cannot beat the best so far of their gripper are eliminated as
-/// "pruned": best and best_per_gripper are identical to an exhaustive plan;
-/// best_per_object is, wherever best_per_object_exact says so
+/// are refined (cheap bound, coarse bound, full evaluation) best bound first,
+/// and those that cannot beat the best so far of their gripper are eliminated
+/// as "pruned": best and best_per_gripper are identical to an exhaustive
+/// plan; best_per_object is, wherever best_per_object_exact says so
 /// (docs/criteria.md, Pruning).
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights);

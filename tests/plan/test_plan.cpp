@@ -105,7 +105,14 @@ TEST(Plan, ObstacleAboveAnObjectEliminatesItsGrasps) {
 TEST(Plan, MinScoreEliminatesEverything) {
   CriteriaWeights w;
   w.min_score = 1.0;  // no score exceeds 1
-  const auto r = plan(test::demo_model(), {test::default_gripper()}, {}, w);
+  // Pruning needs no full evaluation: no bound exceeds min_score.
+  const auto pruned = plan(test::demo_model(), {test::default_gripper()}, {}, w);
+  EXPECT_FALSE(pruned.best);
+  EXPECT_EQ(pruned.timing.candidates_evaluated, 0);
+  for (const auto& c : pruned.candidates) EXPECT_TRUE(c.eliminated);
+  PlanParams p;
+  p.exhaustive = true;  // every reason
+  const auto r = plan(test::demo_model(), {test::default_gripper()}, {}, w, p);
   EXPECT_FALSE(r.best);
   const std::set<std::string> reasons{"collision", "no_contact", "clearance", "below_min_score"};
   int below = 0;

@@ -5,18 +5,16 @@
 #include <fstream>
 #include <string>
 
+#include "expect_same_bests.hpp"
 #include "fixtures.hpp"
+#include "real_scenes.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
 namespace {
 
-std::vector<GripperSpec> shipped_grippers() {
-  std::vector<GripperSpec> g;
-  for (const char* name : {"two_one_flat", "two_one_grooved", "two_one_padded"})
-    g.push_back(load_gripper(std::string(GRASPCELL_SOURCE_DIR) + "/grippers/" + name + ".yaml"));
-  return g;
-}
+using test::expect_same_bests;
+using test::shipped_grippers;
 
 PlanResult run(const SurfaceModel& m, const std::vector<GripperSpec>& g, const CriteriaWeights& w, bool exhaustive,
                int threads = 0) {
@@ -24,56 +22,6 @@ PlanResult run(const SurfaceModel& m, const std::vector<GripperSpec>& g, const C
   p.exhaustive = exhaustive;
   p.threads = threads;
   return plan(m, g, {}, w, p);
-}
-
-/// Pruned and exhaustive plans agree on every best; every candidate either
-/// has identical results or was pruned (and its score bound is then not
-/// below its exhaustive score); collisions may be found by the cheap
-/// platform test, without rays.
-void expect_same_bests(const PlanResult& full, const PlanResult& pruned, const std::string& label) {
-  ASSERT_EQ(full.candidates.size(), pruned.candidates.size()) << label;
-  EXPECT_EQ(full.best, pruned.best) << label;
-  EXPECT_EQ(full.best_per_gripper, pruned.best_per_gripper) << label;
-  for (const auto& [object, exact] : full.best_per_object_exact) EXPECT_TRUE(exact) << label;
-  for (const auto& [object, exact] : pruned.best_per_object_exact) {
-    if (exact) {
-      EXPECT_EQ(full.best_per_object.at(object), pruned.best_per_object.at(object)) << label << " object " << object;
-    } else {
-      // Not certified: an evaluated candidate of the object, no better than the true best.
-      ASSERT_TRUE(full.best_per_object.at(object)) << label;
-      const auto& p = pruned.best_per_object.at(object);
-      if (p) {
-        EXPECT_LE(full.candidates[static_cast<size_t>(*p)].score,
-                  full.candidates[static_cast<size_t>(*full.best_per_object.at(object))].score);
-      }
-    }
-  }
-  if (pruned.best) {
-    EXPECT_TRUE(pruned.best_per_object_exact.at(pruned.candidates[static_cast<size_t>(*pruned.best)].object));
-  }
-  int pruned_count = 0;
-  for (size_t i = 0; i < full.candidates.size(); ++i) {
-    const Candidate& a = full.candidates[i];
-    const Candidate& b = pruned.candidates[i];
-    EXPECT_EQ(a.values.height, b.values.height);
-    EXPECT_EQ(a.values.centroid_distance, b.values.centroid_distance);
-    EXPECT_EQ(a.values.gravity_torque, b.values.gravity_torque);
-    if (b.eliminated == std::optional<std::string>("pruned")) {
-      ++pruned_count;
-      EXPECT_LE(a.score, b.score) << label << " candidate " << i << ": the bound is below the score";
-      continue;
-    }
-    EXPECT_EQ(a.eliminated, b.eliminated) << label << " candidate " << i;
-    if (b.eliminated == std::optional<std::string>("degenerate_segment") ||
-        b.eliminated == std::optional<std::string>("collision"))
-      continue;
-    EXPECT_EQ(a.values.clearance, b.values.clearance);
-    EXPECT_EQ(a.values.friction_alignment, b.values.friction_alignment);
-    EXPECT_EQ(a.values.surface_contact, b.values.surface_contact);
-    EXPECT_EQ(a.score, b.score) << label << " candidate " << i;
-  }
-  EXPECT_EQ(pruned.timing.candidates_pruned, pruned_count) << label;
-  EXPECT_LE(pruned.timing.candidates_evaluated + pruned_count, static_cast<int>(pruned.candidates.size())) << label;
 }
 
 TEST(Pruning, SameBestsOnSeededRandomModels) {
@@ -189,3 +137,97 @@ TEST(Pruning, WeightsFileSetsExhaustive) {
 
 }  // namespace
 }  // namespace graspcell
+
+namespace graspcell::plan_detail {
+namespace {
+
+/// Candidate poses of a model, and the same poses moved by up to 1 cm and
+/// turned by up to 0.3 rad about z_W (so the bounds see poses the generator
+/// never makes: off-centre, askew, into neighbouring objects).
+std::vector<Candidate> jittered_candidates(const SurfaceModel& m, const std::vector<GripperSpec>& grippers,
+                                           std::mt19937_64& rng) {
+  std::vector<Candidate> out = generate_candidates(m, grippers, PlanParams{});
+  std::uniform_real_distribution<double> offset(-0.01, 0.01), turn(-0.3, 0.3);
+  const size_t n = out.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (out[i].eliminated) continue;
+    Candidate c = out[i];
+    const Eigen::Vector3d shift(offset(rng), offset(rng), offset(rng));
+    c.grasp.X_WG.linear() = Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()) * c.grasp.X_WG.linear();
+    c.grasp.X_WG.translation() += shift;
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(Bounds, NeverBelowTheFullEvaluation) {
+  // Every stage's bound against the full evaluation, candidate by candidate,
+  // for all candidates (accepted or not) of seeded random models, jittered,
+  // with the three shipped grippers and three weightings.
+  const auto grippers = test::shipped_grippers();
+  CriteriaWeights extra;
+  extra.weights.friction_alignment = 1.0;
+  extra.weights.gravity_torque = 2.0;
+  CriteriaWeights contact_heavy;
+  contact_heavy.weights = CriterionWeights{0.5, 0.2, 1.0, 3.0, 3.0, 4.0, 0.5, 0.5};
+  contact_heavy.surface_contact_scale = 2.0;
+  const PlanParams params;
+  std::mt19937_64 rng(42);
+  int checked = 0, tighter = 0;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    const SurfaceModel m = test::random_model(seed);
+    const ModelBounds bounds = model_bounds(m);
+    for (const Candidate& c : jittered_candidates(m, grippers, rng)) {
+      if (c.eliminated) continue;
+      const ModelObject& o = m.objects[static_cast<size_t>(c.object)];
+      const GripperSpec& g = grippers[static_cast<size_t>(c.gripper)];
+      const Eigen::Isometry3d& X = c.grasp.X_WG;
+      const double opening = c.grasp.opening;
+      const CriteriaValues pose = pose_criteria(o, X);
+      const int reach = reachable_extrusions(o, g, X, opening);
+      const Evaluation full = evaluate_criteria(m, o, {}, g, X, opening, params, 0.003);
+      const CriteriaValues& v = full.values;
+      const CoarseStage coarse =
+          coarse_stage(m, bounds, o, {}, g, X, opening, params, 0.003, cheap_optimistic(pose, reach, CriteriaWeights{}));
+      // The raw bounds.
+      EXPECT_EQ(coarse.collision, v.collision);
+      EXPECT_LE(v.surface_contact, reach);
+      EXPECT_LE(v.clearance, coarse.clearance_upper);
+      EXPECT_TRUE(!coarse.contact || full.contact);
+      EXPECT_LE(coarse.optimistic.clearance_deviation, v.clearance_deviation);
+      EXPECT_LE(coarse.optimistic.angle_stddev, v.angle_stddev);
+      EXPECT_GE(coarse.optimistic.surface_contact, v.surface_contact);
+      // The coarse rays are the full probe's, and completing them gives the full probe.
+      const auto all = probe_pads(o, g, X, opening, params);
+      const auto completed = complete_probe(o, g, X, opening, params, coarse.faces);
+      ASSERT_EQ(all.size(), completed.size());
+      for (size_t f = 0; f < all.size(); ++f) {
+        ASSERT_EQ(all[f].rays.size(), completed[f].rays.size());
+        for (size_t r = 0; r < all[f].rays.size(); ++r) {
+          ASSERT_EQ(all[f].rays[r].has_value(), completed[f].rays[r].has_value());
+          if (all[f].rays[r]) {
+            EXPECT_EQ(all[f].rays[r]->gap, completed[f].rays[r]->gap);
+            EXPECT_EQ(all[f].rays[r]->extrusion, completed[f].rays[r]->extrusion);
+          }
+        }
+      }
+      // The score bounds, in the same arithmetic as the score.
+      for (const CriteriaWeights& w : {CriteriaWeights{}, extra, contact_heavy}) {
+        const double score = weighted_score(normalise(v, w, g.interface), w.weights);
+        const CoarseStage stage = coarse_stage(m, bounds, o, {}, g, X, opening, params, w.contact_tolerance,
+                                               cheap_optimistic(pose, reach, w));
+        const double cheap = score_upper_bound(pose, reach, w, g.interface);
+        const double refined = bound_score(stage.optimistic, w, g.interface);
+        EXPECT_LE(score, refined) << "seed " << seed << " candidate " << c.id;
+        EXPECT_LE(refined, cheap) << "seed " << seed << " candidate " << c.id;
+        tighter += refined < cheap;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 20000);
+  EXPECT_GT(tighter, checked / 2);  // the coarse stage does tighten
+}
+
+}  // namespace
+}  // namespace graspcell::plan_detail

@@ -1,0 +1,57 @@
+#pragma once
+/// A fixed pool of worker threads for one plan() call: threads are created
+/// once and reused for every batch. Internal to the plan stage.
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace graspcell::plan_detail {
+
+/// Runs index loops on `threads` threads (the caller's included). Each call
+/// of the job must write only its own slot: then the results do not depend
+/// on the thread count or the schedule. Not reentrant.
+class WorkerPool {
+ public:
+  /// `threads` >= 1: the caller plus threads - 1 workers.
+  explicit WorkerPool(size_t threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Calls job(i) for every i in [0, count), spread over the pool, and
+  /// returns when all calls have returned. Indices are handed out one at a
+  /// time (candidates differ widely in cost); the caller works too and does
+  /// not wait for a worker that has not woken up yet. The first exception
+  /// thrown by a call is rethrown here after every call has returned.
+  void run(size_t count, const std::function<void(size_t)>& job);
+
+  size_t threads() const { return workers_.size() + 1; }
+
+ private:
+  void worker_loop();
+  /// Takes tickets of generation `generation` and runs their jobs.
+  void drain(std::uint64_t generation, const std::function<void(size_t)>* job, size_t count);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  std::condition_variable done_;
+  const std::function<void(size_t)>* job_ = nullptr;  ///< under mutex_
+  size_t count_ = 0;                                  ///< under mutex_
+  std::uint64_t generation_ = 0;                      ///< under mutex_; one per run()
+  /// Tickets: generation (high 32 bits) and next index (low 32), taken by
+  /// compare-and-swap, so a worker still holding an earlier generation's job
+  /// can neither run nor use up a later generation's index.
+  std::atomic<std::uint64_t> next_{0};
+  std::atomic<size_t> completed_{0};  ///< calls of the current generation that returned
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
+}  // namespace graspcell::plan_detail
