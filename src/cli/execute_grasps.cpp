@@ -48,12 +48,11 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
 }
 
 json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing) {
-  json row = outcome_to_json(outcome);
+  json row = outcome_to_json(outcome, timing);
   row["index"] = index;
   row["gripper"] = grasp.gripper;
   row["pose"] = pose_to_json(grasp.X_WG);
   row["width"] = grasp.opening;
-  if (!timing) row.erase("wall_ms");
   return row;
 }
 

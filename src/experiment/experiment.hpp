@@ -1,0 +1,154 @@
+#pragma once
+/// `graspcell experiment`: many scenes through the whole loop, the chosen
+/// candidates of each executed as lift trials, one results.jsonl row per
+/// trial (docs/experiments.md, docs/outputs.md "results.jsonl").
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "plan/plan.hpp"
+
+namespace graspcell {
+
+/// Seeded generated scenes of an experiment (`generated:`). Scene k of the
+/// index range gets GenerateOptions with a seed derived from (experiment
+/// seed, k), an object count drawn from [objects_min, objects_max] and
+/// pile = (a draw < pile_fraction), all deterministic in (experiment seed, k).
+struct GeneratedScenes {
+  std::uint64_t first = 0;   ///< first generation index (`seeds: [first, last]`, or 0 with `count`)
+  std::uint64_t count = 0;   ///< number of scenes: indices first .. first + count - 1
+  int objects_min = 1;       ///< objects per scene, drawn uniformly from [objects_min, objects_max], >= 1
+  int objects_max = 1;
+  double pile_fraction = 0.0;    ///< [0, 1]: probability that a scene is a pile (else objects placed apart)
+  double bagged_fraction = 0.0;  ///< [0, 1]: share of each scene's objects wrapped in a bag (GenerateOptions)
+  std::vector<std::string> kinds;  ///< generator kinds drawn from (empty: all, generator_kinds())
+  std::vector<std::filesystem::path> mesh_dirs;  ///< absolute; each scene draws one uniformly (empty: no meshes)
+  double mesh_fraction = 1.0;    ///< [0, 1]: with mesh_dirs, share of a scene's objects that are meshes
+};
+
+/// Which candidates of a scene's plan are executed (`execute:`).
+struct ExecuteSelection {
+  int top = 5;      ///< the K best accepted candidates by score (ties: lower id), >= 0
+  int sample = 5;   ///< M more, one drawn from each of M equal score-quantile strata of the rest, >= 0
+  bool include_eliminated = false;  ///< the rest also holds eliminated candidates (not degenerate, not pruned)
+};
+
+/// A whole experiment file, validated; every path absolute.
+struct ExperimentSpec {
+  std::filesystem::path file;     ///< the experiment file
+  std::string name;               ///< default: the file's stem
+  std::uint64_t seed = 0;         ///< generated scenes' seeds and the samples derive from it
+  std::vector<std::filesystem::path> scenes;  ///< scene files, in order (relative to the experiment file)
+  std::vector<bool> scene_piles;  ///< per scene file: `pile` of its rows (`{file: F, pile: true}`; default false)
+  std::optional<GeneratedScenes> generated;
+  std::vector<std::filesystem::path> grippers;  ///< override every scene's grippers (empty: each scene's own)
+  std::filesystem::path weights;   ///< criteria weights file (default scenes/config/weights.yaml)
+  std::filesystem::path protocol;  ///< lift protocol file (default scenes/config/lift_protocol.yaml)
+  ExecuteSelection execute;
+};
+
+/// Limits of an experiment file (docs/experiments.md).
+struct ExperimentLimits {
+  static constexpr std::uint64_t max_scenes = 1000000;
+  static constexpr int max_selection = 10000;  ///< top + sample
+};
+
+/// Loads and validates an experiment file: every scene file is loaded, the
+/// weights, protocol and grippers too, generator kinds and mesh directories
+/// checked. `${VAR}` in a path expands to the environment variable (an unset
+/// one is an error); `mesh_dir_override`, if given, replaces every mesh_dirs
+/// entry. Throws InputError(FILE, LINE, KEY, ...).
+ExperimentSpec load_experiment(const std::filesystem::path& file,
+                               const std::optional<std::filesystem::path>& mesh_dir_override = std::nullopt);
+
+/// The spec as JSON (recorded in DIR/experiment.json; a resume must match it).
+nlohmann::json spec_to_json(const ExperimentSpec& spec);
+
+/// One scene of an experiment, in experiment order (scene files, then
+/// generated indices).
+struct SceneJob {
+  int index = 0;            ///< position j in experiment order (shard: j % N == i)
+  std::string id;           ///< scene id: a scene file's stem, or "gen-" + 6-digit generation index
+  std::uint64_t seed = 0;   ///< generated: the scene seed (derive_seed(experiment seed, k) >> 11); files: 0 until loaded
+  std::filesystem::path file;  ///< the scene file (generated: DIR/scenes/<id>.yaml, written by the run)
+  bool generated = false;
+  std::uint64_t generation_index = 0;
+  int objects = 0;          ///< generated: drawn object count
+  bool pile = false;        ///< generated: drawn pile flag; files: the experiment's `pile` for the file
+  std::filesystem::path mesh_dir;  ///< generated: drawn mesh directory (empty: none)
+};
+
+/// Every scene of the experiment, ids unique. Scene files keep their own
+/// seed (filled in when run). Generated files go to `out_dir`/scenes/.
+std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const std::filesystem::path& out_dir);
+
+/// Which candidates to execute and why: (candidate id, "top" | "sample"),
+/// top ones first in rank order, then samples in stratum order. Top K: the
+/// best accepted candidates (score descending, ties to the lower id). The
+/// rest (accepted candidates below the top K, and with include_eliminated
+/// the eliminated ones except "degenerate_segment" and "pruned"), ordered the
+/// same way, is cut into `sample` strata of equal size (stratum s holds
+/// positions [floor(s n / M), floor((s + 1) n / M))); one candidate is drawn
+/// uniformly from each non-empty stratum with a std::mt19937_64 seeded by
+/// `seed`. Pure and deterministic.
+std::vector<std::pair<int, std::string>> select_candidates(const PlanResult& plan, const ExecuteSelection& selection,
+                                                           std::uint64_t seed);
+
+/// splitmix64 mix of (a, b): the experiment's seed derivation.
+std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b);
+
+/// What `graspcell experiment EXP --out DIR` was asked to do.
+struct ExperimentRequest {
+  std::filesystem::path experiment;
+  std::filesystem::path out;
+  int jobs = 1;               ///< scene worker threads, >= 1 (rows never depend on it)
+  int shard_index = 0;        ///< --shard i/N: scenes j with j % N == i
+  int shard_count = 1;
+  bool resume = false;        ///< continue the run in `out`: finished scenes are kept, the rest run
+  bool timing = true;         ///< false: no "wall_ms" / "timing_ms" fields (byte-comparable rows)
+  std::optional<std::filesystem::path> mesh_dir;  ///< --mesh-dir: replaces the experiment's mesh_dirs
+  std::optional<int> progress_tty;  ///< force the progress style (1 bar, 0 lines); default: isatty(stderr)
+};
+
+/// Runs the experiment. Progress goes to `log`, the result line to `out`.
+/// Returns the exit status: 0 done, 130 interrupted (SIGINT/SIGTERM: finished
+/// scenes kept, resume to finish), 1 if a scene failed (its scene row holds
+/// the error). Throws InputError on bad input, before anything is written.
+int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log);
+
+/// `graspcell merge DIR... --out DIR`: the results.jsonl rows of every input
+/// directory, rows of scenes without their scene row dropped, identical
+/// duplicates (timing fields aside) dropped, conflicting ones an InputError;
+/// written sorted (sort_rows) to `out`/results.jsonl with an experiment.json.
+void merge_results(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out,
+                   std::ostream& log);
+
+/// One results.jsonl row with its source line (1-based).
+struct StoredRow {
+  nlohmann::json row;
+  int line = 0;
+};
+
+/// Reads a results.jsonl. A last line without its newline (a write cut by a
+/// kill) is dropped; any other unparsable line is an InputError. Returns no
+/// rows if the file does not exist. `truncated` is set if a line was dropped.
+std::vector<StoredRow> read_result_rows(const std::filesystem::path& file, bool* truncated = nullptr);
+
+/// Keeps the rows of scenes whose scene row is present (a scene's rows are
+/// written as one block ending with its scene row).
+std::vector<StoredRow> complete_scenes(std::vector<StoredRow> rows, int* dropped = nullptr);
+
+/// Sorts rows by scene id, then the scene row, then gripper, then candidate
+/// id (numerically).
+void sort_rows(std::vector<nlohmann::json>& rows);
+
+/// A row without its timing fields ("timing_ms", "lift.wall_ms").
+nlohmann::json without_timing(nlohmann::json row);
+
+}  // namespace graspcell

@@ -1,0 +1,266 @@
+// `graspcell experiment` and `graspcell merge` end to end, through the real
+// executable, on scenes/experiments/smoke.yaml (3 scenes, 4 trials each):
+// the rows do not depend on --jobs, survive kill -9 and Ctrl-C with --resume,
+// and shards merge into the full run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_harness.hpp"
+
+namespace graspcell::testing {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kSmoke = std::string(GRASPCELL_SOURCE_DIR) + "/scenes/experiments/smoke.yaml";
+
+class ExperimentCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("graspcell_experiment_cli_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    // The reference: one uninterrupted run with one job.
+    const Result r = run_graspcell("experiment " + kSmoke + " --out " + (root_ / "ref").string() + " --no-timing",
+                                   root_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    reference_ = slurp(root_ / "ref/results.jsonl");
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static fs::path root_;
+  static std::string reference_;
+};
+fs::path ExperimentCli::root_;
+std::string ExperimentCli::reference_;
+
+/// The rows of a results.jsonl, parsed.
+std::vector<json> rows_of(const std::string& text) {
+  std::vector<json> rows;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    rows.push_back(json::parse(text.substr(pos, end - pos)));
+    pos = end + 1;
+  }
+  return rows;
+}
+
+/// Starts the executable with `args` (stdout and stderr to files in `dir`); returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string out = (dir / "spawn_stdout.txt").string(), err = (dir / "spawn_stderr.txt").string();
+    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
+    std::vector<char*> argv;
+    std::string exe = GRASPCELL_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(GRASPCELL_EXE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Scene rows in `file` so far (0 if it does not exist yet).
+int scene_rows(const fs::path& file) {
+  const std::string text = slurp(file);
+  int n = 0;
+  for (std::size_t p = text.find("\"type\":\"scene\""); p != std::string::npos; p = text.find("\"type\":\"scene\"", p + 1))
+    ++n;
+  return n;
+}
+
+/// Waits until `file` holds at least one finished scene, or the process ended; true if it did.
+bool wait_for_first_scene(pid_t pid, const fs::path& file) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (scene_rows(file) >= 1) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST_F(ExperimentCli, ReferenceRunHasTheDocumentedRows) {
+  const std::vector<json> rows = rows_of(reference_);
+  std::set<std::string> keys, scenes;
+  int trials = 0;
+  for (const json& r : rows) {
+    EXPECT_TRUE(keys.insert(r["key"].get<std::string>()).second) << "duplicate key " << r["key"];
+    scenes.insert(r["scene"].get<std::string>());
+    EXPECT_FALSE(r.contains("timing_ms"));
+    if (r["type"] == "scene") {
+      EXPECT_EQ(r["key"], r["scene"].get<std::string>() + "/scene");
+      EXPECT_TRUE(r["error"].is_null()) << r.dump();
+      continue;
+    }
+    ++trials;
+    ASSERT_EQ(r["type"], "trial");
+    EXPECT_EQ(r["key"], r["scene"].get<std::string>() + "/" + r["gripper"].get<std::string>() + "/" +
+                            std::to_string(r["candidate"].get<int>()));
+    for (const char* k : {"seed", "scene_file", "pile", "objects", "object", "object_kind", "bagged", "candidate_kind",
+                          "selection", "eliminated", "score", "rank"})
+      EXPECT_TRUE(r.contains(k)) << k;
+    for (const char* k : {"collision", "clearance", "centroid_distance", "height", "angle_stddev",
+                          "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque"})
+      EXPECT_TRUE(r["criteria_raw"].contains(k)) << k;
+    EXPECT_FALSE(r["criteria"].contains("collision"));
+    EXPECT_EQ(r["criteria"].size(), 8u);
+    for (const char* k : {"success", "failure", "slip_mm", "tilt_deg", "min_contacts", "disturbance_mm", "score", "sim_s"})
+      EXPECT_TRUE(r["lift"].contains(k)) << k;
+    EXPECT_FALSE(r["lift"].contains("wall_ms"));
+    if (r["selection"] == "top") {
+      EXPECT_LE(r["rank"].get<int>(), 2);
+    }
+  }
+  EXPECT_EQ(scenes, (std::set<std::string>{"demo", "gen-000000", "gen-000001"}));
+  EXPECT_GE(trials, 6);
+  EXPECT_TRUE(fs::is_regular_file(root_ / "ref/scenes/gen-000001.yaml"));
+  EXPECT_TRUE(fs::is_regular_file(root_ / "ref/experiment.json"));
+}
+
+TEST_F(ExperimentCli, SameRowsForAnyJobs) {
+  const fs::path out = root_ / "jobs2";
+  const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --jobs 2", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(out / "results.jsonl"), reference_);
+}
+
+TEST_F(ExperimentCli, TimingFieldsOnlyWhereDocumented) {
+  const fs::path out = root_ / "timed";
+  const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --jobs 2", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string stripped;
+  for (json row : rows_of(slurp(out / "results.jsonl"))) {
+    if (row["type"] == "scene") {
+      EXPECT_TRUE(row["timing_ms"].contains("plan"));
+      row.erase("timing_ms");
+    } else {
+      EXPECT_TRUE(row["lift"].contains("wall_ms"));
+      row["lift"].erase("wall_ms");
+    }
+    stripped += row.dump() + "\n";
+  }
+  EXPECT_EQ(stripped, reference_);
+}
+
+TEST_F(ExperimentCli, KillNineThenResumeLosesAndDuplicatesNothing) {
+  const fs::path out = root_ / "killed";
+  const pid_t pid = spawn({"experiment", kSmoke, "--out", out.string(), "--no-timing", "--jobs", "1"}, root_);
+  const bool started = wait_for_first_scene(pid, out / "results.jsonl");
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(started) << slurp(root_ / "spawn_stderr.txt");
+  if (!WIFSIGNALED(status)) GTEST_SKIP() << "the run finished before it could be killed";
+  const int before = scene_rows(out / "results.jsonl");
+  EXPECT_GE(before, 1);
+  EXPECT_LT(before, 3);
+  // A write cut in the middle (power loss) must be tolerated as well.
+  std::ofstream(out / "results.jsonl", std::ios::app) << R"({"key":"gen-000001/two_one_flat/3","scene":"gen-0)";
+
+  const Result plain = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing", root_);
+  EXPECT_EQ(plain.status, 2) << "an existing run needs --resume";
+  EXPECT_NE(plain.err.find("--resume"), std::string::npos) << plain.err;
+
+  const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --resume", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("already done"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out / "results.jsonl"), reference_);
+}
+
+TEST_F(ExperimentCli, InterruptKeepsFinishedScenesAndSaysHowToResume) {
+  const fs::path out = root_ / "interrupted";
+  const pid_t pid = spawn({"experiment", kSmoke, "--out", out.string(), "--no-timing", "--jobs", "1"}, root_);
+  const bool started = wait_for_first_scene(pid, out / "results.jsonl");
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(started) << slurp(root_ / "spawn_stderr.txt");
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string err = slurp(root_ / "spawn_stderr.txt");
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before the interrupt";
+  EXPECT_EQ(WEXITSTATUS(status), 130) << err;
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --resume", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(out / "results.jsonl"), reference_);
+}
+
+TEST_F(ExperimentCli, ShardsMergeIntoTheFullRun) {
+  for (int i = 0; i < 2; ++i) {
+    const Result r = run_graspcell("experiment " + kSmoke + " --out " + (root_ / ("shard-" + std::to_string(i))).string() +
+                                       " --no-timing --shard " + std::to_string(i) + "/2",
+                                   root_);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  // Shard 0 holds scenes 0 and 2, shard 1 scene 1.
+  EXPECT_EQ(scene_rows(root_ / "shard-0/results.jsonl"), 2);
+  EXPECT_EQ(scene_rows(root_ / "shard-1/results.jsonl"), 1);
+  const Result m = run_graspcell("merge " + (root_ / "shard-1").string() + " " + (root_ / "shard-0").string() +
+                                     " --out " + (root_ / "merged").string(),
+                                 root_);
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_EQ(slurp(root_ / "merged/results.jsonl"), reference_);
+  // Merging a run with itself drops the identical duplicates.
+  const Result again = run_graspcell("merge " + (root_ / "merged").string() + " " + (root_ / "ref").string() +
+                                         " --out " + (root_ / "merged2").string(),
+                                     root_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(slurp(root_ / "merged2/results.jsonl"), reference_);
+}
+
+TEST_F(ExperimentCli, MergeRejectsConflictingRows) {
+  fs::create_directories(root_ / "conflict");
+  std::vector<json> rows = rows_of(reference_);
+  for (json& r : rows)
+    if (r["type"] == "trial") {
+      r["score"] = -1.0;
+      break;
+    }
+  std::string text;
+  for (const json& r : rows) text += r.dump() + "\n";
+  std::ofstream(root_ / "conflict/results.jsonl") << text;
+  fs::copy_file(root_ / "ref/experiment.json", root_ / "conflict/experiment.json");
+  const Result m = run_graspcell("merge " + (root_ / "ref").string() + " " + (root_ / "conflict").string() +
+                                     " --out " + (root_ / "merged_conflict").string(),
+                                 root_);
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.err.find("conflict/results.jsonl:"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("conflicts with the row of the same key"), std::string::npos) << m.err;
+  EXPECT_FALSE(fs::exists(root_ / "merged_conflict"));
+}
+
+TEST_F(ExperimentCli, BadExperimentExitsTwoNamingFileLineKeyAndWritesNothing) {
+  const fs::path bad = root_ / "bad.yaml";
+  std::ofstream(bad) << "name: bad\nscenes: [" << GRASPCELL_SOURCE_DIR << "/scenes/demo.yaml]\nexecute:\n  top: 2\n  sampel: 3\n";
+  const fs::path out = root_ / "bad_out";
+  const Result r = run_graspcell("experiment " + bad.string() + " --out " + out.string(), root_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.yaml:5: execute.sampel: unknown key 'sampel'; did you mean 'sample'?"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Result shard = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --shard 2/2", root_);
+  EXPECT_EQ(shard.status, 2) << shard.err;
+  EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace graspcell::testing

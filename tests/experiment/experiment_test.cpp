@@ -1,0 +1,219 @@
+// Candidate selection, the experiment file's validation and results.jsonl
+// reading, without running scenes (those are in experiment_cli_test.cpp).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "experiment/experiment.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+
+/// A plan of `n` candidates with score = id / n (so id n-1 is best); ids in
+/// `eliminated` get that reason.
+PlanResult fake_plan(int n, const std::vector<std::pair<int, std::string>>& eliminated = {}) {
+  PlanResult p;
+  for (int i = 0; i < n; ++i) {
+    Candidate c;
+    c.id = i;
+    c.score = static_cast<double>(i) / n;
+    p.candidates.push_back(c);
+  }
+  for (const auto& [id, reason] : eliminated) p.candidates[static_cast<std::size_t>(id)].eliminated = reason;
+  return p;
+}
+
+TEST(SelectCandidates, TopInRankOrderThenOnePerStratum) {
+  const PlanResult plan = fake_plan(20);
+  ExecuteSelection sel;
+  sel.top = 3;
+  sel.sample = 4;
+  const auto chosen = select_candidates(plan, sel, 42);
+  ASSERT_EQ(chosen.size(), 7u);
+  EXPECT_EQ(chosen[0], std::make_pair(19, std::string("top")));
+  EXPECT_EQ(chosen[1], std::make_pair(18, std::string("top")));
+  EXPECT_EQ(chosen[2], std::make_pair(17, std::string("top")));
+  // The rest is ids 16..0 best first (17 of them): strata of positions
+  // [0,4) [4,8) [8,12) [12,17), i.e. ids 16..13, 12..9, 8..5, 4..0.
+  const int hi[4] = {16, 12, 8, 4}, lo[4] = {13, 9, 5, 0};
+  for (int s = 0; s < 4; ++s) {
+    EXPECT_EQ(chosen[3 + s].second, "sample");
+    EXPECT_LE(chosen[3 + s].first, hi[s]);
+    EXPECT_GE(chosen[3 + s].first, lo[s]);
+  }
+  EXPECT_EQ(select_candidates(plan, sel, 42), chosen);  // deterministic in the seed
+}
+
+TEST(SelectCandidates, DifferentSeedsSampleDifferently) {
+  const PlanResult plan = fake_plan(200);
+  ExecuteSelection sel;
+  sel.top = 1;
+  sel.sample = 5;
+  std::set<std::vector<std::pair<int, std::string>>> seen;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) seen.insert(select_candidates(plan, sel, seed));
+  EXPECT_GT(seen.size(), 4u);
+}
+
+TEST(SelectCandidates, SmallPoolTakesEverything) {
+  ExecuteSelection sel;
+  sel.top = 2;
+  sel.sample = 10;
+  const auto chosen = select_candidates(fake_plan(5), sel, 1);
+  ASSERT_EQ(chosen.size(), 5u);
+  EXPECT_EQ(chosen[2], std::make_pair(2, std::string("sample")));
+  EXPECT_EQ(chosen[4], std::make_pair(0, std::string("sample")));
+}
+
+TEST(SelectCandidates, EliminatedOnlyWhenAskedAndNeverDegenerateOrPruned) {
+  const PlanResult plan = fake_plan(6, {{5, "collision"}, {4, "degenerate_segment"}, {3, "pruned"}, {2, "clearance"}});
+  ExecuteSelection sel;
+  sel.top = 5;
+  sel.sample = 5;
+  auto ids = [](const std::vector<std::pair<int, std::string>>& v) {
+    std::set<int> s;
+    for (const auto& [id, why] : v) s.insert(id);
+    return s;
+  };
+  // Top never holds an eliminated candidate; accepted ones are 1 and 0.
+  const auto accepted_only = select_candidates(plan, sel, 3);
+  EXPECT_EQ(ids(accepted_only), (std::set<int>{0, 1}));
+  EXPECT_EQ(accepted_only[0], std::make_pair(1, std::string("top")));
+  sel.include_eliminated = true;
+  EXPECT_EQ(ids(select_candidates(plan, sel, 3)), (std::set<int>{0, 1, 2, 5}));
+}
+
+class ExperimentFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("graspcell_experiment_spec_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& text) {
+    const fs::path f = dir_ / "exp.yaml";
+    std::ofstream(f) << text;
+    return f;
+  }
+  /// The InputError message of loading `text` ("" if it loads).
+  std::string error_of(const std::string& text) {
+    try {
+      load_experiment(write(text));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+  const std::string demo_ = std::string(GRASPCELL_SOURCE_DIR) + "/scenes/demo.yaml";
+};
+
+TEST_F(ExperimentFile, DefaultsAndRelativePaths) {
+  const ExperimentSpec spec = load_experiment(
+      write("scenes: [" + demo_ + "]\ngenerated: {count: 3, objects: [2, 4]}\n"
+            "grippers: [" + std::string(GRASPCELL_SOURCE_DIR) + "/grippers/two_one_flat.yaml]\n"));
+  EXPECT_EQ(spec.name, "exp");
+  EXPECT_EQ(spec.execute.top, 5);
+  EXPECT_EQ(spec.execute.sample, 5);
+  EXPECT_FALSE(spec.execute.include_eliminated);
+  ASSERT_TRUE(spec.generated);
+  EXPECT_EQ(spec.generated->count, 3u);
+  const auto scenes = experiment_scenes(spec, dir_ / "out");
+  ASSERT_EQ(scenes.size(), 4u);
+  EXPECT_EQ(scenes[0].id, "demo");
+  EXPECT_EQ(scenes[1].id, "gen-000000");
+  EXPECT_EQ(scenes[3].file, dir_ / "out/scenes/gen-000002.yaml");
+  for (std::size_t i = 1; i < 4; ++i) {
+    EXPECT_GE(scenes[i].objects, 2);
+    EXPECT_LE(scenes[i].objects, 4);
+  }
+  // The same experiment seed and index give the same scene.
+  EXPECT_EQ(experiment_scenes(spec, dir_).at(2).seed, scenes[2].seed);
+  EXPECT_NE(scenes[1].seed, scenes[2].seed);
+}
+
+TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
+  ::setenv("GRASPCELL_TEST_MESHES", dir_.c_str(), 1);
+  ExperimentSpec spec = load_experiment(write("generated: {count: 1, mesh_dirs: [\"${GRASPCELL_TEST_MESHES}\"]}\n"));
+  ASSERT_EQ(spec.generated->mesh_dirs.size(), 1u);
+  EXPECT_EQ(spec.generated->mesh_dirs[0], dir_.lexically_normal());
+  ::unsetenv("GRASPCELL_TEST_MESHES");
+  spec = load_experiment(write("generated: {count: 1, mesh_dirs: [\"${GRASPCELL_TEST_MESHES:-.}\"]}\n"));
+  EXPECT_EQ(spec.generated->mesh_dirs[0], dir_.lexically_normal());
+  EXPECT_NE(error_of("generated: {count: 1, mesh_dirs: [\"${GRASPCELL_TEST_MESHES}/x\"]}\n")
+                .find("exp.yaml:1: generated.mesh_dirs[0]: environment variable GRASPCELL_TEST_MESHES is not set"),
+            std::string::npos);
+}
+
+TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
+  const struct {
+    std::string text, expected;
+  } cases[] = {
+      {"generated: {count: 1}\nexecut: {top: 1}\n", "exp.yaml:2: execut: unknown key"},
+      {"generated: {count: 1}\nexecute: {top: -1}\n", "exp.yaml:2: execute.top:"},
+      {"generated: {count: 1}\nexecute: {top: 0, sample: 0}\n", "exp.yaml:2: execute: top and sample are both 0"},
+      {"generated:\n  count: 2\n  seeds: [0, 1]\n", "exp.yaml:3: generated.seeds: give either count or seeds"},
+      {"generated:\n  seeds: [5, 1]\n", "exp.yaml:2: generated.seeds: last 1 < first 5"},
+      {"generated:\n  count: 1\n  objects: [3, 2]\n", "exp.yaml:3: generated.objects: max 2 < min 3"},
+      {"generated:\n  count: 1\n  kinds: [box, teapot]\n", "exp.yaml:3: generated.kinds[1]: unknown generator kind 'teapot'"},
+      {"generated:\n  count: 1\n  pile_fraction: 1.5\n", "exp.yaml:3: generated.pile_fraction:"},
+      {"scenes: [missing.yaml]\n", "exp.yaml:1: scenes[0]: file not found"},
+      {"name: x\n", "no scenes"},
+      {"generated: {count: 1}\nweights: nowhere.yaml\n", "exp.yaml:2: weights: file not found"},
+  };
+  for (const auto& c : cases) {
+    const std::string what = error_of(c.text);
+    EXPECT_NE(what.find(c.expected), std::string::npos) << "input:\n" << c.text << "got: " << what;
+  }
+}
+
+TEST(Results, TruncatedLastLineIsDroppedAndUnfinishedScenesLeftOut) {
+  const fs::path f = fs::temp_directory_path() / ("graspcell_results_" + std::to_string(::getpid()) + ".jsonl");
+  std::ofstream(f) << R"({"key":"a/g/1","scene":"a","type":"trial"})" "\n"
+                   << R"({"key":"a/scene","scene":"a","type":"scene"})" "\n"
+                   << R"({"key":"b/g/1","scene":"b","type":"trial"})" "\n"
+                   << R"({"key":"b/g/2","scene":"b","ty)";
+  bool truncated = false;
+  const auto rows = read_result_rows(f, &truncated);
+  EXPECT_TRUE(truncated);
+  ASSERT_EQ(rows.size(), 3u);
+  int dropped = 0;
+  const auto kept = complete_scenes(rows, &dropped);
+  EXPECT_EQ(dropped, 1);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].row["key"], "a/g/1");
+
+  std::ofstream(f) << R"({"key":"a/g/1","scene":"a","type":"trial"})" "\n" << "garbage\n";
+  try {
+    read_result_rows(f);
+    ADD_FAILURE() << "a bad line inside the file must be an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+  fs::remove(f);
+}
+
+TEST(Results, SortedBySceneThenSceneRowThenCandidateNumerically) {
+  std::vector<nlohmann::json> rows = {
+      {{"key", "b/g/10"}, {"scene", "b"}, {"type", "trial"}, {"gripper", "g"}, {"candidate", 10}},
+      {{"key", "b/g/9"}, {"scene", "b"}, {"type", "trial"}, {"gripper", "g"}, {"candidate", 9}},
+      {{"key", "b/scene"}, {"scene", "b"}, {"type", "scene"}},
+      {{"key", "a/scene"}, {"scene", "a"}, {"type", "scene"}},
+  };
+  sort_rows(rows);
+  EXPECT_EQ(rows[0]["key"], "a/scene");
+  EXPECT_EQ(rows[1]["key"], "b/scene");
+  EXPECT_EQ(rows[2]["key"], "b/g/9");
+  EXPECT_EQ(rows[3]["key"], "b/g/10");
+}
+
+TEST(Results, WithoutTimingDropsOnlyTimingFields) {
+  const nlohmann::json row = {{"key", "a/g/1"}, {"timing_ms", {{"plan", 3}}}, {"lift", {{"wall_ms", 2}, {"score", 1}}}};
+  const nlohmann::json expected = {{"key", "a/g/1"}, {"lift", {{"score", 1}}}};
+  EXPECT_EQ(without_timing(row), expected);
+}
+
+}  // namespace
+}  // namespace graspcell
