@@ -1,0 +1,211 @@
+#pragma once
+/// Calibration of the criteria weights against lift trials (docs/calibration.md):
+/// results.jsonl rows -> per-scene choice sets -> top-1 lift success of a
+/// weighting -> weights fitted by scene-wise cross-validation, with the hand
+/// weights, a random candidate and the oracle as references and Spearman's rho
+/// of rank score vs lift score as the paper's "reality check" figure.
+/// Pure functions on plain structs; only read_results touches files.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <istream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/params.hpp"
+
+namespace graspcell {
+
+/// The weighted criteria, in CriterionWeights order.
+inline constexpr int kCriterionCount = 8;
+/// Their names: the keys of a row's "criteria" and of `weights:` in a weights file.
+extern const std::array<const char*, kCriterionCount> kCriterionNames;
+/// One value per weighted criterion, in kCriterionNames order.
+using CriterionVector = std::array<double, kCriterionCount>;
+
+CriterionVector to_vector(const CriterionWeights& weights);
+CriterionWeights to_weights(const CriterionVector& values);
+
+/// The lift outcome of an executed candidate (a row's "lift").
+struct LiftRecord {
+  bool success = false;
+  std::optional<std::string> failure;  ///< null on success, else the reason
+  double score = 0.0;                  ///< lift stability, [0, 1]
+  double slip_mm = 0.0, tilt_deg = 0.0, disturbance_mm = 0.0;
+  int min_contacts = 0;
+};
+
+/// One candidate row ("type": "trial") of results.jsonl (docs/calibration.md).
+struct TrialRow {
+  std::string key;            ///< "<scene>/<gripper>/<candidate>", unique
+  std::string scene;          ///< scene id
+  std::string gripper;        ///< gripper name
+  int candidate = 0;          ///< candidate id within the scene's plan
+  std::string candidate_kind; ///< "top" or "side"
+  std::string selection;      ///< why it was executed: "top" or "sample" ("" if absent)
+  std::string object;         ///< object id (as text)
+  std::string object_kind;    ///< box, cylinder, ..., mesh
+  bool pile = false, bagged = false;
+  std::optional<std::string> eliminated;  ///< null or the planner's reason
+  CriterionVector criteria{};  ///< normalised scores in [0, 1] (null read as 0)
+  double score = 0.0;          ///< weighted score under the experiment's weights
+  std::optional<int> rank;     ///< 1-based among the scene's accepted candidates
+  std::optional<LiftRecord> lift;  ///< absent or null: not executed
+  std::string origin;          ///< "FILE:LINE" of the row, for messages
+};
+
+/// A scene row ("type": "scene"): what the report's gallery needs.
+struct SceneRecord {
+  std::string scene;
+  std::optional<std::filesystem::path> overlay;  ///< overlay image, resolved against the results file's folder
+};
+
+/// Rows of one or more results files, deduplicated by key (the first wins),
+/// trials sorted by (scene, candidate, gripper).
+struct ResultRows {
+  std::vector<TrialRow> trials;
+  std::map<std::string, SceneRecord> scenes;
+  int duplicates = 0;  ///< rows dropped because their key was already read
+};
+
+/// Reads results files (JSON Lines; blank lines skipped; rows of other types
+/// ignored). Throws InputError "FILE:LINE: KEY: message" on an unreadable file,
+/// a malformed line, or a missing or mistyped field.
+ResultRows read_results(const std::vector<std::filesystem::path>& files);
+
+/// As read_results, for one stream named `name` (relative overlay paths
+/// resolve against name's folder), appending to `rows` (not yet sorted: call
+/// finish_results).
+void append_results(std::istream& in, const std::filesystem::path& name, ResultRows& rows);
+/// Sorts the trials (see ResultRows).
+void finish_results(ResultRows& rows);
+
+/// A choice problem: one scene's candidates that can be chosen (executed and
+/// not eliminated), possibly restricted to one gripper or object kind. `rows`
+/// index ResultRows::trials in tie order (candidate id, then gripper).
+struct Group {
+  int scene = 0;  ///< index into Dataset::scenes
+  std::vector<int> rows;
+};
+
+/// The choice problems of a row set.
+struct Dataset {
+  std::vector<std::string> scenes;  ///< ids of scenes with at least one choosable candidate, sorted
+  std::vector<Group> groups;        ///< one per scene, same order
+  int scenes_without_choice = 0;    ///< scenes whose candidates were all eliminated or not executed
+};
+
+/// Builds the per-scene groups of the rows accepted by `keep` (all rows when
+/// empty); scenes left without a choosable row are counted, not grouped.
+Dataset make_dataset(const std::vector<TrialRow>& rows, const std::function<bool(const TrialRow&)>& keep = {});
+
+/// Scores every row with weighted_score (plan/plan.hpp) of its criteria.
+std::vector<double> score_rows(const std::vector<TrialRow>& rows, const CriterionWeights& weights);
+
+/// The chosen row of a group: the highest score, ties to the first in tie order.
+int choose(const Group& group, const std::vector<double>& row_scores);
+
+/// Per group: 1 if its chosen row succeeded, else 0.
+std::vector<double> top1_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows,
+                                   const std::vector<double>& row_scores);
+/// Per group: the exact expected success of a uniformly random choosable row.
+std::vector<double> random_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows);
+/// Per group: 1 if any choosable row succeeded.
+std::vector<double> oracle_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows);
+
+/// Spearman's rank correlation (average ranks for ties) of x and y; NaN when
+/// fewer than two pairs or either is constant.
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Deterministic fold of each scene id: scenes ordered by a 64-bit hash of
+/// (seed, id), then dealt round-robin into `folds` folds.
+std::vector<int> assign_folds(const std::vector<std::string>& scenes, int folds, std::uint64_t seed);
+
+/// The weight search (docs/calibration.md, Method).
+struct FitOptions {
+  double temperature = 0.02;       ///< softmax temperature of the smoothed top-1, in score units ([0, 1])
+  int ranking_iterations = 300;    ///< projected-gradient steps of the listwise logistic start
+  double ranking_step = 1.0;       ///< its step size
+  double ranking_l2 = 1e-2;        ///< its L2 penalty (bounds the scale when candidates separate)
+  double initial_step = 0.5;       ///< first pattern-search step on the simplex
+  double final_step = 1.0 / 256.0; ///< the search halves the step down to this
+  double quantum = 0.001;          ///< fitted weights are divided by their largest and rounded to this
+  int inner_folds = 5;             ///< inner cross-validation that picks the method (>= 2)
+};
+
+/// The candidate methods, simplest first: the hand weights unchanged, the
+/// listwise logistic fit alone, and that refined by the pattern search.
+enum class FitMethod { Hand, Listwise, Search };
+const char* fit_method_name(FitMethod method);
+
+/// What fit() chose and why.
+struct FitResult {
+  CriterionWeights weights;
+  FitMethod method = FitMethod::Hand;
+  std::array<double, 3> inner_top1{};  ///< inner-cross-validated top-1 of each method, FitMethod order
+};
+
+/// Picks the method with the best inner-cross-validated top-1 on `groups`
+/// (ties to the simpler) and fits it on all of them. Hand weights when no
+/// group has both a success and a failure.
+FitResult fit(const std::vector<TrialRow>& rows, const std::vector<Group>& groups, const CriterionWeights& hand,
+              const FitOptions& options);
+
+/// fit(...).weights.
+CriterionWeights fit_weights(const std::vector<TrialRow>& rows, const std::vector<Group>& groups,
+                             const CriterionWeights& hand, const FitOptions& options);
+
+/// A figure with its 95 % interval; NaN (JSON null) when undefined.
+struct Interval {
+  double value = 0.0, lo = 0.0, hi = 0.0;
+  int n = 0;  ///< groups (scenes) or rows it is computed over
+};
+
+/// The figures of one set of choice problems.
+struct Figures {
+  int scenes = 0;
+  int rows = 0;  ///< choosable rows
+  Interval top1_hand, top1_calibrated, top1_random, top1_oracle;
+  Interval gain;  ///< top1_calibrated - top1_hand, paired
+  Interval spearman_rho, spearman_rho_within_scene;                        ///< hand scores vs lift score
+  Interval spearman_rho_calibrated, spearman_rho_calibrated_within_scene;  ///< held-out calibrated scores
+};
+
+/// Bootstrap over groups (percentile intervals).
+struct CalibrationOptions {
+  int folds = 5;
+  std::uint64_t seed = 1;
+  int bootstrap = 1000;  ///< resamples of the scenes for every interval
+  FitOptions fit;
+};
+
+/// The outcome of calibrate().
+struct Calibration {
+  CriterionWeights hand, calibrated;          ///< calibrated: fitted on all scenes
+  FitResult final_fit;                        ///< how `calibrated` was chosen
+  std::vector<CriterionWeights> fold_weights; ///< fold k: fitted without fold k's scenes
+  std::vector<FitResult> fold_fits;
+  std::vector<int> fold_scenes;               ///< scenes per fold
+  int trial_rows = 0, executed_rows = 0, scenes_without_choice = 0, duplicates = 0;
+  Figures all;
+  std::map<std::string, Figures> by_object_kind, by_gripper;
+  CalibrationOptions options;
+};
+
+/// Cross-validated calibration (docs/calibration.md). Throws InputError
+/// (file "calibrate") if fewer than two scenes have a choosable candidate.
+Calibration calibrate(const ResultRows& rows, const CriterionWeights& hand, const CalibrationOptions& options);
+
+/// calibration.json (docs/calibration.md, Outputs).
+nlohmann::json calibration_to_json(const Calibration& calibration);
+
+/// A weights file in the form of scenes/config/weights.yaml (docs/formats.md):
+/// load_weights and load_plan_params read back exactly `weights` and `plan`.
+std::string weights_yaml(const CriteriaWeights& weights, const PlanParams& plan, const std::string& header);
+
+}  // namespace graspcell

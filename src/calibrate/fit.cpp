@@ -1,0 +1,241 @@
+// The weight search (docs/calibration.md, Method): a listwise logistic start,
+// refined by a pattern search on the simplex for the exact top-1.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "calibrate/calibrate.hpp"
+#include "plan/plan.hpp"
+
+namespace graspcell {
+namespace {
+
+/// A training group in compact form: each candidate's criteria and outcome.
+struct Problem {
+  std::vector<CriterionVector> x;
+  std::vector<char> success;
+  bool mixed = false;  ///< has both a success and a failure
+};
+
+double weighted(const CriterionVector& c, const CriterionWeights& w) {
+  CriteriaScores s;
+  s.clearance = c[0];
+  s.centroid_distance = c[1];
+  s.height = c[2];
+  s.angle_stddev = c[3];
+  s.clearance_deviation = c[4];
+  s.surface_contact = c[5];
+  s.friction_alignment = c[6];
+  s.gravity_torque = c[7];
+  return weighted_score(s, w);
+}
+
+/// Training objective: exact top-1 count first, smoothed top-1 to break ties.
+struct Objective {
+  long exact = -1;
+  double smooth = 0.0;
+  bool better_than(const Objective& o) const {
+    return exact > o.exact || (exact == o.exact && smooth > o.smooth + 1e-12);
+  }
+};
+
+Objective evaluate(const std::vector<Problem>& problems, const CriterionVector& w, double temperature) {
+  const CriterionWeights weights = to_weights(w);
+  Objective obj{0, 0.0};
+  std::vector<double> s;
+  for (const Problem& p : problems) {
+    s.resize(p.x.size());
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      s[i] = weighted(p.x[i], weights);
+      if (s[i] > s[best]) best = i;
+    }
+    obj.exact += p.success[best];
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      const double e = std::exp((s[i] - s[best]) / temperature);
+      den += e;
+      if (p.success[i]) num += e;
+    }
+    obj.smooth += num / den;
+  }
+  return obj;
+}
+
+CriterionVector normalised(CriterionVector w) {
+  const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+  for (double& v : w) v /= sum;
+  return w;
+}
+
+/// Listwise logistic ranking: maximise the mean log-probability that a
+/// softmax(v . x) choice succeeds, v >= 0, by projected gradient ascent.
+CriterionVector listwise_start(const std::vector<Problem>& problems, const FitOptions& o) {
+  CriterionVector v{};
+  long mixed = 0;
+  for (const Problem& p : problems) mixed += p.mixed ? 1 : 0;
+  std::vector<double> e;
+  for (int it = 0; it < o.ranking_iterations; ++it) {
+    CriterionVector grad{};
+    for (const Problem& p : problems) {
+      if (!p.mixed) continue;
+      e.resize(p.x.size());
+      double m = -INFINITY;
+      for (std::size_t i = 0; i < p.x.size(); ++i) {
+        e[i] = 0;
+        for (int k = 0; k < kCriterionCount; ++k) e[i] += v[static_cast<std::size_t>(k)] * p.x[i][static_cast<std::size_t>(k)];
+        m = std::max(m, e[i]);
+      }
+      double all = 0, succ = 0;
+      for (std::size_t i = 0; i < p.x.size(); ++i) {
+        e[i] = std::exp(e[i] - m);
+        all += e[i];
+        if (p.success[i]) succ += e[i];
+      }
+      for (std::size_t i = 0; i < p.x.size(); ++i) {
+        const double coef = (p.success[i] ? e[i] / succ : 0.0) - e[i] / all;
+        for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) grad[k] += coef * p.x[i][k];
+      }
+    }
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
+      const double g = grad[k] / static_cast<double>(mixed) - o.ranking_l2 * v[k];
+      v[k] = std::max(0.0, v[k] + o.ranking_step * g);
+    }
+  }
+  return v;
+}
+
+/// Best-improvement pattern search on the simplex: move mass `step` onto or
+/// off one criterion, renormalise; halve the step when no move improves.
+CriterionVector pattern_search(const std::vector<Problem>& problems, CriterionVector w, const FitOptions& o) {
+  w = normalised(w);
+  Objective current = evaluate(problems, w, o.temperature);
+  for (double step = o.initial_step; step >= o.final_step * (1 - 1e-9); step *= 0.5) {
+    for (int round = 0; round < 1000; ++round) {
+      CriterionVector best_w = w;
+      Objective best = current;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
+        for (const double sign : {1.0, -1.0}) {
+          CriterionVector t = w;
+          t[k] = std::max(0.0, t[k] + sign * step);
+          if (t == w || !(std::accumulate(t.begin(), t.end(), 0.0) > 0.0)) continue;
+          t = normalised(t);
+          const Objective obj = evaluate(problems, t, o.temperature);
+          if (obj.better_than(best)) {
+            best = obj;
+            best_w = t;
+          }
+        }
+      }
+      if (!best.better_than(current)) break;
+      current = best;
+      w = best_w;
+    }
+  }
+  return w;
+}
+
+CriterionVector quantised(const CriterionVector& w, double quantum) {
+  const double m = *std::max_element(w.begin(), w.end());
+  CriterionVector q{};
+  for (std::size_t k = 0; k < q.size(); ++k) q[k] = std::round(w[k] / m / quantum) * quantum;
+  return q;
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<Problem> make_problems(const std::vector<TrialRow>& rows, const std::vector<Group>& groups, bool* any_mixed) {
+  std::vector<Problem> problems;
+  *any_mixed = false;
+  for (const Group& g : groups) {
+    Problem p;
+    bool s = false, f = false;
+    for (int r : g.rows) {
+      const TrialRow& row = rows[static_cast<std::size_t>(r)];
+      p.x.push_back(row.criteria);
+      p.success.push_back(row.lift->success ? 1 : 0);
+      (row.lift->success ? s : f) = true;
+    }
+    p.mixed = s && f;
+    *any_mixed = *any_mixed || p.mixed;
+    if (!p.x.empty()) problems.push_back(std::move(p));
+  }
+  return problems;
+}
+
+/// Fits one method on `problems` (which have a mixed group).
+CriterionVector fit_method(const std::vector<Problem>& problems, const CriterionWeights& hand, FitMethod method,
+                           const FitOptions& options) {
+  if (method == FitMethod::Hand) return to_vector(hand);
+  const CriterionVector listwise = listwise_start(problems, options);
+  const bool have_listwise = std::accumulate(listwise.begin(), listwise.end(), 0.0) > 0.0;
+  if (method == FitMethod::Listwise) return have_listwise ? quantised(listwise, options.quantum) : to_vector(hand);
+  CriterionVector uniform;
+  uniform.fill(1.0);
+  std::vector<CriterionVector> starts = {to_vector(hand), uniform};
+  if (have_listwise) starts.insert(starts.begin() + 1, listwise);
+  CriterionVector best_w = quantised(pattern_search(problems, starts.front(), options), options.quantum);
+  Objective best = evaluate(problems, best_w, options.temperature);
+  for (std::size_t i = 1; i < starts.size(); ++i) {
+    const CriterionVector w = quantised(pattern_search(problems, starts[i], options), options.quantum);
+    const Objective obj = evaluate(problems, w, options.temperature);
+    if (obj.better_than(best)) {
+      best = obj;
+      best_w = w;
+    }
+  }
+  return best_w;
+}
+
+}  // namespace
+
+const char* fit_method_name(FitMethod method) {
+  switch (method) {
+    case FitMethod::Hand: return "hand";
+    case FitMethod::Listwise: return "listwise";
+    case FitMethod::Search: return "search";
+  }
+  return "?";
+}
+
+FitResult fit(const std::vector<TrialRow>& rows, const std::vector<Group>& groups, const CriterionWeights& hand,
+              const FitOptions& options) {
+  FitResult result;
+  result.weights = hand;
+  bool any_mixed = false;
+  const std::vector<Problem> problems = make_problems(rows, groups, &any_mixed);
+  if (!any_mixed) return result;
+  const FitMethod methods[] = {FitMethod::Hand, FitMethod::Listwise, FitMethod::Search};
+  // Inner cross-validation: groups dealt round-robin (they are in scene-id order).
+  const std::size_t folds = std::min<std::size_t>(static_cast<std::size_t>(std::max(options.inner_folds, 2)), problems.size());
+  long best_hits = -1;
+  FitMethod chosen = FitMethod::Hand;
+  for (std::size_t m = 0; m < 3; ++m) {
+    long hits = 0;
+    for (std::size_t k = 0; k < folds; ++k) {
+      std::vector<Problem> train, test;
+      for (std::size_t i = 0; i < problems.size(); ++i) (i % folds == k ? test : train).push_back(problems[i]);
+      bool mixed = false;
+      for (const Problem& p : train) mixed = mixed || p.mixed;
+      const CriterionVector w = mixed ? fit_method(train, hand, methods[m], options) : to_vector(hand);
+      hits += evaluate(test, w, options.temperature).exact;
+    }
+    result.inner_top1[m] = static_cast<double>(hits) / static_cast<double>(problems.size());
+    if (hits > best_hits) {  // ties keep the simpler method
+      best_hits = hits;
+      chosen = methods[m];
+    }
+  }
+  result.method = chosen;
+  result.weights = to_weights(fit_method(problems, hand, chosen, options));
+  return result;
+}
+
+CriterionWeights fit_weights(const std::vector<TrialRow>& rows, const std::vector<Group>& groups,
+                             const CriterionWeights& hand, const FitOptions& options) {
+  return fit(rows, groups, hand, options).weights;
+}
+
+}  // namespace graspcell

@@ -1,0 +1,88 @@
+#include "cli/calibrate_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "calibrate/calibrate.hpp"
+#include "io/io.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string percent(const Interval& i) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%5.1f %% [%5.1f, %5.1f]", 100 * i.value, 100 * i.lo, 100 * i.hi);
+  return buf;
+}
+
+std::string rho(const Interval& i) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%+.3f [%+.3f, %+.3f]", i.value, i.lo, i.hi);
+  return buf;
+}
+
+}  // namespace
+
+void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
+  const CriteriaWeights base = load_weights(request.weights);
+  const PlanParams plan = load_plan_params(request.weights);
+  const ResultRows rows = read_results(request.results);
+  CalibrationOptions options;
+  options.folds = request.folds;
+  options.seed = request.seed;
+  options.bootstrap = request.bootstrap;
+  const Calibration cal = calibrate(rows, base.weights, options);
+
+  CriteriaWeights fitted = base;
+  fitted.weights = cal.calibrated;
+  const std::string header = "# Calibrated by `graspcell calibrate` from " + std::to_string(cal.all.scenes) +
+                             " scenes (" + std::to_string(cal.all.rows) + " lift trials), " +
+                             std::to_string(cal.options.folds) +
+                             "-fold cross-validated by scene: see calibration.json and docs/calibration.md.\n";
+  const fs::path out = request.out;
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(dir);
+  const std::string yaml = weights_yaml(fitted, plan, header);
+  const nlohmann::json report = calibration_to_json(cal);
+  write_text(out, yaml);
+  write_json(dir / "calibration.json", report);
+
+  const Figures& f = cal.all;
+  log << "scenes " << f.scenes << ", choosable trials " << f.rows << ", folds " << cal.options.folds << "\n"
+      << "top-1 hand        " << percent(f.top1_hand) << "\n"
+      << "top-1 calibrated  " << percent(f.top1_calibrated) << "  (held out)\n"
+      << "top-1 random      " << percent(f.top1_random) << "\n"
+      << "top-1 oracle      " << percent(f.top1_oracle) << "\n"
+      << "spearman rho hand " << rho(f.spearman_rho) << " pooled, " << rho(f.spearman_rho_within_scene)
+      << " within scene\n"
+      << "wrote " << out.string() << " and " << (dir / "calibration.json").string() << "\n";
+}
+
+void add_calibrate_command(CLI::App& app, std::function<void()>& run_command) {
+  auto request = std::make_shared<CalibrateRequest>();
+  request->weights = std::string(GRASPCELL_DATA_DIR) + "/scenes/config/weights.yaml";
+  CLI::App* sub = app.add_subcommand(
+      "calibrate",
+      "Fit the criteria weights to lift trials for top-1 success, cross-validated by scene: the weights YAML "
+      "and calibration.json beside it (docs/calibration.md)");
+  sub->add_option("results", request->results, "results.jsonl files of `graspcell experiment` (merged by key)")
+      ->required();
+  sub->add_option("--out", request->out, "Weights file to write (calibration.json is written beside it)")->required();
+  sub->add_option("--folds", request->folds, "Cross-validation folds (by scene)")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  sub->add_option("--weights", request->weights,
+                  "Hand weights to compare with; their thresholds and plan settings are copied to --out")
+      ->capture_default_str();
+  sub->add_option("--seed", request->seed, "Seed of the fold assignment and the bootstrap")->capture_default_str();
+  sub->add_option("--bootstrap", request->bootstrap, "Bootstrap resamples of the scenes for the 95 % intervals")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  sub->callback([request, &run_command] { run_command = [request] { run_calibrate(*request, std::cout); }; });
+}
+
+}  // namespace graspcell

@@ -1,0 +1,79 @@
+// `graspcell calibrate` end to end: files written, bytes repeatable, bad input.
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../cli/cli_harness.hpp"
+#include "rows.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+using testing::slurp;
+
+fs::path temp_dir() {
+  char pattern[] = "/tmp/graspcell_calibrate_cli_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+class CalibrateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = temp_dir();
+    const std::vector<testing::RowSpec> rows = testing::height_decides(40, 5, 11);
+    // Two shards with an overlap: rows merge by key.
+    const std::vector<testing::RowSpec> first(rows.begin(), rows.begin() + 120), second(rows.begin() + 100, rows.end());
+    testing::write_rows(dir_ / "a.jsonl", first);
+    testing::write_rows(dir_ / "b.jsonl", second);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string shards() const { return (dir_ / "a.jsonl").string() + " " + (dir_ / "b.jsonl").string(); }
+  fs::path dir_;
+};
+
+TEST_F(CalibrateCli, WritesLoadableWeightsAndCalibrationRepeatably) {
+  const testing::Result r = testing::run_graspcell(
+      "calibrate " + shards() + " --out " + (dir_ / "out/weights.yaml").string() + " --bootstrap 200", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CriteriaWeights w = load_weights(dir_ / "out/weights.yaml");
+  EXPECT_GT(w.weights.height, 0.5);
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir_ / "out/calibration.json"));
+  EXPECT_EQ(c["scenes"].get<int>(), 40);
+  EXPECT_EQ(c["duplicate_rows"].get<int>(), 20);
+  EXPECT_EQ(c["weights_calibrated"]["height"].get<double>(), w.weights.height);
+  EXPECT_GE(c["top1_calibrated"]["value"].get<double>(), 0.9);
+  const std::string yaml = slurp(dir_ / "out/weights.yaml"), json = slurp(dir_ / "out/calibration.json");
+  const testing::Result again = testing::run_graspcell(
+      "calibrate " + shards() + " --out " + (dir_ / "out/weights.yaml").string() + " --bootstrap 200", dir_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(slurp(dir_ / "out/weights.yaml"), yaml);
+  EXPECT_EQ(slurp(dir_ / "out/calibration.json"), json);
+}
+
+TEST_F(CalibrateCli, BadLineExitsTwoNamingFileAndLineAndWritesNothing) {
+  {
+    std::ofstream out(dir_ / "b.jsonl", std::ios::app);
+    out << "{\"type\": \"trial\", \"key\": \n";
+  }
+  const std::string text = slurp(dir_ / "b.jsonl");
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  const testing::Result r =
+      testing::run_graspcell("calibrate " + shards() + " --out " + (dir_ / "out/weights.yaml").string(), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find((dir_ / "b.jsonl").string() + ":" + std::to_string(lines) + ":"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(CalibrateCli, MissingFileExitsTwo) {
+  const testing::Result r = testing::run_graspcell(
+      "calibrate " + (dir_ / "none.jsonl").string() + " --out " + (dir_ / "w.yaml").string(), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("none.jsonl"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "w.yaml"));
+}
+
+}  // namespace
+}  // namespace graspcell

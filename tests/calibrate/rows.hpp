@@ -1,0 +1,104 @@
+#pragma once
+// Hand-built results rows for the calibration and report tests.
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/calibrate.hpp"
+
+namespace graspcell::testing {
+
+/// One candidate row in the results.jsonl form (docs/calibration.md).
+struct RowSpec {
+  std::string scene = "s0";
+  std::string gripper = "g";
+  int candidate = 0;
+  std::string object_kind = "box";
+  CriterionVector criteria{};  ///< normalised scores
+  bool executed = true;
+  bool success = false;
+  double lift_score = 0.0;
+  std::string eliminated;  ///< "" = accepted
+};
+
+inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experiment = {}) {
+  nlohmann::json crit = nlohmann::json::object(), raw = nlohmann::json::object();
+  for (std::size_t k = 0; k < kCriterionNames.size(); ++k) {
+    crit[kCriterionNames[k]] = r.criteria[k];
+    raw[kCriterionNames[k]] = r.criteria[k];
+  }
+  raw["collision"] = false;
+  const CriterionVector w = to_vector(experiment);
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    num += w[k] * r.criteria[k];
+    den += w[k];
+  }
+  nlohmann::json lift = nullptr;
+  if (r.executed) {
+    lift = {{"success", r.success}, {"failure", r.success ? nlohmann::json(nullptr) : nlohmann::json("slipped")},
+            {"slip_mm", r.success ? 0.5 : 30.0}, {"tilt_deg", 1.0}, {"min_contacts", 2}, {"disturbance_mm", 0.0},
+            {"score", r.lift_score}, {"sim_s", 3.0}};
+  }
+  return {{"type", "trial"},
+          {"key", r.scene + "/" + r.gripper + "/" + std::to_string(r.candidate)},
+          {"scene", r.scene},
+          {"seed", 1},
+          {"scene_file", "scenes/" + r.scene + ".yaml"},
+          {"pile", false},
+          {"objects", 1},
+          {"object", 0},
+          {"object_kind", r.object_kind},
+          {"bagged", false},
+          {"gripper", r.gripper},
+          {"candidate", r.candidate},
+          {"candidate_kind", r.candidate % 2 == 0 ? "top" : "side"},
+          {"selection", "sample"},
+          {"eliminated", r.eliminated.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.eliminated)},
+          {"criteria_raw", raw},
+          {"criteria", crit},
+          {"score", num / den},
+          {"rank", nullptr},
+          {"lift", lift}};
+}
+
+inline void write_rows(const std::filesystem::path& file, const std::vector<RowSpec>& rows,
+                       const std::vector<nlohmann::json>& extra = {}) {
+  std::ofstream out(file);
+  for (const RowSpec& r : rows) out << row_json(r).dump() << "\n";
+  for (const nlohmann::json& j : extra) out << j.dump() << "\n";
+}
+
+/// `scenes` scenes of `per_scene` candidates with uniform random criteria in
+/// which exactly the candidate with the greatest height lifts (lift score =
+/// height); two grippers and two object kinds alternate.
+inline std::vector<RowSpec> height_decides(int scenes, int per_scene, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<RowSpec> rows;
+  for (int s = 0; s < scenes; ++s) {
+    std::vector<RowSpec> scene;
+    for (int c = 0; c < per_scene; ++c) {
+      RowSpec r;
+      r.scene = "scene_" + std::to_string(s);
+      r.gripper = c % 2 == 0 ? "parallel" : "wide";
+      r.object_kind = s % 2 == 0 ? "box" : "cylinder";
+      r.candidate = c;
+      for (double& v : r.criteria) v = u(rng);
+      r.lift_score = r.criteria[2];
+      scene.push_back(r);
+    }
+    std::size_t best = 0;
+    for (std::size_t c = 0; c < scene.size(); ++c) {
+      if (scene[c].criteria[2] > scene[best].criteria[2]) best = c;
+    }
+    scene[best].success = true;
+    rows.insert(rows.end(), scene.begin(), scene.end());
+  }
+  return rows;
+}
+
+}  // namespace graspcell::testing

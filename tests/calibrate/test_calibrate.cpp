@@ -1,0 +1,280 @@
+// Calibration on hand-built rows whose answers are known.
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "calibrate/calibrate.hpp"
+#include "rows.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+using testing::RowSpec;
+
+fs::path temp_dir() {
+  char pattern[] = "/tmp/graspcell_calibrate_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+ResultRows parse(const std::vector<RowSpec>& specs, const std::vector<nlohmann::json>& extra = {}) {
+  std::stringstream s;
+  for (const RowSpec& r : specs) s << testing::row_json(r).dump() << "\n";
+  for (const nlohmann::json& j : extra) s << j.dump() << "\n";
+  ResultRows rows;
+  append_results(s, "results.jsonl", rows);
+  finish_results(rows);
+  return rows;
+}
+
+CriterionVector only(int k, double v) {
+  CriterionVector c{};
+  c[static_cast<std::size_t>(k)] = v;
+  return c;
+}
+
+double share(const CriterionWeights& w, int k) {
+  const CriterionVector v = to_vector(w);
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v[static_cast<std::size_t>(k)] / sum;
+}
+
+CalibrationOptions quick() {
+  CalibrationOptions o;
+  o.bootstrap = 200;
+  return o;
+}
+
+TEST(Calibrate, HeightDecidesSuccessAndTheHandWeightsDoNot) {
+  const ResultRows rows = parse(testing::height_decides(60, 6, 7));
+  const Calibration c = calibrate(rows, CriterionWeights{}, quick());
+  EXPECT_EQ(c.all.scenes, 60);
+  EXPECT_DOUBLE_EQ(c.all.top1_oracle.value, 1.0);
+  EXPECT_NEAR(c.all.top1_random.value, 1.0 / 6.0, 1e-12);
+  EXPECT_LT(c.all.top1_hand.value, 0.6);
+  // Held out, the fitted weights find the highest grasp nearly everywhere.
+  EXPECT_GE(c.all.top1_calibrated.value, 0.95);
+  EXPECT_GT(share(c.calibrated, 2), 0.6) << "height share of the fitted weights";
+  for (const CriterionWeights& w : c.fold_weights) EXPECT_GT(share(w, 2), 0.5);
+  EXPECT_GT(c.all.gain.value, 0.3);
+  EXPECT_NE(c.final_fit.method, FitMethod::Hand);
+  EXPECT_LE(c.all.top1_calibrated.lo, c.all.top1_calibrated.value);
+  EXPECT_GE(c.all.top1_calibrated.hi, c.all.top1_calibrated.value);
+  // Lift score = height: the calibrated ranking agrees with it more than the hand one.
+  EXPECT_GT(c.all.spearman_rho_calibrated.value, c.all.spearman_rho.value);
+  EXPECT_EQ(c.by_gripper.size(), 2u);
+  EXPECT_EQ(c.by_object_kind.size(), 2u);
+  EXPECT_EQ(c.by_object_kind.at("box").scenes, 30);
+  const nlohmann::json j = calibration_to_json(c);
+  EXPECT_TRUE(j["goal"]["met"].get<bool>());
+  for (const char* key : {"top1_hand", "top1_calibrated", "top1_random", "top1_oracle", "spearman_rho"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    for (const char* f : {"value", "lo", "hi", "n"}) EXPECT_TRUE(j[key].contains(f)) << key << "." << f;
+    EXPECT_TRUE(j["by_gripper"]["wide"].contains(key));
+    EXPECT_TRUE(j["by_object_kind"]["cylinder"].contains(key));
+  }
+}
+
+TEST(Calibrate, SameInputGivesIdenticalOutput) {
+  const ResultRows rows = parse(testing::height_decides(30, 5, 3));
+  const std::string a = calibration_to_json(calibrate(rows, CriterionWeights{}, quick())).dump();
+  const std::string b = calibration_to_json(calibrate(rows, CriterionWeights{}, quick())).dump();
+  EXPECT_EQ(a, b);
+}
+
+TEST(Calibrate, DoesNotInventSignalWhereThereIsNone) {
+  // Success independent of the criteria: whichever method the inner
+  // cross-validation picks, the held-out top-1 stays near random.
+  std::vector<RowSpec> specs = testing::height_decides(40, 5, 9);
+  std::mt19937_64 rng(4);
+  for (RowSpec& r : specs) r.success = (rng() % 3) == 0;
+  const Calibration c = calibrate(parse(specs), CriterionWeights{}, quick());
+  EXPECT_NEAR(c.all.top1_calibrated.value, c.all.top1_random.value, 0.2);
+}
+
+TEST(Calibrate, NeedsTwoScenes) {
+  const ResultRows rows = parse(testing::height_decides(1, 4, 3));
+  EXPECT_THROW(calibrate(rows, CriterionWeights{}, quick()), InputError);
+}
+
+TEST(Evaluate, RandomIsTheExactExpectationOverChoosableCandidates) {
+  std::vector<RowSpec> specs;
+  // Scene a: 1 of 3 choosable lifts; an eliminated success and an unexecuted row do not count.
+  specs.push_back({"a", "g", 0, "box", only(0, 0.1), true, true, 0.9, ""});
+  specs.push_back({"a", "g", 1, "box", only(0, 0.2), true, false, 0.1, ""});
+  specs.push_back({"a", "g", 2, "box", only(0, 0.3), true, false, 0.1, ""});
+  specs.push_back({"a", "g", 3, "box", only(0, 0.9), true, true, 0.9, "collision"});
+  specs.push_back({"a", "g", 4, "box", only(0, 0.8), false, false, 0.0, ""});
+  // Scene b: 2 of 2.
+  specs.push_back({"b", "g", 0, "box", only(0, 0.5), true, true, 0.8, ""});
+  specs.push_back({"b", "g", 1, "box", only(0, 0.6), true, true, 0.7, ""});
+  // Scene c: nothing choosable.
+  specs.push_back({"c", "g", 0, "box", only(0, 0.5), false, false, 0.0, ""});
+  const ResultRows rows = parse(specs);
+  const Dataset d = make_dataset(rows.trials);
+  ASSERT_EQ(d.scenes, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(d.scenes_without_choice, 1);
+  EXPECT_EQ(d.groups[0].rows.size(), 3u);
+  const std::vector<double> r = random_per_group(d.groups, rows.trials);
+  EXPECT_DOUBLE_EQ(r[0], 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(r[1], 1.0);
+  const std::vector<double> o = oracle_per_group(d.groups, rows.trials);
+  EXPECT_EQ(o, (std::vector<double>{1.0, 1.0}));
+  // Clearance-only weights choose candidate 2 in a (a failure; the eliminated 3 is never chosen), 1 in b.
+  CriterionWeights w{};
+  w = to_weights(only(0, 1.0));
+  const std::vector<double> t = top1_per_group(d.groups, rows.trials, score_rows(rows.trials, w));
+  EXPECT_EQ(t, (std::vector<double>{0.0, 1.0}));
+}
+
+TEST(Evaluate, TiesGoToTheLowestCandidateId) {
+  std::vector<RowSpec> specs = {{"s", "g", 5, "box", only(2, 0.5), true, false, 0.0, ""},
+                                {"s", "g", 3, "box", only(2, 0.5), true, true, 1.0, ""}};
+  const ResultRows rows = parse(specs);
+  const Dataset d = make_dataset(rows.trials);
+  const std::vector<double> scores = score_rows(rows.trials, CriterionWeights{});
+  EXPECT_EQ(rows.trials[static_cast<std::size_t>(choose(d.groups[0], scores))].candidate, 3);
+}
+
+TEST(Evaluate, ScoresAreThePlannersWeightedMean) {
+  RowSpec r;
+  r.criteria = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+  CriterionWeights w;
+  w.friction_alignment = 2.0;
+  const ResultRows rows = parse({r});
+  const double expected = (0.1 + 0.2 + 0.3 + 0.4 + 0.5 + 0.6 + 2 * 0.7) / 8.0;
+  EXPECT_NEAR(score_rows(rows.trials, w)[0], expected, 1e-15);
+}
+
+TEST(Evaluate, SpearmanHandCases) {
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {40, 30, 20, 10}), -1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 5, 7, 100}, {0.1, 0.2, 0.3, 0.31}), 1.0);  // monotone, not linear
+  // Ties: ranks x = 1, 2.5, 2.5, 4; y = 1..4; rho = 4.5 / sqrt(4.5 * 5).
+  EXPECT_NEAR(spearman({1, 2, 2, 3}, {1, 2, 3, 4}), 4.5 / std::sqrt(22.5), 1e-15);
+  EXPECT_TRUE(std::isnan(spearman({1, 1, 1}, {1, 2, 3})));
+  EXPECT_TRUE(std::isnan(spearman({1}, {1})));
+}
+
+TEST(Folds, EveryScenesInExactlyOneBalancedFoldDeterministically) {
+  std::vector<std::string> scenes;
+  for (int i = 0; i < 103; ++i) scenes.push_back("scene_" + std::to_string(i));
+  const std::vector<int> f = assign_folds(scenes, 5, 1);
+  ASSERT_EQ(f.size(), scenes.size());
+  std::vector<int> count(5, 0);
+  for (int k : f) {
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 5);
+    ++count[static_cast<std::size_t>(k)];
+  }
+  for (int c : count) EXPECT_TRUE(c == 20 || c == 21) << c;
+  EXPECT_EQ(f, assign_folds(scenes, 5, 1));
+  EXPECT_NE(f, assign_folds(scenes, 5, 2));
+  // A scene's fold depends on the set of ids, not on their order.
+  std::vector<std::string> reversed(scenes.rbegin(), scenes.rend());
+  const std::vector<int> g = assign_folds(reversed, 5, 1);
+  for (std::size_t i = 0; i < scenes.size(); ++i) EXPECT_EQ(f[i], g[scenes.size() - 1 - i]);
+}
+
+TEST(Folds, CalibrationHoldsOutWholeScenes) {
+  // Every row of a scene (both grippers) is scored by one fold's weights:
+  // fold sizes add up to the scene count.
+  const ResultRows rows = parse(testing::height_decides(23, 4, 5));
+  const Calibration c = calibrate(rows, CriterionWeights{}, quick());
+  int total = 0;
+  for (int n : c.fold_scenes) total += n;
+  EXPECT_EQ(total, 23);
+  EXPECT_EQ(c.fold_weights.size(), 5u);
+}
+
+TEST(Rows, DuplicateKeysAreDroppedAndScenesRead) {
+  RowSpec r;
+  const ResultRows rows =
+      parse({r, r}, {{{"type", "scene"}, {"key", "s0/scene"}, {"scene", "s0"}, {"overlay", "scenes/s0/overlay.png"}}});
+  EXPECT_EQ(rows.trials.size(), 1u);
+  EXPECT_EQ(rows.duplicates, 1);
+  ASSERT_EQ(rows.scenes.count("s0"), 1u);
+  EXPECT_EQ(*rows.scenes.at("s0").overlay, fs::path("scenes/s0/overlay.png"));
+}
+
+TEST(Rows, BadLinesNameFileAndLine) {
+  const fs::path dir = temp_dir();
+  const fs::path file = dir / "results.jsonl";
+  {
+    std::ofstream out(file);
+    out << testing::row_json(RowSpec{}).dump() << "\n\n{\"type\": \"trial\", oops\n";
+  }
+  try {
+    read_results({file});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file);
+    EXPECT_EQ(e.line(), 3);
+  }
+  nlohmann::json missing = testing::row_json(RowSpec{});
+  missing["criteria"].erase("height");
+  {
+    std::ofstream out(file);
+    out << missing.dump() << "\n";
+  }
+  try {
+    read_results({file});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.key(), "criteria.height");
+  }
+  nlohmann::json wrong = testing::row_json(RowSpec{});
+  wrong["lift"]["success"] = "yes";
+  {
+    std::ofstream out(file);
+    out << wrong.dump() << "\n";
+  }
+  EXPECT_THROW(read_results({file}), InputError);
+  EXPECT_THROW(read_results({dir / "absent.jsonl"}), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(WeightsFile, ReadsBackWithTheProjectsLoader) {
+  const fs::path dir = temp_dir();
+  CriteriaWeights w;
+  w.weights = to_weights({0.125, 0.0, 1.0, 0.333, 0.001, 0.75, 0.5, 0.0});
+  w.clearance_min = 0.0025;
+  w.height_scale = 0.123456789;
+  w.min_score = -0.5;
+  PlanParams p;
+  p.pad_rays_across = 3;
+  p.exhaustive = true;
+  {
+    std::ofstream out(dir / "weights.yaml");
+    out << weights_yaml(w, p, "# test\n");
+  }
+  const CriteriaWeights back = load_weights(dir / "weights.yaml");
+  EXPECT_EQ(to_vector(back.weights), to_vector(w.weights));
+  EXPECT_EQ(back.clearance_min, w.clearance_min);
+  EXPECT_EQ(back.height_scale, w.height_scale);
+  EXPECT_EQ(back.min_score, w.min_score);
+  EXPECT_EQ(back.gravity_torque_scale, w.gravity_torque_scale);
+  const PlanParams pb = load_plan_params(dir / "weights.yaml");
+  EXPECT_EQ(pb.pad_rays_across, 3);
+  EXPECT_TRUE(pb.exhaustive);
+  EXPECT_EQ(pb.tip_clearance, p.tip_clearance);
+  // The shipped defaults survive a round trip unchanged.
+  const fs::path shipped = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/weights.yaml";
+  {
+    std::ofstream out(dir / "defaults.yaml");
+    out << weights_yaml(load_weights(shipped), load_plan_params(shipped), "");
+  }
+  EXPECT_EQ(to_vector(load_weights(dir / "defaults.yaml").weights), to_vector(CriterionWeights{}));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace graspcell
