@@ -6,7 +6,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/calibrate_command.hpp"
+#include "cli/experiment_command.hpp"
+#include "cli/generate_command.hpp"
 #include "cli/pipeline.hpp"
+#include "cli/report_command.hpp"
 #include "cli/stereo_command.hpp"
 #include "scene/load.hpp"
 
@@ -69,6 +73,14 @@ int main(int argc, char** argv) {
     const graspcell::Stage stage = c.stage;
     sub->callback([&request, stage] { request.last = stage; });
   }
+  // plan --cloud: plan on a point cloud from elsewhere (docs/cli.md).
+  app.get_subcommand("plan")
+      ->add_option("--cloud", request.cloud,
+                   "Plan on this point cloud (.ply or .pcd, world frame, z up, platform top at z = 0) instead of "
+                   "settling, rendering and stereo; the scene file gives platform, obstacles, model settings and "
+                   "grippers")
+      ->check(CLI::ExistingFile)
+      ->excludes("--from");
   // execute --grasps: a batch of lift trials instead of the plan's best (docs/physics.md).
   CLI::App* execute_cmd = app.get_subcommand("execute");
   CLI::Option* grasps_opt = execute_cmd->add_option(
@@ -99,6 +111,11 @@ int main(int argc, char** argv) {
   // Commands defined in their own files (src/cli/*_command.hpp) register here:
   // each adds its subcommand to `app` and, when parsed, sets `run_command`.
   std::function<void()> run_command;
+  graspcell::add_calibrate_command(app, run_command);
+  graspcell::add_report_command(app, run_command);
+  graspcell::add_generate_command(app, run_command);
+  int command_status = 0;  // a command that ends with a status of its own (experiment: 130 interrupted)
+  graspcell::add_experiment_commands(app, run_command, command_status);
 
   try {
     app.parse(argc, argv);
@@ -125,5 +142,5 @@ int main(int argc, char** argv) {
     std::cerr << "graspcell: internal failure: " << e.what() << "\n";
     return exit_failure;
   }
-  return 0;
+  return command_status;
 }
