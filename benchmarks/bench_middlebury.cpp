@@ -33,14 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// One rectified pair, grey, with its ground truth (px, +inf unknown).
-struct Pair {
-  std::string name;
-  cv::Mat left;
-  cv::Mat right;
-  cv::Mat ground_truth;
-  int num_disparities = 0;  ///< px, multiple of 16
-};
+using Pair = graspcell::MiddleburyPair;
 
 /// Scores and mean wall time (ms) of one matcher on one pair.
 struct Result {
@@ -51,54 +44,10 @@ struct Result {
 std::map<std::string, Result> g_default;
 std::map<std::string, Result> g_refined;
 
-cv::Mat to_grey(const cv::Mat& image) {
-  if (image.channels() == 1) return image;
-  cv::Mat grey;
-  cv::cvtColor(image, grey, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  return grey;
-}
-
-int covering_num_disparities(const cv::Mat& ground_truth) {
-  double max_d = 0.0;
-  for (int v = 0; v < ground_truth.rows; ++v) {
-    const float* g = ground_truth.ptr<float>(v);
-    for (int u = 0; u < ground_truth.cols; ++u) {
-      if (std::isfinite(g[u])) max_d = std::max(max_d, static_cast<double>(g[u]));
-    }
-  }
-  return (static_cast<int>(std::floor(max_d / 16.0)) + 1) * 16;
-}
-
 fs::path data_dir() {
   const char* env = std::getenv("GRASPCELL_REAL_DATA");
   return env != nullptr && *env != '\0' ? fs::path(env)
                                         : fs::path(GRASPCELL_SOURCE_DIR) / ".." / "shared" / "data";
-}
-
-std::vector<Pair> load_pairs(const fs::path& root) {
-  const fs::path stereo = fs::is_directory(root / "stereo") ? root / "stereo" : root;
-  std::vector<fs::path> folders;
-  if (fs::is_directory(stereo)) {
-    for (const auto& entry : fs::directory_iterator(stereo)) {
-      const fs::path& p = entry.path();
-      if (fs::exists(p / "left.png") && fs::exists(p / "right.png") &&
-          fs::exists(p / "disp_left.pfm")) {
-        folders.push_back(p);
-      }
-    }
-  }
-  std::sort(folders.begin(), folders.end());
-  std::vector<Pair> pairs;
-  for (const fs::path& folder : folders) {
-    Pair pair;
-    pair.name = folder.filename().string();
-    pair.left = to_grey(graspcell::read_image(folder / "left.png"));
-    pair.right = to_grey(graspcell::read_image(folder / "right.png"));
-    pair.ground_truth = graspcell::read_pfm(folder / "disp_left.pfm");
-    pair.num_disparities = covering_num_disparities(pair.ground_truth);
-    pairs.push_back(std::move(pair));
-  }
-  return pairs;
 }
 
 void report(benchmark::State& state, const graspcell::DisparityScores& s) {
@@ -151,7 +100,7 @@ void print_summary(const std::vector<Pair>& pairs) {
 
 int main(int argc, char** argv) {
   const fs::path root = data_dir();
-  const std::vector<Pair> pairs = load_pairs(root);
+  const std::vector<Pair> pairs = graspcell::load_middlebury_pairs(root);
   if (pairs.empty()) {
     std::fprintf(stderr, "bench_middlebury: no stereo pairs under %s (set GRASPCELL_REAL_DATA)\n",
                  root.string().c_str());

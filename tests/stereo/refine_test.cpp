@@ -315,13 +315,6 @@ TEST(RefineSynthetic, RejectsBadInput) {
 // ---------------------------------------------------------------------------
 // Real data: the Middlebury pairs under $GRASPCELL_REAL_DATA.
 
-cv::Mat to_grey(const cv::Mat& image) {
-  if (image.channels() == 1) return image;
-  cv::Mat grey;
-  cv::cvtColor(image, grey, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  return grey;
-}
-
 TEST(RefineMiddlebury, BeatsDefaultSgbmOnEveryPair) {
   const char* env = std::getenv("GRASPCELL_REAL_DATA");
   if (env == nullptr || *env == '\0' || !fs::is_directory(env)) {
@@ -329,34 +322,17 @@ TEST(RefineMiddlebury, BeatsDefaultSgbmOnEveryPair) {
                     "folder (holding stereo/<pair>/left.png, right.png, disp_left.pfm) to run "
                     "the Middlebury comparison";
   }
-  const fs::path root(env);
-  const fs::path stereo = fs::is_directory(root / "stereo") ? root / "stereo" : root;
-  std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(stereo)) {
-    const fs::path& p = entry.path();
-    if (fs::exists(p / "left.png") && fs::exists(p / "right.png") &&
-        fs::exists(p / "disp_left.pfm")) {
-      folders.push_back(p);
-    }
-  }
-  std::sort(folders.begin(), folders.end());
-  ASSERT_FALSE(folders.empty()) << "no stereo pairs under " << stereo;
+  const std::vector<MiddleburyPair> pairs = load_middlebury_pairs(env);
+  ASSERT_FALSE(pairs.empty()) << "no stereo pairs under " << env;
 
-  for (const fs::path& folder : folders) {
-    SCOPED_TRACE(folder.filename().string());
-    const cv::Mat left = to_grey(read_image(folder / "left.png"));
-    const cv::Mat right = to_grey(read_image(folder / "right.png"));
-    const cv::Mat truth = read_pfm(folder / "disp_left.pfm");
-    double max_d = 0.0;
-    for (int v = 0; v < truth.rows; ++v) {
-      for (int u = 0; u < truth.cols; ++u) {
-        const float g = truth.at<float>(v, u);
-        if (std::isfinite(g)) max_d = std::max(max_d, static_cast<double>(g));
-      }
-    }
+  for (const MiddleburyPair& pair : pairs) {
+    SCOPED_TRACE(pair.name);
+    const cv::Mat& left = pair.left;
+    const cv::Mat& right = pair.right;
+    const cv::Mat& truth = pair.ground_truth;
     SensorParams sensor;
     sensor.min_disparity = 0;
-    sensor.num_disparities = (static_cast<int>(std::floor(max_d / 16.0)) + 1) * 16;
+    sensor.num_disparities = pair.num_disparities;
 
     const DisparityScores base =
         score_disparity(default_sgbm_disparity(left, right, 0, sensor.num_disparities), truth);
