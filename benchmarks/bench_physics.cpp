@@ -1,15 +1,22 @@
 // Lift-trial and settle timings of the physics stage. Real-time factor =
-// simulated s / wall s per iteration (per trial for BM_LiftTrial, summed over
-// threads for BM_TrialsOnThreads).
+// simulated s / wall s per iteration (per trial for BM_LiftTrial and
+// BM_LiftTrialYcb, summed over threads for BM_TrialsOnThreads).
+// BM_LiftTrialYcb and BM_DecomposeYcb read the YCB scans under
+// $GRASPCELL_REAL_DATA/ycb (default: ../shared/data/ycb beside the source
+// tree) and are skipped, saying so, when that directory is absent.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "physics/physics.hpp"
+#include "scene/convex.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -109,6 +116,125 @@ void BM_TrialsOnThreads(benchmark::State& state) {
   state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TrialsOnThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+namespace fs = std::filesystem;
+
+/// $GRASPCELL_REAL_DATA/ycb, else ../shared/data/ycb beside the source tree.
+fs::path ycb_dir() {
+  const char* env = std::getenv("GRASPCELL_REAL_DATA");
+  const fs::path data = env != nullptr && *env != '\0' ? fs::path(env)
+                                                     : fs::path(GRASPCELL_SOURCE_DIR) / ".." / "shared" / "data";
+  return data / "ycb";
+}
+
+/// Marks the benchmark skipped, naming the missing scan directory.
+void skip_without_scan(benchmark::State& state, const fs::path& dir) {
+  const std::string why =
+      "YCB scan not found: " + dir.string() + " (set GRASPCELL_REAL_DATA to the shared data directory)";
+  state.SkipWithError(why.c_str());
+}
+
+/// Scans small enough for the default gripper's 0.10 m opening across y
+/// (data set README, cm): gelatin box 7.2 x 6.7 x 8.9, tomato soup can
+/// 6.8 x 6.8 x 10.2, mustard bottle 9.6 x 5.8 x 19.2.
+const char* const kYcbScans[] = {"YcbGelatinBox", "YcbTomatoSoupCan", "YcbMustardBottle"};
+
+/// The demo platform with one scan, 0.3 kg, friction 0.6, standing 2 mm above
+/// the platform at the origin. Its pieces are the shipped V-HACD hulls
+/// (`collision_vhacd.obj`), or decompose_mesh's when `shipped_hulls` is false.
+Scene ycb_scene(const fs::path& scan_dir, bool shipped_hulls) {
+  Scene scene = demo_scene();
+  ObjectSpec ob;
+  ob.name = scan_dir.filename().string();
+  ob.shape.kind = ShapeKind::Mesh;
+  ob.shape.generator = "mesh";
+  ob.shape.mesh_path = scan_dir / "textured_simple_reoriented.obj";
+  ob.shape.mesh = load_mesh(ob.shape.mesh_path, 1.0);
+  ob.shape.pieces = shipped_hulls ? pieces_from_components(load_mesh(scan_dir / "collision_vhacd.obj", 1.0))
+                                  : decompose_mesh(ob.shape.mesh);
+  double z_min = ob.shape.mesh.vertices.front().z();
+  for (const Eigen::Vector3d& v : ob.shape.mesh.vertices) z_min = std::min(z_min, v.z());
+  ob.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.002 - z_min);
+  ob.mass = 0.3;
+  ob.friction = 0.6;
+  scene.objects = {ob};
+  return scene;
+}
+
+/// Top grasp across y_W over the settled scan's bounding box: the palm 5 mm
+/// above its top (tips no lower than 5 mm above the platform), opened 20 mm
+/// wider than the box (at most opening_max).
+Grasp ycb_grasp(const Scene& scene, const SettledScene& st, const GripperSpec& g) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const Eigen::Vector3d& v : scene.objects[0].shape.mesh.vertices) {
+    const Eigen::Vector3d p_W = st.X_WO[0] * v;
+    lo = lo.cwiseMin(p_W);
+    hi = hi.cwiseMax(p_W);
+  }
+  Grasp grasp;
+  grasp.X_WG = Eigen::Isometry3d::Identity();
+  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
+  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
+  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  const double z = std::max(hi.z() + 0.005 - g.finger_length / 2, g.finger_length / 2 + 0.005);
+  grasp.X_WG.translation() = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z);
+  grasp.opening = std::min(hi.y() - lo.y() + 0.02, g.opening_max);
+  return grasp;
+}
+
+/// Args: scan (index into kYcbScans), hulls (0 shipped V-HACD, 1 decompose_mesh).
+/// Default protocol (240 Hz, shake on). Compare its real_time_factor with
+/// BM_LiftTrial's in the same run.
+void BM_LiftTrialYcb(benchmark::State& state) {
+  const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
+  if (!fs::is_directory(dir)) {
+    skip_without_scan(state, dir);
+    return;
+  }
+  const Scene scene = ycb_scene(dir, state.range(1) == 0);
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  const LiftProtocol p;
+  const Grasp grasp = ycb_grasp(scene, st, g);
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  bool success = true;
+  for (auto _ : state) {
+    const LiftOutcome out = run_lift_trial(scene, st, g, grasp, p);
+    benchmark::DoNotOptimize(out.slip_mm);
+    sim_s += out.sim_s;
+    wall_s += out.wall_ms / 1000.0;
+    success = success && out.success;
+  }
+  state.counters["real_time_factor"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
+  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
+  state.counters["success"] = success ? 1.0 : 0.0;
+  state.counters["pieces"] = static_cast<double>(scene.objects[0].shape.pieces.size());
+}
+BENCHMARK(BM_LiftTrialYcb)
+    ->ArgNames({"scan", "own_hulls"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
+/// decompose_mesh on a full YCB scan (15 728 triangles): what loading a mesh
+/// object without a `collision:` file costs. Arg: scan (index into kYcbScans).
+void BM_DecomposeYcb(benchmark::State& state) {
+  const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
+  if (!fs::is_directory(dir)) {
+    skip_without_scan(state, dir);
+    return;
+  }
+  const TriangleMesh mesh = load_mesh(dir / "textured_simple_reoriented.obj", 1.0);
+  std::size_t pieces = 0;
+  for (auto _ : state) {
+    const std::vector<ConvexPiece> out = decompose_mesh(mesh);
+    benchmark::DoNotOptimize(out.data());
+    pieces = out.size();
+  }
+  state.counters["pieces"] = static_cast<double>(pieces);
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+}
+BENCHMARK(BM_DecomposeYcb)->ArgName("scan")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 void BM_SettleDemo(benchmark::State& state) {
   const Scene scene = demo_scene();

@@ -187,6 +187,7 @@ GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const E
 struct Contacts {
   std::vector<int> single;  ///< per object: touching points with the single finger
   std::vector<int> pair;    ///< per object: touching points with the paired fingers
+  std::vector<char> touched;  ///< per object: touched by any gripper body (palm or finger)
   bool gripper_static = false;  ///< a gripper body penetrates the platform or an obstacle
   double deepest = 0.0;     ///< most negative contact distance anywhere (m)
   double gripper_object_depth = 0.0;  ///< deepest gripper-object penetration (m, >= 0)
@@ -203,6 +204,7 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
   Contacts c;
   c.single.assign(n_objects, 0);
   c.pair.assign(n_objects, 0);
+  c.touched.assign(n_objects, 0);
   btDispatcher* d = world.getDispatcher();
   for (int m = 0; m < d->getNumManifolds(); ++m) {
     const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
@@ -224,7 +226,10 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
       penetrating += dist < 0.0 ? 1 : 0;
     }
     c.deepest = std::min(c.deepest, pair_deepest);
-    if (is_object(ka) && is_gripper(kb)) c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
+    if (is_object(ka) && is_gripper(kb)) {
+      c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
+      if (touching > 0) c.touched[static_cast<std::size_t>(a->getUserIndex())] = 1;
+    }
     if (is_object(ka) && (kb == BodyKind::SingleFinger || kb == BodyKind::PairFinger)) {
       auto& count = kb == BodyKind::SingleFinger ? c.single : c.pair;
       count[static_cast<std::size_t>(a->getUserIndex())] += touching;
@@ -367,15 +372,23 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
   };
   const std::string unstable = "unstable simulation";
 
-  // Approach: pre-grasp to grasp along +z_G.
+  // Approach: pre-grasp to grasp along +z_G. Only objects the gripper has
+  // touched count as pushed: one still settling was not moved by it. A
+  // gripper sunk into an object or the platform (e.g. spawned inside it) is a
+  // collision, even when the sunk contact also makes the step unstable.
   const long n_approach = phase_steps(p.pregrasp_offset / p.approach_speed);
+  std::vector<char> touched(n, 0);
   for (long k = 1; k <= n_approach; ++k) {
     Eigen::Isometry3d X = X_WG_grasp;
     const double back = p.pregrasp_offset * (1.0 - smooth(static_cast<double>(k) / n_approach));
     X.translation() -= back * X_WG_grasp.linear().col(2);
-    if (!step(X, false)) return finish(unstable);
+    const bool stable = step(X, false);
     bool pushed = last.gripper_object_depth > p.approach_max_penetration;
-    for (std::size_t i = 0; i < n; ++i) pushed = pushed || max_disp[i] > p.approach_max_push;
+    if (!stable && !pushed && !last.gripper_static) return finish(unstable);
+    for (std::size_t i = 0; i < n; ++i) {
+      touched[i] = touched[i] || last.touched[i];
+      pushed = pushed || (touched[i] && max_disp[i] > p.approach_max_push);
+    }
     for (int f = 0; f < 3; ++f) pushed = pushed || std::abs(slide[f] + gb.sign[f] * hold_target) > p.approach_max_push;
     if (last.gripper_static || pushed) {
       out.object = nearest_object();

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "physics/physics.hpp"
 #include "physics/world.hpp"
@@ -19,7 +20,25 @@ SettledScene settle(const Scene& scene, const SettleParams& params) {
 
   SettledScene out;
   const long max_steps = std::lround(std::ceil(params.max_time / params.time_step - 1e-9));
-  double quiet = 0.0;  // s all objects have been below the rest speeds
+  // At rest: every body (bags included) moved less than rest_speed x
+  // rest_duration, and turned less than rest_angular_speed x rest_duration,
+  // since the start of a window of rest_duration. A mean speed over the window,
+  // not the instantaneous one: bodies at rest on a face jitter in Bullet
+  // (a few mm/s, a few 0.01 rad/s) without going anywhere.
+  std::vector<const btRigidBody*> bodies;
+  for (const physics::ObjectBody& o : objects) {
+    bodies.push_back(o.body);
+    if (o.bag != nullptr) bodies.push_back(o.bag);
+  }
+  auto poses = [&bodies]() {
+    std::vector<btTransform> X;
+    for (const btRigidBody* b : bodies) X.push_back(b->getWorldTransform());
+    return X;
+  };
+  std::vector<btTransform> window_start = poses();
+  const double max_move = params.rest_speed * params.rest_duration;
+  const double max_turn = params.rest_angular_speed * params.rest_duration;
+  double quiet = 0.0;  // s since the window started
   long step = 0;
   bool blew_up = false;
   while (step < max_steps) {
@@ -31,14 +50,18 @@ SettledScene settle(const Scene& scene, const SettleParams& params) {
       break;
     }
     bool still = true;
-    for (const physics::ObjectBody& o : objects) {
-      still = still && o.body->getLinearVelocity().length() < params.rest_speed &&
-              o.body->getAngularVelocity().length() < params.rest_angular_speed;
-      // A bagged object is at rest only with its bag.
-      still = still && (o.bag == nullptr || (o.bag->getLinearVelocity().length() < params.rest_speed &&
-                                              o.bag->getAngularVelocity().length() < params.rest_angular_speed));
+    for (std::size_t b = 0; b < bodies.size() && still; ++b) {
+      const btTransform& X = bodies[b]->getWorldTransform();
+      const btTransform& X0 = window_start[b];
+      const btQuaternion turn = X0.getRotation().inverse() * X.getRotation();
+      still = (X.getOrigin() - X0.getOrigin()).length() < max_move && turn.getAngle() < max_turn;
     }
-    quiet = still ? quiet + params.time_step : 0.0;
+    if (still) {
+      quiet += params.time_step;
+    } else {
+      window_start = poses();
+      quiet = 0.0;
+    }
     if (quiet >= params.rest_duration - 1e-9) {
       out.at_rest = true;
       break;

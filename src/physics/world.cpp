@@ -13,9 +13,20 @@
 
 namespace graspcell::physics {
 
+namespace {
+
+btDefaultCollisionConstructionInfo collision_construction_info(const WorldSettings& settings) {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = settings.collision_pool_size;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = settings.collision_pool_size;
+  return info;
+}
+
+}  // namespace
+
 World::World(const WorldSettings& settings)
     : settings_(settings),
-      config_(std::make_unique<btDefaultCollisionConfiguration>()),
+      config_(std::make_unique<btDefaultCollisionConfiguration>(collision_construction_info(settings))),
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
@@ -214,9 +225,15 @@ void add_bag(World& world, const ObjectSpec& ob, int index, const Eigen::Isometr
   spring->setLinearUpperLimit(btVector3(lin, lin, lin));
   spring->setAngularLowerLimit(btVector3(-ang, -ang, -ang));
   spring->setAngularUpperLimit(btVector3(ang, ang, ang));
-  const double inertia = std::min({s.inertia.x(), s.inertia.y(), s.inertia.z()});
+  // The spring's natural frequency is set on the reduced mass (inertia) of
+  // shell and item: a light item in a heavier shell is otherwise the side
+  // that oscillates, and blows up at 240 Hz steps.
+  const double shell_inertia = std::min({s.inertia.x(), s.inertia.y(), s.inertia.z()});
+  const btVector3 item_inertia = b.body->getLocalInertia();
+  auto reduced = [](double a, double c) { return a * c / (a + c); };
   for (int k = 0; k < 6; ++k) {
-    const double m = k < 3 ? inertial_mass : inertia;  // kg, or kg m^2 (the shell is the light side)
+    const double m = k < 3 ? reduced(inertial_mass, ob.mass)
+                           : reduced(shell_inertia, static_cast<double>(item_inertia[k - 3]));  // kg, or kg m^2
     const double stiffness = ws.bag_spring_rate * m;
     const double damping = 2.0 * ws.bag_spring_damping_ratio * std::sqrt(stiffness * m);
     spring->enableSpring(k, true);

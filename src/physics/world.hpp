@@ -21,14 +21,19 @@ struct WorldSettings {
   double margin = 0.001;           ///< collision margin of every shape (m)
   double rolling_friction = 1e-4;  ///< objects' rolling friction (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction (m)
+  /// Contact manifolds and collision algorithms preallocated per world (each
+  /// pool); more fall back to the heap. Bullet's default, 4096, is ~4 MB that
+  /// every fresh world page-faults in and unmaps again, which also makes
+  /// concurrent trials contend in the kernel (docs/physics.md, "Measured").
+  int collision_pool_size = 128;
   // Plastic bags (docs/physics.md, "Plastic bags"): a rigid shell with
   // compliant contact, held to its item by a 6-DOF spring with small limits.
   double bag_contact_stiffness = 10000.0;  ///< N/m, shell contacts (the loose film taking up its gap)
   double bag_contact_damping = 50.0;       ///< N s/m, shell contacts
-  /// 1/s^2: shell-item spring stiffness per unit shell mass (linear, N/m per kg) and
-  /// per unit shell inertia (angular, N m/rad per kg m^2). A fixed natural
-  /// frequency (sqrt(2e4) = 141 rad/s, 22 Hz) keeps the light shell stable at
-  /// 240 Hz steps whatever its mass: 100 N/m for a 5 g bag.
+  /// 1/s^2: shell-item spring stiffness per unit reduced mass of shell and item
+  /// (linear, N/m per kg) and per unit reduced inertia (angular, N m/rad per
+  /// kg m^2). A fixed natural frequency (sqrt(2e4) = 141 rad/s, 22 Hz) keeps
+  /// the pair stable at 240 Hz steps whatever their masses.
   double bag_spring_rate = 20000.0;
   /// kg: the shell is simulated with at least this inertial mass (its
   /// gravity scaled down so its weight stays bag.mass x g): a 5 g body between

@@ -109,9 +109,9 @@ struct LiftProtocol {
 struct SettleParams {
   double time_step = 1.0 / 240.0;  ///< s
   double max_time = 4.0;           ///< s
-  double rest_speed = 0.002;       ///< m/s: below this (and its angular analogue) bodies are at rest
+  double rest_speed = 0.002;       ///< m/s: bodies whose mean speed over rest_duration is below this (and its angular analogue) are at rest
   double rest_angular_speed = 0.02; ///< rad/s: the angular analogue of rest_speed
-  double rest_duration = 0.25;     ///< s all bodies must stay below both speeds to be at rest
+  double rest_duration = 0.25;     ///< s: the window over which the mean speeds are taken
   int solver_iterations = 20;      ///< sequential-impulse iterations per step
   double rolling_friction = 1e-4;  ///< objects' rolling friction coefficient (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction coefficient (m)
