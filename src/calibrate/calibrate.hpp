@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <istream>
 #include <map>
 #include <optional>
@@ -73,15 +74,17 @@ struct ResultRows {
   int duplicates = 0;  ///< rows dropped because their key was already read
 };
 
-/// Reads results files (JSON Lines; blank lines skipped; rows of other types
-/// ignored). Throws InputError "FILE:LINE: KEY: message" on an unreadable file,
-/// a malformed line, or a missing or mistyped field.
-ResultRows read_results(const std::vector<std::filesystem::path>& files);
+/// Reads results files (JSON Lines, read_json_lines in io/io.hpp: blank lines
+/// skipped; a last line cut short by a kill dropped with a warning to `warn`;
+/// rows of other types ignored). Throws InputError "FILE:LINE: KEY: message"
+/// on an unreadable file, a malformed line, or a missing or mistyped field.
+ResultRows read_results(const std::vector<std::filesystem::path>& files, std::ostream& warn = std::cerr);
 
 /// As read_results, for one stream named `name` (relative overlay paths
 /// resolve against name's folder), appending to `rows` (not yet sorted: call
 /// finish_results).
-void append_results(std::istream& in, const std::filesystem::path& name, ResultRows& rows);
+void append_results(std::istream& in, const std::filesystem::path& name, ResultRows& rows,
+                    std::ostream& warn = std::cerr);
 /// Sorts the trials (see ResultRows).
 void finish_results(ResultRows& rows);
 
@@ -203,9 +206,5 @@ Calibration calibrate(const ResultRows& rows, const CriterionWeights& hand, cons
 
 /// calibration.json (docs/calibration.md, Outputs).
 nlohmann::json calibration_to_json(const Calibration& calibration);
-
-/// A weights file in the form of scenes/config/weights.yaml (docs/formats.md):
-/// load_weights and load_plan_params read back exactly `weights` and `plan`.
-std::string weights_yaml(const CriteriaWeights& weights, const PlanParams& plan, const std::string& header);
 
 }  // namespace graspcell

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "calibrate/calibrate.hpp"
+#include "io/io.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -145,21 +146,12 @@ TrialRow parse_trial(const Fields& f, const std::string& origin) {
 
 }  // namespace
 
-void append_results(std::istream& in, const fs::path& name, ResultRows& rows) {
+void append_results(std::istream& in, const fs::path& name, ResultRows& rows, std::ostream& warn) {
   std::set<std::string> keys;
   for (const TrialRow& t : rows.trials) keys.insert(t.key);
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (std::all_of(text.begin(), text.end(), [](char c) { return c == ' ' || c == '\t' || c == '\r'; })) continue;
-    json row;
-    try {
-      row = json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw InputError(name, line, "", std::string("invalid JSON: ") + e.what());
-    }
-    if (!row.is_object()) throw InputError(name, line, "", "a row must be a JSON object");
+  for (const JsonLine& item : read_json_lines(in, name, warn)) {
+    const json& row = item.value;
+    const int line = item.line;
     const Fields f(row, name, line);
     const std::string type = f.string(row, "type", "type");
     if (type == "trial") {
@@ -188,13 +180,13 @@ void finish_results(ResultRows& rows) {
   });
 }
 
-ResultRows read_results(const std::vector<fs::path>& files) {
+ResultRows read_results(const std::vector<fs::path>& files, std::ostream& warn) {
   ResultRows rows;
   for (const fs::path& file : files) {
     if (!fs::is_regular_file(file)) throw InputError(file, 0, "", "cannot open file");
     std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError(file, 0, "", "cannot open file");
-    append_results(in, file, rows);
+    append_results(in, file, rows, warn);
   }
   finish_results(rows);
   return rows;

@@ -46,9 +46,8 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
   const fs::path out = request.out;
   const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
   fs::create_directories(dir);
-  const std::string yaml = weights_yaml(fitted, plan, header);
   const nlohmann::json report = calibration_to_json(cal);
-  write_text(out, yaml);
+  save_weights(out, fitted, plan, header);
   write_json(dir / "calibration.json", report);
 
   const Figures& f = cal.all;

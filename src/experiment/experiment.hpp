@@ -135,10 +135,12 @@ struct StoredRow {
   int line = 0;
 };
 
-/// Reads a results.jsonl. A last line without its newline (a write cut by a
-/// kill) is dropped; any other unparsable line is an InputError. Returns no
-/// rows if the file does not exist. `truncated` is set if a line was dropped.
-std::vector<StoredRow> read_result_rows(const std::filesystem::path& file, bool* truncated = nullptr);
+/// Reads a results.jsonl (read_json_lines, io/io.hpp). A last line without
+/// its newline (a write cut by a kill) is dropped with a warning to `warn`
+/// naming file and line; any other unparsable line is an InputError. Returns
+/// no rows if the file does not exist. `truncated` is set if a line was dropped.
+std::vector<StoredRow> read_result_rows(const std::filesystem::path& file, std::ostream& warn,
+                                        bool* truncated = nullptr);
 
 /// Keeps the rows of scenes whose scene row is present (a scene's rows are
 /// written as one block ending with its scene row).

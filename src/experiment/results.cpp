@@ -1,10 +1,8 @@
 // results.jsonl: reading (tolerating a write cut by a kill), completeness,
 // order, and `graspcell merge` (docs/outputs.md, "results.jsonl").
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "experiment/experiment.hpp"
 #include "io/io.hpp"
@@ -14,32 +12,18 @@ namespace graspcell {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::vector<StoredRow> read_result_rows(const fs::path& file, bool* truncated) {
+std::vector<StoredRow> read_result_rows(const fs::path& file, std::ostream& warn, bool* truncated) {
   if (truncated) *truncated = false;
   std::vector<StoredRow> rows;
   std::error_code ec;
   if (!fs::exists(file, ec)) return rows;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, 0, "", "cannot open file for reading");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t pos = 0;
-  int line = 0;
-  while (pos < text.size()) {
-    ++line;
-    const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) {
-      // The last write was cut (kill -9, power loss): that scene is redone.
-      if (truncated) *truncated = true;
-      break;
-    }
-    const std::string_view item(text.data() + pos, end - pos);
-    pos = end + 1;
-    if (item.empty()) continue;
-    json row = json::parse(item.begin(), item.end(), nullptr, false);
-    if (row.is_discarded() || !row.is_object() || !row.contains("key") || !row["key"].is_string() ||
-        !row.contains("scene") || !row["scene"].is_string() || !row.contains("type"))
-      throw InputError(file, line, "", "not a results row (a JSON object with key, scene and type)");
-    rows.push_back({std::move(row), line});
+  // A last write cut short (kill -9, power loss) is dropped: that scene is redone.
+  for (JsonLine& item : read_json_lines(file, warn, truncated)) {
+    const json& row = item.value;
+    if (!row.contains("key") || !row["key"].is_string() || !row.contains("scene") || !row["scene"].is_string() ||
+        !row.contains("type"))
+      throw InputError(file, item.line, "", "not a results row (a JSON object with key, scene and type)");
+    rows.push_back({std::move(item.value), item.line});
   }
   return rows;
 }
@@ -95,7 +79,7 @@ void merge_results(const std::vector<fs::path>& inputs, const fs::path& out, std
     }
     bool truncated = false;
     int dropped = 0;
-    std::vector<StoredRow> rows = complete_scenes(read_result_rows(file, &truncated), &dropped);
+    std::vector<StoredRow> rows = complete_scenes(read_result_rows(file, log, &truncated), &dropped);
     dropped_total += dropped + (truncated ? 1 : 0);
     if (dropped || truncated)
       log << "merge: " << file.string() << ": " << dropped + (truncated ? 1 : 0)

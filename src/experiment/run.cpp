@@ -362,7 +362,7 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
       throw InputError(meta_file, 0, "--shard", "differs from the run being resumed (" + old["shard"].dump() + ")");
     bool truncated = false;
     int dropped = 0;
-    kept = complete_scenes(read_result_rows(results, &truncated), &dropped);
+    kept = complete_scenes(read_result_rows(results, log, &truncated), &dropped);
     rewrite = truncated || dropped > 0;
     if (rewrite)
       log << "resume: " << dropped + (truncated ? 1 : 0) << " rows of unfinished scenes dropped; those scenes rerun\n";
@@ -442,7 +442,7 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
 
   // The run is complete: rewrite results.jsonl sorted, atomically.
   std::vector<json> rows;
-  for (StoredRow& r : read_result_rows(results)) rows.push_back(std::move(r.row));
+  for (StoredRow& r : read_result_rows(results, log)) rows.push_back(std::move(r.row));
   sort_rows(rows);
   std::string text;
   int trials = 0, lifted = 0;

@@ -11,8 +11,8 @@
 
 namespace graspcell {
 namespace fs = std::filesystem;
-using detail::Range;
-using detail::Reader;
+using yaml::Range;
+using yaml::Reader;
 using nlohmann::json;
 
 std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b) {
@@ -163,7 +163,7 @@ ExperimentSpec load_experiment(const fs::path& file, const std::optional<fs::pat
       // A file name, or {file: NAME, pile: BOOL} (pile: whether the scene is a pile, for the rows).
       bool pile = false;
       Reader item = entry;
-      if (entry.node().IsMap()) {
+      if (entry.is_mapping()) {
         entry.keys({"file", "pile"});
         item = entry.at("file");
         if (const auto p = entry.find("pile")) pile = read_bool(*p);

@@ -67,6 +67,11 @@ void write_json(const fs::path& target, const nlohmann::json& value) {
   write_text(target, value.dump(2) + "\n");
 }
 
+void save_weights(const fs::path& target, const CriteriaWeights& weights, const PlanParams& plan,
+                  const std::string& header) {
+  write_text(target, weights_yaml(weights, plan, header));
+}
+
 nlohmann::json read_json(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, 0, "", "cannot open file");
@@ -81,6 +86,46 @@ nlohmann::json read_json(const fs::path& file) {
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(end), '\n'));
     throw InputError(file, line, "", std::string("invalid JSON: ") + e.what());
   }
+}
+
+std::vector<JsonLine> read_json_lines(std::istream& in, const fs::path& name, std::ostream& warn, bool* truncated) {
+  if (truncated) *truncated = false;
+  std::vector<JsonLine> lines;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const bool blank =
+        std::all_of(text.begin(), text.end(), [](char c) { return c == ' ' || c == '\t' || c == '\r'; });
+    if (in.eof()) {
+      // No newline after the last line: the write was cut short, the row may be incomplete.
+      if (!blank) {
+        warn << name.string() << ":" << line << ": warning: last line has no newline (a write cut short, e.g. by "
+             << "kill -9): dropped\n";
+        if (truncated) *truncated = true;
+      }
+      break;
+    }
+    if (blank) continue;
+    nlohmann::json value;
+    try {
+      value = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(name, line, "", std::string("invalid JSON: ") + e.what());
+    }
+    if (!value.is_object()) throw InputError(name, line, "", "a row must be a JSON object");
+    lines.push_back({std::move(value), line});
+  }
+  if (in.bad()) throw InputError(name, line, "", "error while reading");
+  return lines;
+}
+
+std::vector<JsonLine> read_json_lines(const fs::path& file, std::ostream& warn, bool* truncated) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(file, 0, "", "cannot open file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, 0, "", "cannot open file");
+  return read_json_lines(in, file, warn, truncated);
 }
 
 void write_image(const fs::path& target, const cv::Mat& image) {

@@ -4,11 +4,15 @@
 /// a killed run leaves either the old file or the complete new one.
 #include <filesystem>
 #include <functional>
+#include <istream>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "scene/params.hpp"
 #include "scene/scene.hpp"
 #include "geometry/geometry.hpp"
 
@@ -27,8 +31,32 @@ void write_text(const std::filesystem::path& target, const std::string& text);
 /// Writes JSON (2-space indented, trailing newline) atomically.
 void write_json(const std::filesystem::path& target, const nlohmann::json& value);
 
+/// Writes a criteria weights file (weights_yaml, scene/load.hpp) atomically;
+/// load_weights and load_plan_params read back exactly `weights` and `plan`.
+void save_weights(const std::filesystem::path& target, const CriteriaWeights& weights, const PlanParams& plan,
+                  const std::string& header = "");
+
 /// Reads a JSON file. Throws InputError naming the file (and line) on failure.
 nlohmann::json read_json(const std::filesystem::path& file);
+
+/// One line of a JSON Lines file: its value and its 1-based line number.
+struct JsonLine {
+  nlohmann::json value;
+  int line = 0;
+};
+
+/// Reads JSON Lines (results.jsonl) from `in`, named `name` in messages: one
+/// JSON object per line; blank lines (spaces, tabs, CR) are skipped. A last
+/// line without its newline is a write cut short (what kill -9 leaves): it is
+/// dropped, "NAME:LINE: warning: ..." goes to `warn` and `truncated` (if
+/// given) is set. Any other line that is not a JSON object throws
+/// InputError(name, line, "", ...).
+std::vector<JsonLine> read_json_lines(std::istream& in, const std::filesystem::path& name, std::ostream& warn,
+                                      bool* truncated = nullptr);
+
+/// read_json_lines of a file. Throws InputError if it cannot be opened.
+std::vector<JsonLine> read_json_lines(const std::filesystem::path& file, std::ostream& warn,
+                                      bool* truncated = nullptr);
 
 /// Writes an image (PNG: 8-bit 1/3 channel or 16-bit 1 channel) atomically.
 void write_image(const std::filesystem::path& target, const cv::Mat& image);

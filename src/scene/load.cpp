@@ -1,5 +1,6 @@
 #include "scene/load.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -16,8 +17,8 @@ namespace graspcell {
 namespace {
 
 using detail::fmt;
-using detail::Range;
-using detail::Reader;
+using yaml::Range;
+using yaml::Reader;
 
 std::string format_what(const std::filesystem::path& file, int line, const std::string& key,
                         const std::string& message) {
@@ -697,6 +698,67 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
 CriteriaWeights load_weights(const std::filesystem::path& file) { return read_weights_file(file).first; }
 
 PlanParams load_plan_params(const std::filesystem::path& file) { return read_weights_file(file).second; }
+
+namespace {
+
+/// Shortest text that reads back as the same double, with a ".0" on integers.
+std::string num(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+/// "key: value" padded so the comment starts at column `col`.
+std::string line(const std::string& key_value, const std::string& comment, std::size_t col = 32) {
+  std::string s = key_value;
+  if (s.size() < col) s.append(col - s.size(), ' ');
+  else s += ' ';
+  return s + "# " + comment + "\n";
+}
+
+}  // namespace
+
+std::string weights_yaml(const CriteriaWeights& c, const PlanParams& p, const std::string& header) {
+  const CriterionWeights& w = c.weights;
+  std::string s = header;
+  s += "# Criteria weights, thresholds and normalisation scales (CriteriaWeights). Format: docs/formats.md.\n";
+  s += line("weights:", "dimensionless, >= 0, sum > 0");
+  s += line("  clearance: " + num(w.clearance), "object clearance");
+  s += line("  centroid_distance: " + num(w.centroid_distance), "gripper centre to object centroid");
+  s += line("  height: " + num(w.height), "grasp height");
+  s += line("  angle_stddev: " + num(w.angle_stddev), "surface-angle standard deviation");
+  s += line("  clearance_deviation: " + num(w.clearance_deviation), "maximum clearance deviation");
+  s += line("  surface_contact: " + num(w.surface_contact), "extrusions touched");
+  s += line("  friction_alignment: " + num(w.friction_alignment), "worst contact angle vs the friction cone");
+  s += line("  gravity_torque: " + num(w.gravity_torque), "gravity lever arm about the closing axis");
+  s += line("clearance_min: " + num(c.clearance_min), "m: a smaller gap eliminates the candidate");
+  s += line("clearance_max: " + num(c.clearance_max), "m: the normalised clearance peaks here, degrades beyond");
+  s += line("centroid_distance_scale: " + num(c.centroid_distance_scale), "m: distance at which the normalised value reaches 0");
+  s += line("height_scale: " + num(c.height_scale), "m: grasp height at which the normalised value reaches 1");
+  s += line("angle_stddev_scale: " + num(c.angle_stddev_scale), "rad: stddev at which the normalised value reaches 0");
+  s += line("clearance_deviation_scale: " + num(c.clearance_deviation_scale),
+            "m: deviation at which the normalised value reaches 0");
+  s += line("surface_contact_scale: " + num(c.surface_contact_scale), "extrusions at which the normalised value reaches 1");
+  s += line("contact_tolerance: " + num(c.contact_tolerance), "m: an extrusion this close to a closed finger face touches it");
+  s += line("min_score: " + num(c.min_score), "accept only candidates ranking above this");
+  s += line("friction_alignment_scale: " + num(c.friction_alignment_scale),
+            "worst contact angle / atan(friction) at which the normalised value reaches 0");
+  s += line("gravity_torque_scale: " + num(c.gravity_torque_scale),
+            "m: gravity lever arm about the closing axis at which the normalised value reaches 0");
+  s += line("grooved_angle_stddev_factor: " + num(c.grooved_angle_stddev_factor),
+            "grooved fingers: angle_stddev_scale x this", 40);
+  s += line("padded_clearance_deviation_factor: " + num(c.padded_clearance_deviation_factor),
+            "padded fingers: clearance_deviation_scale x this", 40);
+  s += line("plan:", "candidate generation and ray sampling (PlanParams)");
+  s += line("  tip_clearance: " + num(p.tip_clearance), "m: gap kept below the finger tips / lower finger edge");
+  s += line("  pad_rays_across: " + std::to_string(p.pad_rays_across), "rays per finger pad along its width (x_G), >= 1");
+  s += line("  pad_rays_along: " + std::to_string(p.pad_rays_along), "rays per finger pad along its length (z_G), >= 1");
+  s += line("  threads: " + std::to_string(p.threads), "evaluation threads; 0 = hardware concurrency capped at 2");
+  s += line(std::string("  exhaustive: ") + (p.exhaustive ? "true" : "false"), "true: evaluate every candidate fully");
+  return s;
+}
 
 LiftProtocol load_protocol(const std::filesystem::path& file) { return read_protocol_file(file).first; }
 

@@ -53,6 +53,13 @@ CriteriaWeights load_weights(const std::filesystem::path& file);
 /// section of a criteria weights file (defaults when absent). Throws InputError.
 PlanParams load_plan_params(const std::filesystem::path& file);
 
+/// The text of a criteria weights file (the form of scenes/config/weights.yaml,
+/// docs/formats.md), every field commented, preceded by `header` (comment
+/// lines, each ending in '\n'). load_weights and load_plan_params read back
+/// exactly `weights` and `plan` (numbers are written in their shortest exact
+/// form). To write the file atomically, use save_weights (io/io.hpp).
+std::string weights_yaml(const CriteriaWeights& weights, const PlanParams& plan, const std::string& header = "");
+
 /// Load a lift protocol file. Throws InputError.
 LiftProtocol load_protocol(const std::filesystem::path& file);
 

@@ -1,5 +1,7 @@
 #include "scene/yaml_reader.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,24 +11,8 @@
 
 #include "scene/load.hpp"
 
-namespace graspcell::detail {
-
-bool Range::contains(double v) const {
-  const bool lo_ok = lo_open ? v > lo : v >= lo;
-  const bool hi_ok = hi_open ? v < hi : v <= hi;
-  return lo_ok && hi_ok;
-}
-
-std::string Range::text() const {
-  const bool has_lo = std::isfinite(lo);
-  const bool has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) {
-    return "in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
-  }
-  if (has_lo) return std::string(lo_open ? "> " : ">= ") + fmt(lo);
-  if (has_hi) return std::string(hi_open ? "< " : "<= ") + fmt(hi);
-  return "finite";
-}
+namespace graspcell {
+namespace detail {
 
 std::string fmt(double v) {
   std::ostringstream out;
@@ -50,6 +36,30 @@ int edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+}  // namespace detail
+
+namespace yaml {
+
+using detail::edit_distance;
+using detail::fmt;
+
+bool Range::contains(double v) const {
+  const bool lo_ok = lo_open ? v > lo : v >= lo;
+  const bool hi_ok = hi_open ? v < hi : v <= hi;
+  return lo_ok && hi_ok;
+}
+
+std::string Range::text() const {
+  const bool has_lo = std::isfinite(lo);
+  const bool has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return "in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+  }
+  if (has_lo) return std::string(lo_open ? "> " : ">= ") + fmt(lo);
+  if (has_hi) return std::string(hi_open ? "< " : "<= ") + fmt(hi);
+  return "finite";
+}
+
 namespace {
 
 int line_of_mark(const YAML::Mark& mark) { return mark.is_null() ? 0 : mark.line + 1; }
@@ -65,8 +75,10 @@ bool is_quoted(const YAML::Node& node) { return node.IsScalar() && node.Tag() ==
 
 }  // namespace
 
-Reader::Reader(std::filesystem::path file, YAML::Node node, std::string path, int line)
-    : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)), line_(line) {}
+Reader::Reader(std::filesystem::path file, const YAML::Node& node, std::string path, int line)
+    : file_(std::move(file)), node_(std::make_shared<const YAML::Node>(node)), path_(std::move(path)), line_(line) {}
+
+bool Reader::is_mapping() const { return node_->IsMap(); }
 
 Reader Reader::open(const std::filesystem::path& file) {
   std::error_code ec;
@@ -96,12 +108,12 @@ Reader Reader::open(const std::filesystem::path& file) {
 }
 
 std::string Reader::describe() const {
-  switch (node_.Type()) {
+  switch (node_->Type()) {
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
       return "nothing (null)";
     case YAML::NodeType::Scalar:
-      return is_quoted(node_) ? "the string \"" + node_.Scalar() + "\"" : "'" + node_.Scalar() + "'";
+      return is_quoted(*node_) ? "the string \"" + node_->Scalar() + "\"" : "'" + node_->Scalar() + "'";
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Map:
@@ -119,13 +131,13 @@ void Reader::fail_at(const std::string& key, const std::string& message) const {
 std::string Reader::child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void Reader::require_mapping() const {
-  if (!node_.IsMap()) fail("expected a mapping (key: value), got " + describe());
+  if (!node_->IsMap()) fail("expected a mapping (key: value), got " + describe());
 }
 
 void Reader::keys(std::initializer_list<const char*> allowed) const {
   require_mapping();
   std::set<std::string> seen;
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  for (auto it = node_->begin(); it != node_->end(); ++it) {
     const int line = line_of_mark(it->first.Mark());
     if (!it->first.IsScalar()) throw InputError(file_, line, path_, "keys must be plain names");
     const std::string key = it->first.Scalar();
@@ -153,7 +165,7 @@ void Reader::keys(std::initializer_list<const char*> allowed) const {
 
 std::optional<Reader> Reader::find(const std::string& key) const {
   require_mapping();
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  for (auto it = node_->begin(); it != node_->end(); ++it) {
     if (it->first.IsScalar() && it->first.Scalar() == key) {
       return Reader(file_, it->second, child_path(key), value_line(it->first, it->second));
     }
@@ -164,8 +176,8 @@ std::optional<Reader> Reader::find(const std::string& key) const {
 bool Reader::has(const std::string& key) const { return find(key).has_value(); }
 
 int Reader::line_of(const std::string& key) const {
-  if (node_.IsMap()) {
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
+  if (node_->IsMap()) {
+    for (auto it = node_->begin(); it != node_->end(); ++it) {
       if (it->first.IsScalar() && it->first.Scalar() == key) return line_of_mark(it->first.Mark());
     }
   }
@@ -188,17 +200,17 @@ Reader Reader::mapping(const std::string& key) const {
 
 double Reader::as_number(const Range& range) const {
   double v = 0.0;
-  if (!node_.IsScalar() || is_quoted(node_) || !YAML::convert<double>::decode(node_, v)) {
+  if (!node_->IsScalar() || is_quoted(*node_) || !YAML::convert<double>::decode(*node_, v)) {
     fail("expected a number, got " + describe());
   }
-  if (!std::isfinite(v)) fail("expected a finite number, got " + node_.Scalar());
+  if (!std::isfinite(v)) fail("expected a finite number, got " + node_->Scalar());
   if (!range.contains(v)) fail(fmt(v) + " is out of range: must be " + range.text());
   return v;
 }
 
 long long Reader::as_integer(long long lo, long long hi) const {
   long long v = 0;
-  if (!node_.IsScalar() || is_quoted(node_) || !YAML::convert<long long>::decode(node_, v)) {
+  if (!node_->IsScalar() || is_quoted(*node_) || !YAML::convert<long long>::decode(*node_, v)) {
     fail("expected an integer, got " + describe());
   }
   if (v < lo || v > hi) {
@@ -208,7 +220,7 @@ long long Reader::as_integer(long long lo, long long hi) const {
 }
 
 std::uint64_t Reader::as_uint64() const {
-  const std::string s = node_.IsScalar() && !is_quoted(node_) ? node_.Scalar() : "";
+  const std::string s = node_->IsScalar() && !is_quoted(*node_) ? node_->Scalar() : "";
   const bool digits = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!digits) fail("expected a non-negative integer, got " + describe());
   std::uint64_t v = 0;
@@ -221,14 +233,14 @@ std::uint64_t Reader::as_uint64() const {
 }
 
 std::string Reader::as_string() const {
-  if (!node_.IsScalar()) fail("expected a string, got " + describe());
-  return node_.Scalar();
+  if (!node_->IsScalar()) fail("expected a string, got " + describe());
+  return node_->Scalar();
 }
 
 Eigen::VectorXd Reader::as_vector(int n, const Range& range) const {
-  if (!node_.IsSequence()) fail("expected a list of " + std::to_string(n) + " numbers, got " + describe());
-  if (static_cast<int>(node_.size()) != n) {
-    fail("expected a list of " + std::to_string(n) + " numbers, got " + std::to_string(node_.size()));
+  if (!node_->IsSequence()) fail("expected a list of " + std::to_string(n) + " numbers, got " + describe());
+  if (static_cast<int>(node_->size()) != n) {
+    fail("expected a list of " + std::to_string(n) + " numbers, got " + std::to_string(node_->size()));
   }
   Eigen::VectorXd v(n);
   const auto items = as_list();
@@ -238,10 +250,10 @@ Eigen::VectorXd Reader::as_vector(int n, const Range& range) const {
 
 std::vector<Reader> Reader::as_list() const {
   std::vector<Reader> items;
-  if (node_.IsNull()) return items;
-  if (!node_.IsSequence()) fail("expected a list, got " + describe());
+  if (node_->IsNull()) return items;
+  if (!node_->IsSequence()) fail("expected a list, got " + describe());
   int i = 0;
-  for (auto it = node_.begin(); it != node_.end(); ++it, ++i) {
+  for (auto it = node_->begin(); it != node_->end(); ++it, ++i) {
     const YAML::Node item = *it;
     const int line = line_of_mark(item.Mark()) > 0 ? line_of_mark(item.Mark()) : line_;
     items.push_back(Reader(file_, item, path_ + "[" + std::to_string(i) + "]", line));
@@ -264,4 +276,5 @@ std::string Reader::string(const std::string& key, const std::string& fallback) 
   return child ? child->as_string() : fallback;
 }
 
-}  // namespace graspcell::detail
+}  // namespace yaml
+}  // namespace graspcell

@@ -1,20 +1,41 @@
 #pragma once
-/// Private to graspcell_scene: a YAML node together with its file and dotted
-/// key path, so that every loader is a short declarative list of reads and
-/// every bad value throws InputError(file, line, key, message).
-#include <yaml-cpp/yaml.h>
-
+/// Public part of graspcell_scene: the YAML reader every graspcell input file
+/// is read with (scene, gripper, weights and protocol files in scene/load.hpp;
+/// experiment files in graspcell_experiment), so that all of them report bad
+/// input alike. A Reader is a YAML node together with its file, 1-based line
+/// and dotted key path; a loader is a short declarative list of reads, and
+/// every bad value throws InputError(file, line, key, message)
+/// (scene/load.hpp). yaml-cpp stays an implementation detail: nothing here
+/// needs its headers.
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-namespace graspcell::detail {
+namespace YAML {
+class Node;
+}
+
+namespace graspcell {
+
+/// Message helpers of graspcell_scene's loaders, not part of the reader.
+namespace detail {
+
+/// Formats a number for a message (shortest round-trip-ish, e.g. 0.1, 1e+20).
+std::string fmt(double v);
+
+/// Levenshtein distance, for "did you mean" suggestions.
+int edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace detail
+
+namespace yaml {
 
 /// An interval of allowed numbers, each end open or closed (±inf for none).
 struct Range {
@@ -39,12 +60,6 @@ struct Range {
   std::string text() const;
 };
 
-/// Formats a number for a message (shortest round-trip-ish, e.g. 0.1, 1e+20).
-std::string fmt(double v);
-
-/// Levenshtein distance, for "did you mean" suggestions.
-int edit_distance(const std::string& a, const std::string& b);
-
 /// A node of a YAML document being read. Cheap to copy.
 class Reader {
  public:
@@ -57,7 +72,8 @@ class Reader {
   const std::string& path() const { return path_; }
   /// 1-based line of this node.
   int line() const { return line_; }
-  const YAML::Node& node() const { return node_; }
+  /// True if this node is a mapping (key: value).
+  bool is_mapping() const;
 
   /// Throws unless this is a mapping whose keys are all in `allowed` (and
   /// none repeated); an unknown key gets the closest allowed key suggested.
@@ -101,13 +117,14 @@ class Reader {
   [[noreturn]] void fail_at(const std::string& key, const std::string& message) const;
 
  private:
-  Reader(std::filesystem::path file, YAML::Node node, std::string path, int line);
+  Reader(std::filesystem::path file, const YAML::Node& node, std::string path, int line);
   std::string describe() const;
 
   std::filesystem::path file_;
-  YAML::Node node_;
+  std::shared_ptr<const YAML::Node> node_;  ///< never null; shared, so a Reader stays cheap to copy
   std::string path_;
   int line_ = 0;
 };
 
-}  // namespace graspcell::detail
+}  // namespace yaml
+}  // namespace graspcell

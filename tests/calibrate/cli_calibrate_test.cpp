@@ -13,16 +13,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::slurp;
 
-fs::path temp_dir() {
-  char pattern[] = "/tmp/graspcell_calibrate_cli_XXXXXX";
-  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
 class CalibrateCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = temp_dir();
+    dir_ = testing::make_temp_dir("calibrate_cli");
     const std::vector<testing::RowSpec> rows = testing::height_decides(40, 5, 11);
     // Two shards with an overlap: rows merge by key.
     const std::vector<testing::RowSpec> first(rows.begin(), rows.begin() + 120), second(rows.begin() + 100, rows.end());
@@ -65,6 +59,23 @@ TEST_F(CalibrateCli, BadLineExitsTwoNamingFileAndLineAndWritesNothing) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find((dir_ / "b.jsonl").string() + ":" + std::to_string(lines) + ":"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// What kill -9 leaves: the last line cut short. Dropped with a warning, as by experiment --resume.
+TEST_F(CalibrateCli, TruncatedLastLineIsDroppedWithAWarning) {
+  const std::string text = slurp(dir_ / "a.jsonl");
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  {
+    std::ofstream out(dir_ / "a.jsonl", std::ios::app);
+    out << "{\"type\": \"trial\", \"key\": \"s9/g/";
+  }
+  const testing::Result r = testing::run_graspcell(
+      "calibrate " + shards() + " --out " + (dir_ / "out/weights.yaml").string() + " --bootstrap 50", dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find((dir_ / "a.jsonl").string() + ":" + std::to_string(lines + 1) + ": warning:"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "out/weights.yaml"));
 }
 
 TEST_F(CalibrateCli, MissingFileExitsTwo) {

@@ -242,38 +242,25 @@ TEST(Rows, BadLinesNameFileAndLine) {
   fs::remove_all(dir);
 }
 
-TEST(WeightsFile, ReadsBackWithTheProjectsLoader) {
-  const fs::path dir = temp_dir();
-  CriteriaWeights w;
-  w.weights = to_weights({0.125, 0.0, 1.0, 0.333, 0.001, 0.75, 0.5, 0.0});
-  w.clearance_min = 0.0025;
-  w.height_scale = 0.123456789;
-  w.min_score = -0.5;
-  PlanParams p;
-  p.pad_rays_across = 3;
-  p.exhaustive = true;
-  {
-    std::ofstream out(dir / "weights.yaml");
-    out << weights_yaml(w, p, "# test\n");
+// As experiment --resume: a last line cut short by a kill is dropped with a
+// warning naming file and line; the same text inside the file is an error.
+TEST(Rows, TruncatedLastLineIsDroppedWithAWarning) {
+  RowSpec second;
+  second.candidate = 1;
+  const std::string cut = testing::row_json(second).dump().substr(0, 40);
+  std::stringstream in(testing::row_json(RowSpec{}).dump() + "\n" + cut);
+  ResultRows rows;
+  std::ostringstream warn;
+  append_results(in, "dir/results.jsonl", rows, warn);
+  EXPECT_EQ(rows.trials.size(), 1u);
+  EXPECT_NE(warn.str().find("dir/results.jsonl:2: warning:"), std::string::npos) << warn.str();
+  std::stringstream inside(testing::row_json(RowSpec{}).dump() + "\n" + cut + "\n");
+  try {
+    append_results(inside, "dir/results.jsonl", rows, warn);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
   }
-  const CriteriaWeights back = load_weights(dir / "weights.yaml");
-  EXPECT_EQ(to_vector(back.weights), to_vector(w.weights));
-  EXPECT_EQ(back.clearance_min, w.clearance_min);
-  EXPECT_EQ(back.height_scale, w.height_scale);
-  EXPECT_EQ(back.min_score, w.min_score);
-  EXPECT_EQ(back.gravity_torque_scale, w.gravity_torque_scale);
-  const PlanParams pb = load_plan_params(dir / "weights.yaml");
-  EXPECT_EQ(pb.pad_rays_across, 3);
-  EXPECT_TRUE(pb.exhaustive);
-  EXPECT_EQ(pb.tip_clearance, p.tip_clearance);
-  // The shipped defaults survive a round trip unchanged.
-  const fs::path shipped = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/weights.yaml";
-  {
-    std::ofstream out(dir / "defaults.yaml");
-    out << weights_yaml(load_weights(shipped), load_plan_params(shipped), "");
-  }
-  EXPECT_EQ(to_vector(load_weights(dir / "defaults.yaml").weights), to_vector(CriterionWeights{}));
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,8 +1,6 @@
 // End-to-end tests of the graspcell executable: the real loop on real files.
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -31,11 +29,7 @@ using testing::slurp;
 
 Result graspcell(const std::string& args, const fs::path& dir) { return testing::run_graspcell(args, dir); }
 
-fs::path make_temp_dir() {
-  char pattern[] = "/tmp/graspcell_cli_XXXXXX";
-  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
+fs::path make_temp_dir() { return testing::make_temp_dir("cli"); }
 
 /// One demo run shared by the tests that only read its files.
 class DemoRun : public ::testing::Test {
@@ -301,21 +295,12 @@ TEST_F(CliInput, FiftyObjectPileRunsEndToEndUnderOneGigabyte) {
             << angle(rng) << ", " << angle(rng) << ", " << angle(rng) << "]}\n    mass: 0.1";
   }
   std::ofstream(dir_ / "pile.yaml") << demo_with_objects(objects.str());
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    const std::string scene = (dir_ / "pile.yaml").string(), out = (dir_ / "o").string();
-    ::execl(GRASPCELL_EXE, GRASPCELL_EXE, "run", scene.c_str(), "--out", out.c_str(), nullptr);
-    ::_exit(127);
-  }
-  int status = 0;
   struct rusage usage {};
-  ASSERT_EQ(::wait4(pid, &status, 0, &usage), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const int status =
+      testing::spawn_graspcell({"run", (dir_ / "pile.yaml").string(), "--out", (dir_ / "o").string()}, "/dev/null",
+                               "/dev/null")
+          .wait(&usage);
+  EXPECT_EQ(status, 0);
   EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak RSS in kB";
   EXPECT_TRUE(fs::is_regular_file(dir_ / "o/trial.json"));
 }
@@ -331,19 +316,11 @@ TEST_F(CliInput, KilledRunsNeverLeaveATornFile) {
   // Kill a run at several points; every output file present must be whole.
   const fs::path out = dir_ / "out";
   for (int delay_ms : {150, 400, 700, 1000, 1500}) {
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const int devnull = ::open("/dev/null", O_WRONLY);
-      ::dup2(devnull, 1);
-      ::dup2(devnull, 2);
-      ::execl(GRASPCELL_EXE, GRASPCELL_EXE, "run", kDemo.c_str(), "--out", out.c_str(), nullptr);
-      ::_exit(127);
-    }
+    testing::Child child =
+        testing::spawn_graspcell({"run", kDemo.string(), "--out", out.string()}, "/dev/null", "/dev/null");
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    ::kill(pid, SIGKILL);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
+    child.kill(SIGKILL);
+    child.wait();
     if (!fs::exists(out)) continue;
     for (const auto& e : fs::directory_iterator(out)) {
       const fs::path p = e.path();

@@ -1,6 +1,5 @@
 // `graspcell execute SCENE --grasps FILE`: the grasp-file reader and the
 // batch of lift trials, end to end on real files.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>

@@ -15,11 +15,7 @@ namespace fs = std::filesystem;
 using testing::run_graspcell;
 using testing::slurp;
 
-fs::path fresh_dir() {
-  std::string pattern = (fs::temp_directory_path() / "graspcell_generate_XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
+fs::path fresh_dir() { return testing::make_temp_dir("generate"); }
 
 TEST(GenerateCli, SameSeedSameBytesAndTheSceneRenders) {
   const fs::path dir = fresh_dir();

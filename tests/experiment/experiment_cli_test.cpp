@@ -4,9 +4,9 @@
 // and shards merge into the full run.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -57,24 +57,6 @@ std::vector<json> rows_of(const std::string& text) {
   return rows;
 }
 
-/// Starts the executable with `args` (stdout and stderr to files in `dir`); returns its pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string out = (dir / "spawn_stdout.txt").string(), err = (dir / "spawn_stderr.txt").string();
-    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
-    std::vector<char*> argv;
-    std::string exe = GRASPCELL_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(GRASPCELL_EXE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 /// Scene rows in `file` so far (0 if it does not exist yet).
 int scene_rows(const fs::path& file) {
   const std::string text = slurp(file);
@@ -84,16 +66,28 @@ int scene_rows(const fs::path& file) {
   return n;
 }
 
-/// Waits until `file` holds at least one finished scene, or the process ended; true if it did.
-bool wait_for_first_scene(pid_t pid, const fs::path& file) {
+/// How a run that was sent a signal ended.
+struct Signalled {
+  bool started = false;  ///< a scene had finished by then (false: the run had ended first, or 5 min passed)
+  int status = -1;       ///< exit status, -1 if a signal ended it
+};
+
+/// Runs the smoke experiment into `out` with one job (stdout and stderr to
+/// `dir`/spawn_stdout.txt and spawn_stderr.txt) and sends it `signal` as soon
+/// as its first scene is finished.
+Signalled signal_after_first_scene(int signal, const fs::path& out, const fs::path& dir) {
+  Child child = spawn_graspcell({"experiment", kSmoke, "--out", out.string(), "--no-timing", "--jobs", "1"},
+                                dir / "spawn_stdout.txt", dir / "spawn_stderr.txt");
+  Signalled s;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   while (std::chrono::steady_clock::now() < deadline) {
-    if (scene_rows(file) >= 1) return true;
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    s.started = scene_rows(out / "results.jsonl") >= 1;
+    if (s.started || !child.running()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  return false;
+  child.kill(signal);
+  s.status = child.wait();
+  return s;
 }
 
 TEST_F(ExperimentCli, ReferenceRunHasTheDocumentedRows) {
@@ -161,17 +155,16 @@ TEST_F(ExperimentCli, TimingFieldsOnlyWhereDocumented) {
 
 TEST_F(ExperimentCli, KillNineThenResumeLosesAndDuplicatesNothing) {
   const fs::path out = root_ / "killed";
-  const pid_t pid = spawn({"experiment", kSmoke, "--out", out.string(), "--no-timing", "--jobs", "1"}, root_);
-  const bool started = wait_for_first_scene(pid, out / "results.jsonl");
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(started) << slurp(root_ / "spawn_stderr.txt");
-  if (!WIFSIGNALED(status)) GTEST_SKIP() << "the run finished before it could be killed";
+  const Signalled run = signal_after_first_scene(SIGKILL, out, root_);
+  ASSERT_TRUE(run.started) << slurp(root_ / "spawn_stderr.txt");
+  if (run.status != -1) GTEST_SKIP() << "the run finished before it could be killed";
   const int before = scene_rows(out / "results.jsonl");
   EXPECT_GE(before, 1);
   EXPECT_LT(before, 3);
-  // A write cut in the middle (power loss) must be tolerated as well.
+  // A write cut in the middle (power loss) must be tolerated as well, with a warning naming file and line.
+  const std::string text = slurp(out / "results.jsonl");
+  const std::string cut_at = (out / "results.jsonl").string() + ":" +
+                             std::to_string(std::count(text.begin(), text.end(), '\n') + 1) + ": warning:";
   std::ofstream(out / "results.jsonl", std::ios::app) << R"({"key":"gen-000001/two_one_flat/3","scene":"gen-0)";
 
   const Result plain = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing", root_);
@@ -181,21 +174,18 @@ TEST_F(ExperimentCli, KillNineThenResumeLosesAndDuplicatesNothing) {
   const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --resume", root_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("already done"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(cut_at), std::string::npos) << r.err;
   EXPECT_EQ(slurp(out / "results.jsonl"), reference_);
 }
 
 TEST_F(ExperimentCli, InterruptKeepsFinishedScenesAndSaysHowToResume) {
   const fs::path out = root_ / "interrupted";
-  const pid_t pid = spawn({"experiment", kSmoke, "--out", out.string(), "--no-timing", "--jobs", "1"}, root_);
-  const bool started = wait_for_first_scene(pid, out / "results.jsonl");
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(started) << slurp(root_ / "spawn_stderr.txt");
-  ASSERT_TRUE(WIFEXITED(status));
+  const Signalled run = signal_after_first_scene(SIGINT, out, root_);
+  ASSERT_TRUE(run.started) << slurp(root_ / "spawn_stderr.txt");
+  ASSERT_NE(run.status, -1) << "killed by a signal";
   const std::string err = slurp(root_ / "spawn_stderr.txt");
-  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before the interrupt";
-  EXPECT_EQ(WEXITSTATUS(status), 130) << err;
+  if (run.status == 0) GTEST_SKIP() << "the run finished before the interrupt";
+  EXPECT_EQ(run.status, 130) << err;
   EXPECT_NE(err.find("--resume"), std::string::npos) << err;
   const Result r = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --resume", root_);
   ASSERT_EQ(r.status, 0) << r.err;

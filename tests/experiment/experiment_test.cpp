@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "experiment/experiment.hpp"
 #include "scene/load.hpp"
@@ -176,8 +177,10 @@ TEST(Results, TruncatedLastLineIsDroppedAndUnfinishedScenesLeftOut) {
                    << R"({"key":"b/g/1","scene":"b","type":"trial"})" "\n"
                    << R"({"key":"b/g/2","scene":"b","ty)";
   bool truncated = false;
-  const auto rows = read_result_rows(f, &truncated);
+  std::ostringstream warn;
+  const auto rows = read_result_rows(f, warn, &truncated);
   EXPECT_TRUE(truncated);
+  EXPECT_NE(warn.str().find(f.string() + ":4: warning:"), std::string::npos) << warn.str();
   ASSERT_EQ(rows.size(), 3u);
   int dropped = 0;
   const auto kept = complete_scenes(rows, &dropped);
@@ -187,7 +190,7 @@ TEST(Results, TruncatedLastLineIsDroppedAndUnfinishedScenesLeftOut) {
 
   std::ofstream(f) << R"({"key":"a/g/1","scene":"a","type":"trial"})" "\n" << "garbage\n";
   try {
-    read_result_rows(f);
+    read_result_rows(f, warn);
     ADD_FAILURE() << "a bad line inside the file must be an error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);

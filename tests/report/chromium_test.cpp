@@ -1,32 +1,19 @@
 // report.html in headless Chromium (Debian's chromium): it loads without
 // console errors, its DOM has every section, and a screenshot renders.
 // Skipped when /usr/bin/chromium is absent (tools/test installs it).
-#include <sys/wait.h>
 #include <unistd.h>
-
-#include <cstdlib>
-#include <fstream>
-#include <iterator>
 
 #include <gtest/gtest.h>
 
+#include "../cli/cli_harness.hpp"
 #include "report_dir.hpp"
 
 namespace graspcell {
 namespace {
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::slurp;
 
 const char* kChromium = "/usr/bin/chromium";
-
-int shell(const std::string& command) {
-  const int raw = std::system(command.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
 
 class Chromium : public ::testing::Test {
  protected:
@@ -44,12 +31,13 @@ class Chromium : public ::testing::Test {
   }
   /// chromium --headless with a private profile; `args` before the URL.
   int chromium(const std::string& args, const fs::path& out, const fs::path& log) {
-    const std::string cmd = std::string("HOME=") + dir_.string() + " timeout 120 " + kChromium +
-                            " --headless --no-sandbox --disable-gpu --no-first-run --disable-dev-shm-usage"
-                            " --user-data-dir=" + (dir_ / "profile").string() +
-                            " --enable-logging=stderr --v=0 " + args + " file://" + (dir_ / "report.html").string() +
-                            " >" + out.string() + " 2>" + log.string();
-    return shell(cmd);
+    std::vector<std::string> argv = {"env", "HOME=" + dir_.string(), "timeout", "120", kChromium, "--headless",
+                                     "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-dev-shm-usage",
+                                     "--user-data-dir=" + (dir_ / "profile").string(), "--enable-logging=stderr",
+                                     "--v=0"};
+    for (const std::string& a : testing::split_args(args)) argv.push_back(a);
+    argv.push_back("file://" + (dir_ / "report.html").string());
+    return testing::spawn(argv, out, log).wait();
   }
   fs::path dir_;
 };

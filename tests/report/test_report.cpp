@@ -11,12 +11,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::slurp;
 
-fs::path temp_dir() {
-  char pattern[] = "/tmp/graspcell_report_XXXXXX";
-  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
 long count(const std::string& text, const std::string& what) {
   long n = 0;
   for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
@@ -35,7 +29,7 @@ TEST(Report, Base64AndEscaping) {
 class ReportDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = temp_dir();
+    dir_ = testing::make_temp_dir("report");
     testing::make_report_dir(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }

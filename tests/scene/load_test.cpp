@@ -1,8 +1,10 @@
-// Loading the shipped files and the well-formed variants of each format.
+// Loading the shipped files and the well-formed variants of each format; writing a weights file back.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 
+#include "io/io.hpp"
 #include "scene/load.hpp"
 #include "test_files.hpp"
 
@@ -107,10 +109,8 @@ TEST(LoadGripper, InterfaceEnumAndDefaultName) {
   EXPECT_EQ(padded.name, "soft_pads");  // the file stem
 }
 
-// The shipped config files hold exactly the params.hpp defaults.
-TEST(LoadWeights, ShippedFileEqualsDefaults) {
-  const CriteriaWeights w = load_weights(source_file("scenes/config/weights.yaml"));
-  const CriteriaWeights d;
+// Every field of two weight sets, compared exactly.
+void expect_same(const CriteriaWeights& w, const CriteriaWeights& d) {
   EXPECT_EQ(w.weights.clearance, d.weights.clearance);
   EXPECT_EQ(w.weights.centroid_distance, d.weights.centroid_distance);
   EXPECT_EQ(w.weights.height, d.weights.height);
@@ -119,8 +119,6 @@ TEST(LoadWeights, ShippedFileEqualsDefaults) {
   EXPECT_EQ(w.weights.surface_contact, d.weights.surface_contact);
   EXPECT_EQ(w.weights.friction_alignment, d.weights.friction_alignment);
   EXPECT_EQ(w.weights.gravity_torque, d.weights.gravity_torque);
-  EXPECT_EQ(w.weights.friction_alignment, 0.0);  // the paper's ranking by default
-  EXPECT_EQ(w.weights.gravity_torque, 0.0);
   EXPECT_EQ(w.friction_alignment_scale, d.friction_alignment_scale);
   EXPECT_EQ(w.gravity_torque_scale, d.gravity_torque_scale);
   EXPECT_EQ(w.grooved_angle_stddev_factor, d.grooved_angle_stddev_factor);
@@ -134,13 +132,61 @@ TEST(LoadWeights, ShippedFileEqualsDefaults) {
   EXPECT_EQ(w.surface_contact_scale, d.surface_contact_scale);
   EXPECT_EQ(w.contact_tolerance, d.contact_tolerance);
   EXPECT_EQ(w.min_score, d.min_score);
-  const PlanParams p = load_plan_params(source_file("scenes/config/weights.yaml"));
-  const PlanParams pd;
+}
+
+void expect_same(const PlanParams& p, const PlanParams& pd) {
   EXPECT_EQ(p.tip_clearance, pd.tip_clearance);
   EXPECT_EQ(p.pad_rays_across, pd.pad_rays_across);
   EXPECT_EQ(p.pad_rays_along, pd.pad_rays_along);
   EXPECT_EQ(p.threads, pd.threads);
   EXPECT_EQ(p.exhaustive, pd.exhaustive);
+}
+
+// The shipped config files hold exactly the params.hpp defaults.
+TEST(LoadWeights, ShippedFileEqualsDefaults) {
+  const CriteriaWeights w = load_weights(source_file("scenes/config/weights.yaml"));
+  expect_same(w, CriteriaWeights{});
+  EXPECT_EQ(w.weights.friction_alignment, 0.0);  // the paper's ranking by default
+  EXPECT_EQ(w.weights.gravity_torque, 0.0);
+  expect_same(load_plan_params(source_file("scenes/config/weights.yaml")), PlanParams{});
+}
+
+// save_weights writes what load_weights and load_plan_params read back exactly,
+// values that have no short decimal form included.
+TEST(SaveWeights, RoundTripsEveryField) {
+  TempDir dir;
+  CriteriaWeights w;
+  w.weights = {0.125, 0.0, 1.0, 1.0 / 3.0, 0.001, 0.75, 0.5, 2.0};
+  w.clearance_min = 0.0025;
+  w.clearance_max = 0.04;
+  w.centroid_distance_scale = 0.11;
+  w.height_scale = 0.123456789;
+  w.angle_stddev_scale = 0.7;
+  w.clearance_deviation_scale = 0.02;
+  w.surface_contact_scale = 7.0;
+  w.contact_tolerance = 0.0015;
+  w.min_score = -0.5;
+  w.friction_alignment_scale = 0.9;
+  w.gravity_torque_scale = 1e-7;
+  w.grooved_angle_stddev_factor = 3.0;
+  w.padded_clearance_deviation_factor = 1.25;
+  PlanParams p;
+  p.tip_clearance = 0.004;
+  p.pad_rays_across = 3;
+  p.pad_rays_along = 9;
+  p.threads = 2;
+  p.exhaustive = true;
+  const std::filesystem::path file = dir.path() / "weights.yaml";
+  save_weights(file, w, p, "# a header line\n");
+  expect_same(load_weights(file), w);
+  expect_same(load_plan_params(file), p);
+  // Written over an existing file; the shipped defaults survive unchanged.
+  save_weights(file, load_weights(source_file("scenes/config/weights.yaml")),
+               load_plan_params(source_file("scenes/config/weights.yaml")));
+  expect_same(load_weights(file), CriteriaWeights{});
+  expect_same(load_plan_params(file), PlanParams{});
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 1)
+      << "no temporary file is left beside the target";
 }
 
 TEST(LoadWeights, ValuesAreRead) {
