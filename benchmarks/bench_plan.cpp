@@ -152,41 +152,60 @@ void BM_CandidateCost(benchmark::State& state) {
 }
 BENCHMARK(BM_CandidateCost)->Arg(0)->Arg(1)->ArgName("cheap_stage")->Unit(benchmark::kMicrosecond);
 
-/// plan() on the five-object model, pruned and exhaustive, timed in the same
-/// iteration so the ratio is measured under the same load.
-void BM_PlanPruningRatio(benchmark::State& state) {
-  const FiveObjects& f = five();
+/// What time_pruning measured: seconds per iteration of each plan() and the
+/// work counts of the last ones.
+struct PruningRun {
+  double pruned_s = 0.0, exhaustive_s = 0.0;
+  PlanTiming pruned, exhaustive;
+  size_t candidates = 0;  ///< of the pruned plan
+};
+
+/// plan() pruned and exhaustive on `range(0)` threads, timed in the same
+/// iteration so their ratio is measured under the same load; the bests must
+/// agree. Sets the counters evaluated_pruned, evaluated_exhaustive,
+/// pruned_ms, exhaustive_ms and time_ratio.
+PruningRun time_pruning(benchmark::State& state, const SurfaceModel& model, const std::vector<GripperSpec>& grippers) {
   PlanParams pruned, exhaustive;
   pruned.threads = exhaustive.threads = static_cast<int>(state.range(0));
   exhaustive.exhaustive = true;
-  double pruned_s = 0.0, exhaustive_s = 0.0;
-  PlanTiming pt, et;
+  PruningRun run;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const PlanResult a = plan(f.model, f.grippers, {}, CriteriaWeights{}, pruned);
+    const PlanResult a = plan(model, grippers, {}, CriteriaWeights{}, pruned);
     const auto t1 = std::chrono::steady_clock::now();
-    const PlanResult b = plan(f.model, f.grippers, {}, CriteriaWeights{}, exhaustive);
+    const PlanResult b = plan(model, grippers, {}, CriteriaWeights{}, exhaustive);
     const auto t2 = std::chrono::steady_clock::now();
-    if (a.best != b.best) state.SkipWithError("pruned and exhaustive bests differ");
-    pruned_s += std::chrono::duration<double>(t1 - t0).count();
-    exhaustive_s += std::chrono::duration<double>(t2 - t1).count();
-    pt = a.timing;
-    et = b.timing;
+    if (a.best != b.best || a.best_per_gripper != b.best_per_gripper)
+      state.SkipWithError("pruned and exhaustive bests differ");
+    run.pruned_s += std::chrono::duration<double>(t1 - t0).count();
+    run.exhaustive_s += std::chrono::duration<double>(t2 - t1).count();
+    run.pruned = a.timing;
+    run.exhaustive = b.timing;
+    run.candidates = a.candidates.size();
   }
-  const double n = static_cast<double>(state.iterations());
+  const double k = static_cast<double>(state.iterations());
+  run.pruned_s /= k;
+  run.exhaustive_s /= k;
+  state.counters["evaluated_pruned"] = run.pruned.candidates_evaluated;
+  state.counters["evaluated_exhaustive"] = run.exhaustive.candidates_evaluated;
+  state.counters["pruned_ms"] = 1e3 * run.pruned_s;
+  state.counters["exhaustive_ms"] = 1e3 * run.exhaustive_s;
+  state.counters["time_ratio"] = run.pruned_s / run.exhaustive_s;
+  return run;
+}
+
+/// plan() on the five-object model, pruned and exhaustive (time_pruning).
+void BM_PlanPruningRatio(benchmark::State& state) {
+  const FiveObjects& f = five();
+  time_pruning(state, f.model, f.grippers);
   state.counters["candidates"] = static_cast<double>(f.candidates.size());
-  state.counters["evaluated_pruned"] = pt.candidates_evaluated;
-  state.counters["evaluated_exhaustive"] = et.candidates_evaluated;
-  state.counters["pruned_ms"] = 1e3 * pruned_s / n;
-  state.counters["exhaustive_ms"] = 1e3 * exhaustive_s / n;
-  state.counters["time_ratio"] = pruned_s / exhaustive_s;
 }
 BENCHMARK(BM_PlanPruningRatio)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
-/// The real five-object model, its stereo frame and its candidates.
+/// The real five-object model, the stereo frame it was built from (rendered
+/// once) and its candidates.
 struct RealFive {
   test::SensedScene sensed;
-  StereoFrame frame;
   std::vector<GripperSpec> grippers = test::shipped_grippers();
   std::vector<Candidate> candidates;  ///< not eliminated as degenerate or by the platform test
   ModelBounds bounds;
@@ -194,9 +213,6 @@ struct RealFive {
     const Scene scene = test::load_scene_text(test::seeded_scene_yaml(1), "bench_plan");
     Renderer renderer(scene.rig.width, scene.rig.height);
     sensed = test::sense_scene(scene, renderer);
-    std::vector<Eigen::Isometry3d> X_WO;
-    for (const auto& o : scene.objects) X_WO.push_back(o.X_WO);
-    frame = renderer.render(scene, X_WO);
     bounds = model_bounds(sensed.model);
     for (const Candidate& c : generate_candidates(sensed.model, grippers, PlanParams{}))
       if (!c.eliminated && !below_platform(grippers[c.gripper], c.grasp.X_WG, c.grasp.opening)) candidates.push_back(c);
@@ -314,41 +330,17 @@ void BM_Real_FullEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_Real_FullEvaluation);
 
-/// plan() on the real model, pruned and exhaustive in the same iteration
-/// (same load), on `threads` threads; counters: work counts, ms of each and
-/// their ratio, and the per-candidate cost (pruned ms / all candidates).
+/// plan() on the real model, pruned and exhaustive (time_pruning); counters
+/// also: candidates, coarse-pruned ones and the per-candidate cost (ms of
+/// each / all candidates).
 void BM_Real_Plan(benchmark::State& state) {
   const RealFive& r = real_five();
-  PlanParams pruned, exhaustive;
-  pruned.threads = exhaustive.threads = static_cast<int>(state.range(0));
-  exhaustive.exhaustive = true;
-  double pruned_s = 0.0, exhaustive_s = 0.0;
-  PlanTiming pt, et;
-  size_t n = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const PlanResult a = plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, pruned);
-    const auto t1 = std::chrono::steady_clock::now();
-    const PlanResult b = plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, exhaustive);
-    const auto t2 = std::chrono::steady_clock::now();
-    if (a.best != b.best || a.best_per_gripper != b.best_per_gripper)
-      state.SkipWithError("pruned and exhaustive bests differ");
-    pruned_s += std::chrono::duration<double>(t1 - t0).count();
-    exhaustive_s += std::chrono::duration<double>(t2 - t1).count();
-    pt = a.timing;
-    et = b.timing;
-    n = a.candidates.size();
-  }
-  const double k = static_cast<double>(state.iterations());
-  state.counters["candidates"] = static_cast<double>(n);
-  state.counters["coarse_pruned"] = pt.candidates_coarse;
-  state.counters["evaluated_pruned"] = pt.candidates_evaluated;
-  state.counters["evaluated_exhaustive"] = et.candidates_evaluated;
-  state.counters["pruned_ms"] = 1e3 * pruned_s / k;
-  state.counters["exhaustive_ms"] = 1e3 * exhaustive_s / k;
-  state.counters["time_ratio"] = pruned_s / exhaustive_s;
-  state.counters["us_per_candidate_pruned"] = 1e6 * pruned_s / k / static_cast<double>(n);
-  state.counters["us_per_candidate_exhaustive"] = 1e6 * exhaustive_s / k / static_cast<double>(n);
+  const PruningRun run = time_pruning(state, r.sensed.model, r.grippers);
+  const double n = static_cast<double>(run.candidates);
+  state.counters["candidates"] = n;
+  state.counters["coarse_pruned"] = run.pruned.candidates_coarse;
+  state.counters["us_per_candidate_pruned"] = 1e6 * run.pruned_s / n;
+  state.counters["us_per_candidate_exhaustive"] = 1e6 * run.exhaustive_s / n;
 }
 BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -357,8 +349,8 @@ BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMi
 void BM_Real_Stereo(benchmark::State& state) {
   const RealFive& r = real_five();
   for (auto _ : state)
-    benchmark::DoNotOptimize(triangulate(compute_disparity(r.frame.left, r.frame.right, r.sensed.scene.sensor),
-                                         r.frame.left, r.sensed.scene.rig));
+    benchmark::DoNotOptimize(triangulate(compute_disparity(r.sensed.frame.left, r.sensed.frame.right, r.sensed.scene.sensor),
+                                         r.sensed.frame.left, r.sensed.scene.rig));
 }
 BENCHMARK(BM_Real_Stereo)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -32,17 +32,6 @@ Eigen::Vector3d on_circle(double r, double angle, double z) {
   return Eigen::Vector3d(r * std::cos(angle), r * std::sin(angle), z);
 }
 
-/// Points of a regular `m`-gon prism of circumradius r from z0 to z1.
-std::vector<Eigen::Vector3d> prism(double r, int m, double z0, double z1) {
-  std::vector<Eigen::Vector3d> points;
-  for (int k = 0; k < m; ++k) {
-    const double a = 2.0 * kPi * k / m;
-    points.push_back(on_circle(r, a, z0));
-    points.push_back(on_circle(r, a, z1));
-  }
-  return points;
-}
-
 /// Points of a frustum between an m-gon of radius r0 at z0 and of r1 at z1.
 std::vector<Eigen::Vector3d> frustum(double r0, double r1, int m, double z0, double z1) {
   std::vector<Eigen::Vector3d> points;
@@ -53,6 +42,9 @@ std::vector<Eigen::Vector3d> frustum(double r0, double r1, int m, double z0, dou
   }
   return points;
 }
+
+/// Points of a regular `m`-gon prism of circumradius r from z0 to z1.
+std::vector<Eigen::Vector3d> prism(double r, int m, double z0, double z1) { return frustum(r, r, m, z0, z1); }
 
 std::vector<Eigen::Vector3d> box_points(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   std::vector<Eigen::Vector3d> points;

@@ -78,6 +78,7 @@ inline Scene load_scene_text(const std::string& yaml, const std::string& stem) {
 /// A scene's surface model from its stereo pair, and the stereo stage's time.
 struct SensedScene {
   Scene scene;
+  StereoFrame frame;  ///< the rendered pair the model was built from
   SurfaceModel model;
   double stereo_ms = 0.0;  ///< compute_disparity + triangulate, as summary.json's timing_ms.stereo
 };
@@ -88,7 +89,8 @@ inline SensedScene sense_scene(const Scene& scene, Renderer& renderer) {
   out.scene = scene;
   std::vector<Eigen::Isometry3d> X_WO;
   for (const auto& o : scene.objects) X_WO.push_back(o.X_WO);
-  const StereoFrame frame = renderer.render(scene, X_WO);
+  out.frame = renderer.render(scene, X_WO);
+  const StereoFrame& frame = out.frame;
   const auto t0 = std::chrono::steady_clock::now();
   const PointCloud cloud = triangulate(compute_disparity(frame.left, frame.right, scene.sensor), frame.left, scene.rig);
   out.stereo_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
