@@ -24,6 +24,7 @@ grooved_angle_stddev_factor: 2.0        # grooved fingers: angle_stddev_scale x 
 padded_clearance_deviation_factor: 2.0  # padded fingers: clearance_deviation_scale x this (a pad conforms)
 plan:                           # candidate generation and ray sampling (PlanParams)
   tip_clearance: 0.005          # m: gap kept between the finger tips / lower finger edge and the surface below
+  palm_clearance: 0.005         # m: gap kept between the palm and the object's modelled top (top grasps)
   pad_rays_across: 5            # rays per finger pad along its width (x_G), >= 1
   pad_rays_along: 7             # rays per finger pad along its length (z_G), >= 1
   threads: 0                    # evaluation threads; 0 = hardware concurrency capped at 2

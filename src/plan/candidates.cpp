@@ -72,7 +72,8 @@ std::optional<Eigen::Isometry3d> candidate_pose(const ModelObject& object, int e
   double z;
   if (kind == GraspKind::Top) {
     z_G = -Vector3d::UnitZ();
-    const double z_tip = std::max(z_support + params.tip_clearance, z_top - gripper.finger_length);
+    const double z_tip =
+        std::max(z_support + params.tip_clearance, z_top + params.palm_clearance - gripper.finger_length);
     z = z_tip + gripper.finger_length / 2;
   } else {
     z_G = Vector3d(tangent.x(), tangent.y(), 0.0);

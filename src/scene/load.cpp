@@ -679,8 +679,9 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
       r.number("padded_clearance_deviation_factor", c.padded_clearance_deviation_factor, Range::positive());
   PlanParams p;
   if (const auto pl = r.find("plan")) {
-    pl->keys({"tip_clearance", "pad_rays_across", "pad_rays_along", "threads", "exhaustive"});
+    pl->keys({"tip_clearance", "palm_clearance", "pad_rays_across", "pad_rays_along", "threads", "exhaustive"});
     p.tip_clearance = pl->number("tip_clearance", p.tip_clearance, Range::non_negative(1.0));
+    p.palm_clearance = pl->number("palm_clearance", p.palm_clearance, Range::non_negative(1.0));
     p.pad_rays_across = pl->integer("pad_rays_across", p.pad_rays_across, 1, 1000);
     p.pad_rays_along = pl->integer("pad_rays_along", p.pad_rays_along, 1, 1000);
     p.threads = pl->integer("threads", p.threads, 0, 1024);
@@ -753,6 +754,7 @@ std::string weights_yaml(const CriteriaWeights& c, const PlanParams& p, const st
             "padded fingers: clearance_deviation_scale x this", 40);
   s += line("plan:", "candidate generation and ray sampling (PlanParams)");
   s += line("  tip_clearance: " + num(p.tip_clearance), "m: gap kept below the finger tips / lower finger edge");
+  s += line("  palm_clearance: " + num(p.palm_clearance), "m: gap kept between the palm and the object's top (top grasps)");
   s += line("  pad_rays_across: " + std::to_string(p.pad_rays_across), "rays per finger pad along its width (x_G), >= 1");
   s += line("  pad_rays_along: " + std::to_string(p.pad_rays_along), "rays per finger pad along its length (z_G), >= 1");
   s += line("  threads: " + std::to_string(p.threads), "evaluation threads; 0 = hardware concurrency capped at 2");

@@ -120,6 +120,7 @@ struct SettleParams {
 /// Candidate generation and ray sampling of the grasp planner (docs/criteria.md).
 struct PlanParams {
   double tip_clearance = 0.005; ///< m, >= 0: gap kept between the finger tips (top grasps) or the lower finger edge (side grasps) and the surface below
+  double palm_clearance = 0.005; ///< m, >= 0: gap kept between the palm and the object's modelled top (top grasps)
   int pad_rays_across = 5;      ///< rays per finger pad along its width (x_G), >= 1; samples include both pad edges
   int pad_rays_along = 7;       ///< rays per finger pad along its length (z_G), >= 1; samples include both pad edges
   int threads = 0;              ///< evaluation threads, >= 0; 0 = hardware concurrency capped at 2 (results never depend on it)

@@ -136,6 +136,7 @@ void expect_same(const CriteriaWeights& w, const CriteriaWeights& d) {
 
 void expect_same(const PlanParams& p, const PlanParams& pd) {
   EXPECT_EQ(p.tip_clearance, pd.tip_clearance);
+  EXPECT_EQ(p.palm_clearance, pd.palm_clearance);
   EXPECT_EQ(p.pad_rays_across, pd.pad_rays_across);
   EXPECT_EQ(p.pad_rays_along, pd.pad_rays_along);
   EXPECT_EQ(p.threads, pd.threads);
@@ -172,6 +173,7 @@ TEST(SaveWeights, RoundTripsEveryField) {
   w.padded_clearance_deviation_factor = 1.25;
   PlanParams p;
   p.tip_clearance = 0.004;
+  p.palm_clearance = 0.007;
   p.pad_rays_across = 3;
   p.pad_rays_along = 9;
   p.threads = 2;
