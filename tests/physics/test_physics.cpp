@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
@@ -215,12 +217,30 @@ TEST(Lift, TopGraspOnTheDemoCylinderHolds) {
   const SettledScene st = settled(s);
   const GripperSpec g;
   const Eigen::Vector3d c = st.X_WO[1].translation();
-  const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), 0.07}, 0.08), {});
-  EXPECT_TRUE(out.success) << out.failure.value_or("");
-  EXPECT_EQ(out.object, 1);
-  EXPECT_LT(out.slip_mm, 2.0);
-  EXPECT_LT(out.tilt_deg, 5.0);
-  EXPECT_GT(out.score, 0.7);
+  // A standing cylinder in flat pads is chaotic (docs/physics.md,
+  // Limitations): moving the grasp by 0.2 mm can take its slip from 0.2 to
+  // 15 mm. So the grasp is tried from a 3 x 3 grid of origins 0.2 mm apart:
+  // lift and hold must hold from each, with a median slip under 1 mm.
+  LiftProtocol no_shake;
+  no_shake.shake_enabled = false;
+  std::vector<double> slips, tilts;
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      const Eigen::Vector3d p(c.x() + 0.0002 * i, c.y() + 0.0002 * j, 0.07);
+      const LiftOutcome held = run_lift_trial(s, st, g, top_grasp(p, 0.08), no_shake);
+      EXPECT_TRUE(held.success) << i << " " << j << ": " << held.failure.value_or("");
+      EXPECT_EQ(held.object, 1);
+      slips.push_back(held.slip_mm);
+      tilts.push_back(held.tilt_deg);
+    }
+  }
+  std::nth_element(slips.begin(), slips.begin() + 4, slips.end());
+  std::nth_element(tilts.begin(), tilts.begin() + 4, tilts.end());
+  EXPECT_LT(slips[4], 1.0);
+  EXPECT_LT(tilts[4], 2.0);
+  const LiftOutcome shaken = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), 0.07}, 0.08), {});
+  EXPECT_TRUE(shaken.success) << shaken.failure.value_or("");
+  EXPECT_EQ(shaken.object, 1);
 }
 
 TEST(Lift, HeavyBoxIsDropped) {

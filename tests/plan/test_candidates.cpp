@@ -87,9 +87,14 @@ TEST(CandidatePose, TopGraspIsCentredOnTheBox) {
     EXPECT_TRUE(X->linear().col(1).head<2>().isApprox(inward[s]));
     EXPECT_NEAR(X->linear().determinant(), 1.0, kTol);
   }
-  // Taller than the fingers: tips stop finger_length below the top (0.12 - 0.07).
+  // Taller than the fingers: the palm stays palm_clearance above the top, so
+  // the tips stop at 0.12 + 0.005 - 0.07 = 0.055.
   const auto tall = candidate_pose(box_object(0, 0, 0, 0.04, 0.04, 0.12), 0, 0, GraspKind::Top, g, PlanParams{});
-  EXPECT_NEAR(tall->translation().z(), 0.05 + 0.035, kTol);
+  EXPECT_NEAR(tall->translation().z(), 0.055 + 0.035, kTol);
+  PlanParams no_gap;
+  no_gap.palm_clearance = 0.0;
+  const auto flush = candidate_pose(box_object(0, 0, 0, 0.04, 0.04, 0.12), 0, 0, GraspKind::Top, g, no_gap);
+  EXPECT_NEAR(flush->translation().z(), 0.05 + 0.035, kTol);
 }
 
 TEST(CandidatePose, SideGraspOnTheSegment) {

@@ -68,7 +68,7 @@ TEST(Plan, NoContactBetweenThePairFingers) {
 TEST(Plan, TallerObjectWinsOnHeight) {
   // Identical 0.04 x 0.04 boxes 0.3 apart, heights 0.04 (object 0) and 0.10
   // (object 1). Top grasp heights: 0.005 + 0.035 = 0.04 and
-  // (0.10 - 0.07) + 0.035 = 0.065. Only the height weighs.
+  // (0.10 + palm_clearance 0.005 - 0.07) + 0.035 = 0.07. Only the height weighs.
   SurfaceModel m;
   m.objects.push_back(box_object(0, -0.15, 0, 0.04, 0.04, 0.04));
   m.objects.push_back(box_object(1, 0.15, 0, 0.04, 0.04, 0.10));
@@ -78,8 +78,8 @@ TEST(Plan, TallerObjectWinsOnHeight) {
   ASSERT_TRUE(r.best);
   const Candidate& best = r.candidates[*r.best];
   EXPECT_EQ(best.object, 1);
-  EXPECT_NEAR(best.values.height, 0.065, 1e-12);
-  EXPECT_NEAR(best.score, 0.065 / 0.3, 1e-12);
+  EXPECT_NEAR(best.values.height, 0.07, 1e-12);
+  EXPECT_NEAR(best.score, 0.07 / 0.3, 1e-12);
   // Ties on equal heights go to the lowest id: the first top grasp of object 1.
   EXPECT_EQ(best.segment, 0);
   expect_best_is_argmax(r);
