@@ -349,7 +349,7 @@ BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMi
 void BM_Real_Stereo(benchmark::State& state) {
   const RealFive& r = real_five();
   for (auto _ : state)
-    benchmark::DoNotOptimize(triangulate(compute_disparity(r.sensed.frame.left, r.sensed.frame.right, r.sensed.scene.sensor),
+    benchmark::DoNotOptimize(triangulate(compute_scene_disparity(r.sensed.frame.left, r.sensed.frame.right, r.sensed.scene),
                                          r.sensed.frame.left, r.sensed.scene.rig));
 }
 BENCHMARK(BM_Real_Stereo)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -146,9 +146,9 @@ cv::Ptr<cv::StereoSGBM> raw_sgbm(const graspcell::SensorParams& p) {
                                 cv::StereoSGBM::MODE_SGBM_3WAY);
 }
 
-/// The whole sensing stage of `graspcell sense` on the demo frame: render the
-/// pair (and ground truth) + compute_disparity (SGBM, sub-pixel re-fit, hole
-/// filling) + triangulate + build_model. Counters: mean ms per stage, and
+/// The whole sensing stage on the demo frame: render the pair (and ground
+/// truth) + compute_disparity in the workspace window (SGBM, sub-pixel
+/// re-fit, hole filling) + triangulate + build_model. Counters: mean ms per stage, and
 /// (untimed, between the iterations) the raw SGBM call on the same frame:
 /// `sgbm_ms` and `ratio` = sense / raw SGBM, measured side by side so that
 /// load changes on a shared machine hit both alike.
@@ -167,7 +167,8 @@ void BM_Sense(benchmark::State& state) {
     const auto t0 = clock::now();
     const graspcell::StereoFrame frame = d.renderer.render(d.scene, d.X_WO);
     const auto t1 = clock::now();
-    const cv::Mat disparity = graspcell::compute_disparity(frame.left, frame.right, d.scene.sensor);
+    // SGBM searches only where the workspace can appear (docs/sensing.md, "Workspace").
+    const cv::Mat disparity = graspcell::compute_scene_disparity(frame.left, frame.right, d.scene);
     const auto t2 = clock::now();
     const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, d.scene.rig);
     const auto t3 = clock::now();

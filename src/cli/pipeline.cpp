@@ -251,7 +251,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
   std::optional<SurfaceModel> model = reused.model;
   if (request.last >= Stage::Sense && !model) {
     stage_start = std::chrono::steady_clock::now();
-    const cv::Mat disparity = compute_disparity(left, right, scene.sensor);
+    const cv::Mat disparity = compute_scene_disparity(left, right, scene);
     const PointCloud cloud = triangulate(disparity, left, scene.rig);
     timing["stereo"] = ms_since(stage_start);
     write_pfm(request.out / "disparity.pfm", disparity);

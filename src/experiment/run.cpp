@@ -143,7 +143,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     timing["render"] = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    const cv::Mat disparity = compute_disparity(frame.left, frame.right, scene.sensor);
+    const cv::Mat disparity = compute_scene_disparity(frame.left, frame.right, scene);
     const PointCloud cloud = triangulate(disparity, frame.left, scene.rig);
     timing["stereo"] = ms_since(t);
 

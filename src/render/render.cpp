@@ -12,6 +12,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "render/tessellate.hpp"
 
@@ -546,13 +547,12 @@ void add_sensor_noise(cv::Mat& image, double stddev, std::uint64_t seed) {
   cv::RNG rng(seed);
   cv::Mat noise(image.rows, image.cols, CV_32F);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, stddev);
-  for (int r = 0; r < image.rows; ++r) {
-    cv::Vec3b* px = image.ptr<cv::Vec3b>(r);
-    const float* n = noise.ptr<float>(r);
-    for (int c = 0; c < image.cols; ++c) {
-      for (int k = 0; k < 3; ++k) px[c][k] = cv::saturate_cast<std::uint8_t>(px[c][k] + n[c]);
-    }
-  }
+  // Rounded once to integers (pixel + rounded noise = rounded sum), then
+  // OpenCV's vectorised saturating add of the same value to all channels.
+  cv::Mat rounded, rounded3;
+  noise.convertTo(rounded, CV_16S);
+  cv::merge(std::vector<cv::Mat>{rounded, rounded, rounded}, rounded3);
+  cv::add(image, rounded3, image, cv::noArray(), CV_8U);
 }
 
 }  // namespace graspcell

@@ -1,7 +1,9 @@
 #include "stereo/stereo.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 #include <limits>
 #include <sstream>
@@ -138,37 +140,63 @@ void fill_holes(cv::Mat& disparity, int max_run) {
   for (int u = 0; u < disparity.cols; ++u) fill_line(data + u, disparity.rows, disparity.cols, max_run, false);
 }
 
-}  // namespace
-
-cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params) {
+void check_inputs(const cv::Mat& left, const cv::Mat& right, const SensorParams& params) {
   require(!left.empty() && left.size() == right.size() && left.type() == right.type(),
           "compute_disparity: left and right must be non-empty images of the same size and type");
   require(left.type() == CV_8UC1 || left.type() == CV_8UC3,
           "compute_disparity: images must be CV_8UC1 or CV_8UC3");
-  {
-    std::ostringstream why;
-    why << "compute_disparity: bad sensor params (num_disparities " << params.num_disparities
-        << ", block_size " << params.block_size << ", p1 " << params.p1_per_channel << ", p2 "
-        << params.p2_per_channel << ", pre_filter_cap " << params.pre_filter_cap << ", subpixel_window "
-        << params.subpixel_window << ", max_hole_fill " << params.max_hole_fill << ")";
-    require(params.num_disparities > 0 && params.num_disparities % 16 == 0 &&
-                params.block_size >= 1 && params.block_size <= 11 && params.block_size % 2 == 1 &&
-                params.p1_per_channel >= 0 && params.p2_per_channel > params.p1_per_channel &&
-                params.pre_filter_cap >= 1 && params.pre_filter_cap <= 63 &&
-                params.subpixel_window >= 0 && (params.subpixel_window == 0 || params.subpixel_window % 2 == 1) &&
-                params.max_hole_fill >= 0,
-            why.str());
-  }
-  const int channels = left.channels();
-  const int block_area = params.block_size * params.block_size;
-  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
-      params.min_disparity, params.num_disparities, params.block_size,
-      params.p1_per_channel * channels * block_area, params.p2_per_channel * channels * block_area,
-      params.disp12_max_diff, params.pre_filter_cap, params.uniqueness, params.speckle_window,
-      params.speckle_range, cv::StereoSGBM::MODE_SGBM_3WAY);
-  cv::Mat fixed_point;
-  sgbm->compute(left, right, fixed_point);
+  std::ostringstream why;
+  why << "compute_disparity: bad sensor params (num_disparities " << params.num_disparities
+      << ", block_size " << params.block_size << ", p1 " << params.p1_per_channel << ", p2 "
+      << params.p2_per_channel << ", pre_filter_cap " << params.pre_filter_cap << ", subpixel_window "
+      << params.subpixel_window << ", max_hole_fill " << params.max_hole_fill << ")";
+  require(params.num_disparities > 0 && params.num_disparities % 16 == 0 &&
+              params.block_size >= 1 && params.block_size <= 11 && params.block_size % 2 == 1 &&
+              params.p1_per_channel >= 0 && params.p2_per_channel > params.p1_per_channel &&
+              params.pre_filter_cap >= 1 && params.pre_filter_cap <= 63 &&
+              params.subpixel_window >= 0 && (params.subpixel_window == 0 || params.subpixel_window % 2 == 1) &&
+              params.max_hole_fill >= 0,
+          why.str());
+}
 
+/// OpenCV's x16 fixed point at `fixed`'s columns [x0, x0 + out.cols) into
+/// `out` (px, + `offset`); its invalid marker, and any match at u - d < 0
+/// (into the padding; u = `u0` + column of out), become +inf.
+void to_pixels(const cv::Mat& fixed, int x0, int min_fixed, float offset, int u0, cv::Mat out) {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < out.rows; ++v) {
+    const std::int16_t* in = fixed.ptr<std::int16_t>(v) + x0;
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < out.cols; ++u) {
+      const float d = static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE + offset;
+      o[u] = (in[u] < min_fixed || d > static_cast<float>(u0 + u)) ? inf : d;
+    }
+  }
+}
+
+cv::Ptr<cv::StereoSGBM> make_sgbm(const SensorParams& params, int channels, int min_disparity, int num_disparities) {
+  const int block_area = params.block_size * params.block_size;
+  return cv::StereoSGBM::create(min_disparity, num_disparities, params.block_size,
+                                params.p1_per_channel * channels * block_area,
+                                params.p2_per_channel * channels * block_area, params.disp12_max_diff,
+                                params.pre_filter_cap, params.uniqueness, params.speckle_window,
+                                params.speckle_range, cv::StereoSGBM::MODE_SGBM_3WAY);
+}
+
+void post_process(const cv::Mat& left, const cv::Mat& right, const SensorParams& params, cv::Mat& disparity) {
+  if (params.subpixel_window > 0) {
+    refine_subpixel(left, right, params.subpixel_window, disparity);
+    median_smooth(disparity);
+  }
+  if (params.max_hole_fill > 0) fill_holes(disparity, params.max_hole_fill);
+}
+
+}  // namespace
+
+cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params) {
+  check_inputs(left, right, params);
+  cv::Mat fixed_point;
+  make_sgbm(params, left.channels(), params.min_disparity, params.num_disparities)->compute(left, right, fixed_point);
   // OpenCV marks invalid pixels with (min_disparity - 1) * 16.
   const int min_fixed = params.min_disparity * cv::StereoMatcher::DISP_SCALE;
   cv::Mat disparity(fixed_point.size(), CV_32F);
@@ -181,12 +209,82 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
                                  : static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE;
     }
   }
-  if (params.subpixel_window > 0) {
-    refine_subpixel(left, right, params.subpixel_window, disparity);
-    median_smooth(disparity);
-  }
-  if (params.max_hole_fill > 0) fill_holes(disparity, params.max_hole_fill);
+  post_process(left, right, params, disparity);
   return disparity;
+}
+
+WorkspaceWindow workspace_window(const CameraRig& rig, const Platform& platform, const SensorParams& sensor,
+                                 double margin) {
+  WorkspaceWindow full{cv::Rect(0, 0, rig.width, rig.height), sensor.min_disparity, sensor.num_disparities};
+  if (!(sensor.workspace_height > 0.0)) return full;
+  const Eigen::Isometry3d X_LW = rig.X_WL.inverse();
+  const double hx = platform.size.x() / 2 + margin, hy = platform.size.y() / 2 + margin;
+  double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
+  double d_lo = u_lo, d_hi = -u_lo;
+  // Depth and the projection's extremes over a box are at its corners
+  // (depth is linear; the box is convex and wholly in front of the camera).
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d p_W(i & 1 ? hx : -hx, i & 2 ? hy : -hy, i & 4 ? sensor.workspace_height : -sensor.workspace_below);
+    const Eigen::Vector3d p_L = X_LW * p_W;
+    if (!(p_L.z() > rig.near)) return full;
+    const double d = rig.fx * rig.baseline / p_L.z();
+    d_lo = std::min(d_lo, d);
+    d_hi = std::max(d_hi, d);
+    const double u = rig.fx * p_L.x() / p_L.z() + rig.cx, v = rig.fy * p_L.y() / p_L.z() + rig.cy;
+    u_lo = std::min(u_lo, u);
+    u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v);
+    v_hi = std::max(v_hi, v);
+  }
+  // One pixel more on each end: SGBM fits no sub-pixel parabola at the ends
+  // of its range, and the re-fit moves values by up to kMaxStep.
+  const int sensor_max = sensor.min_disparity + sensor.num_disparities;
+  const int lo = std::max(sensor.min_disparity, static_cast<int>(std::floor(d_lo)) - 1);
+  const int hi = std::min(sensor_max, static_cast<int>(std::ceil(d_hi)) + 2);
+  if (hi <= lo) return full;
+  WorkspaceWindow w;
+  w.num_disparities = (hi - lo + 15) / 16 * 16;
+  w.min_disparity = lo + w.num_disparities > sensor_max ? std::max(sensor.min_disparity, sensor_max - w.num_disparities) : lo;
+  // Half a block beyond the box: SGBM's windows there still see the box.
+  const int r = sensor.block_size / 2 + 1;
+  const cv::Rect box(cv::Point(static_cast<int>(std::floor(u_lo)) - r, static_cast<int>(std::floor(v_lo)) - r),
+                     cv::Point(static_cast<int>(std::ceil(u_hi)) + r + 1, static_cast<int>(std::ceil(v_hi)) + r + 1));
+  w.roi = box & full.roi;
+  return w.roi.area() > 0 ? w : full;
+}
+
+cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params,
+                          const WorkspaceWindow& window) {
+  check_inputs(left, right, params);
+  const cv::Rect& roi = window.roi;
+  require(roi.area() > 0 && (roi & cv::Rect(0, 0, left.cols, left.rows)) == roi && window.num_disparities > 0 &&
+              window.num_disparities % 16 == 0 && window.min_disparity >= 0,
+          "compute_disparity: the workspace window must be a non-empty ROI inside the image, min_disparity >= 0 "
+          "and num_disparities a positive multiple of 16");
+  const int m = window.min_disparity, n = window.num_disparities;
+  // Left columns [roi.x - n, roi end) against right columns shifted by m:
+  // OpenCV then searches d - m in [0, n) and leaves only its first n columns
+  // unmatched. Columns left of the image are replicated padding.
+  const int pad = std::max(0, n + m - roi.x);
+  const int x0 = roi.x - n + pad;  // first left column in padded coordinates
+  cv::Mat left_rows = left.rowRange(roi.y, roi.y + roi.height), right_rows = right.rowRange(roi.y, roi.y + roi.height);
+  cv::Mat left_padded, right_padded;
+  const int end = roi.x + roi.width;
+  cv::copyMakeBorder(left_rows.colRange(0, end), left_padded, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(right_rows.colRange(0, end - m), right_padded, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  const cv::Mat left_in = left_padded.colRange(x0, end + pad).clone();
+  const cv::Mat right_in = right_padded.colRange(x0 - m, end + pad - m).clone();
+  cv::Mat fixed_point;
+  make_sgbm(params, left.channels(), 0, n)->compute(left_in, right_in, fixed_point);
+  cv::Mat disparity(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  to_pixels(fixed_point, n, 0, static_cast<float>(m), roi.x, disparity(roi));
+  post_process(left, right, params, disparity);
+  return disparity;
+}
+
+cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene) {
+  return compute_disparity(left, right, scene.sensor,
+                           workspace_window(scene.rig, scene.platform, scene.sensor, scene.model.workspace_margin));
 }
 
 PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const CameraRig& rig) {

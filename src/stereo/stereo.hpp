@@ -19,6 +19,38 @@ namespace graspcell {
 /// Throws std::invalid_argument on mismatched or unsupported images or params.
 cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params);
 
+/// Where, in the left image, and at which disparities the workcell's
+/// workspace can appear: the box over the platform footprint (+ `margin`,
+/// m, on each side) from `sensor.workspace_below` under the platform top to
+/// `sensor.workspace_height` above it, projected by the rig (docs/sensing.md,
+/// "Workspace"). Nothing the cell admits lies outside it.
+struct WorkspaceWindow {
+  cv::Rect roi;             ///< left-image pixels the box covers (+ a block's half width), clipped to the image
+  int min_disparity = 0;    ///< px, smallest disparity searched (the sensor's, or larger)
+  int num_disparities = 0;  ///< px, multiple of 16; min + num never exceeds the sensor's min + num by more than 15
+};
+
+/// The window of the box above. Disabled (`sensor.workspace_height == 0`),
+/// or when a box corner is not in front of the camera, it is the whole
+/// image and the sensor's own disparity range.
+WorkspaceWindow workspace_window(const CameraRig& rig, const Platform& platform, const SensorParams& sensor,
+                                 double margin = 0.0);
+
+/// compute_disparity restricted to `window`: SGBM searches only the window's
+/// disparities, and only over its rows and columns (the right image shifted
+/// by the window's min_disparity, so OpenCV's unmatched left band is only
+/// num_disparities wide, and outside the left image it is padded by
+/// replication, matches into the padding dropped). Pixels outside the ROI
+/// are +inf. Post-processing as compute_disparity. Same errors, plus
+/// std::invalid_argument if the window is empty or not inside the image.
+cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params,
+                          const WorkspaceWindow& window);
+
+/// The disparity graspcell senses a scene with: compute_disparity in the
+/// workspace window of the scene's rig, platform and sensor (margin
+/// `scene.model.workspace_margin`). What sense, plan and experiment run.
+cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene);
+
 /// Triangulates a disparity map of the rig's left camera into world points,
 /// colours taken from `left` (CV_8UC3 BGR, may be empty). Pixels with no
 /// disparity, or depth outside [rig.near, rig.far], give no point.

@@ -92,7 +92,7 @@ inline SensedScene sense_scene(const Scene& scene, Renderer& renderer) {
   out.frame = renderer.render(scene, X_WO);
   const StereoFrame& frame = out.frame;
   const auto t0 = std::chrono::steady_clock::now();
-  const PointCloud cloud = triangulate(compute_disparity(frame.left, frame.right, scene.sensor), frame.left, scene.rig);
+  const PointCloud cloud = triangulate(compute_scene_disparity(frame.left, frame.right, scene), frame.left, scene.rig);
   out.stereo_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
   return out;

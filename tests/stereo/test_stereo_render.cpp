@@ -67,5 +67,78 @@ TEST(StereoOnRender, DepthMatchesGroundTruthOnObjects) {
   EXPECT_GE(all.within_5mm, 0.80);
 }
 
+// The workspace window never loses an object pixel: every ground-truth
+// object and platform pixel lies in its ROI with its true disparity inside
+// the searched band, and the windowed matcher is at least as dense there as
+// the full-frame one.
+TEST(StereoOnRender, WorkspaceWindowKeepsEveryObjectPixel) {
+  const Scene scene = testing::demo_scene();
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  const StereoFrame frame =
+      renderer.render(scene, {scene.objects[0].X_WO, scene.objects[1].X_WO});
+  const WorkspaceWindow window = workspace_window(scene.rig, scene.platform, scene.sensor);
+  // The demo's 0.25 m workspace over its platform: 32 of the sensor's 64 disparities.
+  EXPECT_EQ(window.num_disparities, 32);
+  EXPECT_GE(window.min_disparity, scene.sensor.min_disparity);
+  const double fb = scene.rig.fx * scene.rig.baseline;
+  int object_pixels = 0, lost_full = 0, lost_window = 0;
+  const cv::Mat full = compute_disparity(frame.left, frame.right, scene.sensor);
+  const cv::Mat windowed = compute_disparity(frame.left, frame.right, scene.sensor, window);
+  for (int v = 0; v < frame.mask.rows; ++v)
+    for (int u = 0; u < frame.mask.cols; ++u) {
+      const int id = frame.mask.at<std::uint16_t>(v, u);
+      if (id < InstanceId::platform || id >= InstanceId::first_obstacle) continue;
+      const double d = fb / frame.depth.at<float>(v, u);
+      ASSERT_TRUE(window.roi.contains(cv::Point(u, v))) << u << ", " << v;
+      ASSERT_GT(d, window.min_disparity) << u << ", " << v;
+      ASSERT_LT(d, window.min_disparity + window.num_disparities - 1) << u << ", " << v;
+      if (id < InstanceId::first_object) continue;
+      ++object_pixels;
+      lost_full += std::isfinite(full.at<float>(v, u)) ? 0 : 1;
+      lost_window += std::isfinite(windowed.at<float>(v, u)) ? 0 : 1;
+    }
+  EXPECT_GT(object_pixels, 3000);
+  EXPECT_LE(lost_window, lost_full);
+  // Off: the whole image and the sensor's range.
+  SensorParams off = scene.sensor;
+  off.workspace_height = 0.0;
+  const WorkspaceWindow all = workspace_window(scene.rig, scene.platform, off);
+  EXPECT_EQ(all.roi, cv::Rect(0, 0, scene.rig.width, scene.rig.height));
+  EXPECT_EQ(all.min_disparity, scene.sensor.min_disparity);
+  EXPECT_EQ(all.num_disparities, scene.sensor.num_disparities);
+}
+
+// A camera higher above a smaller platform: the ROI is the platform's
+// footprint (plus the workspace's height), not the whole image, and pixels
+// outside it are +inf.
+TEST(StereoOnRender, WorkspaceWindowCropsToTheFootprint) {
+  Scene scene = testing::demo_scene();
+  scene.platform.size = Eigen::Vector2d(0.3, 0.3);
+  SensorParams sensor = scene.sensor;
+  sensor.workspace_height = 0.1;
+  const WorkspaceWindow window = workspace_window(scene.rig, scene.platform, sensor);
+  // Footprint edge at 0.15 m: u = 319.5 +- 600 * 0.15 / 0.65 (the top at 0.1 m) = +-138.5 px.
+  EXPECT_NEAR(window.roi.x, 319.5 - 138.5 - 4, 2);
+  EXPECT_NEAR(window.roi.x + window.roi.width, 319.5 + 138.5 + 4, 2);
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  const StereoFrame frame =
+      renderer.render(scene, {scene.objects[0].X_WO, scene.objects[1].X_WO});
+  const cv::Mat d = compute_disparity(frame.left, frame.right, sensor, window);
+  int outside_finite = 0, inside_object = 0, inside_object_valid = 0;
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u) {
+      const bool inside = window.roi.contains(cv::Point(u, v));
+      if (!inside && std::isfinite(d.at<float>(v, u))) ++outside_finite;
+      const int id = frame.mask.at<std::uint16_t>(v, u);
+      if (inside && id >= InstanceId::first_object && id < InstanceId::first_obstacle) {
+        ++inside_object;
+        inside_object_valid += std::isfinite(d.at<float>(v, u)) ? 1 : 0;
+      }
+    }
+  EXPECT_EQ(outside_finite, 0);
+  EXPECT_GT(inside_object, 1000);
+  EXPECT_GE(inside_object_valid, 0.98 * inside_object);
+}
+
 }  // namespace
 }  // namespace graspcell
