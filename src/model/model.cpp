@@ -22,10 +22,6 @@ constexpr size_t kRansacScoreSubset = 4000;
 /// strided subset of the points near z_W = 0): 20k points fix a plane far
 /// better than the stereo noise, at a tenth of the cost of all of them.
 constexpr size_t kPlaneCandidates = 20000;
-/// Object top for layering: this quantile of the object's cell heights, so a
-/// stereo edge artefact (a strip of cells a few mm high, as seen at the left
-/// edge of the demo box) does not start a sliver layer of its own.
-constexpr double kTopQuantile = 0.9;
 /// A cell is in a layer if its surface reaches this fraction of the band
 /// below the band's top (1 = the band bottom): low enough that measurement
 /// noise of a flat top (about 1 mm) keeps every cell of it in the top layer.
@@ -39,6 +35,15 @@ constexpr double kMinPolygonObjectFraction = 0.25;
 /// layer about when its centre is on the surface, and the points of a side
 /// face lying on a cell boundary do not claim the cell beyond it.
 constexpr double kCentreFraction = 0.35;
+/// Outward shift (cells) of a polygon edge from the centres of its boundary
+/// cells. A boundary cell is in when a point of its central square
+/// (kCentreFraction) is on the surface: with dense points its centre would lie
+/// 0.15 cell inside the edge on average, with the 1.2 mm point spacing of a
+/// 0.7 m view (about one point per central square) further in. Half a cell
+/// (the cells' squares) grew every footprint by ~0.5 px in the image, a few
+/// percent of IoU on the 30 px objects of generated scenes; 0.3 keeps the
+/// synthetic boxes' areas within 5 % (0.25 does not: they shrink).
+constexpr double kEdgeOffset = 0.3;
 /// Cells beyond a boundary between two segments, on either side, whose
 /// heights are compared: a stereo edge ramps over about a matching block
 /// (5 px, ~3 cells at 0.7 m).
@@ -227,7 +232,7 @@ Line fit_line(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d&
 
 /// Polygon of one contour: approxPolyDP picks the corners, each simplified
 /// edge is refitted by least squares to the contour cells it spans, moved
-/// outward by half a cell (contour points are boundary cell centres), and
+/// outward by kEdgeOffset cells (contour points are boundary cell centres), and
 /// consecutive edges intersect in the vertices. A short edge between two long
 /// ones (a corner clipped by the raster) is replaced by the long edges'
 /// intersection. World xy, CCW.
@@ -270,7 +275,7 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
     }
   }
   // For CCW, the outward normal of direction t is (t.y, -t.x).
-  for (auto& l : lines) l.point += 0.5 * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
+  for (auto& l : lines) l.point += kEdgeOffset * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
 
   // Drop short edges flanked by long ones when the long ones meet nearby.
   const double short_edge = 2.0 * (params.polygon_tolerance + grid.cell);
@@ -293,11 +298,11 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
     const Line& prev = lines[(k + lines.size() - 1) % lines.size()];
     Eigen::Vector2d p;
     // Nearly parallel neighbours (or a far-away meeting point): the corner
-    // itself, moved outward by half a cell.
+    // itself, moved outward by kEdgeOffset cells.
     const Eigen::Vector2d outward = Eigen::Vector2d(prev.dir.y() + lines[k].dir.y(),
                                                     -prev.dir.x() - lines[k].dir.x());
     const Eigen::Vector2d fallback =
-        lines[k].start + 0.5 * grid.cell * (outward.norm() > 1e-9 ? Eigen::Vector2d(outward.normalized())
+        lines[k].start + kEdgeOffset * grid.cell * (outward.norm() > 1e-9 ? Eigen::Vector2d(outward.normalized())
                                                                   : Eigen::Vector2d::Zero());
     if (!intersect(prev, lines[k], &p) || (p - lines[k].start).norm() > short_edge) p = fallback;
     polygon.push_back(p);
@@ -322,20 +327,58 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
   return polygon;
 }
 
-/// Outer polygons of the cells set in `region` (CV_8U, grid-sized) within
-/// `box`: world frame, CCW, bounding the cells' squares.
-std::vector<Polygon2> layer_polygons(const cv::Mat& region, const cv::Rect& box, const Grid& grid,
-                                     const ModelParams& params) {
+/// Appends to `contours` the outer contours of the cells set in `mask`
+/// (CV_8U, zero border, crop offset `offset`). A hole of at least
+/// `min_hole_cells` cells (a tube's bore, seen from above) cannot be one
+/// extrusion's polygon: the mask is cut at the hole's middle column into a
+/// left and a right part, each traced on its own, so the hole stays open and
+/// the two polygons meet along the cut. Smaller holes, and holes mostly
+/// covered by `foreign` (CV_8U, same crop: cells of other objects, such as
+/// one standing on this object, which hides this one's top), are filled.
+void outer_contours(const cv::Mat& mask, const cv::Mat& foreign, const cv::Point& offset, double min_hole_cells,
+                    int depth, std::vector<std::vector<cv::Point>>* contours) {
+  std::vector<std::vector<cv::Point>> found;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask.clone(), found, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, offset);
+  constexpr int kMaxCuts = 4;  // per layer; more holes than that are filled
+  for (size_t i = 0; i < found.size() && depth < kMaxCuts; ++i) {
+    if (hierarchy[i][3] < 0 || cv::contourArea(found[i]) < min_hole_cells) continue;
+    const cv::Rect hole = cv::boundingRect(found[i]);
+    cv::Mat inside = cv::Mat::zeros(mask.size(), CV_8U);
+    cv::drawContours(inside, found, static_cast<int>(i), cv::Scalar(1), cv::FILLED, cv::LINE_8, cv::noArray(),
+                     0, -offset);
+    const int hole_cells = cv::countNonZero(inside & (mask == 0));
+    if (2 * cv::countNonZero(inside & (mask == 0) & foreign) > hole_cells) continue;
+    const int cut = hole.x - offset.x + hole.width / 2;
+    cv::Mat left = mask.clone(), right = mask.clone();
+    left.colRange(cut, left.cols).setTo(0);
+    right.colRange(0, cut).setTo(0);
+    outer_contours(left, foreign, offset, min_hole_cells, depth + 1, contours);
+    outer_contours(right, foreign, offset, min_hole_cells, depth + 1, contours);
+    return;
+  }
+  for (size_t i = 0; i < found.size(); ++i)
+    if (hierarchy[i][3] < 0) contours->push_back(std::move(found[i]));
+}
+
+/// Polygons of the cells set in `region` (CV_8U, grid-sized) within `box`:
+/// world frame, CCW, bounding the cells' squares; large holes not covered by
+/// `foreign` (CV_8U, grid-sized: other objects' cells) kept open by cutting
+/// (outer_contours).
+std::vector<Polygon2> layer_polygons(const cv::Mat& region, const cv::Mat& foreign, const cv::Rect& box,
+                                     const Grid& grid, const ModelParams& params) {
   // One cell of zero padding so contours never touch the crop's border.
   const cv::Rect padded(box.x - 1, box.y - 1, box.width + 2, box.height + 2);
   cv::Mat crop = cv::Mat::zeros(padded.size(), CV_8U);
   region(box).copyTo(crop(cv::Rect(1, 1, box.width, box.height)));
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(crop, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, padded.tl());
-
-  std::vector<Polygon2> polygons;
   const double min_area = std::max(kMinPolygonCells * grid.cell * grid.cell,
                                    kMinPolygonObjectFraction * params.min_object_area);
+  cv::Mat foreign_crop = cv::Mat::zeros(padded.size(), CV_8U);
+  foreign(box).copyTo(foreign_crop(cv::Rect(1, 1, box.width, box.height)));
+  std::vector<std::vector<cv::Point>> contours;
+  outer_contours(crop, foreign_crop, padded.tl(), min_area / (grid.cell * grid.cell), 0, &contours);
+
+  std::vector<Polygon2> polygons;
   for (const auto& contour : contours) {
     Polygon2 polygon = contour_polygon(contour, grid, params);
     if (polygon.size() < 3 || signed_area(polygon) < min_area) continue;
@@ -450,18 +493,25 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
       if (point_central[i]) central_heights[slot] = point_height[i];
     }
   }
-  // Cell height: the median of its points (robust to single stereo outliers;
-  // the upper median for an even count, so a cell mixing a top and a side
-  // point takes the top).
+  // Cell height: the median of the cell's top cluster, its points within
+  // platform_tolerance below the second highest. A cell on a footprint's
+  // boundary mixes the top with the seen side face below it (a 60 mm wall
+  // seen at 0.25 rad puts a dozen points in one cell beside three of the top):
+  // the plain median gave such cells mid-wall heights, which split thin rims
+  // (tubes, broken cylinders) into fragments at false discontinuities. The
+  // second highest ignores a single stereo outlier; a cell all on one surface
+  // keeps about its plain median.
   for (int r = 0; r < grid.rows; ++r)
     for (int c = 0; c < grid.cols; ++c) {
       const size_t cell = static_cast<size_t>(r) * grid.cols + c;
       const auto begin = heights_by_cell.begin() + cell_start[cell];
       const auto end = heights_by_cell.begin() + cell_start[cell + 1];
       if (begin == end) continue;
-      const auto mid = begin + (end - begin) / 2;
-      std::nth_element(begin, mid, end);
-      height.at<float>(r, c) = *mid;
+      std::sort(begin, end, std::greater<float>());
+      const float anchor = end - begin >= 2 ? begin[1] : begin[0];
+      const auto cluster_end = std::partition_point(
+          begin, end, [&](float h) { return h >= anchor - static_cast<float>(params.platform_tolerance); });
+      height.at<float>(r, c) = begin[(cluster_end - begin - 1) / 2];
     }
   cv::Mat filled = cv::Mat::zeros(grid.rows, grid.cols, CV_8U);  // height from the closing
   for (int r = 0; r < grid.rows; ++r)
@@ -576,6 +626,50 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
       if (jumps[jumps.size() / 2] < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
     }
   }
+  // (e) A component smaller than min_object_area that touches others is a
+  // fragment of one of them (a bottle's neck above a stereo-smeared shoulder,
+  // a piece of a broken rim, a sliver of a seen side): it joins the neighbour
+  // it shares the most boundary with instead of being dropped.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<long> size(static_cast<size_t>(next_id), 0);
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c)
+        if (label.at<int>(r, c) >= 0) ++size[static_cast<size_t>(root(label.at<int>(r, c)))];
+    std::map<std::pair<int, int>, std::vector<float>> contacts;  // height of first minus second
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        if (label.at<int>(r, c) < 0) continue;
+        const int a = root(label.at<int>(r, c));
+        for (const cv::Point& n : {cv::Point(c + 1, r), cv::Point(c, r + 1)}) {
+          if (!occupied(n) || label.at<int>(n.y, n.x) < 0) continue;
+          const int b = root(label.at<int>(n.y, n.x));
+          if (a == b) continue;
+          const float dh = height.at<float>(r, c) - height.at<float>(n.y, n.x);
+          contacts[{a, b}].push_back(dh);
+          contacts[{b, a}].push_back(-dh);
+        }
+      }
+    const double min_cells = params.min_object_area / (grid.cell * grid.cell);
+    for (int a = 0; a < next_id; ++a) {
+      if (root(a) != a || size[static_cast<size_t>(a)] == 0 ||
+          static_cast<double>(size[static_cast<size_t>(a)]) >= min_cells)
+        continue;
+      int best = -1;
+      size_t best_contacts = 0;
+      for (auto it = contacts.lower_bound({a, 0}); it != contacts.end() && it->first.first == a; ++it) {
+        std::vector<float>& dh = it->second;
+        std::nth_element(dh.begin(), dh.begin() + dh.size() / 2, dh.end());
+        if (dh[dh.size() / 2] > -params.discontinuity && dh.size() > best_contacts) {
+          best = it->first.second;
+          best_contacts = dh.size();
+        }
+      }
+      if (best < 0) continue;
+      parent[static_cast<size_t>(a)] = root(best);
+      changed = true;  // recount: merged fragments may still be small
+    }
+  }
   std::vector<std::vector<cv::Point>> components;
   {
     std::vector<int> component_of(static_cast<size_t>(next_id), -1);
@@ -595,6 +689,8 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
   // (5)+(6) Layers, polygons, extrusions per object.
   std::vector<int> cell_object(static_cast<size_t>(grid.rows) * grid.cols, -1);
   const double cell_area = grid.cell * grid.cell;
+  const size_t min_polygon_cells = static_cast<size_t>(std::ceil(
+      std::max(kMinPolygonCells, kMinPolygonObjectFraction * params.min_object_area / cell_area)));
   const double merge_tol = params.layer_merge_tolerance;
   const cv::Mat close_kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
   const cv::Mat ring_kernel =
@@ -612,6 +708,7 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
       heights.push_back(height.at<float>(q.y, q.x));
       point_count += count.at<int>(q.y, q.x);
     }
+    const cv::Mat foreign = (height > 0.0f) & (mask == 0);
 
     // Base: the lowest height in a ring around the object (0 = platform).
     cv::Rect ring_box(box.x - kBaseRingCells, box.y - kBaseRingCells, box.width + 2 * kBaseRingCells,
@@ -630,8 +727,12 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
 
     std::vector<double> sorted = heights;
     std::sort(sorted.begin(), sorted.end(), std::greater<double>());
-    const double top =
-        sorted[static_cast<size_t>((1.0 - kTopQuantile) * static_cast<double>(sorted.size() - 1))];
+    // Layers start at the highest surface that can hold a polygon (the
+    // min_polygon_cells-th highest cell): a bottle's neck (7 % of its cells)
+    // is kept, fewer stray cells cannot start a layer. (A 90 % quantile lost
+    // the neck; a strip of edge artefacts a few mm above a top joins the top's
+    // layer, whose z_top is its median.)
+    const double top = sorted[std::min(sorted.size(), min_polygon_cells) - 1];
 
     ModelObject object;
     object.point_count = point_count;
@@ -678,7 +779,7 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
         cv::Mat roi = region(padded);
         cv::bitwise_and(closed, mask(padded), roi);
       }
-      std::vector<Polygon2> polygons = layer_polygons(region, box, grid, params);
+      std::vector<Polygon2> polygons = layer_polygons(region, foreign, box, grid, params);
       if (polygons.empty()) continue;
       if (!run_ref.empty() && same_polygons(polygons, run_ref, merge_tol)) {
         run_bottom = band_bottom;

@@ -64,22 +64,28 @@ int surface_count(const ModelObject& object);
 ///    plane z_W = 0 if too few candidates. Heights h are distances above it.
 /// 2. Points with h < platform_tolerance, outside the footprint +
 ///    workspace_margin, or inside a grown obstacle are dropped.
-/// 3. Height map on world xy, cell_size cells, per cell the (upper) median h
-///    of its points (the max amplified single stereo outliers); a cell is
+/// 3. Height map on world xy, cell_size cells, per cell the median h of its
+///    top cluster (points within platform_tolerance below the second highest:
+///    a boundary cell's seen-side points do not pull it to mid-wall); a cell is
 ///    occupied if it holds at least half the median point count of the
 ///    non-empty cells; empty cells are filled from a 3x3 grey closing.
 /// 4. Objects: 4-connected components whose neighbours differ by less than
-///    params.discontinuity; smaller than min_object_area are dropped.
+///    params.discontinuity (ramps joined to cores, touching components merged
+///    across small steps); one smaller than min_object_area joins the touching
+///    component it shares most boundary with unless it lies lower by
+///    discontinuity (a bottle's neck, a rim fragment), else it is dropped.
 ///    Objects are ordered by their first cell in row-major (y, then x) order.
-/// 5. Layers of layer_height from the object's top (its 4th highest cell,
-///    which ignores up to 3 outlier cells) down to its base (the lowest
+/// 5. Layers of layer_height from the object's top (its n-th highest cell, n
+///    the cells of the smallest polygon kept) down to its base (the lowest
 ///    height in a 2-cell ring around it: the platform, or the object it rests
 ///    on). Layer k's region: the cells with a point within 0.35 cell of the
 ///    cell centre reaching the middle of the band (so a cell is in about
-///    when its centre is on the surface), closed 3x3. Outer contours only
-///    (RETR_EXTERNAL, holes are filled), approxPolyDP with polygon_tolerance
-///    for the corners, each edge refitted by least squares and moved out by
-///    half a cell, vertices at edge intersections, CCW; polygons under 4
+///    when its centre is on the surface), closed 3x3. Contours: a hole of at
+///    least the smallest polygon's area not covered by other objects (a bore)
+///    stays open, the region cut at the hole's middle column into two simple
+///    polygons; smaller or covered holes are filled. approxPolyDP with
+///    polygon_tolerance for the corners, each edge refitted by least squares
+///    and moved out by 0.3 cell, vertices at edge intersections, CCW; polygons under 4
 ///    cells or min_object_area / 4 are dropped. Consecutive layers whose polygons
 ///    agree within polygon_tolerance + cell_size are merged (keeping the
 ///    upper layer's polygons). The top extrusion's z_top is the median height

@@ -2,7 +2,8 @@
 /// Synthetic top-down clouds for the model tests and benchmark: rays of the
 /// demo rig's left camera (0, 0, 0.75) looking down, cast against a platform
 /// plane z = offset + slope_x x (footprint 0.6 x 0.6 m), upright boxes (yaw
-/// about z) and vertical cylinders; Gaussian noise along the ray's depth.
+/// about z) and vertical cylinders or tubes; Gaussian noise along the ray's
+/// depth.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -24,6 +25,7 @@ struct Cylinder {
   double radius = 0.03;
   double height = 0.08;
   double z_base = 0.0;
+  double inner_radius = 0.0;  ///< > 0: a tube with a through bore of this radius (m)
 };
 
 struct SceneSpec {
@@ -69,7 +71,7 @@ inline double hit_cylinder(const Cylinder& cy, const Eigen::Vector3d& o, const E
   const double tt = (z_top - o.z()) / d.z();
   if (tt > 0.0) {
     const Eigen::Vector2d p = o.head<2>() + tt * d.head<2>() - cy.centre_xy;
-    if (p.norm() <= cy.radius) best = tt;
+    if (p.norm() <= cy.radius && p.norm() >= cy.inner_radius) best = tt;
   }
   // Side: |o_xy + t d_xy - c|^2 = r^2.
   const Eigen::Vector2d q = o.head<2>() - cy.centre_xy;
@@ -78,6 +80,14 @@ inline double hit_cylinder(const Cylinder& cy, const Eigen::Vector3d& o, const E
   const double disc = B * B - 4.0 * A * C;
   if (A > 1e-15 && disc >= 0.0) {
     const double t = (-B - std::sqrt(disc)) / (2.0 * A);
+    const double z = o.z() + t * d.z();
+    if (t > 0.0 && z >= cy.z_base && z <= z_top) best = std::min(best, t);
+  }
+  // A tube's bore: a ray that enters it from above leaves through the far inner wall.
+  const double Ci = q.squaredNorm() - cy.inner_radius * cy.inner_radius;
+  const double disc_in = B * B - 4.0 * A * Ci;
+  if (cy.inner_radius > 0.0 && A > 1e-15 && disc_in >= 0.0) {
+    const double t = (-B + std::sqrt(disc_in)) / (2.0 * A);
     const double z = o.z() + t * d.z();
     if (t > 0.0 && z >= cy.z_base && z <= z_top) best = std::min(best, t);
   }

@@ -182,6 +182,48 @@ TEST(BuildModel, SmallStepIsOneObjectWithExtrusionsAtTwoHeights) {
   EXPECT_LT((model.objects[0].centroid_W - c).norm(), 0.003);
 }
 
+TEST(BuildModel, ThinWalledTubeIsOneObjectWithItsBoreOpen) {
+  SceneSpec spec = with_offset();
+  // A 4 mm wall (2 cells) seen from 0.14 m off axis: its boundary cells mix
+  // the rim with the seen outer and inner walls.
+  const Cylinder tube{{0.12, -0.08}, 0.025, 0.06, kOffset, 0.021};
+  spec.cylinders = {tube};
+  const SurfaceModel model = build(spec);
+  ASSERT_EQ(model.objects.size(), 1u);
+  const ModelObject& object = model.objects[0];
+  EXPECT_NEAR(object.z_top, 0.06, 0.003);
+  // The bore (platform seen through it) is in no polygon: the annulus is cut
+  // into two parts meeting along the cut.
+  double top_area = 0.0;
+  for (const Extrusion& e : object.extrusions) {
+    EXPECT_FALSE(point_in_polygon(e.polygon, tube.centre_xy));
+    if (e.z_top == object.z_top) top_area += signed_area(e.polygon);
+  }
+  const double annulus = M_PI * (0.025 * 0.025 - 0.021 * 0.021);
+  // Polygons bound their cells: each circle may move out by about a cell.
+  EXPECT_GT(top_area, 0.8 * annulus);
+  EXPECT_LT(top_area, 1.6 * annulus);
+}
+
+TEST(BuildModel, SmallTopAboveDiscontinuityStaysWithItsBody) {
+  SceneSpec spec = with_offset();
+  // A bottle-like neck: r 8 mm (2 cm^2, under min_object_area 4 cm^2), 20 mm
+  // above the body's top (more than the 12 mm discontinuity).
+  spec.cylinders = {Cylinder{{-0.1, 0.05}, 0.03, 0.06, kOffset}, Cylinder{{-0.1, 0.05}, 0.008, 0.02, kOffset + 0.06}};
+  const SurfaceModel model = build(spec);
+  ASSERT_EQ(model.objects.size(), 1u);
+  const ModelObject& object = model.objects[0];
+  EXPECT_NEAR(object.z_top, 0.08, 0.003);
+  bool neck = false;
+  for (const Extrusion& e : object.extrusions)
+    if (e.z_top > 0.07) {
+      neck = true;
+      EXPECT_NEAR(signed_area(e.polygon) / (M_PI * 0.008 * 0.008), 1.0, 0.35);
+      EXPECT_LT((polygon_centroid(e.polygon) - Eigen::Vector2d(-0.1, 0.05)).norm(), 0.002);
+    }
+  EXPECT_TRUE(neck);
+}
+
 TEST(BuildModel, PointsInsideObstaclesAreIgnored) {
   SceneSpec spec = with_offset();
   const Box object{{-0.1, 0.05}, {0.06, 0.04, 0.05}, 0.0, kOffset};

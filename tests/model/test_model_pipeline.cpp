@@ -5,8 +5,14 @@
 #include <cmath>
 #include <vector>
 
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
 #include "model/model.hpp"
 #include "render/render.hpp"
+#include "scene/generate.hpp"
+#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 #include "../stereo/demo_scene.hpp"
@@ -122,6 +128,33 @@ TEST(ModelPipeline, TouchingBoxesAreTwoObjects) {
   std::sort(tops.begin(), tops.end());
   EXPECT_NEAR(tops[0], 0.03, 0.002);
   EXPECT_NEAR(tops[1], 0.05, 0.002);
+}
+
+TEST(ModelPipeline, GeneratedSeparatedObjectsKeepEveryObjectWhole) {
+  // graspcell generate --seed S --objects 5 (boxes, cylinders, tubes, broken
+  // cylinders, blobs, L-brackets, bottles; about 600-4000 px each), rendered
+  // at the generated poses: measured mean IoU 0.79, lowest 0.68 (a bottle).
+  // Before thin rims, bores and small tops were kept whole a tube was lost
+  // (IoU 0) and the mean was 0.66. The rest is mostly stereo (seen sides
+  // snapped to the top, fattened left edges): from ground-truth depth 0.88.
+  std::vector<double> all;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    GenerateOptions options;
+    options.seed = seed;
+    options.objects = 5;
+    const std::filesystem::path file =
+        std::filesystem::temp_directory_path() / ("graspcell_model_generated_" + std::to_string(seed) + ".yaml");
+    std::ofstream(file) << generate_scene_yaml(options);
+    const Scene scene = load_scene(file);
+    std::filesystem::remove(file);
+    const Sensed s = sense(scene);
+    const std::vector<double> ious = best_ious(s.model, scene.rig, s.frame.mask, scene.objects.size());
+    for (size_t i = 0; i < ious.size(); ++i) {
+      EXPECT_GT(ious[i], 0.5) << "seed " << seed << " " << scene.objects[i].name;  // found, mostly whole
+      all.push_back(ious[i]);
+    }
+  }
+  EXPECT_GT(std::accumulate(all.begin(), all.end(), 0.0) / static_cast<double>(all.size()), 0.74);
 }
 
 }  // namespace
