@@ -34,6 +34,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPlaceHalfX = 0.20;
 constexpr double kPlaceHalfY = 0.16;
 constexpr double kGap = 0.012;            ///< m between footprint circles (>= 1 cm after rounding)
+constexpr int kLayouts = 50;              ///< layouts drawn before objects are said not to fit apart
+constexpr int kPlacementAttempts = 500;   ///< random centres tried per object and layout
 constexpr double kDropClearance = 0.002;  ///< m above the platform (or the pile) before settling
 constexpr double kPileJitter = 0.005;     ///< m, xy jitter of a pile's objects
 constexpr double kPileGap = 0.003;        ///< m between a pile's objects and layers
@@ -282,8 +284,59 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   }
   const std::set<int> bag_set(order.begin(), order.begin() + bagged);
 
+  // Apart (no --pile): each object a random yaw and a footprint circle
+  // (radius r about the footprint centre c_O, frame O) placed at a random
+  // centre clear of the others by kGap. Largest first, and the whole layout
+  // drawn again (up to kLayouts times) when one does not fit: greedy
+  // placement in input order fails on layouts that exist.
+  struct Footprint {
+    double yaw = 0.0, r = 0.0;
+    Eigen::Vector2d c_O = Eigen::Vector2d::Zero(), centre = Eigen::Vector2d::Zero();
+  };
+  std::vector<Footprint> apart(static_cast<size_t>(options.objects));
+  if (!options.pile) {
+    for (int i = 0; i < options.objects; ++i) {
+      Footprint& f = apart[static_cast<size_t>(i)];
+      f.yaw = rng.uniform(-kPi, kPi);
+      const std::vector<Eigen::Vector3d> points = hull_points(items[static_cast<size_t>(i)]);
+      Eigen::Vector2d lo = points.front().head<2>(), hi = lo;
+      for (const auto& q : points) {
+        lo = lo.cwiseMin(q.head<2>());
+        hi = hi.cwiseMax(q.head<2>());
+      }
+      f.c_O = (lo + hi) / 2;
+      for (const auto& q : points) f.r = std::max(f.r, (q.head<2>() - f.c_O).norm());
+    }
+    std::vector<int> by_size(static_cast<size_t>(options.objects));
+    for (int i = 0; i < options.objects; ++i) by_size[static_cast<size_t>(i)] = i;
+    std::stable_sort(by_size.begin(), by_size.end(),
+                     [&](int a, int b) { return apart[static_cast<size_t>(a)].r > apart[static_cast<size_t>(b)].r; });
+    bool fits = false;
+    for (int layout = 0; layout < kLayouts && !fits; ++layout) {
+      fits = true;
+      for (std::size_t k = 0; k < by_size.size() && fits; ++k) {
+        Footprint& f = apart[static_cast<size_t>(by_size[k])];
+        bool ok = false;
+        for (int attempt = 0; attempt < kPlacementAttempts && !ok; ++attempt) {
+          f.centre = Eigen::Vector2d(rng.uniform(-kPlaceHalfX + f.r, kPlaceHalfX - f.r),
+                                     rng.uniform(-kPlaceHalfY + f.r, kPlaceHalfY - f.r));
+          ok = f.r < kPlaceHalfX && f.r < kPlaceHalfY;
+          for (std::size_t m = 0; m < k && ok; ++m) {
+            const Footprint& other = apart[static_cast<size_t>(by_size[m])];
+            ok = (f.centre - other.centre).norm() >= f.r + other.r + kGap;
+          }
+        }
+        fits = ok;
+      }
+    }
+    if (!fits) {
+      throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
+                                          num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
+                                          " m the cameras see; give fewer objects or --pile");
+    }
+  }
+
   std::string objects_yaml;
-  std::vector<std::pair<Eigen::Vector2d, double>> placed;  // footprint circles
   double pile_top = 0.0, layer_phase = 0.0;
   for (int i = 0; i < options.objects; ++i) {
     const Item& it = items[static_cast<size_t>(i)];
@@ -330,33 +383,12 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
       position = Eigen::Vector3d(xy.x(), xy.y(), base + kDropClearance - lo_z);
       pile_top = std::max(pile_top, base + kDropClearance + hi_z - lo_z + kPileGap);
     } else {
-      const double yaw = rng.uniform(-kPi, kPi);
-      quaternion = Eigen::Vector4d(0, 0, std::sin(yaw / 2), std::cos(yaw / 2));
-      const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Footprint& f = apart[static_cast<size_t>(i)];
+      quaternion = Eigen::Vector4d(0, 0, std::sin(f.yaw / 2), std::cos(f.yaw / 2));
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(f.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       double lo_z = points.front().z();
-      Eigen::Vector2d lo = points.front().head<2>(), hi = lo;
-      for (const auto& p : points) {
-        lo_z = std::min(lo_z, p.z());
-        lo = lo.cwiseMin(p.head<2>());
-        hi = hi.cwiseMax(p.head<2>());
-      }
-      const Eigen::Vector2d c_O = (lo + hi) / 2;  // footprint centre in O
-      double r = 0.0;
-      for (const auto& p : points) r = std::max(r, (p.head<2>() - c_O).norm());
-      bool ok = false;
-      Eigen::Vector2d c;
-      for (int attempt = 0; attempt < 5000 && !ok; ++attempt) {
-        c = Eigen::Vector2d(rng.uniform(-kPlaceHalfX + r, kPlaceHalfX - r), rng.uniform(-kPlaceHalfY + r, kPlaceHalfY - r));
-        ok = r < kPlaceHalfX && r < kPlaceHalfY;
-        for (const auto& [other, other_r] : placed) ok = ok && (c - other).norm() >= r + other_r + kGap;
-      }
-      if (!ok) {
-        throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
-                                            num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
-                                            " m the cameras see; give fewer objects or --pile");
-      }
-      placed.emplace_back(c, r);
-      const Eigen::Vector3d c3(c.x(), c.y(), 0.0), cO3(c_O.x(), c_O.y(), 0.0);
+      for (const auto& p : points) lo_z = std::min(lo_z, p.z());
+      const Eigen::Vector3d c3(f.centre.x(), f.centre.y(), 0.0), cO3(f.c_O.x(), f.c_O.y(), 0.0);
       position = c3 - R * cO3 + Eigen::Vector3d(0, 0, kDropClearance - lo_z);
     }
     objects_yaml += "  - name: " + it.kind + "_" + std::to_string(i) + "\n";
