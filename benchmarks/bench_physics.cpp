@@ -52,16 +52,11 @@ Grasp cylinder_grasp(const SettledScene& st) {
   return grasp;
 }
 
-/// Args: step rate (1/s), solver iterations, shake (0/1), object (0 box, 1 cylinder).
-void BM_LiftTrial(benchmark::State& state) {
-  const Scene scene = demo_scene();
-  const SettledScene st = settle(scene, SettleParams{});
-  const GripperSpec g;
-  LiftProtocol p;
-  p.time_step = 1.0 / static_cast<double>(state.range(0));
-  p.solver_iterations = static_cast<int>(state.range(1));
-  p.shake_enabled = state.range(2) != 0;
-  const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
+/// Runs the trial once per iteration; counters: real_time_factor (simulated
+/// s per wall s, from the trials' own wall_ms), sim_s per trial, success (1
+/// if every trial succeeded).
+void time_trials(benchmark::State& state, const Scene& scene, const SettledScene& st, const GripperSpec& g,
+                 const Grasp& grasp, const LiftProtocol& p) {
   double sim_s = 0.0;
   double wall_s = 0.0;
   bool success = true;
@@ -75,6 +70,19 @@ void BM_LiftTrial(benchmark::State& state) {
   state.counters["real_time_factor"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
   state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
   state.counters["success"] = success ? 1.0 : 0.0;
+}
+
+/// Args: step rate (1/s), solver iterations, shake (0/1), object (0 box, 1 cylinder).
+void BM_LiftTrial(benchmark::State& state) {
+  const Scene scene = demo_scene();
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  LiftProtocol p;
+  p.time_step = 1.0 / static_cast<double>(state.range(0));
+  p.solver_iterations = static_cast<int>(state.range(1));
+  p.shake_enabled = state.range(2) != 0;
+  const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
+  time_trials(state, scene, st, g, grasp, p);
 }
 BENCHMARK(BM_LiftTrial)
     ->ArgNames({"rate", "iters", "shake", "cyl"})
@@ -196,19 +204,7 @@ void BM_LiftTrialYcb(benchmark::State& state) {
   const GripperSpec g;
   const LiftProtocol p;
   const Grasp grasp = ycb_grasp(scene, st, g);
-  double sim_s = 0.0;
-  double wall_s = 0.0;
-  bool success = true;
-  for (auto _ : state) {
-    const LiftOutcome out = run_lift_trial(scene, st, g, grasp, p);
-    benchmark::DoNotOptimize(out.slip_mm);
-    sim_s += out.sim_s;
-    wall_s += out.wall_ms / 1000.0;
-    success = success && out.success;
-  }
-  state.counters["real_time_factor"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
-  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
-  state.counters["success"] = success ? 1.0 : 0.0;
+  time_trials(state, scene, st, g, grasp, p);
   state.counters["pieces"] = static_cast<double>(scene.objects[0].shape.pieces.size());
 }
 BENCHMARK(BM_LiftTrialYcb)
