@@ -1,0 +1,95 @@
+#pragma once
+/// Private to graspcell_model: the stages build_model runs and the plain structs passed between them.
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "model/model.hpp"
+
+namespace graspcell::model_detail {
+
+/// The points build_model considers: |x_W| <= half_x and |y_W| <= half_y, the
+/// platform footprint grown by params.workspace_margin (m, world xy).
+struct Workspace {
+  double half_x = 0.0;  ///< m
+  double half_y = 0.0;  ///< m
+  bool contains(const Eigen::Vector3d& p_W) const {
+    return std::abs(p_W.x()) <= half_x && std::abs(p_W.y()) <= half_y;
+  }
+};
+
+/// The plane n·p + d = 0 in the world frame, n unit and pointing up (n.z > 0).
+struct Plane {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double d = 0.0;  ///< m
+  /// Signed distance (m) of p_W above the plane.
+  double height(const Eigen::Vector3d& p) const { return n.dot(p) + d; }
+};
+
+/// A grid cell (row, col) and the height map around the cloud: cell (row,
+/// col) covers world x in x0 + [col, col + 1) * cell and y in
+/// y0 + [row, row + 1) * cell (m).
+struct Grid {
+  double x0 = 0.0, y0 = 0.0, cell = 0.0;
+  int rows = 0, cols = 0;
+  /// World xy (m) of the centre of the cell at fractional (col, row).
+  Eigen::Vector2d centre(double col, double row) const {
+    return {x0 + (col + 0.5) * cell, y0 + (row + 0.5) * cell};
+  }
+};
+
+/// The height map of the points kept (steps 2 and 3 of build_model). Heights
+/// are distances above the platform plane (m); cells are row-major,
+/// cell = row * grid.cols + col.
+struct HeightMap {
+  Grid grid;
+  cv::Mat count;   ///< CV_32S rows x cols: kept points per cell
+  cv::Mat height;  ///< CV_32F rows x cols: cell height (m), 0 = unoccupied
+  cv::Mat filled;  ///< CV_8U rows x cols: 1 where the height came from the closing
+  /// rows * cols + 1 offsets: the points of cell i are
+  /// [cell_start[i], cell_start[i + 1]) of central_heights.
+  std::vector<int> cell_start;
+  /// Per kept point, grouped by cell: its height (m) if it lies within
+  /// kCentreFraction (segment.cpp) of its cell centre, else -1.
+  std::vector<float> central_heights;
+  std::vector<int> point_cell;   ///< per kept point: its row-major cell
+  std::vector<int> point_index;  ///< per kept point: its index in the cloud
+};
+
+/// Step 1: the platform plane fitted by RANSAC (params.ransac_iterations
+/// hypotheses drawn from `seed`) over an evenly strided subset of the points
+/// with |z_W| < params.plane_search_band inside `workspace`, refined by two
+/// rounds of least squares; the plane z_W = 0 if the data give none.
+Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, const ModelParams& params,
+                         std::uint64_t seed);
+
+/// True if p_W (world, m) lies inside one of `obstacles` grown by `grow` (m)
+/// on every side (a mesh or compound shape by its vertices' bounding box).
+bool inside_any_obstacle(const std::vector<ObstacleSpec>& obstacles, const Eigen::Vector3d& p_W, double grow);
+
+/// Steps 2 and 3: drops the points outside `workspace`, below
+/// params.platform_tolerance above `plane` or inside an obstacle grown by
+/// platform_tolerance, and rasterises the rest on a params.cell_size grid
+/// over `workspace` (per cell the median of its top cluster, sparse cells
+/// emptied, holes filled by a 3x3 closing). Nothing if no point is kept.
+std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
+                                          const std::vector<ObstacleSpec>& obstacles,
+                                          const Workspace& workspace, const ModelParams& params);
+
+/// Step 4: the objects' cells (col, row) of `map`, split at depth
+/// discontinuities of params.discontinuity (m), small fragments merged into
+/// the neighbour they share most boundary with; ordered by their first cell
+/// in row-major order. Components may still be smaller than
+/// params.min_object_area.
+std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, const ModelParams& params);
+
+/// Steps 5 and 6: the object of the component `cells` (col, row) of `map`:
+/// its extrusions (world frame, m), volume centroid, z_top and point count;
+/// no extrusions if it is smaller than params.min_object_area or no layer
+/// holds a polygon. The id is left to the caller.
+ModelObject extrude_object(const std::vector<cv::Point>& cells, const HeightMap& map, const ModelParams& params);
+
+}  // namespace graspcell::model_detail

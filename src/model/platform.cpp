@@ -1,0 +1,137 @@
+/// Step 1 of build_model: the platform plane (RANSAC and least-squares refit), and obstacle masking.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "model/model_internal.hpp"
+
+namespace graspcell::model_detail {
+namespace {
+
+/// Candidate points scored per RANSAC hypothesis (a fixed, evenly strided subset).
+constexpr size_t kRansacScoreSubset = 4000;
+/// Platform candidates kept for RANSAC and the least-squares refit (an evenly
+/// strided subset of the points near z_W = 0): 20k points fix a plane far
+/// better than the stereo noise, at a tenth of the cost of all of them.
+constexpr size_t kPlaneCandidates = 20000;
+
+/// Least-squares plane (smallest principal axis) of the points with
+/// |height| < threshold under `plane`, from their first and second moments;
+/// false if degenerate.
+bool refit_plane(const std::vector<Eigen::Vector3f>& points, const Plane& plane, double threshold, Plane* refined) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  size_t count = 0;
+  for (const auto& pf : points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (std::abs(plane.height(p)) >= threshold) continue;
+    sum += p;
+    outer += p * p.transpose();
+    ++count;
+  }
+  if (count < 3) return false;
+  const Eigen::Vector3d mean = sum / static_cast<double>(count);
+  const Eigen::Matrix3d scatter = outer - static_cast<double>(count) * mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+  Eigen::Vector3d n = solver.eigenvectors().col(0);
+  if (n.z() < 0.0) n = -n;
+  if (!(n.z() > 0.0)) return false;
+  refined->n = n;
+  refined->d = -n.dot(mean);
+  return true;
+}
+
+/// `candidates`: an evenly strided subset (at most kPlaneCandidates) of the
+/// points near z_W = 0.
+Plane ransac_plane(const std::vector<Eigen::Vector3f>& candidates, const ModelParams& params,
+                   std::uint64_t seed) {
+  Plane best;  // z_W = 0 unless the data say otherwise
+  if (candidates.size() < 3) return best;
+  const double threshold = 0.5 * params.platform_tolerance;
+  const double min_nz = std::cos(params.max_platform_tilt);
+  const size_t stride = std::max<size_t>(1, candidates.size() / kRansacScoreSubset);
+
+  std::mt19937_64 rng(seed);
+  const auto pick = [&]() { return candidates[static_cast<size_t>(rng() % candidates.size())].cast<double>(); };
+  size_t best_count = 0;
+  bool found = false;
+  for (int it = 0; it < params.ransac_iterations; ++it) {
+    const Eigen::Vector3d a = pick(), b = pick(), c = pick();
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double norm = n.norm();
+    if (norm < 1e-12) continue;
+    n /= norm;
+    if (n.z() < 0.0) n = -n;
+    if (n.z() < min_nz) continue;
+    const Plane hypothesis{n, -n.dot(a)};
+    size_t count = 0;
+    for (size_t i = 0; i < candidates.size(); i += stride)
+      if (std::abs(hypothesis.height(candidates[i].cast<double>())) < threshold) ++count;
+    if (count > best_count) {
+      best_count = count;
+      best = hypothesis;
+      found = true;
+    }
+  }
+  if (!found) return Plane{};
+  // Two rounds of least squares on the inliers of the current estimate.
+  for (int round = 0; round < 2; ++round) {
+    Plane refined;
+    if (!refit_plane(candidates, best, threshold, &refined) || refined.n.z() < min_nz) break;
+    best = refined;
+  }
+  return best;
+}
+
+/// True if p_W (world, m) lies inside `obstacle` grown by `grow` (m) on every
+/// side (a mesh or compound shape by its vertices' bounding box).
+bool inside_obstacle(const ObstacleSpec& obstacle, const Eigen::Vector3d& p_W, double grow) {
+  const Eigen::Vector3d p_O = obstacle.X_WO.inverse() * p_W;
+  const ShapeSpec& s = obstacle.shape;
+  switch (s.kind) {
+    case ShapeKind::Box:
+      return (p_O.cwiseAbs() - (0.5 * s.size + Eigen::Vector3d::Constant(grow))).maxCoeff() <= 0.0;
+    case ShapeKind::Cylinder:
+      return p_O.head<2>().norm() <= s.radius + grow && std::abs(p_O.z()) <= 0.5 * s.height + grow;
+    case ShapeKind::Mesh:
+    case ShapeKind::Compound: {  // bounding box of the surface (obstacles are boxes or cylinders when loaded)
+      if (s.mesh.vertices.empty()) return false;
+      Eigen::Vector3d lo = s.mesh.vertices.front(), hi = lo;
+      for (const auto& v : s.mesh.vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const Eigen::Vector3d g = Eigen::Vector3d::Constant(grow);
+      return ((p_O - (lo - g)).minCoeff() >= 0.0) && (((hi + g) - p_O).minCoeff() >= 0.0);
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, const ModelParams& params,
+                         std::uint64_t seed) {
+  const auto is_candidate = [&](const Eigen::Vector3f& p) {
+    return std::abs(p.z()) < params.plane_search_band && workspace.contains(p.cast<double>());
+  };
+  size_t near_plane = 0;
+  for (const auto& p : cloud.points_W) near_plane += is_candidate(p) ? 1 : 0;
+  const size_t keep_every = std::max<size_t>(1, (near_plane + kPlaneCandidates - 1) / kPlaneCandidates);
+  std::vector<Eigen::Vector3f> candidates;
+  candidates.reserve(near_plane / keep_every + 1);
+  size_t seen = 0;
+  for (const auto& p : cloud.points_W)
+    if (is_candidate(p) && seen++ % keep_every == 0) candidates.push_back(p);
+  return ransac_plane(candidates, params, seed);
+}
+
+bool inside_any_obstacle(const std::vector<ObstacleSpec>& obstacles, const Eigen::Vector3d& p_W, double grow) {
+  for (const auto& obstacle : obstacles)
+    if (inside_obstacle(obstacle, p_W, grow)) return true;
+  return false;
+}
+
+}  // namespace graspcell::model_detail

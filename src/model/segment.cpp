@@ -1,0 +1,364 @@
+/// Steps 2 to 4 of build_model: the height map (top-cluster cell heights) and its segmentation at depth discontinuities.
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "model/model_internal.hpp"
+
+namespace graspcell::model_detail {
+namespace {
+
+/// A point speaks for its cell's layer membership only if it lies within this
+/// fraction of a cell (Chebyshev) of the cell centre: a cell is then in a
+/// layer about when its centre is on the surface, and the points of a side
+/// face lying on a cell boundary do not claim the cell beyond it.
+constexpr double kCentreFraction = 0.35;
+/// Cells beyond a boundary between two segments, on either side, whose
+/// heights are compared: a stereo edge ramps over about a matching block
+/// (5 px, ~3 cells at 0.7 m).
+constexpr int kEdgeRadius = 3;
+/// Height-map slope (dimensionless, dz per dx; 1 = 45 degrees) above which a
+/// cell is a rim or a ramp rather than a surface a segment grows over.
+constexpr double kSteepSlope = 1.0;
+
+/// Groups the kept points' heights (m) by cell (counting sort): fills
+/// map->cell_start and map->central_heights from map->point_cell and returns
+/// all the heights in the same order.
+std::vector<float> group_by_cell(const std::vector<float>& point_height, const std::vector<bool>& point_central,
+                                 HeightMap* map) {
+  const Grid& grid = map->grid;
+  const std::vector<int>& point_cell = map->point_cell;
+  std::vector<int>& cell_start = map->cell_start;
+  cell_start.assign(static_cast<size_t>(grid.rows) * grid.cols + 1, 0);
+  for (int c : point_cell) ++cell_start[static_cast<size_t>(c) + 1];
+  for (size_t i = 1; i < cell_start.size(); ++i) cell_start[i] += cell_start[i - 1];
+  std::vector<float> heights_by_cell(point_height.size());
+  std::vector<float>& central_heights = map->central_heights;
+  central_heights.assign(point_height.size(), -1.0f);  // -1: not central
+  {
+    std::vector<int> next(cell_start.begin(), cell_start.end() - 1);
+    for (size_t i = 0; i < point_cell.size(); ++i) {
+      const int slot = next[point_cell[i]]++;
+      heights_by_cell[slot] = point_height[i];
+      if (point_central[i]) central_heights[slot] = point_height[i];
+    }
+  }
+  return heights_by_cell;
+}
+
+/// Sets map->height (m) from `heights` (group_by_cell's order; each cell's
+/// run is sorted in place).
+void set_top_cluster_heights(std::vector<float>* heights, const ModelParams& params, HeightMap* map) {
+  const Grid& grid = map->grid;
+  const std::vector<int>& cell_start = map->cell_start;
+  std::vector<float>& heights_by_cell = *heights;
+  cv::Mat& height = map->height;
+  // Cell height: the median of the cell's top cluster, its points within
+  // platform_tolerance below the second highest. A cell on a footprint's
+  // boundary mixes the top with the seen side face below it (a 60 mm wall
+  // seen at 0.25 rad puts a dozen points in one cell beside three of the top):
+  // the plain median gave such cells mid-wall heights, which split thin rims
+  // (tubes, broken cylinders) into fragments at false discontinuities. The
+  // second highest ignores a single stereo outlier; a cell all on one surface
+  // keeps about its plain median.
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const size_t cell = static_cast<size_t>(r) * grid.cols + c;
+      const auto begin = heights_by_cell.begin() + cell_start[cell];
+      const auto end = heights_by_cell.begin() + cell_start[cell + 1];
+      if (begin == end) continue;
+      std::sort(begin, end, std::greater<float>());
+      const float anchor = end - begin >= 2 ? begin[1] : begin[0];
+      const auto cluster_end = std::partition_point(
+          begin, end, [&](float h) { return h >= anchor - static_cast<float>(params.platform_tolerance); });
+      height.at<float>(r, c) = begin[(cluster_end - begin - 1) / 2];
+    }
+}
+
+/// Empties the cells of map->height holding fewer than half `median_count`
+/// points, then fills empty cells from a 3x3 grey closing where it reaches
+/// params.platform_tolerance (m), marking them in map->filled.
+void close_sparse_cells(int median_count, const ModelParams& params, HeightMap* map) {
+  const Grid& grid = map->grid;
+  const cv::Mat& count = map->count;
+  cv::Mat& height = map->height;
+  map->filled = cv::Mat::zeros(grid.rows, grid.cols, CV_8U);
+  cv::Mat& filled = map->filled;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (2 * count.at<int>(r, c) < median_count) height.at<float>(r, c) = 0.0f;
+  cv::Mat closed;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::morphologyEx(height, closed, cv::MORPH_CLOSE, kernel);
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (height.at<float>(r, c) == 0.0f && closed.at<float>(r, c) >= params.platform_tolerance) {
+        height.at<float>(r, c) = closed.at<float>(r, c);
+        filled.at<std::uint8_t>(r, c) = 1;
+      }
+}
+
+/// True if cell p (col, row) is inside the grid and has a height.
+bool occupied(const HeightMap& map, const cv::Point& p) {
+  return p.x >= 0 && p.y >= 0 && p.x < map.grid.cols && p.y < map.grid.rows && map.height.at<float>(p.y, p.x) > 0.0f;
+}
+
+/// The segments of the height map: per cell a segment label (CV_32S, -1 =
+/// none), and a union-find forest over the labels whose roots are the
+/// components.
+struct Segments {
+  cv::Mat label;
+  int count = 0;            ///< labels 0 .. count - 1
+  std::vector<int> parent;  ///< union-find parent per label
+  /// The root of label i (path halving).
+  int root(int i) {
+    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+    return i;
+  }
+};
+
+/// Steps (a) to (c) of segment_components: 4-connected segments of the
+/// cells, neighbours joined when their heights differ by less than
+/// params.discontinuity (m); each label its own root.
+Segments grow_segments(const HeightMap& map, const ModelParams& params) {
+  const Grid& grid = map.grid;
+  const cv::Mat& height = map.height;
+  cv::Mat steep;
+  {
+    cv::Mat gx, gy;
+    cv::Sobel(height, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(height, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    const double limit = kSteepSlope * grid.cell;
+    steep = (gx.mul(gx) + gy.mul(gy) > limit * limit) & (height > 0.0f);
+  }
+  cv::Mat label(grid.rows, grid.cols, CV_32S, cv::Scalar(-1));
+  const cv::Point steps[4] = {{0, -1}, {0, 1}, {-1, 0}, {1, 0}};
+  const auto joins = [&](const cv::Point& q, const cv::Point& n) {
+    return occupied(map, n) && label.at<int>(n.y, n.x) == -1 &&
+           std::abs(height.at<float>(n.y, n.x) - height.at<float>(q.y, q.x)) < params.discontinuity;
+  };
+  int next_id = 0;
+  const auto flood = [&](const cv::Point& seed, bool cores_only) {
+    std::deque<cv::Point> queue{seed};
+    label.at<int>(seed.y, seed.x) = next_id;
+    while (!queue.empty()) {
+      const cv::Point q = queue.front();
+      queue.pop_front();
+      for (const cv::Point& step : steps) {
+        const cv::Point n = q + step;
+        if (!joins(q, n) || (cores_only && steep.at<std::uint8_t>(n.y, n.x))) continue;
+        label.at<int>(n.y, n.x) = next_id;
+        queue.push_back(n);
+      }
+    }
+    ++next_id;
+  };
+  for (int r = 0; r < grid.rows; ++r)  // (a)
+    for (int c = 0; c < grid.cols; ++c)
+      if (occupied(map, {c, r}) && !steep.at<std::uint8_t>(r, c) && label.at<int>(r, c) == -1) flood({c, r}, true);
+  {  // (b)
+    std::deque<cv::Point> queue;
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c)
+        if (label.at<int>(r, c) >= 0) queue.emplace_back(c, r);
+    while (!queue.empty()) {
+      const cv::Point q = queue.front();
+      queue.pop_front();
+      for (const cv::Point& step : steps) {
+        const cv::Point n = q + step;
+        if (!joins(q, n)) continue;
+        label.at<int>(n.y, n.x) = label.at<int>(q.y, q.x);
+        queue.push_back(n);
+      }
+    }
+  }
+  for (int r = 0; r < grid.rows; ++r)  // (c)
+    for (int c = 0; c < grid.cols; ++c)
+      if (occupied(map, {c, r}) && label.at<int>(r, c) == -1) flood({c, r}, false);
+  Segments segments;
+  segments.label = label;
+  segments.count = next_id;
+  segments.parent.resize(static_cast<size_t>(next_id));
+  for (int i = 0; i < next_id; ++i) segments.parent[static_cast<size_t>(i)] = i;
+  return segments;
+}
+
+/// Step (d) of segment_components: merges touching segments whose heights
+/// kEdgeRadius cells either side of their shared boundary differ by less
+/// than params.discontinuity (m), the median over the boundary.
+void merge_across_edges(const HeightMap& map, const ModelParams& params, Segments* segments) {
+  const Grid& grid = map.grid;
+  const cv::Mat& height = map.height;
+  const cv::Mat& label = segments->label;
+  std::vector<int>& parent = segments->parent;
+  const auto root = [&](int i) { return segments->root(i); };
+  std::map<std::pair<int, int>, std::vector<float>> across;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const int a = label.at<int>(r, c);
+      if (a < 0) continue;
+      for (const cv::Point& step : {cv::Point(1, 0), cv::Point(0, 1)}) {
+        const cv::Point q(c, r), n = q + step;
+        if (!occupied(map, n)) continue;
+        const int b = label.at<int>(n.y, n.x);
+        if (b < 0 || b == a) continue;
+        cv::Point qa = q, nb = n;
+        for (int k = 1; k <= kEdgeRadius; ++k) {
+          if (occupied(map, q - k * step) && label.at<int>((q - k * step).y, (q - k * step).x) == a) qa = q - k * step;
+          if (occupied(map, n + k * step) && label.at<int>((n + k * step).y, (n + k * step).x) == b) nb = n + k * step;
+        }
+        across[{std::min(a, b), std::max(a, b)}].push_back(
+            std::abs(height.at<float>(nb.y, nb.x) - height.at<float>(qa.y, qa.x)));
+      }
+    }
+  for (auto& [pair, jumps] : across) {
+    std::nth_element(jumps.begin(), jumps.begin() + jumps.size() / 2, jumps.end());
+    if (jumps[jumps.size() / 2] < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
+  }
+}
+
+/// Step (e) of segment_components: a segment smaller than
+/// params.min_object_area (m^2) that touches others is a fragment of one of
+/// them (a bottle's neck above a stereo-smeared shoulder, a piece of a broken
+/// rim, a sliver of a seen side): it joins the neighbour it shares the most
+/// boundary with, unless it lies lower by params.discontinuity (m), instead of
+/// being dropped.
+void merge_fragments(const HeightMap& map, const ModelParams& params, Segments* segments) {
+  const Grid& grid = map.grid;
+  const cv::Mat& height = map.height;
+  const cv::Mat& label = segments->label;
+  std::vector<int>& parent = segments->parent;
+  const int next_id = segments->count;
+  const auto root = [&](int i) { return segments->root(i); };
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<long> size(static_cast<size_t>(next_id), 0);
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c)
+        if (label.at<int>(r, c) >= 0) ++size[static_cast<size_t>(root(label.at<int>(r, c)))];
+    std::map<std::pair<int, int>, std::vector<float>> contacts;  // height of first minus second
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        if (label.at<int>(r, c) < 0) continue;
+        const int a = root(label.at<int>(r, c));
+        for (const cv::Point& n : {cv::Point(c + 1, r), cv::Point(c, r + 1)}) {
+          if (!occupied(map, n) || label.at<int>(n.y, n.x) < 0) continue;
+          const int b = root(label.at<int>(n.y, n.x));
+          if (a == b) continue;
+          const float dh = height.at<float>(r, c) - height.at<float>(n.y, n.x);
+          contacts[{a, b}].push_back(dh);
+          contacts[{b, a}].push_back(-dh);
+        }
+      }
+    const double min_cells = params.min_object_area / (grid.cell * grid.cell);
+    for (int a = 0; a < next_id; ++a) {
+      if (root(a) != a || size[static_cast<size_t>(a)] == 0 ||
+          static_cast<double>(size[static_cast<size_t>(a)]) >= min_cells)
+        continue;
+      int best = -1;
+      size_t best_contacts = 0;
+      for (auto it = contacts.lower_bound({a, 0}); it != contacts.end() && it->first.first == a; ++it) {
+        std::vector<float>& dh = it->second;
+        std::nth_element(dh.begin(), dh.begin() + dh.size() / 2, dh.end());
+        if (dh[dh.size() / 2] > -params.discontinuity && dh.size() > best_contacts) {
+          best = it->first.second;
+          best_contacts = dh.size();
+        }
+      }
+      if (best < 0) continue;
+      parent[static_cast<size_t>(a)] = root(best);
+      changed = true;  // recount: merged fragments may still be small
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
+                                          const std::vector<ObstacleSpec>& obstacles,
+                                          const Workspace& workspace, const ModelParams& params) {
+  HeightMap map;
+  Grid& grid = map.grid;
+  grid.cell = params.cell_size;
+  grid.x0 = -workspace.half_x;
+  grid.y0 = -workspace.half_y;
+  grid.cols = std::max(1, static_cast<int>(std::ceil(2.0 * workspace.half_x / grid.cell)));
+  grid.rows = std::max(1, static_cast<int>(std::ceil(2.0 * workspace.half_y / grid.cell)));
+  map.count = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
+  map.height = cv::Mat::zeros(grid.rows, grid.cols, CV_32F);
+  cv::Mat& count = map.count;
+  std::vector<int>& point_cell = map.point_cell;
+  std::vector<float> point_height;
+  std::vector<bool> point_central;  // within kCentreFraction of its cell centre
+  std::vector<int>& point_index = map.point_index;
+  point_cell.reserve(cloud.points_W.size());
+  point_height.reserve(cloud.points_W.size());
+  point_central.reserve(cloud.points_W.size());
+  point_index.reserve(cloud.points_W.size());
+  for (size_t index = 0; index < cloud.points_W.size(); ++index) {
+    const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
+    if (!p.allFinite() || !workspace.contains(p)) continue;
+    const double h = plane.height(p);
+    if (h < params.platform_tolerance) continue;
+    if (inside_any_obstacle(obstacles, p, params.platform_tolerance)) continue;
+    const double fx = (p.x() - grid.x0) / grid.cell, fy = (p.y() - grid.y0) / grid.cell;
+    const int col = std::clamp(static_cast<int>(fx), 0, grid.cols - 1);
+    const int row = std::clamp(static_cast<int>(fy), 0, grid.rows - 1);
+    point_central.push_back(std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
+    count.at<int>(row, col) += 1;
+    point_cell.push_back(row * grid.cols + col);
+    point_height.push_back(static_cast<float>(h));
+    point_index.push_back(static_cast<int>(index));
+  }
+  std::vector<int> counts;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (count.at<int>(r, c) > 0) counts.push_back(count.at<int>(r, c));
+  if (counts.empty()) return std::nullopt;
+  std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+  const int median_count = counts[counts.size() / 2];
+  std::vector<float> heights_by_cell = group_by_cell(point_height, point_central, &map);
+  set_top_cluster_heights(&heights_by_cell, params, &map);
+  close_sparse_cells(median_count, params, &map);
+  return map;
+}
+
+std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, const ModelParams& params) {
+  // 4-connected, split where heights jump. A stereo edge is a ramp over a few
+  // cells (the matching windows smooth it) whose single steps may each stay
+  // under `discontinuity`. So: (a) cores: components of
+  // the cells no steeper than kSteepSlope, neighbours joined when their
+  // heights differ by less than `discontinuity`; (b) the steep cells (ramps,
+  // rims, seen sides) join the core they touch first (breadth first, the same
+  // height rule); (c) steep cells no core reached (a thin object that is all
+  // rim) form components by the plain rule; (d) touching components merge
+  // when, across their shared boundary, the heights kEdgeRadius cells beyond
+  // it on either side differ by less than `discontinuity` (the median over
+  // the boundary): a small step within one object is no ramp between two.
+  const Grid& grid = map.grid;
+  Segments segments = grow_segments(map, params);
+  merge_across_edges(map, params, &segments);
+  merge_fragments(map, params, &segments);
+  const cv::Mat& label = segments.label;
+  const int next_id = segments.count;
+  std::vector<std::vector<cv::Point>> components;
+  std::vector<int> component_of(static_cast<size_t>(next_id), -1);
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const int l = label.at<int>(r, c);
+      if (l < 0) continue;
+      int& index = component_of[static_cast<size_t>(segments.root(l))];
+      if (index < 0) {
+        index = static_cast<int>(components.size());
+        components.emplace_back();
+      }
+      components[static_cast<size_t>(index)].emplace_back(c, r);
+    }
+  return components;
+}
+
+}  // namespace graspcell::model_detail
