@@ -3,7 +3,9 @@
 #include <LinearMath/btConvexHullComputer.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -67,14 +69,11 @@ double bullet_hull(const std::vector<Eigen::Vector3d>& points, std::vector<int>*
   return six_volume / 6.0;
 }
 
-/// Incremental 3D hull in double precision over `points` (few hundred at
-/// most, Bullet's candidates): a point within `eps` of a face's plane is not
-/// outside it. Triangles CCW seen from outside.
-TriangleMesh exact_hull(const std::vector<Eigen::Vector3d>& pts) {
-  const double extent = extent_of(pts);
-  const double eps = 1e-12 * std::max(extent, 1e-300);
+/// Indices of four points of `pts` spanning a tetrahedron: the lowest x, the
+/// point farthest from it, the one farthest from their line, the one farthest
+/// from their plane. Throws std::invalid_argument if they span no volume.
+std::array<int, 4> initial_tetrahedron(const std::vector<Eigen::Vector3d>& pts, double extent, double eps) {
   const int n = static_cast<int>(pts.size());
-  // Initial tetrahedron from extreme points.
   int i0 = 0;
   for (int i = 1; i < n; ++i) {
     if (pts[static_cast<size_t>(i)].x() < pts[static_cast<size_t>(i0)].x()) i0 = i;
@@ -100,8 +99,20 @@ TriangleMesh exact_hull(const std::vector<Eigen::Vector3d>& pts) {
   if (!(d1 > eps && d2 > eps && d3 > 1e-9 * extent)) {
     throw std::invalid_argument("convex_hull: the points span no volume");
   }
-  const Eigen::Vector3d inside =
-      (p0 + pts[static_cast<size_t>(i1)] + pts[static_cast<size_t>(i2)] + pts[static_cast<size_t>(i3)]) / 4;
+  return {i0, i1, i2, i3};
+}
+
+/// Incremental 3D hull in double precision over `points` (few hundred at
+/// most, Bullet's candidates): a point within `eps` of a face's plane is not
+/// outside it. Triangles CCW seen from outside.
+TriangleMesh exact_hull(const std::vector<Eigen::Vector3d>& pts) {
+  const double extent = extent_of(pts);
+  const double eps = 1e-12 * std::max(extent, 1e-300);
+  const int n = static_cast<int>(pts.size());
+  const auto [i0, i1, i2, i3] = initial_tetrahedron(pts, extent, eps);
+  const Eigen::Vector3d inside = (pts[static_cast<size_t>(i0)] + pts[static_cast<size_t>(i1)] +
+                                  pts[static_cast<size_t>(i2)] + pts[static_cast<size_t>(i3)]) /
+                                 4;
 
   struct Face {
     int a, b, c;
@@ -191,6 +202,128 @@ TriangleMesh convex_hull(const std::vector<Eigen::Vector3d>& points) {
 
 ConvexPiece make_piece(const std::vector<Eigen::Vector3d>& points) {
   return ConvexPiece{convex_hull(points).vertices};
+}
+
+namespace {
+
+/// A closed convex hull's triangles with their outward unit normals.
+struct HullFaces {
+  std::vector<std::array<Eigen::Vector3d, 3>> corners;
+  std::vector<Eigen::Vector3d> normals;
+  double eps = 0.0;  ///< planes' rounding tolerance, 1e-12 of the extent (as exact_hull)
+};
+
+HullFaces hull_faces(const TriangleMesh& hull) {
+  HullFaces f;
+  f.eps = 1e-12 * extent_of(hull.vertices);
+  for (const auto& t : hull.triangles) {
+    const std::array<Eigen::Vector3d, 3> c = {hull.vertices[static_cast<size_t>(t[0])],
+                                              hull.vertices[static_cast<size_t>(t[1])],
+                                              hull.vertices[static_cast<size_t>(t[2])]};
+    f.corners.push_back(c);
+    f.normals.push_back((c[1] - c[0]).cross(c[2] - c[0]).normalized());
+  }
+  return f;
+}
+
+/// Closest point to p on the triangle abc (Ericson, Real-Time Collision
+/// Detection, 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const std::array<Eigen::Vector3d, 3>& t) {
+  const Eigen::Vector3d &a = t[0], &b = t[1], &c = t[2];
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+/// Distance from p to the hull. Outside it (some plane more than eps below
+/// p) the distance to any face is at least the hull's, and the closest face
+/// has p above its plane, so the faces with p above or within eps of their
+/// planes (which keeps a vertex's own faces despite rounding) are searched.
+double distance_to(const HullFaces& f, const Eigen::Vector3d& p) {
+  auto height = [&](size_t k) { return f.normals[k].dot(p - f.corners[k][0]); };
+  bool outside = false;
+  for (size_t k = 0; k < f.normals.size() && !outside; ++k) outside = height(k) > f.eps;
+  if (!outside) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < f.normals.size(); ++k) {
+    if (height(k) >= -f.eps) best = std::min(best, (p - closest_on_triangle(p, f.corners[k])).norm());
+  }
+  return best;
+}
+
+std::vector<Eigen::Vector3d> subset_of(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(indices.size());
+  for (const int i : indices) out.push_back(points[static_cast<size_t>(i)]);
+  return out;
+}
+
+}  // namespace
+
+double hull_distance(const TriangleMesh& hull, const Eigen::Vector3d& p) { return distance_to(hull_faces(hull), p); }
+
+SimplifiedHull simplified_hull(const std::vector<Eigen::Vector3d>& points, int max_vertices, double max_error) {
+  if (max_vertices < 4) {
+    throw std::invalid_argument("simplified_hull: max_vertices must be >= 4, got " + std::to_string(max_vertices));
+  }
+  if (!(max_error >= 0.0)) {
+    throw std::invalid_argument("simplified_hull: max_error must be >= 0 m, got " + std::to_string(max_error));
+  }
+  const std::vector<Eigen::Vector3d> vertices = convex_hull(points).vertices;
+  const double extent = extent_of(vertices);
+  const auto seed = initial_tetrahedron(vertices, extent, 1e-12 * extent);
+  std::vector<int> chosen(seed.begin(), seed.end());
+  std::vector<char> used(vertices.size(), 0);
+  for (const int i : chosen) used[static_cast<size_t>(i)] = 1;
+  // Then the extreme vertices along +-x, +-y, +-z (the bounding box's faces).
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {-1.0, 1.0}) {
+      int best = 0;
+      for (size_t i = 1; i < vertices.size(); ++i) {
+        if (sign * vertices[i][axis] > sign * vertices[static_cast<size_t>(best)][axis]) best = static_cast<int>(i);
+      }
+      if (used[static_cast<size_t>(best)] || static_cast<int>(chosen.size()) >= max_vertices) continue;
+      chosen.push_back(best);
+      used[static_cast<size_t>(best)] = 1;
+    }
+  }
+  // The hull only grows, so a vertex once within max_error stays within it.
+  std::vector<double> distance(vertices.size(), std::numeric_limits<double>::infinity());
+  TriangleMesh hull = exact_hull(subset_of(vertices, chosen));
+  while (static_cast<int>(chosen.size()) < max_vertices) {
+    const HullFaces faces = hull_faces(hull);
+    int farthest = -1;
+    for (size_t i = 0; i < vertices.size(); ++i) {
+      if (used[i] || distance[i] <= max_error) continue;
+      distance[i] = distance_to(faces, vertices[i]);
+      if (distance[i] > max_error && (farthest < 0 || distance[i] > distance[static_cast<size_t>(farthest)])) {
+        farthest = static_cast<int>(i);
+      }
+    }
+    if (farthest < 0) break;
+    chosen.push_back(farthest);
+    used[static_cast<size_t>(farthest)] = 1;
+    hull = exact_hull(subset_of(vertices, chosen));
+  }
+  SimplifiedHull out;
+  const HullFaces faces = hull_faces(hull);
+  for (const auto& v : vertices) out.max_distance = std::max(out.max_distance, distance_to(faces, v));
+  out.hull = std::move(hull);
+  return out;
 }
 
 TriangleMesh pieces_mesh(const std::vector<ConvexPiece>& pieces) {
@@ -356,12 +489,23 @@ std::vector<Eigen::Vector3d> solid_voxels(const TriangleMesh& mesh, double h) {
   return solid;
 }
 
+ConvexPiece simplified_piece(const std::vector<Eigen::Vector3d>& points, const DecompositionParams& params) {
+  return ConvexPiece{simplified_hull(points, params.max_hull_vertices, params.max_hull_error).hull.vertices};
+}
+
 }  // namespace
 
 std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const DecompositionParams& params) {
   if (mesh.vertices.size() < 4) throw std::invalid_argument("decompose_mesh: mesh needs at least 4 vertices");
+  if (params.max_hull_vertices < 4 || !(params.max_hull_error >= 0.0)) {
+    throw std::invalid_argument("decompose_mesh: needs max_hull_vertices >= 4 and max_hull_error >= 0 m, got " +
+                                std::to_string(params.max_hull_vertices) + " and " +
+                                std::to_string(params.max_hull_error));
+  }
   const double volume = mesh_volume(mesh);
-  if (mesh_open_edges(mesh) > 0 || !(volume > 0.0) || params.max_pieces <= 1) return {make_piece(mesh.vertices)};
+  if (mesh_open_edges(mesh) > 0 || !(volume > 0.0) || params.max_pieces <= 1) {
+    return {simplified_piece(mesh.vertices, params)};
+  }
 
   const double h = extent_of(mesh.vertices) / std::max(4, params.voxels);
   const double cell_volume = h * h * h;
@@ -429,12 +573,12 @@ std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const Decompos
     std::vector<Eigen::Vector3d> points;
     for (const auto& poly : part.surface) points.insert(points.end(), poly.begin(), poly.end());
     try {
-      pieces.push_back(make_piece(points));
+      pieces.push_back(simplified_piece(points, params));
     } catch (const std::invalid_argument&) {
       // a sliver that spans no volume in double precision
     }
   }
-  if (pieces.empty()) pieces.push_back(make_piece(mesh.vertices));
+  if (pieces.empty()) pieces.push_back(simplified_piece(mesh.vertices, params));
   return pieces;
 }
 

@@ -29,19 +29,52 @@ TriangleMesh pieces_mesh(const std::vector<ConvexPiece>& pieces);
 /// spanning no volume are skipped; empty if none is left.
 std::vector<ConvexPiece> pieces_from_components(const TriangleMesh& mesh);
 
+/// Distance (m) from `p` to the closed convex mesh `hull` (e.g. a
+/// convex_hull result): 0 if p is inside or on it (within 1e-12 of the
+/// hull's extent, rounding).
+double hull_distance(const TriangleMesh& hull, const Eigen::Vector3d& p);
+
+/// A hull on a subset of another hull's vertices, and how far it falls short.
+struct SimplifiedHull {
+  TriangleMesh hull;          ///< closed, convex, triangles CCW seen from outside
+  double max_distance = 0.0;  ///< m, largest hull_distance of an original hull vertex to `hull`
+};
+
+/// The hull of at most `max_vertices` (>= 4) of the vertices of
+/// convex_hull(points), chosen by greedy farthest-point insertion: start
+/// from the four vertices that span convex_hull's first tetrahedron (lowest
+/// x, farthest from it, farthest from their line, farthest from their plane)
+/// and the extreme vertices along -x, +x, -y, +y, -z, +z (while the budget
+/// allows: then the bounding box is kept), then repeatedly add the original
+/// vertex farthest (Euclidean) outside the current hull, lowest index first
+/// on ties; stop when none is farther than `max_error` (m, >= 0) or the
+/// budget is spent. Deterministic. The
+/// result lies inside convex_hull(points), so its volume is at most that
+/// hull's, and every point of convex_hull(points) is within max_distance of
+/// it: max_distance <= max_error unless the budget stopped the insertion.
+/// Throws std::invalid_argument for max_vertices < 4, max_error < 0 or NaN,
+/// or points spanning no volume (as convex_hull).
+SimplifiedHull simplified_hull(const std::vector<Eigen::Vector3d>& points, int max_vertices, double max_error);
+
 /// Parameters of decompose_mesh (docs/physics.md, "Convex decomposition").
 struct DecompositionParams {
   int max_pieces = 16;          ///< at most this many pieces, >= 1
   double max_excess = 0.03;     ///< stop when every piece's hull exceeds its solid by <= this × the mesh volume
   int voxels = 48;              ///< voxel cells along the mesh's longest extent (solid volume estimate)
   int cut_positions = 5;        ///< candidate cut planes per axis, evenly spread over the middle half
+  int max_hull_vertices = 64;   ///< vertices per piece at most (simplified_hull), >= 4
+  double max_hull_error = 2e-4; ///< m, >= 0: simplification stops once every exact-hull vertex is within this of the piece
 };
 
 /// Approximate convex decomposition of a closed, outward mesh: greedy
 /// recursive cuts along a part's principal axes, each cut chosen to minimise
 /// the two halves' hull volumes, always splitting the part whose hull
-/// exceeds its (voxel-estimated) solid volume most. Deterministic. An open
-/// mesh (mesh_open_edges > 0) gives its single hull.
+/// exceeds its (voxel-estimated) solid volume most. Each piece is the
+/// simplified_hull of its part (max_hull_vertices, max_hull_error), so it
+/// lies inside the part's exact hull and pieces do not overlap.
+/// Deterministic. An open mesh (mesh_open_edges > 0) gives its single
+/// (simplified) hull. Throws std::invalid_argument for max_hull_vertices < 4
+/// or max_hull_error < 0.
 std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const DecompositionParams& params = {});
 
 }  // namespace graspcell
