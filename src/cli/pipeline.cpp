@@ -267,9 +267,10 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
     if (!mask_gt.empty()) {
       std::vector<std::string> names;
       for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
-      json segmentation = segmentation_report(*model, scene.rig, mask_gt, names);
+      json segmentation = segmentation_report(*model, cloud, scene.rig, mask_gt, names);
       write_json(request.out / "segmentation.json", segmentation);
       summary["segmentation"] = {{"mean_iou", segmentation["mean_iou"]},
+                                 {"mean_model_iou", segmentation["mean_model_iou"]},
                                  {"ground_truth_objects", segmentation["ground_truth_objects"]},
                                  {"model_objects", segmentation["model_objects"]},
                                  {"merged_model_objects", segmentation["merged_model_objects"]}};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -164,29 +165,42 @@ json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, co
           {"platform", error_stats(platform_errors, platform_truth)}};
 }
 
-json segmentation_report(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& gt_mask,
-                         const std::vector<std::string>& object_names) {
-  const int rows = gt_mask.rows, cols = gt_mask.cols;
-  const cv::Mat filled = project_model_labels(model, rig);
-  if (filled.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
-  const size_t n_model = model.objects.size(), n_truth = object_names.size();
-  std::vector<long> model_pixels(n_model, 0), truth_pixels(n_truth, 0);
-  std::vector<long> overlap(n_model * n_truth, 0);
-  for (int v = 0; v < rows; ++v)
-    for (int u = 0; u < cols; ++u) {
-      const int m = filled.at<int>(v, u);
+namespace {
+
+/// One label image (CV_32S, model object id or -1 per pixel) against the
+/// ground-truth mask: pixel counts, overlaps and the greedy one-to-one match.
+struct LabelMatch {
+  size_t n_truth = 0;
+  std::vector<long> model_pixels, truth_pixels;
+  std::vector<long> overlap;  ///< [m * n_truth + g]
+  std::vector<int> model_match, truth_match;
+
+  long inter(size_t m, size_t g) const { return overlap[m * n_truth + g]; }
+  double iou(size_t m, size_t g) const {
+    const long uni = model_pixels[m] + truth_pixels[g] - inter(m, g);
+    return uni > 0 ? static_cast<double>(inter(m, g)) / static_cast<double>(uni) : 0.0;
+  }
+  double truth_iou(size_t g) const {
+    return truth_match[g] >= 0 ? iou(static_cast<size_t>(truth_match[g]), g) : 0.0;
+  }
+};
+
+LabelMatch match_labels(const cv::Mat& labels, const cv::Mat& gt_mask, size_t n_model, size_t n_truth) {
+  LabelMatch r;
+  r.n_truth = n_truth;
+  r.model_pixels.assign(n_model, 0);
+  r.truth_pixels.assign(n_truth, 0);
+  r.overlap.assign(n_model * n_truth, 0);
+  for (int v = 0; v < gt_mask.rows; ++v)
+    for (int u = 0; u < gt_mask.cols; ++u) {
+      const int m = labels.at<int>(v, u);
       const int g = static_cast<int>(gt_mask.at<std::uint16_t>(v, u)) - InstanceId::first_object;
+      const bool model = m >= 0 && static_cast<size_t>(m) < n_model;
       const bool truth = g >= 0 && static_cast<size_t>(g) < n_truth;
-      if (m >= 0 && static_cast<size_t>(m) < n_model) ++model_pixels[static_cast<size_t>(m)];
-      if (truth) ++truth_pixels[static_cast<size_t>(g)];
-      if (truth && m >= 0 && static_cast<size_t>(m) < n_model)
-        ++overlap[static_cast<size_t>(m) * n_truth + static_cast<size_t>(g)];
+      if (model) ++r.model_pixels[static_cast<size_t>(m)];
+      if (truth) ++r.truth_pixels[static_cast<size_t>(g)];
+      if (model && truth) ++r.overlap[static_cast<size_t>(m) * n_truth + static_cast<size_t>(g)];
     }
-  const auto iou = [&](size_t m, size_t g) {
-    const long inter = overlap[m * n_truth + g];
-    const long uni = model_pixels[m] + truth_pixels[g] - inter;
-    return uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
-  };
   struct Pair {
     double iou;
     size_t m, g;
@@ -194,58 +208,108 @@ json segmentation_report(const SurfaceModel& model, const CameraRig& rig, const 
   std::vector<Pair> pairs;
   for (size_t m = 0; m < n_model; ++m)
     for (size_t g = 0; g < n_truth; ++g)
-      if (overlap[m * n_truth + g] > 0) pairs.push_back({iou(m, g), m, g});
+      if (r.inter(m, g) > 0) pairs.push_back({r.iou(m, g), m, g});
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
-  std::vector<int> model_match(n_model, -1), truth_match(n_truth, -1);
+  r.model_match.assign(n_model, -1);
+  r.truth_match.assign(n_truth, -1);
   for (const Pair& p : pairs)
-    if (model_match[p.m] < 0 && truth_match[p.g] < 0) {
-      model_match[p.m] = static_cast<int>(p.g);
-      truth_match[p.g] = static_cast<int>(p.m);
+    if (r.model_match[p.m] < 0 && r.truth_match[p.g] < 0) {
+      r.model_match[p.m] = static_cast<int>(p.g);
+      r.truth_match[p.g] = static_cast<int>(p.m);
     }
+  return r;
+}
+
+/// The segmentation as a left-image label map: each cloud point's object
+/// (model.point_object) at its pixel, -1 where there is no point or the
+/// point belongs to no object.
+cv::Mat segmented_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
+  const size_t n = cloud.points_W.size();
+  if (cloud.pixel.size() != n)
+    throw std::invalid_argument("segmentation_report: cloud has " + std::to_string(cloud.pixel.size()) +
+                                " pixel indices for " + std::to_string(n) + " points");
+  if (model.point_object.size() != n)
+    throw std::invalid_argument("segmentation_report: model has " + std::to_string(model.point_object.size()) +
+                                " point labels for a cloud of " + std::to_string(n) + " points");
+  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
+  const long area = static_cast<long>(size.area());
+  for (size_t i = 0; i < n; ++i) {
+    const long p = cloud.pixel[i];
+    if (p < 0 || p >= area)
+      throw std::invalid_argument("segmentation_report: point " + std::to_string(i) + " has pixel " +
+                                  std::to_string(p) + " outside the " + std::to_string(size.width) + "x" +
+                                  std::to_string(size.height) + " image");
+    labels.at<int>(static_cast<int>(p / size.width), static_cast<int>(p % size.width)) = model.point_object[i];
+  }
+  return labels;
+}
+
+}  // namespace
+
+json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, const CameraRig& rig,
+                         const cv::Mat& gt_mask, const std::vector<std::string>& object_names) {
+  const cv::Mat projected = project_model_labels(model, rig);
+  if (projected.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
+  const cv::Mat segmented = segmented_labels(model, cloud, gt_mask.size());
+  const size_t n_model = model.objects.size(), n_truth = object_names.size();
+  const LabelMatch by_model = match_labels(projected, gt_mask, n_model, n_truth);
+  const LabelMatch by_points = match_labels(segmented, gt_mask, n_model, n_truth);
+  const auto name_of = [&](int g) { return g >= 0 ? json(object_names[static_cast<size_t>(g)]) : json(nullptr); };
+  const auto id_of = [](int m) { return m >= 0 ? json(m) : json(nullptr); };
 
   json objects = json::array();
   int merged = 0;
   for (size_t m = 0; m < n_model; ++m) {
     json covers = json::array();
     for (size_t g = 0; g < n_truth; ++g)
-      if (truth_pixels[g] > 0 && 2 * overlap[m * n_truth + g] > truth_pixels[g]) covers.push_back(object_names[g]);
+      if (by_points.truth_pixels[g] > 0 && 2 * by_points.inter(m, g) > by_points.truth_pixels[g])
+        covers.push_back(object_names[g]);
     if (covers.size() > 1) ++merged;
-    const int g = model_match[m];
+    const int g = by_points.model_match[m];
+    const int gm = by_model.model_match[m];
     objects.push_back({{"model_object", m},
-                       {"pixels", model_pixels[m]},
-                       {"ground_truth", g >= 0 ? json(object_names[static_cast<size_t>(g)]) : json(nullptr)},
-                       {"iou", g >= 0 ? iou(m, static_cast<size_t>(g)) : 0.0},
+                       {"pixels", by_points.model_pixels[m]},
+                       {"ground_truth", name_of(g)},
+                       {"iou", g >= 0 ? by_points.iou(m, static_cast<size_t>(g)) : 0.0},
+                       {"model_pixels", by_model.model_pixels[m]},
+                       {"model_ground_truth", name_of(gm)},
+                       {"model_iou", gm >= 0 ? by_model.iou(m, static_cast<size_t>(gm)) : 0.0},
                        {"covers", covers}});
   }
   json truth = json::array();
-  double iou_sum = 0.0;
-  int counted = 0, matched = 0;
+  double iou_sum = 0.0, model_iou_sum = 0.0;
+  int counted = 0, matched = 0, model_matched = 0;
   for (size_t g = 0; g < n_truth; ++g) {
-    if (truth_pixels[g] == 0) continue;
-    const int m = truth_match[g];
-    const double value = m >= 0 ? iou(static_cast<size_t>(m), g) : 0.0;
-    const bool in_mean = truth_pixels[g] >= kMinSegmentationPixels;
+    if (by_model.truth_pixels[g] == 0) continue;
+    const bool in_mean = by_model.truth_pixels[g] >= kMinSegmentationPixels;
     truth.push_back({{"name", object_names[g]},
                      {"instance_id", InstanceId::first_object + static_cast<int>(g)},
-                     {"pixels", truth_pixels[g]},
-                     {"model_object", m >= 0 ? json(m) : json(nullptr)},
-                     {"iou", value},
+                     {"pixels", by_model.truth_pixels[g]},
+                     {"model_object", id_of(by_points.truth_match[g])},
+                     {"iou", by_points.truth_iou(g)},
+                     {"model_match", id_of(by_model.truth_match[g])},
+                     {"model_iou", by_model.truth_iou(g)},
                      {"in_mean", in_mean}});
-    if (in_mean) {
-      iou_sum += value;
-      ++counted;
-      matched += m >= 0 ? 1 : 0;
-    }
+    if (!in_mean) continue;
+    ++counted;
+    model_iou_sum += by_model.truth_iou(g);
+    model_matched += by_model.truth_match[g] >= 0 ? 1 : 0;
+    iou_sum += by_points.truth_iou(g);
+    matched += by_points.truth_match[g] >= 0 ? 1 : 0;
   }
-  return {{"mean_iou", counted > 0 ? json(iou_sum / counted) : json(nullptr)},
+  const auto mean = [&](double sum) { return counted > 0 ? json(sum / counted) : json(nullptr); };
+  return {{"mean_iou", mean(iou_sum)},
+          {"mean_model_iou", mean(model_iou_sum)},
           {"ground_truth_objects", counted},
           {"matched", matched},
+          {"model_matched", model_matched},
           {"model_objects", n_model},
           {"merged_model_objects", merged},
           {"min_pixels", kMinSegmentationPixels},
           {"objects", objects},
           {"ground_truth", truth}};
 }
+
 
 cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceModel& model, const PlanResult& plan,
                      const std::vector<GripperSpec>& grippers, int top_k) {

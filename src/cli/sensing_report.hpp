@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "geometry/geometry.hpp"
 #include "model/model.hpp"
 #include "plan/plan.hpp"
 #include "scene/gripper.hpp"
@@ -26,18 +27,26 @@ nlohmann::json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt
 /// under others cannot be segmented from one view).
 inline constexpr int kMinSegmentationPixels = 200;
 
-/// The model's segmentation against the ground-truth instance mask
-/// (CV_16U, InstanceId values, the rig's image size) of the left camera. A
-/// model object's pixels are where the left camera sees its extrusions
-/// (project_model_labels: tops, bottoms and sides). Model and ground-truth
-/// objects are matched one to one, greedily by IoU (highest first, IoU > 0).
-/// `mean_iou` averages over ground-truth objects with at least
-/// kMinSegmentationPixels visible pixels, unmatched ones counting 0;
-/// `covers` lists, per model object, the ground-truth objects of which it
-/// holds more than half the pixels (two or more: a merge). `object_names`:
-/// the scene's objects, index i = instance id first_object + i.
-nlohmann::json segmentation_report(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& gt_mask,
-                                   const std::vector<std::string>& object_names);
+/// The segmentation against the ground-truth instance mask (CV_16U,
+/// InstanceId values, the rig's image size) of the left camera, by two
+/// measures (docs/sensing.md, "Segmentation against ground truth"):
+/// - `iou` / `mean_iou`, the segmentation's own pixels: a model object holds
+///   the left-image pixels whose triangulated points the model assigned to it
+///   (`model.point_object`, mapped to pixels by `cloud.pixel`; `cloud` must be
+///   the cloud the model was built from).
+/// - `model_iou` / `mean_model_iou`, the model's: where the left camera sees
+///   its extrusions (project_model_labels: tops, bottoms and sides).
+/// For each measure, model and ground-truth objects are matched one to one,
+/// greedily by that IoU (highest first, IoU > 0); the mean averages over
+/// ground-truth objects with at least kMinSegmentationPixels visible pixels,
+/// unmatched ones counting 0. `covers` lists, per model object, the
+/// ground-truth objects of which its segmented pixels hold more than half
+/// (two or more: a merge). `object_names`: the scene's objects, index i =
+/// instance id first_object + i. Throws std::invalid_argument if the mask is
+/// not the rig's size, the cloud has no pixel per point, or
+/// `model.point_object` is not one per cloud point.
+nlohmann::json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, const CameraRig& rig,
+                                   const cv::Mat& gt_mask, const std::vector<std::string>& object_names);
 
 /// The left image with the model's extrusion outlines (at their tops), the
 /// best `top_k` accepted candidates' finger footprints (yellow) and the chosen

@@ -107,7 +107,11 @@ TEST_F(DemoRun, SegmentationMatchesBothDemoObjects) {
   const json seg = read_json(run() / "segmentation.json");
   EXPECT_EQ(seg["ground_truth_objects"], 2) << seg.dump(2);
   EXPECT_EQ(seg["matched"], 2) << seg.dump(2);
-  EXPECT_GT(seg["mean_iou"].get<double>(), 0.9) << seg.dump(2);
+  EXPECT_GT(seg["mean_iou"].get<double>(), 0.85) << seg.dump(2);
+  EXPECT_EQ(seg["model_matched"], 2) << seg.dump(2);
+  EXPECT_GT(seg["mean_model_iou"].get<double>(), 0.9) << seg.dump(2);
+  const json summary = read_json(run() / "summary.json");
+  EXPECT_EQ(summary["segmentation"]["mean_iou"], seg["mean_iou"]);
 }
 
 TEST_F(DemoRun, PlanOnTheSensedCloudFindsBothObjects) {
