@@ -72,7 +72,8 @@ void time_trials(benchmark::State& state, const Scene& scene, const SettledScene
   state.counters["success"] = success ? 1.0 : 0.0;
 }
 
-/// Args: step rate (1/s), solver iterations, shake (0/1), object (0 box, 1 cylinder).
+/// Args: step rate (1/s), solver iterations, shake (0/1), object (0 box, 1
+/// cylinder), rolling-friction rows at gripper contacts (1 default, 0 none).
 void BM_LiftTrial(benchmark::State& state) {
   const Scene scene = demo_scene();
   const SettledScene st = settle(scene, SettleParams{});
@@ -81,18 +82,21 @@ void BM_LiftTrial(benchmark::State& state) {
   p.time_step = 1.0 / static_cast<double>(state.range(0));
   p.solver_iterations = static_cast<int>(state.range(1));
   p.shake_enabled = state.range(2) != 0;
+  p.pad_rolling_friction = state.range(4) != 0;
   const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
   time_trials(state, scene, st, g, grasp, p);
 }
 BENCHMARK(BM_LiftTrial)
-    ->ArgNames({"rate", "iters", "shake", "cyl"})
-    ->Args({240, 20, 1, 0})
-    ->Args({240, 10, 1, 0})
-    ->Args({240, 20, 0, 0})
-    ->Args({240, 10, 0, 0})
-    ->Args({1000, 20, 1, 0})
-    ->Args({240, 20, 1, 1})
-    ->Args({240, 10, 1, 1})
+    ->ArgNames({"rate", "iters", "shake", "cyl", "padroll"})
+    ->Args({240, 20, 1, 0, 1})
+    ->Args({240, 20, 1, 0, 0})
+    ->Args({240, 10, 1, 0, 1})
+    ->Args({240, 20, 0, 0, 1})
+    ->Args({240, 10, 0, 0, 1})
+    ->Args({1000, 20, 1, 0, 1})
+    ->Args({240, 20, 1, 1, 1})
+    ->Args({240, 20, 1, 1, 0})
+    ->Args({240, 10, 1, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 /// Eight box trials (default protocol) per iteration on `jobs` std::threads,

@@ -285,6 +285,7 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
   ws.solver_iterations = p.solver_iterations;
   ws.rolling_friction = p.rolling_friction;
   ws.spinning_friction = p.spinning_friction;
+  ws.gripper_rolling_friction = p.pad_rolling_friction;
   physics::World world(ws);
   const std::vector<physics::ObjectBody> objects = physics::add_scene(world, scene, settled.X_WO);
   const std::size_t n = objects.size();

@@ -75,6 +75,12 @@ btRigidBody* World::add_body(btCollisionShape* shape, double mass, const btVecto
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   }
   if (mass > 0.0 || kinematic) body->setActivationState(DISABLE_DEACTIVATION);
+  const bool gripper = kind == BodyKind::Palm || kind == BodyKind::SingleFinger || kind == BodyKind::PairFinger;
+  if (gripper && !settings_.gripper_rolling_friction) {
+    // Bullet scales the two rolling axes of a contact by both bodies'
+    // anisotropic rolling friction and skips an axis scaled to zero.
+    body->setAnisotropicFriction(btVector3(0, 0, 0), btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
+  }
   world_->addRigidBody(body);
   return body;
 }

@@ -21,6 +21,9 @@ struct WorldSettings {
   double margin = 0.001;           ///< collision margin of every shape (m)
   double rolling_friction = 1e-4;  ///< objects' rolling friction (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction (m)
+  /// false: no rolling-friction rows at contacts with palm or fingers (their
+  /// spinning-friction row stays), by a zero anisotropic rolling friction.
+  bool gripper_rolling_friction = true;
   /// Contact manifolds and collision algorithms preallocated per world (each
   /// pool); more fall back to the heap. Bullet's default, 4096, is ~4 MB that
   /// every fresh world page-faults in and unmaps again, which also makes

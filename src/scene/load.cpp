@@ -463,7 +463,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   const Reader r = Reader::open(file);
   r.keys({"time_step", "solver_iterations", "pregrasp_offset", "approach_speed", "close_speed", "close_timeout",
           "lift_height", "lift_speed", "hold_time", "success_min_rise", "approach_max_push", "stall_speed",
-          "stall_time", "missed_margin", "touch_distance", "rolling_friction", "spinning_friction", "max_body_speed",
+          "stall_time", "missed_margin", "touch_distance", "rolling_friction", "spinning_friction",
+          "pad_rolling_friction", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
           "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
           "pad_stiffness", "pad_damping", "pad_friction_scale", "settle"});
@@ -497,11 +498,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   p.score_tilt_scale = r.number("score_tilt_scale", p.score_tilt_scale, Range::positive(180.0));
   p.approach_max_penetration =
       r.number("approach_max_penetration", p.approach_max_penetration, Range::non_negative(1.0));
-  if (r.has("shake_enabled")) {
-    const std::string v = r.at("shake_enabled").as_string();
-    if (v != "true" && v != "false") r.fail_at("shake_enabled", "expected true or false, got '" + v + "'");
-    p.shake_enabled = v == "true";
-  }
+  p.shake_enabled = r.boolean("shake_enabled", p.shake_enabled);
+  p.pad_rolling_friction = r.boolean("pad_rolling_friction", p.pad_rolling_friction);
   p.shake_force_g = r.number("shake_force_g", p.shake_force_g, Range::non_negative(100.0));
   p.shake_lateral = r.number("shake_lateral", p.shake_lateral, Range::non_negative(100.0));
   p.shake_tug_time = r.number("shake_tug_time", p.shake_tug_time, Range::positive(60.0));
@@ -687,11 +685,7 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
     p.pad_rays_across = pl->integer("pad_rays_across", p.pad_rays_across, 1, 1000);
     p.pad_rays_along = pl->integer("pad_rays_along", p.pad_rays_along, 1, 1000);
     p.threads = pl->integer("threads", p.threads, 0, 1024);
-    if (const auto ex = pl->find("exhaustive")) {
-      const std::string v = ex->as_string();
-      if (v != "true" && v != "false") pl->fail_at("exhaustive", "expected true or false, got '" + v + "'");
-      p.exhaustive = v == "true";
-    }
+    p.exhaustive = pl->boolean("exhaustive", p.exhaustive);
   }
   return {c, p};
 }

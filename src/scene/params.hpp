@@ -91,6 +91,11 @@ struct LiftProtocol {
   double touch_distance = 0.001;   ///< m: a contact point this close (or penetrating) is a touch
   double rolling_friction = 1e-4;  ///< objects' rolling friction coefficient (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction coefficient (m)
+  /// Bullet's two rolling-friction rows at every gripper-object contact
+  /// point. false: gripper contacts keep only their spinning-friction row,
+  /// 16 % fewer instructions per trial but a bagged box fails its approach
+  /// (docs/physics.md, "Where a trial's time goes").
+  bool pad_rolling_friction = true;
   double max_body_speed = 50.0;    ///< m/s: any body faster is an unstable simulation
   double max_angular_speed = 500.0; ///< rad/s: any body faster is an unstable simulation
   double max_penetration = 0.01;   ///< m: any deeper contact is an unstable simulation

@@ -276,5 +276,13 @@ std::string Reader::string(const std::string& key, const std::string& fallback) 
   return child ? child->as_string() : fallback;
 }
 
+bool Reader::boolean(const std::string& key, bool fallback) const {
+  const auto child = find(key);
+  if (!child) return fallback;
+  const std::string v = child->as_string();
+  if (v != "true" && v != "false") fail_at(key, "expected true or false, got '" + v + "'");
+  return v == "true";
+}
+
 }  // namespace yaml
 }  // namespace graspcell

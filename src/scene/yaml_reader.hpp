@@ -110,6 +110,8 @@ class Reader {
   double number(const std::string& key, double fallback, const Range& range) const;
   int integer(const std::string& key, int fallback, long long lo, long long hi) const;
   std::string string(const std::string& key, const std::string& fallback) const;
+  /// `true` or `false` (anything else is an error at the key), or `fallback` if absent.
+  bool boolean(const std::string& key, bool fallback) const;
 
   /// Throws InputError at this node.
   [[noreturn]] void fail(const std::string& message) const;

@@ -234,6 +234,7 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.score_tilt_scale, d.score_tilt_scale);
   EXPECT_EQ(p.approach_max_penetration, d.approach_max_penetration);
   EXPECT_EQ(p.shake_enabled, d.shake_enabled);
+  EXPECT_EQ(p.pad_rolling_friction, d.pad_rolling_friction);
   EXPECT_EQ(p.shake_force_g, d.shake_force_g);
   EXPECT_EQ(p.shake_lateral, d.shake_lateral);
   EXPECT_EQ(p.shake_tug_time, d.shake_tug_time);
@@ -264,6 +265,13 @@ TEST(LoadProtocol, ValuesAreRead) {
   EXPECT_EQ(p.score_tilt_scale, 10.0);
   EXPECT_EQ(load_settle(file).max_time, 2.5);
   EXPECT_EQ(load_settle(file).solver_iterations, 7);
+}
+
+TEST(LoadProtocol, PadRollingFrictionIsABoolean) {
+  TempDir dir;
+  EXPECT_TRUE(LiftProtocol{}.pad_rolling_friction);
+  EXPECT_FALSE(load_protocol(dir.write("p.yaml", "pad_rolling_friction: false\n")).pad_rolling_friction);
+  EXPECT_THROW(load_protocol(dir.write("b.yaml", "pad_rolling_friction: 1\n")), InputError);
 }
 
 TEST(LoadProtocol, ShakeValuesAreReadAndChecked) {
