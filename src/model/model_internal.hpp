@@ -81,7 +81,8 @@ std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& 
 
 /// Step 4: the objects' cells (col, row) of `map`, split at depth
 /// discontinuities of params.discontinuity (m), small fragments merged into
-/// the neighbour they share most boundary with; ordered by their first cell
+/// the neighbour they share most boundary with and slender walls into the
+/// one lower segment they stand on; ordered by their first cell
 /// in row-major order. Components may still be smaller than
 /// params.min_object_area.
 std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, const ModelParams& params);

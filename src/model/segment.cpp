@@ -24,6 +24,16 @@ constexpr int kEdgeRadius = 3;
 /// Height-map slope (dimensionless, dz per dx; 1 = 45 degrees) above which a
 /// cell is a rim or a ramp rather than a surface a segment grows over.
 constexpr double kSteepSlope = 1.0;
+/// A segment standing above the one segment it touches is a wall of that
+/// segment's object (an L bracket's upright arm beside its flat arm) when its
+/// footprint's short side (minimum-area rectangle) is under this fraction of
+/// the step (dimensionless; the generated brackets' arms, 13-15 mm wide in
+/// the height map and 36-67 mm above their base, give 0.23-0.36; a box
+/// standing beside or on another one is rarely this slender).
+constexpr double kWallSlenderness = 0.5;
+/// ... and it touches the lower segment along at least this fraction of its
+/// footprint's long side (dimensionless): a wall rises from its base's edge.
+constexpr double kWallContact = 0.5;
 
 /// Groups the kept points' heights (m) by cell (counting sort): fills
 /// map->cell_start and map->central_heights from map->point_cell and returns
@@ -187,37 +197,58 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
   return segments;
 }
 
+/// Per pair of touching groups (first < second; `group` maps a segment label
+/// to its group): the height differences (m, second minus first) across
+/// their shared boundary, each between the cells kEdgeRadius beyond it on
+/// either side (or the farthest of the group's cells before that); one per
+/// boundary cell edge, so the count is the boundary's length in cells.
+std::map<std::pair<int, int>, std::vector<float>> jumps_across(const HeightMap& map, const cv::Mat& label,
+                                                               const std::function<int(int)>& group) {
+  const Grid& grid = map.grid;
+  const cv::Mat& height = map.height;
+  const auto group_at = [&](const cv::Point& p) {
+    return occupied(map, p) && label.at<int>(p.y, p.x) >= 0 ? group(label.at<int>(p.y, p.x)) : -1;
+  };
+  std::map<std::pair<int, int>, std::vector<float>> across;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      if (label.at<int>(r, c) < 0) continue;
+      const int a = group(label.at<int>(r, c));
+      for (const cv::Point& step : {cv::Point(1, 0), cv::Point(0, 1)}) {
+        const cv::Point q(c, r), n = q + step;
+        if (!occupied(map, n) || label.at<int>(n.y, n.x) < 0) continue;
+        const int b = group_at(n);
+        if (b == a) continue;
+        cv::Point qa = q, nb = n;
+        for (int k = 1; k <= kEdgeRadius; ++k) {
+          if (group_at(q - k * step) == a) qa = q - k * step;
+          if (group_at(n + k * step) == b) nb = n + k * step;
+        }
+        const float dh = height.at<float>(nb.y, nb.x) - height.at<float>(qa.y, qa.x);
+        if (a < b)
+          across[{a, b}].push_back(dh);
+        else
+          across[{b, a}].push_back(-dh);
+      }
+    }
+  return across;
+}
+
+/// The median of `values` (reordered), which must not be empty.
+float median(std::vector<float>* values) {
+  std::nth_element(values->begin(), values->begin() + values->size() / 2, values->end());
+  return (*values)[values->size() / 2];
+}
+
 /// Step (d) of segment_components: merges touching segments whose heights
 /// kEdgeRadius cells either side of their shared boundary differ by less
 /// than params.discontinuity (m), the median over the boundary.
 void merge_across_edges(const HeightMap& map, const ModelParams& params, Segments* segments) {
-  const Grid& grid = map.grid;
-  const cv::Mat& height = map.height;
-  const cv::Mat& label = segments->label;
   std::vector<int>& parent = segments->parent;
   const auto root = [&](int i) { return segments->root(i); };
-  std::map<std::pair<int, int>, std::vector<float>> across;
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
-      const int a = label.at<int>(r, c);
-      if (a < 0) continue;
-      for (const cv::Point& step : {cv::Point(1, 0), cv::Point(0, 1)}) {
-        const cv::Point q(c, r), n = q + step;
-        if (!occupied(map, n)) continue;
-        const int b = label.at<int>(n.y, n.x);
-        if (b < 0 || b == a) continue;
-        cv::Point qa = q, nb = n;
-        for (int k = 1; k <= kEdgeRadius; ++k) {
-          if (occupied(map, q - k * step) && label.at<int>((q - k * step).y, (q - k * step).x) == a) qa = q - k * step;
-          if (occupied(map, n + k * step) && label.at<int>((n + k * step).y, (n + k * step).x) == b) nb = n + k * step;
-        }
-        across[{std::min(a, b), std::max(a, b)}].push_back(
-            std::abs(height.at<float>(nb.y, nb.x) - height.at<float>(qa.y, qa.x)));
-      }
-    }
-  for (auto& [pair, jumps] : across) {
-    std::nth_element(jumps.begin(), jumps.begin() + jumps.size() / 2, jumps.end());
-    if (jumps[jumps.size() / 2] < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
+  for (auto& [pair, jumps] : jumps_across(map, segments->label, [](int l) { return l; })) {
+    for (float& jump : jumps) jump = std::abs(jump);
+    if (median(&jumps) < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
   }
 }
 
@@ -274,6 +305,49 @@ void merge_fragments(const HeightMap& map, const ModelParams& params, Segments* 
       changed = true;  // recount: merged fragments may still be small
     }
   }
+}
+
+/// Step (f) of segment_components: a segment whose only neighbour of at
+/// least params.min_object_area (m^2) lies lower by params.discontinuity (m)
+/// or more (median across the boundary, kEdgeRadius cells out), is smaller
+/// than that neighbour and is a slender wall along its edge
+/// (kWallSlenderness, kWallContact) is the upright part of the neighbour's
+/// object and joins it.
+void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segments) {
+  const double cell = map.grid.cell;
+  const cv::Mat& label = segments->label;
+  const auto root = [&](int i) { return segments->root(i); };
+  std::vector<std::vector<cv::Point>> cells(static_cast<size_t>(segments->count));
+  for (int r = 0; r < map.grid.rows; ++r)
+    for (int c = 0; c < map.grid.cols; ++c)
+      if (label.at<int>(r, c) >= 0) cells[static_cast<size_t>(root(label.at<int>(r, c)))].emplace_back(c, r);
+  auto across = jumps_across(map, label, root);
+  // Neighbours smaller than params.min_object_area (slivers of seen sides
+  // and fringes, which extrude_object drops) do not count.
+  const double min_cells = params.min_object_area / (cell * cell);
+  const auto counts = [&](int s) { return static_cast<double>(cells[static_cast<size_t>(s)].size()) >= min_cells; };
+  std::vector<int> neighbours(static_cast<size_t>(segments->count), 0);
+  for (const auto& [pair, jumps] : across) {
+    if (counts(pair.second)) ++neighbours[static_cast<size_t>(pair.first)];
+    if (counts(pair.first)) ++neighbours[static_cast<size_t>(pair.second)];
+  }
+  std::vector<std::pair<int, int>> joins;  // (wall, base)
+  for (auto& [pair, jumps] : across) {
+    const size_t contact = jumps.size();
+    const float jump = median(&jumps);
+    const int upper = jump > 0.0f ? pair.second : pair.first, lower = jump > 0.0f ? pair.first : pair.second;
+    const double step = std::abs(jump);
+    const std::vector<cv::Point>& wall = cells[static_cast<size_t>(upper)];
+    if (step < params.discontinuity || !counts(lower) || neighbours[static_cast<size_t>(upper)] != 1 ||
+        wall.size() >= cells[static_cast<size_t>(lower)].size())
+      continue;
+    const cv::Size2f extent = cv::minAreaRect(wall).size;
+    const double short_side = (std::min(extent.width, extent.height) + 1.0) * cell;
+    const double long_side = (std::max(extent.width, extent.height) + 1.0) * cell;
+    if (short_side < kWallSlenderness * step && static_cast<double>(contact) * cell >= kWallContact * long_side)
+      joins.emplace_back(upper, lower);
+  }
+  for (const auto& [wall, base] : joins) segments->parent[static_cast<size_t>(root(wall))] = root(base);
 }
 
 }  // namespace
@@ -338,11 +412,14 @@ std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, con
   // rim) form components by the plain rule; (d) touching components merge
   // when, across their shared boundary, the heights kEdgeRadius cells beyond
   // it on either side differ by less than `discontinuity` (the median over
-  // the boundary): a small step within one object is no ramp between two.
+  // the boundary): a small step within one object is no ramp between two;
+  // (e) small fragments join a neighbour (merge_fragments); (f) a slender
+  // wall standing on one lower segment's edge joins it (merge_walls).
   const Grid& grid = map.grid;
   Segments segments = grow_segments(map, params);
   merge_across_edges(map, params, &segments);
   merge_fragments(map, params, &segments);
+  merge_walls(map, params, &segments);
   const cv::Mat& label = segments.label;
   const int next_id = segments.count;
   std::vector<std::vector<cv::Point>> components;

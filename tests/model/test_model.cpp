@@ -122,6 +122,35 @@ TEST(BuildModel, TouchingBoxesOfDifferentHeightsAreTwoObjects) {
   }
 }
 
+TEST(BuildModel, LBracketIsOneObjectButAWideTallBoxBesideALowOneIsTwo) {
+  // An L bracket: a flat arm 10 mm thick and an upright arm 12 mm wide rising
+  // 50 mm above it along its edge (over the 12 mm discontinuity; its 6 cm^2
+  // over min_object_area, so no fragment). The arm is slender
+  // (12 mm < 0.5 x 50 mm) and touches only the flat arm, along its whole
+  // 50 mm side: one object.
+  SceneSpec bracket = with_offset();
+  bracket.boxes = {Box{{-0.035, 0.0}, {0.07, 0.05, 0.01}, 0.0, kOffset},
+                   Box{{0.006, 0.0}, {0.012, 0.05, 0.06}, 0.0, kOffset}};
+  const SurfaceModel one = build(bracket);
+  ASSERT_EQ(one.objects.size(), 1u);
+  EXPECT_NEAR(one.objects[0].z_top, 0.06, 0.003);
+  double area = 0.0;  // footprint: the extrusions standing on the platform
+  for (const Extrusion& e : one.objects[0].extrusions)
+    if (e.z_bottom < 1e-9) area += signed_area(e.polygon);
+  EXPECT_NEAR(area / (0.082 * 0.05), 1.0, 0.1);
+  // The same contact with a 30 mm wide box 40 mm above its low neighbour
+  // (30 mm > 0.5 x 40 mm): two objects.
+  SceneSpec boxes = with_offset();
+  boxes.boxes = {Box{{-0.03, 0.0}, {0.06, 0.05, 0.01}, 0.0, kOffset},
+                 Box{{0.015, 0.0}, {0.03, 0.05, 0.05}, 0.0, kOffset}};
+  const SurfaceModel two = build(boxes);
+  ASSERT_EQ(two.objects.size(), 2u);
+  std::vector<double> tops{two.objects[0].z_top, two.objects[1].z_top};
+  std::sort(tops.begin(), tops.end());
+  EXPECT_NEAR(tops[0], 0.01, 0.003);
+  EXPECT_NEAR(tops[1], 0.05, 0.003);
+}
+
 TEST(BuildModel, FitsOffsetAndTiltedPlatform) {
   SceneSpec spec;
   spec.platform_offset = 0.003;
