@@ -5,14 +5,10 @@
 #include <cmath>
 #include <vector>
 
-#include <filesystem>
-#include <fstream>
 #include <numeric>
 
 #include "model/model.hpp"
 #include "render/render.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 #include "../stereo/demo_scene.hpp"
@@ -139,14 +135,7 @@ TEST(ModelPipeline, GeneratedSeparatedObjectsKeepEveryObjectWhole) {
   // snapped to the top, fattened left edges): from ground-truth depth 0.88.
   std::vector<double> all;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    GenerateOptions options;
-    options.seed = seed;
-    options.objects = 5;
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / ("graspcell_model_generated_" + std::to_string(seed) + ".yaml");
-    std::ofstream(file) << generate_scene_yaml(options);
-    const Scene scene = load_scene(file);
-    std::filesystem::remove(file);
+    const Scene scene = testing::generated_scene(seed, 5);
     const Sensed s = sense(scene);
     const std::vector<double> ious = best_ious(s.model, scene.rig, s.frame.mask, scene.objects.size());
     for (size_t i = 0; i < ious.size(); ++i) {

@@ -2,6 +2,13 @@
 /// The demo scene (scenes/demo.yaml) built in code for the sensing tests:
 /// platform 0.6 x 0.6 m, rig at 0.75 m looking down, a 0.06 x 0.04 x 0.05 m
 /// box at (-0.1, 0.05) and an r 0.03 m, h 0.08 m cylinder at (0.1, -0.05).
+/// Also the scene `graspcell generate --seed S --objects N` writes.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "scene/generate.hpp"
+#include "scene/load.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell::testing {
@@ -32,6 +39,20 @@ inline Scene demo_scene() {
   cylinder.X_WO.translation() = Eigen::Vector3d(0.1, -0.05, 0.04);
   cylinder.texture.seed = 13;
   scene.objects = {box, cylinder};
+  return scene;
+}
+
+/// The scene of `graspcell generate --seed seed --objects objects` (objects
+/// apart, at their generated poses), loaded through a temporary file.
+inline Scene generated_scene(std::uint64_t seed, int objects) {
+  GenerateOptions options;
+  options.seed = seed;
+  options.objects = objects;
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("graspcell_generated_" + std::to_string(seed) + "_" + std::to_string(objects) + ".yaml");
+  std::ofstream(file) << generate_scene_yaml(options);
+  Scene scene = load_scene(file);
+  std::filesystem::remove(file);
   return scene;
 }
 
