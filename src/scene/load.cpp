@@ -386,7 +386,7 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   if (!r) return s;
   r->keys({"noise_stddev", "num_disparities", "min_disparity", "block_size", "p1_per_channel", "p2_per_channel",
            "uniqueness", "speckle_window", "speckle_range", "disp12_max_diff", "pre_filter_cap", "subpixel_window",
-           "max_hole_fill", "workspace_height", "workspace_below"});
+           "max_hole_fill", "edge_trim", "workspace_height", "workspace_below"});
   s.noise_stddev = r->number("noise_stddev", s.noise_stddev, Range::closed(0.0, 255.0));
   if (const auto n = r->find("num_disparities")) {
     const long long v = n->as_integer(-(1LL << 31), 1LL << 31);
@@ -421,6 +421,7 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
     s.subpixel_window = static_cast<int>(v);
   }
   s.max_hole_fill = r->integer("max_hole_fill", s.max_hole_fill, 0, 1000);
+  s.edge_trim = r->integer("edge_trim", s.edge_trim, 0, 16);
   if (s.min_disparity + s.num_disparities >= rig.width) {
     r->fail_at("num_disparities", "min_disparity + num_disparities (" +
                                       std::to_string(s.min_disparity + s.num_disparities) +

@@ -20,6 +20,7 @@ struct SensorParams {
   int pre_filter_cap = 63;     ///< SGBM x-derivative prefilter clip, 1..63 (OpenCV preFilterCap)
   int subpixel_window = 15;    ///< px, odd, 0 = off: window of the gradient sub-pixel re-fit after SGBM (docs/sensing.md)
   int max_hole_fill = 6;       ///< px, >= 0: invalid row/column runs up to this long between two valid pixels are filled (0 = off)
+  int edge_trim = 4;           ///< px, 0..16: at most this many nearer pixels per disparity step return to the farther side (fattening trim, 0 = off)
   double workspace_height = 0.25; ///< m, >= 0: tallest point above the platform top the cell admits; with
                                   ///< workspace_below it bounds where stereo searches (docs/sensing.md, "Workspace"); 0 = off
   double workspace_below = 0.02;  ///< m, >= 0: how far below the platform top (its fit may sit lower) the search reaches

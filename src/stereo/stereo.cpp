@@ -1,5 +1,7 @@
 #include "stereo/stereo.hpp"
 
+#include "stereo/fattening.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +21,19 @@ void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument(message);
 }
 
+/// A CV_8UC1 or CV_8UC3 (BGR) image as CV_32F grey levels.
+cv::Mat grey_float(const cv::Mat& image) {
+  cv::Mat grey;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  } else {
+    grey = image;
+  }
+  cv::Mat out;
+  grey.convertTo(out, CV_32F);
+  return out;
+}
+
 /// One Gauss-Newton step of the grey-level match L(u, v) = R(u - d - delta, v)
 /// per pixel, summed over a window x window box: each window pixel is warped
 /// by its own disparity (bicubic), so one box filter gives every pixel's sums.
@@ -27,7 +42,8 @@ void require(bool condition, const std::string& message) {
 /// values towards whole pixels (pixel locking); this re-fit on the images
 /// does not. Pixels whose 5x5 SGBM disparities spread by more than
 /// kMaxSpread (a seen side, an edge) and updates over kMaxStep are left alone.
-void refine_subpixel(const cv::Mat& left, const cv::Mat& right, int window, cv::Mat& disparity) {
+/// `grey_left`, `grey_right`: the pair as CV_32F grey levels (grey_float).
+void refine_subpixel(const cv::Mat& grey_left, const cv::Mat& grey_right, int window, cv::Mat& disparity) {
   // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
   // locking); larger steps come from windows whose residuals disagree.
   constexpr float kMaxStep = 0.3f;
@@ -35,16 +51,6 @@ void refine_subpixel(const cv::Mat& left, const cv::Mat& right, int window, cv::
   constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
   constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
   const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
-  cv::Mat grey_left, grey_right;
-  if (left.channels() == 3) {
-    cv::cvtColor(left, grey_left, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
-  } else {
-    grey_left = left;
-    grey_right = right;
-  }
-  grey_left.convertTo(grey_left, CV_32F);
-  grey_right.convertTo(grey_right, CV_32F);
   cv::Mat gradient;
   cv::Sobel(grey_right, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
   cv::Mat right_and_gradient;
@@ -149,13 +155,14 @@ void check_inputs(const cv::Mat& left, const cv::Mat& right, const SensorParams&
   why << "compute_disparity: bad sensor params (num_disparities " << params.num_disparities
       << ", block_size " << params.block_size << ", p1 " << params.p1_per_channel << ", p2 "
       << params.p2_per_channel << ", pre_filter_cap " << params.pre_filter_cap << ", subpixel_window "
-      << params.subpixel_window << ", max_hole_fill " << params.max_hole_fill << ")";
+      << params.subpixel_window << ", max_hole_fill " << params.max_hole_fill << ", edge_trim " << params.edge_trim
+      << ")";
   require(params.num_disparities > 0 && params.num_disparities % 16 == 0 &&
               params.block_size >= 1 && params.block_size <= 11 && params.block_size % 2 == 1 &&
               params.p1_per_channel >= 0 && params.p2_per_channel > params.p1_per_channel &&
               params.pre_filter_cap >= 1 && params.pre_filter_cap <= 63 &&
               params.subpixel_window >= 0 && (params.subpixel_window == 0 || params.subpixel_window % 2 == 1) &&
-              params.max_hole_fill >= 0,
+              params.max_hole_fill >= 0 && params.edge_trim >= 0,
           why.str());
 }
 
@@ -184,11 +191,17 @@ cv::Ptr<cv::StereoSGBM> make_sgbm(const SensorParams& params, int channels, int 
 }
 
 void post_process(const cv::Mat& left, const cv::Mat& right, const SensorParams& params, cv::Mat& disparity) {
+  cv::Mat grey_left, grey_right;
+  if (params.subpixel_window > 0 || params.edge_trim > 0) {
+    grey_left = grey_float(left);
+    grey_right = grey_float(right);
+  }
   if (params.subpixel_window > 0) {
-    refine_subpixel(left, right, params.subpixel_window, disparity);
+    refine_subpixel(grey_left, grey_right, params.subpixel_window, disparity);
     median_smooth(disparity);
   }
   if (params.max_hole_fill > 0) fill_holes(disparity, params.max_hole_fill);
+  if (params.edge_trim > 0) stereo_detail::trim_fattening(grey_left, grey_right, params.edge_trim, disparity);
 }
 
 }  // namespace

@@ -259,6 +259,8 @@ std::vector<BadCase> catalogue() {
        "sensor.subpixel_window", "8 must be 0 (off) or odd"},
       {"negative hole fill", Loader::Scene, kScene + "sensor: {max_hole_fill: -1}\n", {}, 15,
        "sensor.max_hole_fill", "must be in [0, 1000]"},
+      {"edge trim too wide", Loader::Scene, kScene + "sensor: {edge_trim: 17}\n", {}, 15,
+       "sensor.edge_trim", "must be in [0, 16]"},
       {"negative workspace height", Loader::Scene, kScene + "sensor: {workspace_height: -0.1}\n", {}, 15,
        "sensor.workspace_height", "must be in [0, 10]"},
       {"workspace below not a number", Loader::Scene, kScene + "sensor: {workspace_below: low}\n", {}, 15,

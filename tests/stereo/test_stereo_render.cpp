@@ -67,6 +67,52 @@ TEST(StereoOnRender, DepthMatchesGroundTruthOnObjects) {
   EXPECT_GE(all.within_5mm, 0.80);
 }
 
+// The fattening trim against ground truth on generated separated scenes
+// (graspcell generate --seed 1..3 --objects 5, at the generated poses):
+// platform pixels that stereo claims for a nearer surface (disparity more
+// than 1 px above the truth), and object pixels it gives a farther one,
+// with the trim off and on. Measured: 1383 -> 821 and 1155 -> 1403.
+TEST(StereoOnRender, FatteningTrimReturnsPlatformPixelsWithoutLosingObjects) {
+  struct Errors {
+    int platform_nearer = 0, object_farther = 0;
+  };
+  Errors off, on;
+  int edge_trim = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene scene = testing::generated_scene(seed, 5);
+    std::vector<Eigen::Isometry3d> poses;
+    for (const ObjectSpec& object : scene.objects) poses.push_back(object.X_WO);
+    Renderer renderer(scene.rig.width, scene.rig.height);
+    const StereoFrame frame = renderer.render(scene, poses);
+    const double fb = scene.rig.fx * scene.rig.baseline;
+    edge_trim = scene.sensor.edge_trim;
+    const auto count = [&](int trim, Errors& e) {
+      Scene trimmed = scene;
+      trimmed.sensor.edge_trim = trim;
+      const cv::Mat d = compute_scene_disparity(frame.left, frame.right, trimmed);
+      for (int v = 0; v < d.rows; ++v)
+        for (int u = 0; u < d.cols; ++u) {
+          const float measured = d.at<float>(v, u), z = frame.depth.at<float>(v, u);
+          if (!std::isfinite(measured) || !std::isfinite(z)) continue;
+          const double truth = fb / z;
+          const int id = frame.mask.at<std::uint16_t>(v, u);
+          if (id == InstanceId::platform && measured > truth + 1.0) ++e.platform_nearer;
+          if (id >= InstanceId::first_object && id < InstanceId::first_obstacle && measured < truth - 1.0)
+            ++e.object_farther;
+        }
+    };
+    count(0, off);
+    count(edge_trim, on);
+  }
+  ASSERT_GT(edge_trim, 0);
+  EXPECT_GT(off.platform_nearer, 500);  // the fattening is there to trim
+  EXPECT_LT(on.platform_nearer, 0.8 * off.platform_nearer) << off.platform_nearer << " -> " << on.platform_nearer;
+  // It costs fewer object pixels than it returns platform pixels.
+  EXPECT_LT(on.object_farther - off.object_farther, 0.6 * (off.platform_nearer - on.platform_nearer))
+      << off.object_farther << " -> " << on.object_farther;
+}
+
+
 // The workspace window never loses an object pixel: every ground-truth
 // object and platform pixel lies in its ROI with its true disparity inside
 // the searched band, and the windowed matcher is at least as dense there as
