@@ -169,6 +169,31 @@ std::vector<Eigen::Vector3d> hull_points(const Item& it) {
   return points;
 }
 
+/// Where points lie (m, in the points' frame): the centre of their x-y
+/// bounding box, the radius of the circle about it that holds them all, and
+/// their lowest and highest z.
+struct Extent {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0, lo_z = 0.0, hi_z = 0.0;
+};
+
+Extent extent_of(const std::vector<Eigen::Vector3d>& points) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Extent e;
+  e.lo_z = inf;
+  e.hi_z = -inf;
+  Eigen::Vector2d lo(inf, inf), hi(-inf, -inf);
+  for (const auto& p : points) {
+    e.lo_z = std::min(e.lo_z, p.z());
+    e.hi_z = std::max(e.hi_z, p.z());
+    lo = lo.cwiseMin(p.head<2>());
+    hi = hi.cwiseMax(p.head<2>());
+  }
+  e.centre = (lo + hi) / 2;
+  for (const auto& p : points) e.radius = std::max(e.radius, (p.head<2>() - e.centre).norm());
+  return e;
+}
+
 struct MeshFile {
   fs::path path;
   fs::path collision;  ///< sibling collision_vhacd.obj, or empty
@@ -290,7 +315,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   // drawn again (up to kLayouts times) when one does not fit: greedy
   // placement in input order fails on layouts that exist.
   struct Footprint {
-    double yaw = 0.0, r = 0.0;
+    double yaw = 0.0, r = 0.0, lo_z = 0.0;
     Eigen::Vector2d c_O = Eigen::Vector2d::Zero(), centre = Eigen::Vector2d::Zero();
   };
   std::vector<Footprint> apart(static_cast<size_t>(options.objects));
@@ -298,14 +323,10 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
     for (int i = 0; i < options.objects; ++i) {
       Footprint& f = apart[static_cast<size_t>(i)];
       f.yaw = rng.uniform(-kPi, kPi);
-      const std::vector<Eigen::Vector3d> points = hull_points(items[static_cast<size_t>(i)]);
-      Eigen::Vector2d lo = points.front().head<2>(), hi = lo;
-      for (const auto& q : points) {
-        lo = lo.cwiseMin(q.head<2>());
-        hi = hi.cwiseMax(q.head<2>());
-      }
-      f.c_O = (lo + hi) / 2;
-      for (const auto& q : points) f.r = std::max(f.r, (q.head<2>() - f.c_O).norm());
+      const Extent e = extent_of(hull_points(items[static_cast<size_t>(i)]));
+      f.c_O = e.centre;
+      f.r = e.radius;
+      f.lo_z = e.lo_z;
     }
     std::vector<int> by_size(static_cast<size_t>(options.objects));
     for (int i = 0; i < options.objects; ++i) by_size[static_cast<size_t>(i)] = i;
@@ -340,7 +361,6 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   double pile_top = 0.0, layer_phase = 0.0;
   for (int i = 0; i < options.objects; ++i) {
     const Item& it = items[static_cast<size_t>(i)];
-    const std::vector<Eigen::Vector3d> points = hull_points(it);
     Eigen::Vector3d position;
     Eigen::Vector4d quaternion;
     if (options.pile) {
@@ -357,18 +377,11 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
       }
       const Eigen::Quaterniond q(quaternion[3], quaternion[0], quaternion[1], quaternion[2]);
       const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-      double lo_z = std::numeric_limits<double>::infinity(), hi_z = -lo_z;
-      Eigen::Vector2d lo(lo_z, lo_z), hi(hi_z, hi_z);
-      for (const auto& p : points) {
-        const Eigen::Vector3d r = R * p;
-        lo_z = std::min(lo_z, r.z());
-        hi_z = std::max(hi_z, r.z());
-        lo = lo.cwiseMin(r.head<2>());
-        hi = hi.cwiseMax(r.head<2>());
-      }
-      const Eigen::Vector2d c_R = (lo + hi) / 2;  // footprint centre, rotated frame
-      double r = 0.0;
-      for (const auto& p : points) r = std::max(r, ((R * p).head<2>() - c_R).norm());
+      std::vector<Eigen::Vector3d> rotated = hull_points(it);
+      for (auto& p : rotated) p = R * p;
+      const Extent e = extent_of(rotated);  // footprint centre and radius in the rotated frame
+      const Eigen::Vector2d& c_R = e.centre;
+      const double r = e.radius, lo_z = e.lo_z, hi_z = e.hi_z;
       Eigen::Vector2d xy = Eigen::Vector2d(rng.uniform(-kPileJitter, kPileJitter), rng.uniform(-kPileJitter, kPileJitter));
       double base = pile_top;
       if (i < kPileLayer && options.objects > 1) {
@@ -386,10 +399,8 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
       const Footprint& f = apart[static_cast<size_t>(i)];
       quaternion = Eigen::Vector4d(0, 0, std::sin(f.yaw / 2), std::cos(f.yaw / 2));
       const Eigen::Matrix3d R = Eigen::AngleAxisd(f.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      double lo_z = points.front().z();
-      for (const auto& p : points) lo_z = std::min(lo_z, p.z());
       const Eigen::Vector3d c3(f.centre.x(), f.centre.y(), 0.0), cO3(f.c_O.x(), f.c_O.y(), 0.0);
-      position = c3 - R * cO3 + Eigen::Vector3d(0, 0, kDropClearance - lo_z);
+      position = c3 - R * cO3 + Eigen::Vector3d(0, 0, kDropClearance - f.lo_z);
     }
     objects_yaml += "  - name: " + it.kind + "_" + std::to_string(i) + "\n";
     objects_yaml += "    shape: " + it.shape_yaml + "\n";
