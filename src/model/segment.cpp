@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <functional>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
@@ -202,8 +201,9 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
 /// their shared boundary, each between the cells kEdgeRadius beyond it on
 /// either side (or the farthest of the group's cells before that); one per
 /// boundary cell edge, so the count is the boundary's length in cells.
+template <typename Group>
 std::map<std::pair<int, int>, std::vector<float>> jumps_across(const HeightMap& map, const cv::Mat& label,
-                                                               const std::function<int(int)>& group) {
+                                                               const Group& group) {
   const Grid& grid = map.grid;
   const cv::Mat& height = map.height;
   const auto group_at = [&](const cv::Point& p) {
