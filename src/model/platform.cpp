@@ -2,8 +2,10 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/core/utility.hpp>
 
 #include "model/model_internal.hpp"
 
@@ -55,8 +57,8 @@ Plane ransac_plane(const std::vector<Eigen::Vector3f>& candidates, const ModelPa
 
   std::mt19937_64 rng(seed);
   const auto pick = [&]() { return candidates[static_cast<size_t>(rng() % candidates.size())].cast<double>(); };
-  size_t best_count = 0;
-  bool found = false;
+  std::vector<Plane> hypotheses;
+  hypotheses.reserve(static_cast<size_t>(std::max(0, params.ransac_iterations)));
   for (int it = 0; it < params.ransac_iterations; ++it) {
     const Eigen::Vector3d a = pick(), b = pick(), c = pick();
     Eigen::Vector3d n = (b - a).cross(c - a);
@@ -65,13 +67,24 @@ Plane ransac_plane(const std::vector<Eigen::Vector3f>& candidates, const ModelPa
     n /= norm;
     if (n.z() < 0.0) n = -n;
     if (n.z() < min_nz) continue;
-    const Plane hypothesis{n, -n.dot(a)};
-    size_t count = 0;
-    for (size_t i = 0; i < candidates.size(); i += stride)
-      if (std::abs(hypothesis.height(candidates[i].cast<double>())) < threshold) ++count;
-    if (count > best_count) {
-      best_count = count;
-      best = hypothesis;
+    hypotheses.push_back(Plane{n, -n.dot(a)});
+  }
+  // Inlier counts side by side (integers: the first best is as in one loop).
+  std::vector<size_t> counts(hypotheses.size(), 0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(hypotheses.size())), [&](const cv::Range& r) {
+    for (int h = r.start; h < r.end; ++h) {
+      size_t count = 0;
+      for (size_t i = 0; i < candidates.size(); i += stride)
+        if (std::abs(hypotheses[static_cast<size_t>(h)].height(candidates[i].cast<double>())) < threshold) ++count;
+      counts[static_cast<size_t>(h)] = count;
+    }
+  });
+  size_t best_count = 0;
+  bool found = false;
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    if (counts[h] > best_count) {
+      best_count = counts[h];
+      best = hypotheses[h];
       found = true;
     }
   }

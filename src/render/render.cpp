@@ -6,6 +6,7 @@
 #include <GL/glext.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <opencv2/core/utility.hpp>
 
 #include "render/tessellate.hpp"
 
@@ -78,7 +81,7 @@ void main() {
 
 // Solid texture: three octaves of hashed value noise on the integer lattice
 // of p_O / feature_size (octave scales 1, 2, 4 feature sizes), each octave
-// salted from the texture seed.
+// salted from the texture seed (u_salt, computed once per draw by salts()).
 const char* const kFragmentShader = R"(#version 330 core
 in vec3 v_p_O;
 in vec3 v_n_O;
@@ -88,7 +91,7 @@ uniform vec3 u_light_C;
 uniform vec3 u_colour;
 uniform float u_contrast;
 uniform float u_inv_feature;
-uniform uvec2 u_seed;
+uniform uvec3 u_salt;
 uniform uint u_id;
 uniform float u_ambient;
 uniform float u_diffuse;
@@ -124,11 +127,10 @@ float value_noise(vec3 x, uint salt) {
   return mix(z0, z1, w.z);
 }
 void main() {
-  uint s = mix_bits(u_seed.x ^ mix_bits(u_seed.y ^ 0x9e3779b9u));
   vec3 x = v_p_O * u_inv_feature;
-  float t = 0.6 * value_noise(x, mix_bits(s ^ 1u)) +
-            0.25 * value_noise(0.5 * x, mix_bits(s ^ 2u)) +
-            0.15 * value_noise(0.25 * x, mix_bits(s ^ 3u));
+  float t = 0.6 * value_noise(x, u_salt.x) +
+            0.25 * value_noise(0.5 * x, u_salt.y) +
+            0.15 * value_noise(0.25 * x, u_salt.z);
   vec3 albedo = clamp(u_colour * (1.0 + u_contrast * t), 0.0, 1.0);
   // Camera-frame position from the body-frame one (affine, so interpolating
   // p_O is interpolating p_C); only two varyings keep llvmpipe's per-triangle
@@ -148,6 +150,23 @@ void main() {
   o_id = u_id;
 }
 )";
+
+/// kFragmentShader's mix_bits.
+std::uint32_t mix_bits(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+/// The shader's three octave salts of a texture seed (u_salt).
+std::array<std::uint32_t, 3> salts(std::uint64_t seed) {
+  const std::uint32_t lo = static_cast<std::uint32_t>(seed & 0xffffffffu), hi = static_cast<std::uint32_t>(seed >> 32);
+  const std::uint32_t s = mix_bits(lo ^ mix_bits(hi ^ 0x9e3779b9u));
+  return {mix_bits(s ^ 1u), mix_bits(s ^ 2u), mix_bits(s ^ 3u)};
+}
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -247,7 +266,7 @@ struct Renderer::Impl {
   GLsizeiptr vbo_capacity = 0, ibo_capacity = 0;  ///< bytes allocated in vbo, ibo
   render_detail::Geometry geometry;               ///< reused to keep its capacity
   GLint u_P = -1, u_X_CO = -1, u_R_CO = -1, u_light_C = -1, u_colour = -1, u_contrast = -1,
-        u_inv_feature = -1, u_seed = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
+        u_inv_feature = -1, u_salt = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
         u_shininess = -1;
 
   void make_current() {
@@ -288,7 +307,8 @@ struct Renderer::Impl {
                   static_cast<float>(tex.colour.z()));
       glUniform1f(u_contrast, static_cast<float>(tex.contrast));
       glUniform1f(u_inv_feature, static_cast<float>(1.0 / tex.feature_size));
-      glUniform2ui(u_seed, static_cast<GLuint>(tex.seed & 0xffffffffu), static_cast<GLuint>(tex.seed >> 32));
+      const std::array<std::uint32_t, 3> salt = salts(tex.seed);
+      glUniform3ui(u_salt, salt[0], salt[1], salt[2]);
       glUniform1ui(u_id, static_cast<GLuint>(item.id));
       glUniform1f(u_ambient, static_cast<float>(item.ambient));
       glUniform1f(u_diffuse, static_cast<float>(item.diffuse));
@@ -370,7 +390,7 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
   m.u_colour = loc("u_colour");
   m.u_contrast = loc("u_contrast");
   m.u_inv_feature = loc("u_inv_feature");
-  m.u_seed = loc("u_seed");
+  m.u_salt = loc("u_salt");
   m.u_id = loc("u_id");
   m.u_ambient = loc("u_ambient");
   m.u_diffuse = loc("u_diffuse");
@@ -535,8 +555,13 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     }
   }
 
-  add_sensor_noise(frame.left, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x4c454654ULL));
-  add_sensor_noise(frame.right, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x52494748ULL));
+  // Each image from its own generator: the two side by side.
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      if (i == 0) add_sensor_noise(frame.left, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x4c454654ULL));
+      else add_sensor_noise(frame.right, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x52494748ULL));
+    }
+  });
   return frame;
 }
 

@@ -7,9 +7,10 @@ namespace graspcell::stereo_detail {
 
 /// Returns up to `max_trim` px of the nearer side of each disparity step to
 /// the farther side's value where the images say they belong there (SGBM's
-/// blocks widen nearer surfaces by up to half a block). `grey_left`,
-/// `grey_right`: CV_32F grey images of the rectified pair; `disparity`:
-/// CV_32F px, left reference, +inf where invalid, edited in place. Rows
+/// blocks widen nearer surfaces by up to half a block). `disparity`: CV_32F
+/// px, left reference, +inf where invalid, edited in place: the left image's
+/// pixels from `origin` (px) on, and `grey_left` the same pixels' grey
+/// levels (CV_32F); `grey_right`: the whole right image's (CV_32F). Rows
 /// first, then columns; at each step of more than 1 px between two valid
 /// neighbours the nearer pixels are tested from the step inwards and the walk
 /// stops at the first that keeps its value. A pixel moves when, over 3 px
@@ -19,6 +20,7 @@ namespace graspcell::stereo_detail {
 /// that would match the same right pixel matches it better by kMargin.
 /// Rows and columns are independent, so the result does not depend on the
 /// thread count.
-void trim_fattening(const cv::Mat& grey_left, const cv::Mat& grey_right, int max_trim, cv::Mat& disparity);
+void trim_fattening(const cv::Mat& grey_left, const cv::Mat& grey_right, cv::Point origin, int max_trim,
+                    cv::Mat& disparity);
 
 }  // namespace graspcell::stereo_detail

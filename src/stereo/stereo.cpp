@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace graspcell {
@@ -21,16 +22,45 @@ void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument(message);
 }
 
-/// A CV_8UC1 or CV_8UC3 (BGR) image as CV_32F grey levels.
-cv::Mat grey_float(const cv::Mat& image) {
-  cv::Mat grey;
-  if (image.channels() == 3) {
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+/// Rows (or columns) of the stripes the per-pixel loops are split into.
+constexpr int kStripe = 16;
+
+/// Runs body(begin, end) over [0, n) cut into fixed stripes of kStripe, on
+/// OpenCV's threads. The cut does not depend on cv::getNumThreads(), so
+/// neither does any result.
+template <typename Body>
+void for_stripes(int n, const Body& body) {
+  const int stripes = (n + kStripe - 1) / kStripe;
+  cv::parallel_for_(cv::Range(0, stripes), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) body(i * kStripe, std::min(n, (i + 1) * kStripe));
+  });
+}
+
+/// The images refine_subpixel matches: the left grey levels in the ROI and
+/// the right ones whole (the warp reaches left of the ROI), beside their x
+/// gradient. They do not depend on the disparity, so they are made beside
+/// SGBM's speckle filter.
+struct RefineImages {
+  cv::Mat grey_left;           ///< CV_32F, ROI-sized
+  cv::Mat grey_right;          ///< CV_32F, image-sized
+  cv::Mat right_and_gradient;  ///< CV_32FC2, grey level and x gradient (grey levels / px), image-sized
+};
+
+RefineImages refine_images(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi) {
+  RefineImages out;
+  cv::Mat grey_right;
+  if (left.channels() == 3) {
+    cv::cvtColor(left(roi), out.grey_left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
   } else {
-    grey = image;
+    out.grey_left = left(roi);
+    grey_right = right;
   }
-  cv::Mat out;
-  grey.convertTo(out, CV_32F);
+  out.grey_left.convertTo(out.grey_left, CV_32F);
+  grey_right.convertTo(out.grey_right, CV_32F);
+  cv::Mat gradient;
+  cv::Sobel(out.grey_right, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::merge(std::vector<cv::Mat>{out.grey_right, gradient}, out.right_and_gradient);
   return out;
 }
 
@@ -42,8 +72,10 @@ cv::Mat grey_float(const cv::Mat& image) {
 /// values towards whole pixels (pixel locking); this re-fit on the images
 /// does not. Pixels whose 5x5 SGBM disparities spread by more than
 /// kMaxSpread (a seen side, an edge) and updates over kMaxStep are left alone.
-/// `grey_left`, `grey_right`: the pair as CV_32F grey levels (grey_float).
-void refine_subpixel(const cv::Mat& grey_left, const cv::Mat& grey_right, int window, cv::Mat& disparity) {
+/// Only `roi` (left-image px) may hold finite disparities: the sums are zero
+/// outside it, so zero-padded box filters over the ROI alone give the same
+/// sums as over the whole image.
+void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi, cv::Mat& disparity) {
   // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
   // locking); larger steps come from windows whose residuals disagree.
   constexpr float kMaxStep = 0.3f;
@@ -51,71 +83,101 @@ void refine_subpixel(const cv::Mat& grey_left, const cv::Mat& grey_right, int wi
   constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
   constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
   const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
-  cv::Mat gradient;
-  cv::Sobel(grey_right, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::Mat right_and_gradient;
-  cv::merge(std::vector<cv::Mat>{grey_right, gradient}, right_and_gradient);
-
-  const int rows = disparity.rows, cols = disparity.cols;
-  cv::Mat map(rows, cols, CV_32FC2);
-  for (int v = 0; v < rows; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    cv::Vec2f* m = map.ptr<cv::Vec2f>(v);
-    for (int u = 0; u < cols; ++u) m[u] = cv::Vec2f(std::isfinite(d[u]) ? u - d[u] : -1.0f, static_cast<float>(v));
-  }
-  cv::Mat warped;
-  cv::remap(right_and_gradient, warped, map, cv::noArray(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
-  // Per pixel: G e, G^2, and (for the window's disparity spread) the
-  // disparity relative to the pixel's SGBM value rounded, its square and 1.
-  cv::Mat sums(rows, cols, CV_32FC4), spread(rows, cols, CV_32FC3);
-  for (int v = 0; v < rows; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    const float* l = grey_left.ptr<float>(v);
-    const cv::Vec2f* w = warped.ptr<cv::Vec2f>(v);
-    cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
-    cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < cols; ++u) {
-      const bool usable = std::isfinite(d[u]) && u - d[u] >= 1.0f;
-      const float g = w[u][1];
-      out[u] = usable ? cv::Vec4f(g * (l[u] - w[u][0]), g * g, 0.0f, 0.0f) : cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
-      moments[u] = usable ? cv::Vec3f(d[u], d[u] * d[u], 1.0f) : cv::Vec3f(0.0f, 0.0f, 0.0f);
+  const cv::Mat& grey_left = images.grey_left;
+  // Per ROI pixel: G e, G^2, and (for the window's disparity spread) the
+  // disparity, its square and 1. Each stripe warps its own rows (the warp of
+  // a pixel depends only on its map entry and the right image).
+  const cv::Mat d_roi = disparity(roi);
+  cv::Mat sums(roi.size(), CV_32FC4), spread(roi.size(), CV_32FC3);
+  for_stripes(roi.height, [&](int begin, int end) {
+    cv::Mat map(end - begin, roi.width, CV_32FC2), warped;
+    for (int v = begin; v < end; ++v) {
+      const float* d = d_roi.ptr<float>(v);
+      cv::Vec2f* m = map.ptr<cv::Vec2f>(v - begin);
+      const float row = static_cast<float>(roi.y + v);
+      for (int u = 0; u < roi.width; ++u) {
+        m[u] = cv::Vec2f(std::isfinite(d[u]) ? static_cast<float>(roi.x + u) - d[u] : -1.0f, row);
+      }
     }
-  }
-  cv::boxFilter(sums, sums, -1, cv::Size(window, window), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  cv::boxFilter(spread, spread, -1, cv::Size(kSpreadWindow, kSpreadWindow), cv::Point(-1, -1), false,
-                cv::BORDER_CONSTANT);
-  for (int v = 0; v < rows; ++v) {
-    float* d = disparity.ptr<float>(v);
-    const cv::Vec4f* sum = sums.ptr<cv::Vec4f>(v);
-    const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < cols; ++u) {
-      if (!std::isfinite(d[u]) || sum[u][1] < min_energy || moments[u][2] < 1.0f) continue;
-      // Steep or broken neighbourhoods (a seen side, an edge): the window's
-      // residuals disagree there, so the SGBM value is kept.
-      const float mean = moments[u][0] / moments[u][2];
-      if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
-      // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
-      const float step = -sum[u][0] / sum[u][1];
-      if (std::abs(step) <= kMaxStep) d[u] += step;
+    cv::remap(images.right_and_gradient, warped, map, cv::noArray(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+    for (int v = begin; v < end; ++v) {
+      const float* d = d_roi.ptr<float>(v);
+      const float* l = grey_left.ptr<float>(v);
+      const cv::Vec2f* w = warped.ptr<cv::Vec2f>(v - begin);
+      cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
+      cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < roi.width; ++u) {
+        const bool usable = std::isfinite(d[u]) && static_cast<float>(roi.x + u) - d[u] >= 1.0f;
+        const float g = w[u][1];
+        out[u] = usable ? cv::Vec4f(g * (l[u] - w[u][0]), g * g, 0.0f, 0.0f) : cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
+        moments[u] = usable ? cv::Vec3f(d[u], d[u] * d[u], 1.0f) : cv::Vec3f(0.0f, 0.0f, 0.0f);
+      }
     }
-  }
+  });
+  // The two box filters side by side (each one a single call: their running
+  // sums are as over the whole image).
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      if (i == 0) {
+        cv::boxFilter(sums, sums, -1, cv::Size(window, window), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+      } else {
+        cv::boxFilter(spread, spread, -1, cv::Size(kSpreadWindow, kSpreadWindow), cv::Point(-1, -1), false,
+                      cv::BORDER_CONSTANT);
+      }
+    }
+  });
+  for_stripes(roi.height, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      float* d = disparity.ptr<float>(roi.y + v) + roi.x;
+      const cv::Vec4f* sum = sums.ptr<cv::Vec4f>(v);
+      const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < roi.width; ++u) {
+        if (!std::isfinite(d[u]) || sum[u][1] < min_energy || moments[u][2] < 1.0f) continue;
+        // Steep or broken neighbourhoods (a seen side, an edge): the window's
+        // residuals disagree there, so the SGBM value is kept.
+        const float mean = moments[u][0] / moments[u][2];
+        if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
+        // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
+        const float step = -sum[u][0] / sum[u][1];
+        if (std::abs(step) <= kMaxStep) d[u] += step;
+      }
+    }
+  });
 }
 
 /// 5x5 median of the valid disparities, kept where it is within half a pixel
 /// of the pixel's own value (edges stay where they are). Averages the
-/// per-pixel noise of the re-fit.
-void median_smooth(cv::Mat& disparity) {
+/// per-pixel noise of the re-fit. Only `roi` may hold finite values: the
+/// median runs over the ROI and its 2 px border (clipped to the image, where
+/// it replicates as over the whole image), in stripes of rows with their
+/// 2 px halo (a median is exact, so the cut changes nothing).
+void median_smooth(const cv::Rect& roi, cv::Mat& disparity) {
   constexpr float kMaxChange = 0.5f;  // px
-  cv::Mat zeroed = disparity.clone();
-  zeroed.setTo(0.0f, disparity == std::numeric_limits<float>::infinity());
-  cv::Mat median;
-  cv::medianBlur(zeroed, median, 5);
-  for (int v = 0; v < disparity.rows; ++v) {
-    float* d = disparity.ptr<float>(v);
-    const float* m = median.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u)
-      if (std::isfinite(d[u]) && std::abs(m[u] - d[u]) < kMaxChange) d[u] = m[u];
-  }
+  constexpr int kRadius = 2;          // px, of the 5x5 median
+  const float inf = std::numeric_limits<float>::infinity();
+  const cv::Rect area = (roi + cv::Size(2 * kRadius, 2 * kRadius) - cv::Point(kRadius, kRadius)) &
+                        cv::Rect(0, 0, disparity.cols, disparity.rows);
+  cv::Mat zeroed(area.size(), CV_32F);
+  for_stripes(area.height, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      const float* d = disparity.ptr<float>(area.y + v) + area.x;
+      float* z = zeroed.ptr<float>(v);
+      for (int u = 0; u < area.width; ++u) z[u] = d[u] == inf ? 0.0f : d[u];
+    }
+  });
+  // ROI pixel (u, v) is area pixel (left + u, top + v).
+  const int top = roi.y - area.y, left = roi.x - area.x;
+  for_stripes(roi.height, [&](int begin, int end) {
+    const int first = std::max(0, top + begin - kRadius), last = std::min(area.height, top + end + kRadius);
+    cv::Mat median;
+    cv::medianBlur(zeroed.rowRange(first, last), median, 2 * kRadius + 1);
+    for (int v = begin; v < end; ++v) {
+      float* d = disparity.ptr<float>(roi.y + v) + roi.x;
+      const float* m = median.ptr<float>(top + v - first) + left;
+      for (int u = 0; u < roi.width; ++u)
+        if (std::isfinite(d[u]) && std::abs(m[u] - d[u]) < kMaxChange) d[u] = m[u];
+    }
+  });
 }
 
 /// Fills runs of at most max_run invalid pixels between two valid ones along
@@ -139,11 +201,18 @@ void fill_line(float* line, int length, std::ptrdiff_t stride, int max_run, bool
   }
 }
 
-void fill_holes(cv::Mat& disparity, int max_run) {
-  CV_Assert(disparity.isContinuous());
-  float* data = disparity.ptr<float>(0);
-  for (int v = 0; v < disparity.rows; ++v) fill_line(data + v * disparity.cols, disparity.cols, 1, max_run, true);
-  for (int u = 0; u < disparity.cols; ++u) fill_line(data + u, disparity.rows, disparity.cols, max_run, false);
+/// Rows, then columns. Only `roi` may hold finite values: a run that reaches
+/// its edge reaches the image's (all +inf beyond) and is left, as over the
+/// whole image.
+void fill_holes(const cv::Rect& roi, int max_run, cv::Mat& disparity) {
+  const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(disparity.step1());
+  float* data = disparity.ptr<float>(roi.y) + roi.x;
+  for_stripes(roi.height, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) fill_line(data + v * step, roi.width, 1, max_run, true);
+  });
+  for_stripes(roi.width, [&](int begin, int end) {
+    for (int u = begin; u < end; ++u) fill_line(data + u, roi.height, step, max_run, false);
+  });
 }
 
 void check_inputs(const cv::Mat& left, const cv::Mat& right, const SensorParams& params) {
@@ -171,37 +240,62 @@ void check_inputs(const cv::Mat& left, const cv::Mat& right, const SensorParams&
 /// (into the padding; u = `u0` + column of out), become +inf.
 void to_pixels(const cv::Mat& fixed, int x0, int min_fixed, float offset, int u0, cv::Mat out) {
   const float inf = std::numeric_limits<float>::infinity();
-  for (int v = 0; v < out.rows; ++v) {
-    const std::int16_t* in = fixed.ptr<std::int16_t>(v) + x0;
-    float* o = out.ptr<float>(v);
-    for (int u = 0; u < out.cols; ++u) {
-      const float d = static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE + offset;
-      o[u] = (in[u] < min_fixed || d > static_cast<float>(u0 + u)) ? inf : d;
+  for_stripes(out.rows, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      const std::int16_t* in = fixed.ptr<std::int16_t>(v) + x0;
+      float* o = out.ptr<float>(v);
+      for (int u = 0; u < out.cols; ++u) {
+        const float d = static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE + offset;
+        o[u] = (in[u] < min_fixed || d > static_cast<float>(u0 + u)) ? inf : d;
+      }
     }
-  }
+  });
 }
 
+/// The sensor's StereoSGBM with no speckle filter (window 0): match() runs it.
 cv::Ptr<cv::StereoSGBM> make_sgbm(const SensorParams& params, int channels, int min_disparity, int num_disparities) {
   const int block_area = params.block_size * params.block_size;
   return cv::StereoSGBM::create(min_disparity, num_disparities, params.block_size,
                                 params.p1_per_channel * channels * block_area,
                                 params.p2_per_channel * channels * block_area, params.disp12_max_diff,
-                                params.pre_filter_cap, params.uniqueness, params.speckle_window,
-                                params.speckle_range, cv::StereoSGBM::MODE_SGBM_3WAY);
+                                params.pre_filter_cap, params.uniqueness, 0, 0, cv::StereoSGBM::MODE_SGBM_3WAY);
 }
 
-void post_process(const cv::Mat& left, const cv::Mat& right, const SensorParams& params, cv::Mat& disparity) {
-  cv::Mat grey_left, grey_right;
-  if (params.subpixel_window > 0 || params.edge_trim > 0) {
-    grey_left = grey_float(left);
-    grey_right = grey_float(right);
-  }
+/// The sensor's SGBM on (left_in, right_in) into `fixed` (OpenCV's x16 fixed
+/// point, invalid (min_disparity - 1) * 16). make_sgbm leaves out the last
+/// step of StereoSGBM::compute, its speckle filter; it runs here beside
+/// refine_images of (left, right, roi) when the sensor re-fits sub-pixel
+/// values or trims fattening (their result is returned, else empty images).
+RefineImages match(const cv::Mat& left_in, const cv::Mat& right_in, int min_disparity, int num_disparities,
+                   const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi, const SensorParams& params,
+                   cv::Mat& fixed) {
+  make_sgbm(params, left.channels(), min_disparity, num_disparities)->compute(left_in, right_in, fixed);
+  RefineImages images;
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      if (i == 0 && params.speckle_window > 0) {
+        cv::filterSpeckles(fixed, (min_disparity - 1) * cv::StereoMatcher::DISP_SCALE, params.speckle_window,
+                           cv::StereoMatcher::DISP_SCALE * params.speckle_range);
+      } else if (i == 1 && (params.subpixel_window > 0 || params.edge_trim > 0)) {
+        images = refine_images(left, right, roi);
+      }
+    }
+  });
+  return images;
+}
+
+/// `roi`: the left-image pixels that may hold finite disparities (+inf elsewhere).
+void post_process(const RefineImages& images, const SensorParams& params, const cv::Rect& roi,
+                  cv::Mat& disparity) {
   if (params.subpixel_window > 0) {
-    refine_subpixel(grey_left, grey_right, params.subpixel_window, disparity);
-    median_smooth(disparity);
+    refine_subpixel(images, params.subpixel_window, roi, disparity);
+    median_smooth(roi, disparity);
   }
-  if (params.max_hole_fill > 0) fill_holes(disparity, params.max_hole_fill);
-  if (params.edge_trim > 0) stereo_detail::trim_fattening(grey_left, grey_right, params.edge_trim, disparity);
+  if (params.max_hole_fill > 0) fill_holes(roi, params.max_hole_fill, disparity);
+  if (params.edge_trim > 0) {
+    cv::Mat in_roi = disparity(roi);
+    stereo_detail::trim_fattening(images.grey_left, images.grey_right, roi.tl(), params.edge_trim, in_roi);
+  }
 }
 
 }  // namespace
@@ -209,7 +303,9 @@ void post_process(const cv::Mat& left, const cv::Mat& right, const SensorParams&
 cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const SensorParams& params) {
   check_inputs(left, right, params);
   cv::Mat fixed_point;
-  make_sgbm(params, left.channels(), params.min_disparity, params.num_disparities)->compute(left, right, fixed_point);
+  const cv::Rect all(0, 0, left.cols, left.rows);
+  const RefineImages images =
+      match(left, right, params.min_disparity, params.num_disparities, left, right, all, params, fixed_point);
   // OpenCV marks invalid pixels with (min_disparity - 1) * 16.
   const int min_fixed = params.min_disparity * cv::StereoMatcher::DISP_SCALE;
   cv::Mat disparity(fixed_point.size(), CV_32F);
@@ -222,7 +318,7 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
                                  : static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE;
     }
   }
-  post_process(left, right, params, disparity);
+  post_process(images, params, all, disparity);
   return disparity;
 }
 
@@ -288,10 +384,10 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
   const cv::Mat left_in = left_padded.colRange(x0, end + pad).clone();
   const cv::Mat right_in = right_padded.colRange(x0 - m, end + pad - m).clone();
   cv::Mat fixed_point;
-  make_sgbm(params, left.channels(), 0, n)->compute(left_in, right_in, fixed_point);
+  const RefineImages images = match(left_in, right_in, 0, n, left, right, roi, params, fixed_point);
   cv::Mat disparity(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   to_pixels(fixed_point, n, 0, static_cast<float>(m), roi.x, disparity(roi));
-  post_process(left, right, params, disparity);
+  post_process(images, params, roi, disparity);
   return disparity;
 }
 
@@ -309,22 +405,37 @@ PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const Came
   const Eigen::Vector3d p_WLo = rig.X_WL.translation();
   const double fb = rig.fx * rig.baseline;
 
-  PointCloud cloud;
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* d_row = disparity.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      const double d = d_row[u];
-      if (!std::isfinite(d) || d <= 0.0) continue;
-      const double z = fb / d;
-      if (z < rig.near || z > rig.far) continue;
-      const Eigen::Vector3d p_L((u - rig.cx) * z / rig.fx, (v - rig.cy) * z / rig.fy, z);
-      cloud.points_W.push_back((R_WL * p_L + p_WLo).cast<float>());
-      cloud.pixel.push_back(v * disparity.cols + u);
-      if (with_colour) {
-        const cv::Vec3b bgr = left.at<cv::Vec3b>(v, u);
-        cloud.rgb.emplace_back(bgr[2], bgr[1], bgr[0]);
+  // One partial cloud per stripe of rows, joined in row order.
+  std::vector<PointCloud> parts(static_cast<std::size_t>((disparity.rows + kStripe - 1) / kStripe));
+  for_stripes(disparity.rows, [&](int begin, int end) {
+    PointCloud& part = parts[static_cast<std::size_t>(begin / kStripe)];
+    for (int v = begin; v < end; ++v) {
+      const float* d_row = disparity.ptr<float>(v);
+      for (int u = 0; u < disparity.cols; ++u) {
+        const double d = d_row[u];
+        if (!std::isfinite(d) || d <= 0.0) continue;
+        const double z = fb / d;
+        if (z < rig.near || z > rig.far) continue;
+        const Eigen::Vector3d p_L((u - rig.cx) * z / rig.fx, (v - rig.cy) * z / rig.fy, z);
+        part.points_W.push_back((R_WL * p_L + p_WLo).cast<float>());
+        part.pixel.push_back(v * disparity.cols + u);
+        if (with_colour) {
+          const cv::Vec3b bgr = left.at<cv::Vec3b>(v, u);
+          part.rgb.emplace_back(bgr[2], bgr[1], bgr[0]);
+        }
       }
     }
+  });
+  std::size_t points = 0;
+  for (const PointCloud& part : parts) points += part.points_W.size();
+  PointCloud cloud;
+  cloud.points_W.reserve(points);
+  cloud.pixel.reserve(points);
+  if (with_colour) cloud.rgb.reserve(points);
+  for (const PointCloud& part : parts) {
+    cloud.points_W.insert(cloud.points_W.end(), part.points_W.begin(), part.points_W.end());
+    cloud.pixel.insert(cloud.pixel.end(), part.pixel.begin(), part.pixel.end());
+    cloud.rgb.insert(cloud.rgb.end(), part.rgb.begin(), part.rgb.end());
   }
   return cloud;
 }
@@ -334,14 +445,16 @@ cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraRig& rig) {
   const double fb = rig.fx * rig.baseline;
   const float inf = std::numeric_limits<float>::infinity();
   cv::Mat depth(disparity.size(), CV_32F);
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* in = disparity.ptr<float>(v);
-    float* out = depth.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      const double d = in[u];
-      out[u] = (std::isfinite(d) && d > 0.0) ? static_cast<float>(fb / d) : inf;
+  for_stripes(disparity.rows, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      const float* in = disparity.ptr<float>(v);
+      float* out = depth.ptr<float>(v);
+      for (int u = 0; u < disparity.cols; ++u) {
+        const double d = in[u];
+        out[u] = (std::isfinite(d) && d > 0.0) ? static_cast<float>(fb / d) : inf;
+      }
     }
-  }
+  });
   return depth;
 }
 
