@@ -306,18 +306,10 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
   const cv::Rect all(0, 0, left.cols, left.rows);
   const RefineImages images =
       match(left, right, params.min_disparity, params.num_disparities, left, right, all, params, fixed_point);
-  // OpenCV marks invalid pixels with (min_disparity - 1) * 16.
-  const int min_fixed = params.min_disparity * cv::StereoMatcher::DISP_SCALE;
+  // OpenCV marks invalid pixels with (min_disparity - 1) * 16 and matches
+  // only columns u >= min_disparity + num_disparities, so no d exceeds u.
   cv::Mat disparity(fixed_point.size(), CV_32F);
-  const float inf = std::numeric_limits<float>::infinity();
-  for (int v = 0; v < fixed_point.rows; ++v) {
-    const std::int16_t* in = fixed_point.ptr<std::int16_t>(v);
-    float* out = disparity.ptr<float>(v);
-    for (int u = 0; u < fixed_point.cols; ++u) {
-      out[u] = in[u] < min_fixed ? inf
-                                 : static_cast<float>(in[u]) / cv::StereoMatcher::DISP_SCALE;
-    }
-  }
+  to_pixels(fixed_point, 0, params.min_disparity * cv::StereoMatcher::DISP_SCALE, 0.0f, 0, disparity);
   post_process(images, params, all, disparity);
   return disparity;
 }
