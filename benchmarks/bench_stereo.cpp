@@ -173,7 +173,7 @@ void BM_Sense(benchmark::State& state) {
     const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, d.scene.rig);
     const auto t3 = clock::now();
     const graspcell::SurfaceModel model =
-        graspcell::build_model(cloud, d.scene.platform, d.scene.obstacles, d.scene.model, d.scene.seed);
+        graspcell::build_model(cloud, d.scene.platform, d.scene.obstacles, d.scene.model, d.scene.seed, frame.left);
     const auto t4 = clock::now();
     render_ms += ms(t0, t1);
     disparity_ms += ms(t1, t2);

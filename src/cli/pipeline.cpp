@@ -262,8 +262,9 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       summary["depth_error"] = report;
     }
     stage_start = std::chrono::steady_clock::now();
-    model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+    model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, left);
     timing["model"] = ms_since(stage_start);
+    write_image(request.out / "segmentation.png", segmentation_mask(*model, cloud, left.size()));
     if (!mask_gt.empty()) {
       std::vector<std::string> names;
       for (const ObjectSpec& o : scene.objects) names.push_back(o.name);

@@ -222,8 +222,8 @@ LabelMatch match_labels(const cv::Mat& labels, const cv::Mat& gt_mask, size_t n_
 
 /// The segmentation as a left-image label map: each cloud point's object
 /// (model.point_object) at its pixel, -1 where there is no point or the
-/// point belongs to no object.
-cv::Mat segmented_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
+/// point belongs to no object; `none` where there is no point.
+cv::Mat point_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size, int none) {
   const size_t n = cloud.points_W.size();
   if (cloud.pixel.size() != n)
     throw std::invalid_argument("segmentation_report: cloud has " + std::to_string(cloud.pixel.size()) +
@@ -231,7 +231,7 @@ cv::Mat segmented_labels(const SurfaceModel& model, const PointCloud& cloud, cv:
   if (model.point_object.size() != n)
     throw std::invalid_argument("segmentation_report: model has " + std::to_string(model.point_object.size()) +
                                 " point labels for a cloud of " + std::to_string(n) + " points");
-  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
+  cv::Mat labels(size, CV_32S, cv::Scalar(none));
   const long area = static_cast<long>(size.area());
   for (size_t i = 0; i < n; ++i) {
     const long p = cloud.pixel[i];
@@ -250,7 +250,7 @@ json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, con
                          const cv::Mat& gt_mask, const std::vector<std::string>& object_names) {
   const cv::Mat projected = project_model_labels(model, rig);
   if (projected.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
-  const cv::Mat segmented = segmented_labels(model, cloud, gt_mask.size());
+  const cv::Mat segmented = point_labels(model, cloud, gt_mask.size(), -1);
   const size_t n_model = model.objects.size(), n_truth = object_names.size();
   const LabelMatch by_model = match_labels(projected, gt_mask, n_model, n_truth);
   const LabelMatch by_points = match_labels(segmented, gt_mask, n_model, n_truth);
@@ -310,6 +310,18 @@ json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, con
           {"ground_truth", truth}};
 }
 
+
+cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
+  constexpr int kNoPoint = -2;
+  const cv::Mat labels = point_labels(model, cloud, size, kNoPoint);
+  cv::Mat mask(size, CV_16U);
+  for (int v = 0; v < size.height; ++v)
+    for (int u = 0; u < size.width; ++u) {
+      const int label = labels.at<int>(v, u);
+      mask.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(label == kNoPoint ? 0 : label < 0 ? 1 : 2 + label);
+    }
+  return mask;
+}
 
 cv::Mat draw_overlay(const cv::Mat& left, const CameraRig& rig, const SurfaceModel& model, const PlanResult& plan,
                      const std::vector<GripperSpec>& grippers, int top_k) {

@@ -48,6 +48,14 @@ inline constexpr int kMinSegmentationPixels = 200;
 nlohmann::json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, const CameraRig& rig,
                                    const cv::Mat& gt_mask, const std::vector<std::string>& object_names);
 
+/// The segmentation as a left-image instance mask in mask_gt.png's
+/// convention (CV_16U): 0 where no point was triangulated, 1 where the point
+/// belongs to no object (platform, dropped), 2 + k for model object k
+/// (SurfaceModel::point_object). Throws std::invalid_argument if the cloud
+/// has no pixel per point, a pixel lies outside `size`, or
+/// `model.point_object` is not one per cloud point.
+cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloud& cloud, cv::Size size);
+
 /// The left image with the model's extrusion outlines (at their tops), the
 /// best `top_k` accepted candidates' finger footprints (yellow) and the chosen
 /// grasp (green), projected through the rig; beside it a top view (world xy,

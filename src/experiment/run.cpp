@@ -148,7 +148,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     timing["stereo"] = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+    const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
     timing["model"] = ms_since(t);
     summary["model_objects"] = model.objects.size();
 

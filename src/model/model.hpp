@@ -1,6 +1,7 @@
 #pragma once
 /// The paper's surface model: each object a set of extrusions (2D polygons in
-/// the world xy plane extruded along z), built from a point cloud only.
+/// the world xy plane extruded along z), built from a point cloud (and the
+/// left image, when given, for the objects' silhouettes).
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -75,6 +76,13 @@ int surface_count(const ModelObject& object);
 ///    component it shares most boundary with unless it lies lower by
 ///    discontinuity (a bottle's neck, a rim fragment), else it is dropped.
 ///    Objects are ordered by their first cell in row-major (y, then x) order.
+/// 4a. With `left` (CV_8UC3 BGR, the image the cloud's pixel indices refer
+///    to) and params.colour_band > 0: each segment's silhouette in the image
+///    is re-drawn by one GrabCut graph cut that may move only pixels within
+///    colour_band px of it: point_object follows it. With
+///    params.colour_refit, the points it moves off an object are left out
+///    and steps 2-6 re-run without them (points it moves onto one stay out
+///    of the extrusions either way).
 /// 5. Layers of layer_height from the object's top (its n-th highest cell, n
 ///    the cells of the smallest polygon kept) down to its base (the lowest
 ///    height in a 2-cell ring around it: the platform, or the object it rests
@@ -90,9 +98,10 @@ int surface_count(const ModelObject& object);
 ///    agree within polygon_tolerance + cell_size are merged (keeping the
 ///    upper layer's polygons). The top extrusion's z_top is the median height
 ///    of its top layer's cells; the lowest extrusion reaches down to the base.
-/// Throws std::invalid_argument on non-positive sizes in `params`.
+/// Throws std::invalid_argument on non-positive sizes in `params`, or a
+/// `left` the cloud's pixel indices do not fit.
 SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
                          const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,
-                         std::uint64_t seed);
+                         std::uint64_t seed, const cv::Mat& left = cv::Mat());
 
 }  // namespace graspcell

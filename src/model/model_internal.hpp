@@ -75,9 +75,11 @@ bool inside_any_obstacle(const std::vector<ObstacleSpec>& obstacles, const Eigen
 /// platform_tolerance, and rasterises the rest on a params.cell_size grid
 /// over `workspace` (per cell the median of its top cluster, sparse cells
 /// emptied, holes filled by a 3x3 closing). Nothing if no point is kept.
+/// Points i with `left_out[i]` set (when it is not empty) are dropped too.
 std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
                                           const std::vector<ObstacleSpec>& obstacles,
-                                          const Workspace& workspace, const ModelParams& params);
+                                          const Workspace& workspace, const ModelParams& params,
+                                          const std::vector<bool>& left_out = {});
 
 /// Step 4: the objects' cells (col, row) of `map`, split at depth
 /// discontinuities of params.discontinuity (m), small fragments merged into
@@ -92,5 +94,20 @@ std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, con
 /// no extrusions if it is smaller than params.min_object_area or no layer
 /// holds a polygon. The id is left to the caller.
 ModelObject extrude_object(const std::vector<cv::Point>& cells, const HeightMap& map, const ModelParams& params);
+
+/// Step 4a: per object (ids 0 .. objects - 1 of `point_object`, -1 none),
+/// its silhouette in `left` (CV_8UC3 BGR, the image the cloud's pixel
+/// indices refer to) re-drawn by one GrabCut graph cut whose pixels are
+/// free only within params.colour_band px of it, inside and out (colour
+/// models: Gaussian mixtures of the pixels up to 4 px beyond that band on
+/// each side, in Lab with the lightness weighted 1/4). Object pixels may go
+/// to no object (-1); pixels of no object may join it (the first object in
+/// id order wins). The band is at most half the object's deepest inside
+/// distance; an object with under 20 colour samples a side, or of which the
+/// cut would keep less than half, is left as it was. Returns the new label
+/// per cloud point. Throws
+/// std::invalid_argument if the cloud's pixels do not index `left`.
+std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left, const std::vector<int>& point_object,
+                                    int objects, const ModelParams& params);
 
 }  // namespace graspcell::model_detail

@@ -354,7 +354,8 @@ void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segm
 
 std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
                                           const std::vector<ObstacleSpec>& obstacles,
-                                          const Workspace& workspace, const ModelParams& params) {
+                                          const Workspace& workspace, const ModelParams& params,
+                                          const std::vector<bool>& left_out) {
   HeightMap map;
   Grid& grid = map.grid;
   grid.cell = params.cell_size;
@@ -375,7 +376,7 @@ std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& 
   point_index.reserve(cloud.points_W.size());
   for (size_t index = 0; index < cloud.points_W.size(); ++index) {
     const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
-    if (!p.allFinite() || !workspace.contains(p)) continue;
+    if (!p.allFinite() || !workspace.contains(p) || (!left_out.empty() && left_out[index])) continue;
     const double h = plane.height(p);
     if (h < params.platform_tolerance) continue;
     if (inside_any_obstacle(obstacles, p, params.platform_tolerance)) continue;

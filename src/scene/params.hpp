@@ -40,6 +40,10 @@ struct ModelParams {
   double max_platform_tilt = 0.2;    ///< rad: plane hypotheses tilted more than this from z_W are rejected
   double layer_merge_tolerance = 0.006; ///< m: consecutive layers whose polygons differ by less than this merge
                                         ///< into one extrusion (absorbs SGBM edge fattening, about a block)
+  int colour_band = 4;                  ///< px, 0..16: with a left image, silhouettes are re-drawn by colour
+                                        ///< this far inside and out (docs/sensing.md, "Silhouettes by colour"); 0 = off
+  bool colour_refit = false;            ///< re-build the extrusions without the points the colour step moved off
+                                        ///< their object (tighter footprints; docs/sensing.md says why it is off)
 };
 
 /// One weight per criterion (dimensionless, >= 0) of the weighted rank.

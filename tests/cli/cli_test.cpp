@@ -53,7 +53,8 @@ Result* DemoRun::result_ = nullptr;
 TEST_F(DemoRun, WritesEveryStageFile) {
   ASSERT_EQ(result_->status, 0) << result_->err;
   for (const char* name : {"settled.json", "left.png", "right.png", "camera.yaml", "depth_gt.pfm", "mask_gt.png",
-                           "disparity.pfm", "cloud.ply", "depth_error.json", "segmentation.json", "model.json", "grasps.json",
+                           "disparity.pfm", "cloud.ply", "depth_error.json", "segmentation.json", "segmentation.png", "model.json",
+                           "grasps.json",
                            "overlay.png", "trial.json", "summary.json"})
     EXPECT_TRUE(fs::is_regular_file(run() / name)) << name;
   const json summary = read_json(run() / "summary.json");
@@ -63,6 +64,23 @@ TEST_F(DemoRun, WritesEveryStageFile) {
   for (const auto& e : fs::directory_iterator(run()))
     if (e.path().filename().string().find(".tmp-") != std::string::npos) leftovers.insert(e.path().string());
   EXPECT_TRUE(leftovers.empty()) << *leftovers.begin();
+}
+
+TEST_F(DemoRun, SegmentationMaskIsTheSegmentationTheReportScores) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const cv::Mat segmented = read_image(run() / "segmentation.png"), truth = read_image(run() / "mask_gt.png");
+  ASSERT_EQ(segmented.type(), CV_16U);
+  ASSERT_EQ(segmented.size(), truth.size());
+  const json report = read_json(run() / "segmentation.json");
+  ASSERT_EQ(report["ground_truth"].size(), 2u);
+  for (const json& g : report["ground_truth"]) {
+    const int object = g["model_object"].get<int>();
+    ASSERT_GE(object, 0) << g.dump();
+    const cv::Mat mine = segmented == 2 + object, theirs = truth == g["instance_id"].get<int>();
+    const double inter = cv::countNonZero(mine & theirs), uni = cv::countNonZero(mine | theirs);
+    EXPECT_NEAR(inter / uni, g["iou"].get<double>(), 1e-9) << g["name"];
+  }
+  EXPECT_GT(cv::countNonZero(segmented == 1), cv::countNonZero(segmented >= 2));  // the platform
 }
 
 TEST_F(DemoRun, ChosenGraspLiftsItsObject) {

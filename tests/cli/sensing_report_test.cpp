@@ -116,7 +116,7 @@ TEST(SegmentationReport, RenderedDemoHasBothMeasuresHigh) {
   Renderer renderer(scene.rig.width, scene.rig.height);
   const StereoFrame frame = renderer.render(scene, X_WO);
   const PointCloud cloud = triangulate(compute_scene_disparity(frame.left, frame.right, scene), frame.left, scene.rig);
-  const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
 
   const json r = segmentation_report(model, cloud, scene.rig, frame.mask, names);
   ASSERT_EQ(r["ground_truth_objects"], 2) << r.dump(1);

@@ -26,7 +26,7 @@ TEST(ModelPipeline, DemoSceneGivesTheBoxAndTheCylinder) {
   const StereoFrame frame = renderer.render(scene, {scene.objects[0].X_WO, scene.objects[1].X_WO});
   const PointCloud cloud =
       triangulate(compute_disparity(frame.left, frame.right, scene.sensor), frame.left, scene.rig);
-  const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
 
   EXPECT_LT(std::acos(std::min(1.0, model.platform_normal.z())), 0.5 * M_PI / 180.0);
   ASSERT_EQ(model.objects.size(), 2u);
@@ -50,10 +50,7 @@ TEST(ModelPipeline, DemoSceneGivesTheBoxAndTheCylinder) {
 /// IoU of each ground-truth object (index i: InstanceId first_object + i)
 /// with its best-overlapping model object over left-image pixels, the model
 /// object's pixels being its projected extrusions (project_model_labels).
-std::vector<double> best_ious(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& mask,
-                              size_t truth_objects) {
-  const cv::Mat labels = project_model_labels(model, rig);
-  const size_t n_model = model.objects.size();
+std::vector<double> best_ious(const cv::Mat& labels, size_t n_model, const cv::Mat& mask, size_t truth_objects) {
   std::vector<long> model_pixels(n_model, 0), truth_pixels(truth_objects, 0),
       overlap(n_model * truth_objects, 0);
   for (int v = 0; v < mask.rows; ++v)
@@ -74,6 +71,20 @@ std::vector<double> best_ious(const SurfaceModel& model, const CameraRig& rig, c
   return best;
 }
 
+std::vector<double> best_ious(const SurfaceModel& model, const CameraRig& rig, const cv::Mat& mask,
+                              size_t truth_objects) {
+  return best_ious(project_model_labels(model, rig), model.objects.size(), mask, truth_objects);
+}
+
+/// The segmentation as a label image: per pixel the object of its point
+/// (SurfaceModel::point_object), -1 where none.
+cv::Mat point_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
+  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
+  for (size_t i = 0; i < cloud.pixel.size(); ++i)
+    labels.at<int>(cloud.pixel[i] / size.width, cloud.pixel[i] % size.width) = model.point_object[i];
+  return labels;
+}
+
 struct Sensed {
   StereoFrame frame;
   PointCloud cloud;
@@ -87,7 +98,7 @@ Sensed sense(const Scene& scene) {
   Sensed s;
   s.frame = renderer.render(scene, X_WO);
   s.cloud = triangulate(compute_disparity(s.frame.left, s.frame.right, scene.sensor), s.frame.left, scene.rig);
-  s.model = build_model(s.cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  s.model = build_model(s.cloud, scene.platform, scene.obstacles, scene.model, scene.seed, s.frame.left);
   return s;
 }
 
@@ -144,6 +155,40 @@ TEST(ModelPipeline, GeneratedSeparatedObjectsKeepEveryObjectWhole) {
     }
   }
   EXPECT_GT(std::accumulate(all.begin(), all.end(), 0.0) / static_cast<double>(all.size()), 0.74);
+}
+
+TEST(ModelPipeline, ColourSilhouettesRaiseTheSegmentationIouOfGeneratedObjects) {
+  // The same frames modelled with colour_band 0, the default (4) and with
+  // colour_refit. Measured over seeds 1-3 (15 objects): segmentation IoU
+  // 0.822 -> 0.965; the model's projection 0.832 unchanged by default, 0.860
+  // re-fitted (docs/sensing.md, "Silhouettes by colour").
+  const auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+  std::vector<double> by_depth, by_colour, model_by_depth, model_by_colour, model_refitted;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene scene = testing::generated_scene(seed, 5);
+    const Sensed s = sense(scene);
+    ModelParams off = scene.model, refit = scene.model;
+    off.colour_band = 0;
+    refit.colour_refit = true;
+    const SurfaceModel depth_only = build_model(s.cloud, scene.platform, scene.obstacles, off, scene.seed, s.frame.left);
+    const SurfaceModel refitted = build_model(s.cloud, scene.platform, scene.obstacles, refit, scene.seed, s.frame.left);
+    const size_t n = scene.objects.size();
+    const cv::Size size = s.frame.mask.size();
+    for (double iou : best_ious(point_labels(depth_only, s.cloud, size), depth_only.objects.size(), s.frame.mask, n))
+      by_depth.push_back(iou);
+    for (double iou : best_ious(point_labels(s.model, s.cloud, size), s.model.objects.size(), s.frame.mask, n))
+      by_colour.push_back(iou);
+    for (double iou : best_ious(depth_only, scene.rig, s.frame.mask, n)) model_by_depth.push_back(iou);
+    for (double iou : best_ious(s.model, scene.rig, s.frame.mask, n)) model_by_colour.push_back(iou);
+    for (double iou : best_ious(refitted, scene.rig, s.frame.mask, n)) model_refitted.push_back(iou);
+  }
+  EXPECT_GT(mean(by_colour), 0.9);
+  EXPECT_GT(mean(by_colour), mean(by_depth) + 0.05);
+  EXPECT_GT(*std::min_element(by_colour.begin(), by_colour.end()), 0.5);
+  EXPECT_EQ(model_by_colour, model_by_depth);
+  EXPECT_GT(mean(model_refitted), mean(model_by_depth) + 0.005);
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ inline SensedScene sense_scene(const Scene& scene, Renderer& renderer) {
   const auto t0 = std::chrono::steady_clock::now();
   const PointCloud cloud = triangulate(compute_scene_disparity(frame.left, frame.right, scene), frame.left, scene.rig);
   out.stereo_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  out.model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
+  out.model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
   return out;
 }
 

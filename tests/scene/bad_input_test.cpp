@@ -265,6 +265,8 @@ std::vector<BadCase> catalogue() {
        "sensor.workspace_height", "must be in [0, 10]"},
       {"workspace below not a number", Loader::Scene, kScene + "sensor: {workspace_below: low}\n", {}, 15,
        "sensor.workspace_below", "number"},
+      {"colour band too wide", Loader::Scene, kScene + "model: {colour_band: 17}\n", {}, 15,
+       "model.colour_band", "must be in [0, 16]"},
       {"zero RANSAC iterations", Loader::Scene, kScene + "model: {ransac_iterations: 0}\n", {}, 15,
        "model.ransac_iterations", "must be in [1, 1000000]"},
       {"negative cell size", Loader::Scene, kScene + "model:\n  cell_size: -0.002\n", {}, 16, "model.cell_size",

@@ -1,0 +1,279 @@
+/// Step 4a of build_model: object silhouettes in the left image re-drawn by a
+/// colour graph cut (GrabCut's energy) inside a band around each one.
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/imgproc/detail/gcgraph.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "model/model_internal.hpp"
+
+namespace graspcell::model_detail {
+namespace {
+
+constexpr int kNoPoint = -2;           // label of a pixel without a cloud point
+constexpr int kComponents = 5;         // per colour model, as GrabCut
+constexpr int kKMeansIterations = 10;
+constexpr double kRidge = 0.25;        // (grey level)^2 added to each covariance's diagonal
+constexpr double kGamma = 50.0;        // GrabCut's smoothness weight
+constexpr int kMinSamples = 20;        // per colour model, else the object is left as it is
+/// An object the cut would keep less of than this share is left as it is (a
+/// correction of the silhouette, not a verdict on the object).
+constexpr double kMinKept = 0.5;
+constexpr int kColourRing = 4;         // px: the colour models sample this far beyond the band
+/// Colour feature of a BGR pixel: CIE Lab (OpenCV's 8-bit scaling) with the
+/// lightness weighted by 1/4, so shading (a seen side darker than the top)
+/// weighs less than hue.
+constexpr float kLightnessWeight = 0.25f;
+
+using Colour = Eigen::Vector3d;
+
+/// The 8 neighbours, diagonals at odd k; the first 4 are the ones before a
+/// pixel in row-major order (each pair once).
+constexpr int kNeighbourRow[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+constexpr int kNeighbourCol[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+
+/// A Gaussian mixture over colour features, fitted by k-means.
+class ColourModel {
+ public:
+  /// Fits kComponents components to `samples` (deterministic: initial
+  /// centres at the quantiles of the samples along their widest axis).
+  explicit ColourModel(const std::vector<Colour>& samples) {
+    Colour lo = samples.front(), hi = samples.front();
+    for (const Colour& c : samples) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    std::vector<double> along;
+    along.reserve(samples.size());
+    for (const Colour& c : samples) along.push_back(c[axis]);
+    std::sort(along.begin(), along.end());
+    std::array<Colour, kComponents> centre;
+    for (int k = 0; k < kComponents; ++k) {
+      const size_t q = (samples.size() * static_cast<size_t>(2 * k + 1)) / (2 * kComponents);
+      const double target = along[q];
+      centre[static_cast<size_t>(k)] = *std::min_element(samples.begin(), samples.end(), [&](const Colour& a, const Colour& b) {
+        return std::abs(a[axis] - target) < std::abs(b[axis] - target);
+      });
+    }
+    std::vector<int> label(samples.size(), 0);
+    for (int it = 0; it < kKMeansIterations; ++it) {
+      for (size_t i = 0; i < samples.size(); ++i) {
+        double best = INFINITY;
+        for (int k = 0; k < kComponents; ++k) {
+          const double d = (samples[i] - centre[static_cast<size_t>(k)]).squaredNorm();
+          if (d < best) best = d, label[i] = k;
+        }
+      }
+      std::array<Colour, kComponents> sum;
+      std::array<int, kComponents> n{};
+      sum.fill(Colour::Zero());
+      for (size_t i = 0; i < samples.size(); ++i) {
+        sum[static_cast<size_t>(label[i])] += samples[i];
+        ++n[static_cast<size_t>(label[i])];
+      }
+      for (size_t k = 0; k < kComponents; ++k)
+        if (n[k] > 0) centre[k] = sum[k] / n[k];
+    }
+    std::array<Eigen::Matrix3d, kComponents> scatter;
+    std::array<int, kComponents> n{};
+    scatter.fill(Eigen::Matrix3d::Zero());
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Colour e = samples[i] - centre[static_cast<size_t>(label[i])];
+      scatter[static_cast<size_t>(label[i])] += e * e.transpose();
+      ++n[static_cast<size_t>(label[i])];
+    }
+    for (size_t k = 0; k < kComponents; ++k) {
+      if (n[k] == 0) continue;
+      const Eigen::Matrix3d cov = scatter[k] / n[k] + kRidge * Eigen::Matrix3d::Identity();
+      Component c;
+      c.mean = centre[k];
+      c.inverse = cov.inverse();
+      c.log_scale = std::log(static_cast<double>(n[k]) / static_cast<double>(samples.size())) -
+                    0.5 * std::log(cov.determinant());
+      components_.push_back(c);
+    }
+  }
+
+  /// -log of the mixture's density at `c` (up to a constant shared by all models).
+  double cost(const Colour& c) const {
+    double best = -INFINITY, sum = 0.0;
+    std::array<double, kComponents> term{};
+    for (size_t k = 0; k < components_.size(); ++k) {
+      const Colour e = c - components_[k].mean;
+      term[k] = components_[k].log_scale - 0.5 * e.dot(components_[k].inverse * e);
+      best = std::max(best, term[k]);
+    }
+    for (size_t k = 0; k < components_.size(); ++k) sum += std::exp(term[k] - best);
+    return -(best + std::log(sum));
+  }
+
+ private:
+  struct Component {
+    Colour mean;
+    Eigen::Matrix3d inverse;
+    double log_scale = 0.0;  // log weight - log sqrt(det cov)
+  };
+  std::vector<Component> components_;
+};
+
+/// The colour feature image (CV_32FC3) of a BGR region.
+cv::Mat colour_features(const cv::Mat& bgr) {
+  cv::Mat lab;
+  cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);
+  cv::Mat features;
+  lab.convertTo(features, CV_32FC3);
+  for (int v = 0; v < features.rows; ++v)
+    for (int u = 0; u < features.cols; ++u) features.at<cv::Vec3f>(v, u)[0] *= kLightnessWeight;
+  return features;
+}
+
+Colour at(const cv::Mat& features, int v, int u) {
+  const cv::Vec3f f = features.at<cv::Vec3f>(v, u);
+  return {f[0], f[1], f[2]};
+}
+
+/// The graph cut for object `id` in `roi` of the label image: per pixel of
+/// the region 1 if it ends on the object's side, else 0.
+cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int id, int band, int ring) {
+  const cv::Mat object = labels(roi) == id;
+  cv::Mat inside, outside;
+  cv::distanceTransform(object, inside, cv::DIST_L1, 3);
+  cv::distanceTransform(~object, outside, cv::DIST_L1, 3);
+  double deepest = 0.0;
+  cv::minMaxLoc(inside, nullptr, &deepest);
+  band = std::min(band, static_cast<int>(deepest) / 2);  // a thin wall keeps its core
+  if (band == 0) return object / 255;
+  const cv::Mat features = colour_features(left(roi));
+
+  std::vector<Colour> object_samples, other_samples;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      if (object.at<uchar>(v, u) && inside.at<float>(v, u) <= band + ring)
+        object_samples.push_back(at(features, v, u));
+      else if (!object.at<uchar>(v, u) && outside.at<float>(v, u) <= band + ring)
+        other_samples.push_back(at(features, v, u));
+    }
+  if (static_cast<int>(object_samples.size()) < kMinSamples || static_cast<int>(other_samples.size()) < kMinSamples)
+    return object / 255;
+  const ColourModel object_model(object_samples), other_model(other_samples);
+
+  // GrabCut's n-link contrast scale over the region's neighbour pairs.
+  const double diagonal = 1.0 / std::sqrt(2.0);
+  double sum_sq = 0.0;
+  long pairs = 0;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
+        if (nv < 0 || nu < 0 || nu >= roi.width) continue;
+        sum_sq += (at(features, v, u) - at(features, nv, nu)).squaredNorm();
+        ++pairs;
+      }
+  const double beta = sum_sq > 0.0 ? 0.5 * static_cast<double>(pairs) / sum_sq : 0.0;
+
+  // Only the free pixels are vertices: a fixed neighbour's n-link joins the
+  // free pixel's t-link to that neighbour's side (the same minimum cut).
+  cv::Mat vertex(roi.size(), CV_32S, cv::Scalar(-1));
+  int vertices = 0;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      const bool mine = object.at<uchar>(v, u) != 0;
+      const int label = labels.at<int>(v + roi.y, u + roi.x);
+      if (mine ? inside.at<float>(v, u) <= band : label == -1 && outside.at<float>(v, u) <= band)
+        vertex.at<int>(v, u) = vertices++;
+    }
+  cv::Mat result = object / 255;
+  if (vertices == 0) return result;
+  cv::detail::GCGraph<double> graph(static_cast<unsigned>(vertices), static_cast<unsigned>(8 * vertices));
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      const int self = vertex.at<int>(v, u);
+      if (self < 0) continue;
+      graph.addVtx();
+      const Colour c = at(features, v, u);
+      double to_object = other_model.cost(c), to_other = object_model.cost(c);
+      for (int k = 0; k < 8; ++k) {
+        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
+        if (nv < 0 || nu < 0 || nv >= roi.height || nu >= roi.width) continue;
+        const double w = (k % 2 == 1 ? diagonal : 1.0) * kGamma *
+                         std::exp(-beta * (c - at(features, nv, nu)).squaredNorm());
+        const int other = vertex.at<int>(nv, nu);
+        if (other >= 0) {
+          if (other < self) graph.addEdges(self, other, w, w);
+        } else if (object.at<uchar>(nv, nu)) {
+          to_object += w;
+        } else {
+          to_other += w;
+        }
+      }
+      graph.addTermWeights(self, to_object, to_other);
+    }
+  graph.maxFlow();
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u)
+      if (vertex.at<int>(v, u) >= 0) result.at<uchar>(v, u) = graph.inSourceSegment(vertex.at<int>(v, u)) ? 1 : 0;
+  return result;
+}
+
+}  // namespace
+
+std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left, const std::vector<int>& point_object,
+                                    int objects, const ModelParams& params) {
+  if (left.type() != CV_8UC3) throw std::invalid_argument("build_model: the left image must be CV_8UC3 (BGR)");
+  if (cloud.pixel.size() != cloud.points_W.size())
+    throw std::invalid_argument("build_model: a left image needs the cloud's pixel indices (" +
+                                std::to_string(cloud.pixel.size()) + " for " + std::to_string(cloud.points_W.size()) +
+                                " points)");
+  cv::Mat labels(left.size(), CV_32S, cv::Scalar(kNoPoint));
+  const long pixels = static_cast<long>(left.total());
+  std::vector<cv::Rect> box(static_cast<size_t>(std::max(0, objects)));
+  for (size_t i = 0; i < cloud.pixel.size(); ++i) {
+    if (cloud.pixel[i] < 0 || cloud.pixel[i] >= pixels)
+      throw std::invalid_argument("build_model: point " + std::to_string(i) + " has pixel " +
+                                  std::to_string(cloud.pixel[i]) + " outside the " + std::to_string(left.cols) + "x" +
+                                  std::to_string(left.rows) + " left image");
+    const int v = cloud.pixel[i] / left.cols, u = cloud.pixel[i] % left.cols, id = point_object[i];
+    labels.at<int>(v, u) = id;
+    if (id >= 0 && id < objects) box[static_cast<size_t>(id)] |= cv::Rect(u, v, 1, 1);
+  }
+  const int band = params.colour_band, margin = params.colour_band + kColourRing;
+  std::vector<cv::Rect> roi(box.size());
+  std::vector<cv::Mat> side(box.size());
+  cv::parallel_for_(cv::Range(0, objects), [&](const cv::Range& range) {
+    for (int id = range.start; id < range.end; ++id) {
+      const cv::Rect b = box[static_cast<size_t>(id)];
+      if (b.area() == 0) continue;
+      roi[static_cast<size_t>(id)] = cv::Rect(b.x - margin, b.y - margin, b.width + 2 * margin, b.height + 2 * margin) &
+                                     cv::Rect(0, 0, left.cols, left.rows);
+      side[static_cast<size_t>(id)] = cut_object(labels, left, roi[static_cast<size_t>(id)], id, band, kColourRing);
+    }
+  });
+  // Applied in id order: a pixel of no object joins the first that claims it.
+  cv::Mat refined = labels.clone();
+  for (int id = 0; id < objects; ++id) {
+    const cv::Rect r = roi[static_cast<size_t>(id)];
+    const cv::Mat& s = side[static_cast<size_t>(id)];
+    if (s.empty()) continue;
+    const cv::Mat object = labels(r) == id;
+    if (cv::countNonZero(s & object) < kMinKept * cv::countNonZero(object)) continue;
+    for (int v = 0; v < r.height; ++v)
+      for (int u = 0; u < r.width; ++u) {
+        const int before = labels.at<int>(v + r.y, u + r.x);
+        int& after = refined.at<int>(v + r.y, u + r.x);
+        if (before == id && !s.at<uchar>(v, u)) after = -1;
+        if (before == -1 && after == -1 && s.at<uchar>(v, u)) after = id;
+      }
+  }
+  std::vector<int> out(point_object.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = refined.at<int>(cloud.pixel[i] / left.cols, cloud.pixel[i] % left.cols);
+  return out;
+}
+
+}  // namespace graspcell::model_detail
