@@ -148,7 +148,10 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     timing["stereo"] = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
+    // Without colour_refit the colour step changes only the point labels,
+    // which an experiment does not use.
+    const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
+                                           scene.model.colour_refit ? frame.left : cv::Mat());
     timing["model"] = ms_since(t);
     summary["model_objects"] = model.objects.size();
 
