@@ -123,14 +123,39 @@ class ColourModel {
   std::vector<Component> components_;
 };
 
-/// The colour feature image (CV_32FC3) of a BGR region.
+/// sRGB (8-bit) to linear light, per level.
+const std::array<float, 256>& linear_levels() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      t[static_cast<size_t>(i)] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  return table;
+}
+
+/// The colour feature image (CV_32FC3) of a BGR region: CIE Lab (D65) in
+/// OpenCV's 8-bit scaling (L * 255 / 100, a + 128, b + 128), computed here
+/// rather than by cv::cvtColor, whose 8-bit path builds lookup tables it
+/// never frees (about 90 ms at a process's first call).
 cv::Mat colour_features(const cv::Mat& bgr) {
-  cv::Mat lab;
-  cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);
-  cv::Mat features;
-  lab.convertTo(features, CV_32FC3);
-  for (int v = 0; v < features.rows; ++v)
-    for (int u = 0; u < features.cols; ++u) features.at<cv::Vec3f>(v, u)[0] *= kLightnessWeight;
+  const std::array<float, 256>& linear = linear_levels();
+  const auto f = [](double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0; };
+  cv::Mat features(bgr.size(), CV_32FC3);
+  for (int v = 0; v < bgr.rows; ++v)
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      const double b = linear[p[0]], g = linear[p[1]], r = linear[p[2]];
+      const double x = (0.412453 * r + 0.357580 * g + 0.180423 * b) / 0.950456;
+      const double y = 0.212671 * r + 0.715160 * g + 0.072169 * b;
+      const double z = (0.019334 * r + 0.119193 * g + 0.950227 * b) / 1.088754;
+      const double lightness = y > 0.008856 ? 116.0 * std::cbrt(y) - 16.0 : 903.3 * y;
+      features.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(lightness * 2.55 * kLightnessWeight),
+                                               static_cast<float>(500.0 * (f(x) - f(y)) + 128.0),
+                                               static_cast<float>(200.0 * (f(y) - f(z)) + 128.0));
+    }
   return features;
 }
 
