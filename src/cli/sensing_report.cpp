@@ -220,29 +220,6 @@ LabelMatch match_labels(const cv::Mat& labels, const cv::Mat& gt_mask, size_t n_
   return r;
 }
 
-/// The segmentation as a left-image label map: each cloud point's object
-/// (model.point_object) at its pixel, -1 where there is no point or the
-/// point belongs to no object; `none` where there is no point.
-cv::Mat point_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size, int none) {
-  const size_t n = cloud.points_W.size();
-  if (cloud.pixel.size() != n)
-    throw std::invalid_argument("segmentation_report: cloud has " + std::to_string(cloud.pixel.size()) +
-                                " pixel indices for " + std::to_string(n) + " points");
-  if (model.point_object.size() != n)
-    throw std::invalid_argument("segmentation_report: model has " + std::to_string(model.point_object.size()) +
-                                " point labels for a cloud of " + std::to_string(n) + " points");
-  cv::Mat labels(size, CV_32S, cv::Scalar(none));
-  const long area = static_cast<long>(size.area());
-  for (size_t i = 0; i < n; ++i) {
-    const long p = cloud.pixel[i];
-    if (p < 0 || p >= area)
-      throw std::invalid_argument("segmentation_report: point " + std::to_string(i) + " has pixel " +
-                                  std::to_string(p) + " outside the " + std::to_string(size.width) + "x" +
-                                  std::to_string(size.height) + " image");
-    labels.at<int>(static_cast<int>(p / size.width), static_cast<int>(p % size.width)) = model.point_object[i];
-  }
-  return labels;
-}
 
 }  // namespace
 
@@ -250,7 +227,7 @@ json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, con
                          const cv::Mat& gt_mask, const std::vector<std::string>& object_names) {
   const cv::Mat projected = project_model_labels(model, rig);
   if (projected.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
-  const cv::Mat segmented = point_labels(model, cloud, gt_mask.size(), -1);
+  const cv::Mat segmented = point_label_image(model.point_object, cloud, gt_mask.size(), -1);
   const size_t n_model = model.objects.size(), n_truth = object_names.size();
   const LabelMatch by_model = match_labels(projected, gt_mask, n_model, n_truth);
   const LabelMatch by_points = match_labels(segmented, gt_mask, n_model, n_truth);
@@ -313,7 +290,7 @@ json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, con
 
 cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
   constexpr int kNoPoint = -2;
-  const cv::Mat labels = point_labels(model, cloud, size, kNoPoint);
+  const cv::Mat labels = point_label_image(model.point_object, cloud, size, kNoPoint);
   cv::Mat mask(size, CV_16U);
   for (int v = 0; v < size.height; ++v)
     for (int u = 0; u < size.width; ++u) {

@@ -48,6 +48,13 @@ struct SurfaceModel {
 /// painter's approximation where extrusions overlap in the image).
 cv::Mat project_model_labels(const SurfaceModel& model, const CameraRig& rig);
 
+/// Per-point labels (one per cloud point, e.g. SurfaceModel::point_object)
+/// as a left-image label map: CV_32S of `size`, each point's label at its
+/// pixel (PointCloud::pixel), `none` where no point falls. Throws
+/// std::invalid_argument if the cloud has no pixel per point, `labels` is not
+/// one per point, or a pixel lies outside `size`.
+cv::Mat point_label_image(const std::vector<int>& labels, const PointCloud& cloud, cv::Size size, int none);
+
 /// The paper's surface count of an object: per extrusion its polygon's sides
 /// plus top and bottom.
 int surface_count(const ModelObject& object);

@@ -1,12 +1,35 @@
 /// The model seen by a camera (project_model_labels) and its surface count.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
 #include "model/model.hpp"
 
 namespace graspcell {
+
+cv::Mat point_label_image(const std::vector<int>& labels, const PointCloud& cloud, cv::Size size, int none) {
+  const size_t n = cloud.points_W.size();
+  if (cloud.pixel.size() != n)
+    throw std::invalid_argument("point labels: the cloud has " + std::to_string(cloud.pixel.size()) +
+                                " pixel indices for " + std::to_string(n) + " points");
+  if (labels.size() != n)
+    throw std::invalid_argument("point labels: " + std::to_string(labels.size()) + " labels for a cloud of " +
+                                std::to_string(n) + " points");
+  cv::Mat image(size, CV_32S, cv::Scalar(none));
+  const long area = static_cast<long>(size.area());
+  for (size_t i = 0; i < n; ++i) {
+    const long p = cloud.pixel[i];
+    if (p < 0 || p >= area)
+      throw std::invalid_argument("point labels: point " + std::to_string(i) + " has pixel " + std::to_string(p) +
+                                  " outside the " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                  " image");
+    image.at<int>(static_cast<int>(p / size.width), static_cast<int>(p % size.width)) = labels[i];
+  }
+  return image;
+}
 
 int surface_count(const ModelObject& object) {
   int surfaces = 0;

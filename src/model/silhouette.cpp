@@ -252,21 +252,12 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
 std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left, const std::vector<int>& point_object,
                                     int objects, const ModelParams& params) {
   if (left.type() != CV_8UC3) throw std::invalid_argument("build_model: the left image must be CV_8UC3 (BGR)");
-  if (cloud.pixel.size() != cloud.points_W.size())
-    throw std::invalid_argument("build_model: a left image needs the cloud's pixel indices (" +
-                                std::to_string(cloud.pixel.size()) + " for " + std::to_string(cloud.points_W.size()) +
-                                " points)");
-  cv::Mat labels(left.size(), CV_32S, cv::Scalar(kNoPoint));
-  const long pixels = static_cast<long>(left.total());
+  const cv::Mat labels = point_label_image(point_object, cloud, left.size(), kNoPoint);
   std::vector<cv::Rect> box(static_cast<size_t>(std::max(0, objects)));
   for (size_t i = 0; i < cloud.pixel.size(); ++i) {
-    if (cloud.pixel[i] < 0 || cloud.pixel[i] >= pixels)
-      throw std::invalid_argument("build_model: point " + std::to_string(i) + " has pixel " +
-                                  std::to_string(cloud.pixel[i]) + " outside the " + std::to_string(left.cols) + "x" +
-                                  std::to_string(left.rows) + " left image");
-    const int v = cloud.pixel[i] / left.cols, u = cloud.pixel[i] % left.cols, id = point_object[i];
-    labels.at<int>(v, u) = id;
-    if (id >= 0 && id < objects) box[static_cast<size_t>(id)] |= cv::Rect(u, v, 1, 1);
+    const int id = point_object[i];
+    if (id >= 0 && id < objects)
+      box[static_cast<size_t>(id)] |= cv::Rect(cloud.pixel[i] % left.cols, cloud.pixel[i] / left.cols, 1, 1);
   }
   const int band = params.colour_band, margin = params.colour_band + kColourRing;
   std::vector<cv::Rect> roi(box.size());

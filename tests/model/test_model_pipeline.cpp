@@ -76,15 +76,6 @@ std::vector<double> best_ious(const SurfaceModel& model, const CameraRig& rig, c
   return best_ious(project_model_labels(model, rig), model.objects.size(), mask, truth_objects);
 }
 
-/// The segmentation as a label image: per pixel the object of its point
-/// (SurfaceModel::point_object), -1 where none.
-cv::Mat point_labels(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
-  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
-  for (size_t i = 0; i < cloud.pixel.size(); ++i)
-    labels.at<int>(cloud.pixel[i] / size.width, cloud.pixel[i] % size.width) = model.point_object[i];
-  return labels;
-}
-
 struct Sensed {
   StereoFrame frame;
   PointCloud cloud;
@@ -176,9 +167,9 @@ TEST(ModelPipeline, ColourSilhouettesRaiseTheSegmentationIouOfGeneratedObjects) 
     const SurfaceModel refitted = build_model(s.cloud, scene.platform, scene.obstacles, refit, scene.seed, s.frame.left);
     const size_t n = scene.objects.size();
     const cv::Size size = s.frame.mask.size();
-    for (double iou : best_ious(point_labels(depth_only, s.cloud, size), depth_only.objects.size(), s.frame.mask, n))
+    for (double iou : best_ious(point_label_image(depth_only.point_object, s.cloud, size, -1), depth_only.objects.size(), s.frame.mask, n))
       by_depth.push_back(iou);
-    for (double iou : best_ious(point_labels(s.model, s.cloud, size), s.model.objects.size(), s.frame.mask, n))
+    for (double iou : best_ious(point_label_image(s.model.point_object, s.cloud, size, -1), s.model.objects.size(), s.frame.mask, n))
       by_colour.push_back(iou);
     for (double iou : best_ious(depth_only, scene.rig, s.frame.mask, n)) model_by_depth.push_back(iou);
     for (double iou : best_ious(s.model, scene.rig, s.frame.mask, n)) model_by_colour.push_back(iou);
