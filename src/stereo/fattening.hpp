@@ -8,9 +8,10 @@ namespace graspcell::stereo_detail {
 /// Returns up to `max_trim` px of the nearer side of each disparity step to
 /// the farther side's value where the images say they belong there (SGBM's
 /// blocks widen nearer surfaces by up to half a block). `disparity`: CV_32F
-/// px, left reference, +inf where invalid, edited in place: the left image's
-/// pixels from `origin` (px) on, and `grey_left` the same pixels' grey
-/// levels (CV_32F); `grey_right`: the whole right image's (CV_32F). Rows
+/// px, left reference, +inf where invalid, edited in place, and `grey_left`
+/// the same pixels' grey levels (CV_32F); `grey_right`: right-image grey
+/// levels (CV_32F, full width, at least the map's rows), in whose pixels the
+/// map's first pixel is `origin` (rectified: same row, same column). Rows
 /// first, then columns; at each step of more than 1 px between two valid
 /// neighbours the nearer pixels are tested from the step inwards and the walk
 /// stops at the first that keeps its value. A pixel moves when, over 3 px

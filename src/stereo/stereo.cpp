@@ -37,24 +37,28 @@ void for_stripes(int n, const Body& body) {
 }
 
 /// The images refine_subpixel matches: the left grey levels in the ROI and
-/// the right ones whole (the warp reaches left of the ROI), beside their x
-/// gradient. They do not depend on the disparity, so they are made beside
-/// SGBM's speckle filter.
+/// the right ones in the ROI's rows (and one row each side, so that the x
+/// gradient sees the image's own neighbours) at full width (the warp reaches
+/// left of the ROI), beside their x gradient. They do not depend on the
+/// disparity, so they are made beside SGBM's speckle filter.
 struct RefineImages {
   cv::Mat grey_left;           ///< CV_32F, ROI-sized
-  cv::Mat grey_right;          ///< CV_32F, image-sized
-  cv::Mat right_and_gradient;  ///< CV_32FC2, grey level and x gradient (grey levels / px), image-sized
+  cv::Mat grey_right;          ///< CV_32F, rows right_row0.. of the right image, full width
+  cv::Mat right_and_gradient;  ///< CV_32FC2, grey level and x gradient (grey levels / px), as grey_right
+  int right_row0 = 0;          ///< right-image row of grey_right's first row
 };
 
 RefineImages refine_images(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi) {
   RefineImages out;
+  out.right_row0 = std::max(0, roi.y - 1);
+  const cv::Mat right_rows = right.rowRange(out.right_row0, std::min(right.rows, roi.y + roi.height + 1));
   cv::Mat grey_right;
   if (left.channels() == 3) {
     cv::cvtColor(left(roi), out.grey_left, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right_rows, grey_right, cv::COLOR_BGR2GRAY);
   } else {
     out.grey_left = left(roi);
-    grey_right = right;
+    grey_right = right_rows;
   }
   out.grey_left.convertTo(out.grey_left, CV_32F);
   grey_right.convertTo(out.grey_right, CV_32F);
@@ -94,7 +98,7 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
     for (int v = begin; v < end; ++v) {
       const float* d = d_roi.ptr<float>(v);
       cv::Vec2f* m = map.ptr<cv::Vec2f>(v - begin);
-      const float row = static_cast<float>(roi.y + v);
+      const float row = static_cast<float>(roi.y + v - images.right_row0);
       for (int u = 0; u < roi.width; ++u) {
         m[u] = cv::Vec2f(std::isfinite(d[u]) ? static_cast<float>(roi.x + u) - d[u] : -1.0f, row);
       }
@@ -294,7 +298,8 @@ void post_process(const RefineImages& images, const SensorParams& params, const 
   if (params.max_hole_fill > 0) fill_holes(roi, params.max_hole_fill, disparity);
   if (params.edge_trim > 0) {
     cv::Mat in_roi = disparity(roi);
-    stereo_detail::trim_fattening(images.grey_left, images.grey_right, roi.tl(), params.edge_trim, in_roi);
+    stereo_detail::trim_fattening(images.grey_left, images.grey_right, cv::Point(roi.x, roi.y - images.right_row0),
+                                  params.edge_trim, in_roi);
   }
 }
 
