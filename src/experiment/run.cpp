@@ -139,7 +139,8 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     summary["at_rest"] = settled.at_rest;
 
     t = std::chrono::steady_clock::now();
-    const StereoFrame frame = slot.get(scene.rig.width, scene.rig.height).render(scene, settled.X_WO);
+    // No ground truth: an experiment scores lifts, not the sensing.
+    const StereoFrame frame = slot.get(scene.rig.width, scene.rig.height).render(scene, settled.X_WO, false);
     timing["render"] = ms_since(t);
 
     t = std::chrono::steady_clock::now();

@@ -434,7 +434,8 @@ Renderer::~Renderer() {
   }
 }
 
-StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects) {
+StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects,
+                             bool ground_truth) {
   const CameraRig& rig = scene.rig;
   Impl& m = *impl_;
   if (X_WO_objects.size() != scene.objects.size()) {
@@ -528,18 +529,20 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
   StereoFrame frame;
   frame.left.create(rig.height, rig.width, CV_8UC3);
   frame.right.create(rig.height, rig.width, CV_8UC3);
-  frame.depth.create(rig.height, rig.width, CV_32F);
-  frame.mask.create(rig.height, rig.width, CV_16U);
 
   // The projection maps OpenCV pixel row v to GL window row v, so the
   // bottom-up read-back already comes out in OpenCV's top-down row order.
-  m.draw_view(items, rig, rig.X_WL, true);
+  m.draw_view(items, rig, rig.X_WL, ground_truth);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.left.data);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, rig.width, rig.height, GL_RED, GL_FLOAT, frame.depth.data);
-  glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
+  if (ground_truth) {
+    frame.depth.create(rig.height, rig.width, CV_32F);
+    frame.mask.create(rig.height, rig.width, CV_16U);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, rig.width, rig.height, GL_RED, GL_FLOAT, frame.depth.data);
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
+  }
   check_gl("left read-back");
   m.draw_view(items, rig, rig.X_WR(), false);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -547,7 +550,7 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
   check_gl("right read-back");
 
   const float inf = std::numeric_limits<float>::infinity();
-  for (int r = 0; r < rig.height; ++r) {
+  for (int r = 0; r < frame.mask.rows; ++r) {
     const std::uint16_t* id = frame.mask.ptr<std::uint16_t>(r);
     float* z = frame.depth.ptr<float>(r);
     for (int c = 0; c < rig.width; ++c) {

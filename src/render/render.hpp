@@ -63,7 +63,10 @@ class Renderer {
   /// (independent streams for left and right). Throws std::invalid_argument
   /// if the pose count differs from scene.objects, the rig's image is larger
   /// than the renderer's, or near/far are invalid.
-  StereoFrame render(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects);
+  /// With `ground_truth` false, `depth` and `mask` are left empty (a
+  /// cheaper left view: one colour attachment, one read-back).
+  StereoFrame render(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects,
+                     bool ground_truth = true);
 
  private:
   struct Impl;

@@ -354,6 +354,13 @@ TEST(Render, DeterministicAndSeededNoise) {
     EXPECT_TRUE(same_bytes(f1.mask, f->mask));
   }
 
+  // Without ground truth: the same pair, no depth and no mask.
+  const StereoFrame pair_only = a.render(scene, initial_poses(scene), false);
+  EXPECT_TRUE(same_bytes(f1.left, pair_only.left));
+  EXPECT_TRUE(same_bytes(f1.right, pair_only.right));
+  EXPECT_TRUE(pair_only.depth.empty());
+  EXPECT_TRUE(pair_only.mask.empty());
+
   Scene other = scene;
   other.seed = scene.seed + 1;
   const StereoFrame g = a.render(other, initial_poses(other));
