@@ -165,9 +165,12 @@ void BM_Sense(benchmark::State& state) {
   size_t objects = 0;
   for (auto _ : state) {
     const auto t0 = clock::now();
-    const graspcell::StereoFrame frame = d.renderer.render(d.scene, d.X_WO);
+    // The pair without ground truth, as an experiment senses.
+    const graspcell::StereoFrame frame = d.renderer.render(d.scene, d.X_WO, false);
     const auto t1 = clock::now();
-    // SGBM searches only where the workspace can appear (docs/sensing.md, "Workspace").
+    // SGBM searches only where the workspace can appear, and at full
+    // resolution only around what rises above the platform (docs/sensing.md,
+    // "Workspace", "Coarse to fine").
     const cv::Mat disparity = graspcell::compute_scene_disparity(frame.left, frame.right, d.scene);
     const auto t2 = clock::now();
     const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, d.scene.rig);

@@ -386,7 +386,7 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   if (!r) return s;
   r->keys({"noise_stddev", "num_disparities", "min_disparity", "block_size", "p1_per_channel", "p2_per_channel",
            "uniqueness", "speckle_window", "speckle_range", "disp12_max_diff", "pre_filter_cap", "subpixel_window",
-           "max_hole_fill", "edge_trim", "workspace_height", "workspace_below"});
+           "max_hole_fill", "edge_trim", "workspace_height", "workspace_below", "detail_height", "detail_margin"});
   s.noise_stddev = r->number("noise_stddev", s.noise_stddev, Range::closed(0.0, 255.0));
   if (const auto n = r->find("num_disparities")) {
     const long long v = n->as_integer(-(1LL << 31), 1LL << 31);
@@ -415,6 +415,8 @@ SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   s.pre_filter_cap = r->integer("pre_filter_cap", s.pre_filter_cap, 1, 63);
   s.workspace_height = r->number("workspace_height", s.workspace_height, Range::closed(0.0, 10.0));
   s.workspace_below = r->number("workspace_below", s.workspace_below, Range::closed(0.0, 10.0));
+  s.detail_height = r->number("detail_height", s.detail_height, Range::closed(0.0, 1.0));
+  s.detail_margin = r->integer("detail_margin", s.detail_margin, 0, 1000);
   if (const auto w = r->find("subpixel_window")) {
     const long long v = w->as_integer(0, 31);
     if (v != 0 && v % 2 == 0) w->fail(std::to_string(v) + " must be 0 (off) or odd (1, 3, ..., 31)");

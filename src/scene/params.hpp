@@ -24,6 +24,10 @@ struct SensorParams {
   double workspace_height = 0.25; ///< m, >= 0: tallest point above the platform top the cell admits; with
                                   ///< workspace_below it bounds where stereo searches (docs/sensing.md, "Workspace"); 0 = off
   double workspace_below = 0.02;  ///< m, >= 0: how far below the platform top (its fit may sit lower) the search reaches
+  double detail_height = 0.003;   ///< m, >= 0: a half-resolution pass finds what rises more than this above the
+                                  ///< platform; only there is the pair matched at full resolution (docs/sensing.md,
+                                  ///< "Coarse to fine"); 0 = full resolution everywhere
+  int detail_margin = 16;         ///< px, >= 0: the full-resolution regions reach this far beyond what rises
 };
 
 /// Surface-model construction (`model:` in a scene file).

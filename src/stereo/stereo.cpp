@@ -10,7 +10,9 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
+#include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -24,6 +26,10 @@ void require(bool condition, const std::string& message) {
 
 /// Rows (or columns) of the stripes the per-pixel loops are split into.
 constexpr int kStripe = 16;
+
+/// compute_scene_disparity matches the whole window at full resolution when
+/// its detail regions would cover more than this share of it.
+constexpr double kMaxDetailShare = 0.6;
 
 /// Runs body(begin, end) over [0, n) cut into fixed stripes of kStripe, on
 /// OpenCV's threads. The cut does not depend on cv::getNumThreads(), so
@@ -388,9 +394,187 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
   return disparity;
 }
 
+namespace {
+
+/// A plane in disparity space, d(u, v) = a u + b v + c (px, pixel
+/// coordinates of the image it was fitted in): what a world plane is to a
+/// rectified pinhole pair.
+struct DisparityPlane {
+  double a = 0.0, b = 0.0, c = 0.0;
+  double at(double u, double v) const { return a * u + b * v + c; }
+};
+
+/// The platform top (world z = 0) in the disparity space of the rig's left
+/// image scaled by `scale` (0.5: half resolution, pixel centres at
+/// (u + 0.5) / scale - 0.5 of the full image). Disparity d = f b (n . r) / h
+/// for the ray r = ((u - cx) / fx, (v - cy) / fy, 1), with n . p = h the
+/// plane in the left camera frame.
+DisparityPlane platform_plane(const CameraRig& rig, double scale) {
+  const Eigen::Isometry3d X_LW = rig.X_WL.inverse();
+  const Eigen::Vector3d n = X_LW.linear() * Eigen::Vector3d::UnitZ();
+  const double h = n.dot(X_LW.translation());
+  const double k = rig.fx * rig.baseline / h * scale;  // scaled disparity per unit of n . r
+  // Full-image u = (u_s + 0.5) / scale - 0.5.
+  const double ax = n.x() / rig.fx, by = n.y() / rig.fy;
+  DisparityPlane p;
+  p.a = k * ax / scale;
+  p.b = k * by / scale;
+  p.c = k * (ax * (0.5 / scale - 0.5 - rig.cx) + by * (0.5 / scale - 0.5 - rig.cy) + n.z());
+  return p;
+}
+
+/// Least-squares re-fit of `plane` to the finite disparities of `d` within
+/// each of `bands` (px, narrowing) of the current plane, inside `roi`:
+/// the platform as matched, not as the scene file places it. A pass with
+/// fewer than kMinPoints inliers keeps the plane it started from.
+DisparityPlane refit_plane(const cv::Mat& d, const cv::Rect& roi, DisparityPlane plane,
+                           std::initializer_list<double> bands) {
+  constexpr int kMinPoints = 100;
+  for (const double band : bands) {
+    // Sums of 1, u, v, uu, uv, vv, d, du, dv over the inliers.
+    double s1 = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, sd = 0, sdu = 0, sdv = 0;
+    for (int v = roi.y; v < roi.y + roi.height; ++v) {
+      const float* row = d.ptr<float>(v);
+      const double base = plane.b * v + plane.c;
+      for (int u = roi.x; u < roi.x + roi.width; ++u) {
+        const double z = row[u];
+        if (!(std::abs(z - (plane.a * u + base)) <= band)) continue;  // also drops +inf
+        s1 += 1;
+        su += u;
+        sv += v;
+        suu += double(u) * u;
+        suv += double(u) * v;
+        svv += double(v) * v;
+        sd += z;
+        sdu += z * u;
+        sdv += z * v;
+      }
+    }
+    if (s1 < kMinPoints) break;
+    Eigen::Matrix3d A;
+    A << suu, suv, su, suv, svv, sv, su, sv, s1;
+    const Eigen::Vector3d rhs(sdu, sdv, sd);
+    const Eigen::Vector3d x = A.ldlt().solve(rhs);
+    if (!x.allFinite()) break;
+    plane = {x[0], x[1], x[2]};
+  }
+  return plane;
+}
+
+/// The full-resolution rectangles (inside `roi`) around what rises above the
+/// platform by more than `height` (m) in the half-resolution disparity
+/// `coarse`, each grown by `margin` (px): the parts of the view matched at
+/// full resolution. `coarse_left`: the half-size left image; `coarse_fb`:
+/// f b at half size (px m). Overlapping rectangles are merged, and the
+/// result is sorted by row, then column.
+std::vector<cv::Rect> detail_regions(const cv::Mat& coarse, const cv::Mat& coarse_left, const cv::Rect& coarse_roi,
+                                     const DisparityPlane& plane, double coarse_fb, double height, int margin,
+                                     const cv::Rect& roi) {
+  // (grey levels / px)^2, 5x5 mean: below, the left image holds only sensor
+  // noise (the dark background beyond the platform), and SGBM's matches
+  // there are noise too.
+  constexpr double kMinTexture = 1.0;
+  cv::Mat grey, gradient;
+  if (coarse_left.channels() == 3) cv::cvtColor(coarse_left(coarse_roi), grey, cv::COLOR_BGR2GRAY);
+  else grey = coarse_left(coarse_roi);
+  cv::Sobel(grey, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::boxFilter(gradient.mul(gradient), gradient, -1, cv::Size(5, 5));
+  cv::Mat filled = coarse(coarse_roi).clone();
+  // A pixel without a disparity reads as lying below the platform: no texture
+  // (the background beyond the platform) is no object.
+  filled.setTo(0.0f, filled == std::numeric_limits<float>::infinity());
+  cv::medianBlur(filled, filled, 5);
+  cv::Mat raised(filled.size(), CV_8U);
+  for (int v = 0; v < filled.rows; ++v) {
+    const float* f = filled.ptr<float>(v);
+    const float* g = gradient.ptr<float>(v);
+    std::uint8_t* r = raised.ptr<std::uint8_t>(v);
+    for (int u = 0; u < filled.cols; ++u) {
+      const double base = plane.at(u + coarse_roi.x, v + coarse_roi.y);
+      // d = f b / z, so a rise dz raises d by d^2 dz / (f b).
+      r[u] = g[u] >= kMinTexture && f[u] - base > base * base * height / coarse_fb ? 255 : 0;
+    }
+  }
+  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::morphologyEx(raised, raised, cv::MORPH_OPEN, cross);
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(raised, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> boxes;
+  for (int i = 1; i < count; ++i) {
+    const cv::Rect c(stats.at<int>(i, cv::CC_STAT_LEFT) + coarse_roi.x, stats.at<int>(i, cv::CC_STAT_TOP) + coarse_roi.y,
+                     stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const cv::Rect full(cv::Point(2 * c.x - margin, 2 * c.y - margin),
+                        cv::Point(2 * (c.x + c.width) + margin, 2 * (c.y + c.height) + margin));
+    const cv::Rect clipped = full & roi;
+    if (clipped.area() > 0) boxes.push_back(clipped);
+  }
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < boxes.size() && !merged; ++j)
+        if ((boxes[i] & boxes[j]).area() > 0) {
+          boxes[i] |= boxes[j];
+          boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+        }
+  }
+  std::sort(boxes.begin(), boxes.end(),
+            [](const cv::Rect& p, const cv::Rect& q) { return std::tie(p.y, p.x) < std::tie(q.y, q.x); });
+  return boxes;
+}
+
+}  // namespace
+
 cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene) {
-  return compute_disparity(left, right, scene.sensor,
-                           workspace_window(scene.rig, scene.platform, scene.sensor, scene.model.workspace_margin));
+  const SensorParams& sensor = scene.sensor;
+  const WorkspaceWindow window = workspace_window(scene.rig, scene.platform, sensor, scene.model.workspace_margin);
+  if (!(sensor.detail_height > 0.0)) return compute_disparity(left, right, sensor, window);
+  check_inputs(left, right, sensor);
+  // 1. The whole window at half resolution (a quarter of the pixels, half
+  //    the disparities), with a half-size sub-pixel window and no trim.
+  cv::Mat small_left, small_right;
+  cv::resize(left, small_left, cv::Size(left.cols / 2, left.rows / 2), 0, 0, cv::INTER_AREA);
+  cv::resize(right, small_right, small_left.size(), 0, 0, cv::INTER_AREA);
+  SensorParams coarse = sensor;
+  coarse.subpixel_window = sensor.subpixel_window > 0 ? (sensor.subpixel_window / 2) | 1 : 0;
+  coarse.edge_trim = 0;
+  coarse.max_hole_fill = sensor.max_hole_fill / 2;
+  coarse.speckle_window = sensor.speckle_window / 4;
+  WorkspaceWindow small;
+  small.roi = cv::Rect(cv::Point(window.roi.x / 2, window.roi.y / 2),
+                       cv::Point((window.roi.x + window.roi.width + 1) / 2, (window.roi.y + window.roi.height + 1) / 2)) &
+              cv::Rect(0, 0, small_left.cols, small_left.rows);
+  // The window's band, halved (its pixel of slack at each end is not needed
+  // to tell what rises).
+  small.min_disparity = window.min_disparity / 2;
+  small.num_disparities = (window.num_disparities / 2 + 15) / 16 * 16;
+  const cv::Mat coarse_disparity = compute_disparity(small_left, small_right, coarse, small);
+  // 2. The platform as matched, and the rectangles around what rises above it.
+  const DisparityPlane plane = refit_plane(coarse_disparity, small.roi, platform_plane(scene.rig, 0.5),
+                                           {1.0, 0.5, 0.25});
+  const std::vector<cv::Rect> regions =
+      detail_regions(coarse_disparity, small_left, small.roi, plane, 0.5 * scene.rig.fx * scene.rig.baseline,
+                     sensor.detail_height, sensor.detail_margin, window.roi);
+  double detail_area = 0.0;
+  for (const cv::Rect& r : regions) detail_area += r.area();
+  if (detail_area > kMaxDetailShare * window.roi.area()) return compute_disparity(left, right, sensor, window);
+  // 3. Full resolution inside the regions, the coarse disparities (doubled)
+  //    elsewhere in the window.
+  cv::Mat disparity(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  for_stripes(window.roi.height, [&](int begin, int end) {
+    for (int v = window.roi.y + begin; v < window.roi.y + end; ++v) {
+      const float* c = coarse_disparity.ptr<float>(std::min(v / 2, coarse_disparity.rows - 1));
+      float* d = disparity.ptr<float>(v);
+      for (int u = window.roi.x; u < window.roi.x + window.roi.width; ++u)
+        d[u] = 2.0f * c[std::min(u / 2, coarse_disparity.cols - 1)];
+    }
+  });
+  for (const cv::Rect& r : regions) {
+    WorkspaceWindow detail = window;
+    detail.roi = r;
+    compute_disparity(left, right, sensor, detail)(r).copyTo(disparity(r));
+  }
+  return disparity;
 }
 
 PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const CameraRig& rig) {

@@ -186,5 +186,78 @@ TEST(StereoOnRender, WorkspaceWindowCropsToTheFootprint) {
   EXPECT_GE(inside_object_valid, 0.98 * inside_object);
 }
 
+// Coarse to fine: on generated scenes (objects anywhere on the platform) the
+// full-resolution regions hold every object, so object pixels get the
+// disparities full-resolution matching gives them; the rest of the platform
+// keeps a sub-pixel half-resolution match of its own.
+TEST(StereoOnRender, CoarseToFineMatchesObjectsAtFullResolution) {
+  int object_pixels = 0, object_same = 0;
+  std::vector<double> platform_errors;  // px
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene scene = testing::generated_scene(seed, 5);
+    ASSERT_GT(scene.sensor.detail_height, 0.0);
+    std::vector<Eigen::Isometry3d> poses;
+    for (const ObjectSpec& object : scene.objects) poses.push_back(object.X_WO);
+    Renderer renderer(scene.rig.width, scene.rig.height);
+    const StereoFrame frame = renderer.render(scene, poses);
+    Scene fine = scene;
+    fine.sensor.detail_height = 0.0;
+    const cv::Mat everywhere = compute_scene_disparity(frame.left, frame.right, fine);
+    const cv::Mat coarse_to_fine = compute_scene_disparity(frame.left, frame.right, scene);
+    const cv::Mat objects = (frame.mask >= InstanceId::first_object) & (frame.mask < InstanceId::first_obstacle);
+    cv::Mat far_from_objects;  // platform pixels 30 px or more from any object
+    cv::dilate(objects, far_from_objects, cv::Mat(), cv::Point(-1, -1), 30);
+    far_from_objects = (far_from_objects == 0) & (frame.mask == InstanceId::platform);
+    const double fb = scene.rig.fx * scene.rig.baseline;
+    for (int v = 0; v < frame.mask.rows; ++v)
+      for (int u = 0; u < frame.mask.cols; ++u) {
+        const float a = everywhere.at<float>(v, u), b = coarse_to_fine.at<float>(v, u);
+        if (objects.at<std::uint8_t>(v, u)) {
+          ++object_pixels;
+          object_same += (!std::isfinite(a) && !std::isfinite(b)) || std::abs(a - b) < 0.1f ? 1 : 0;
+        } else if (far_from_objects.at<std::uint8_t>(v, u)) {
+          platform_errors.push_back(std::isfinite(b) ? std::abs(b - fb / frame.depth.at<float>(v, u)) : 1e9);
+        }
+      }
+  }
+  ASSERT_GT(object_pixels, 10000);
+  ASSERT_GT(platform_errors.size(), 100000u);
+  // Region borders change SGBM's path costs a little: 0.4 % of the object
+  // pixels move by 0.1 px (1.4 mm) or more.
+  EXPECT_GT(object_same, 0.99 * object_pixels) << object_same << " of " << object_pixels;
+  // Full resolution there: median 0.024 px, 95th percentile 0.070 px; half
+  // resolution 0.031 and 0.114 (0.1 px is 1.6 mm of depth at 0.75 m).
+  std::sort(platform_errors.begin(), platform_errors.end());
+  EXPECT_LT(platform_errors[platform_errors.size() / 2], 0.05);
+  EXPECT_LT(platform_errors[platform_errors.size() * 95 / 100], 0.15);
+}
+
+// A small cube in a corner of the platform, far from everything else, is
+// found by the coarse pass and matched at full resolution like the rest.
+TEST(StereoOnRender, CoarseToFineFindsASmallObjectInACorner) {
+  Scene scene = testing::demo_scene();
+  scene.objects.resize(1);
+  scene.objects[0].shape.size = Eigen::Vector3d(0.02, 0.02, 0.02);
+  scene.objects[0].X_WO.translation() = Eigen::Vector3d(0.24, 0.17, 0.01);
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  const StereoFrame frame = renderer.render(scene, {scene.objects[0].X_WO});
+  Scene fine = scene;
+  fine.sensor.detail_height = 0.0;
+  const cv::Mat everywhere = compute_scene_disparity(frame.left, frame.right, fine);
+  const cv::Mat coarse_to_fine = compute_scene_disparity(frame.left, frame.right, scene);
+  int pixels = 0, same = 0, valid = 0;
+  for (int v = 0; v < frame.mask.rows; ++v)
+    for (int u = 0; u < frame.mask.cols; ++u) {
+      if (frame.mask.at<std::uint16_t>(v, u) != InstanceId::first_object) continue;
+      ++pixels;
+      const float a = everywhere.at<float>(v, u), b = coarse_to_fine.at<float>(v, u);
+      valid += std::isfinite(b) ? 1 : 0;
+      same += std::isfinite(b) && std::abs(a - b) < 0.1f ? 1 : 0;
+    }
+  ASSERT_GT(pixels, 200);
+  EXPECT_GT(valid, 0.98 * pixels);
+  EXPECT_GT(same, 0.98 * pixels) << same << " of " << pixels;
+}
+
 }  // namespace
 }  // namespace graspcell
