@@ -70,6 +70,7 @@ struct Line {
   Eigen::Vector2d dir;
   Eigen::Vector2d start;  ///< the simplified edge's first corner (m)
   double length = 0.0;    ///< of the simplified edge it came from (m)
+  std::vector<Eigen::Vector2d> cells;  ///< the contour cell centres it was fitted to (m)
 };
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -98,13 +99,63 @@ Line fit_line(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d&
     dir = chord.norm() > 1e-12 ? Eigen::Vector2d(chord.normalized()) : Eigen::Vector2d::UnitX();
   }
   if (dir.dot(chord) < 0.0) dir = -dir;
-  return {mean, dir, from, chord.norm()};
+  return {mean, dir, from, chord.norm(), points};
+}
+
+/// Least-squares line through the cells of `a` and `b` (consecutive lines)
+/// and the corner between them, from a's first corner to `to`.
+Line merge_lines(const Line& a, const Line& b, const Eigen::Vector2d& to) {
+  std::vector<Eigen::Vector2d> cells = a.cells;
+  cells.push_back(b.start);
+  cells.insert(cells.end(), b.cells.begin(), b.cells.end());
+  return fit_line(cells, a.start, to);
+}
+
+/// Merges consecutive lines of `lines` (a closed chain, each from its
+/// `start` to the next one's) into one refitted line, the best-fitting pair
+/// first, while more than three remain and a pair is straight within
+/// `tolerance` (m): the merged line passes within `tolerance` of both lines'
+/// cells and the corner between them, and the two lines turn by no more than
+/// moving the shorter one's ends by `tolerance` could (atan(2 tolerance / its
+/// length)). approxPolyDP measures a corner against the chord between its
+/// neighbours, themselves raster cells: the boundary cells of a straight edge
+/// spread over about a cell across it, and a boundary cell whose central
+/// square caught no point (more of them once the colour step has removed the
+/// fattening) adds a cell, so a one-cell tolerance splits straight edges, and
+/// a short piece's refitted line turns by 10-15 degrees. The turn limit keeps
+/// short real edges: a thin wall's 2-cell end turns by about 90 degrees.
+void merge_straight_lines(double tolerance, std::vector<Line>* lines_out) {
+  std::vector<Line>& lines = *lines_out;
+  while (lines.size() > 3) {
+    const size_t n = lines.size();
+    size_t best = n;
+    double best_residual = tolerance;
+    Line best_line;
+    for (size_t k = 0; k < n; ++k) {
+      const Line& a = lines[(k + n - 1) % n];
+      const Line& b = lines[k];
+      const double turn = std::acos(std::clamp(a.dir.dot(b.dir), -1.0, 1.0));
+      if (turn > std::atan2(2.0 * tolerance, std::min(a.length, b.length))) continue;
+      Line merged = merge_lines(a, b, lines[(k + 1) % n].start);
+      double residual = 0.0;
+      for (const auto& p : merged.cells) residual = std::max(residual, std::abs(cross2(merged.dir, p - merged.point)));
+      if (residual > best_residual || (residual == best_residual && best < n)) continue;
+      best = k;
+      best_residual = residual;
+      best_line = std::move(merged);
+    }
+    if (best == n) return;
+    lines[(best + n - 1) % n] = std::move(best_line);
+    lines.erase(lines.begin() + static_cast<long>(best));
+  }
 }
 
 /// Polygon of one contour: approxPolyDP picks the corners, each simplified
-/// edge is refitted by least squares to the contour cells it spans, moved
-/// outward by kEdgeOffset cells (contour points are boundary cell centres), and
-/// consecutive edges intersect in the vertices. A short edge between two long
+/// edge is refitted by least squares to the contour cells it spans,
+/// consecutive edges that are straight within polygon_tolerance are merged
+/// (merge_straight_lines), the edges are moved outward by kEdgeOffset cells
+/// (contour points are boundary cell centres), and consecutive edges
+/// intersect in the vertices. A short edge between two long
 /// ones (a corner clipped by the raster) is replaced by the long edges'
 /// intersection. World xy, CCW.
 Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid,
@@ -145,6 +196,7 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
       lines[k].start = corner[(n - k) % n];
     }
   }
+  merge_straight_lines(params.polygon_tolerance, &lines);
   // For CCW, the outward normal of direction t is (t.y, -t.x).
   for (auto& l : lines) l.point += kEdgeOffset * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
 

@@ -99,8 +99,11 @@ int surface_count(const ModelObject& object);
 ///    least the smallest polygon's area not covered by other objects (a bore)
 ///    stays open, the region cut at the hole's middle column into two simple
 ///    polygons; smaller or covered holes are filled. approxPolyDP with
-///    polygon_tolerance for the corners, each edge refitted by least squares
-///    and moved out by 0.3 cell, vertices at edge intersections, CCW; polygons under 4
+///    polygon_tolerance for the corners, each edge refitted by least squares,
+///    consecutive edges merged where one refitted edge passes within
+///    polygon_tolerance of their cells and they turn by at most
+///    atan(2 polygon_tolerance / the shorter's length), moved out by 0.3
+///    cell, vertices at edge intersections, CCW; polygons under 4
 ///    cells or min_object_area / 4 are dropped. Consecutive layers whose polygons
 ///    agree within polygon_tolerance + cell_size are merged (keeping the
 ///    upper layer's polygons). The top extrusion's z_top is the median height
