@@ -87,9 +87,9 @@ int surface_count(const ModelObject& object);
 ///    to) and params.colour_band > 0: each segment's silhouette in the image
 ///    is re-drawn by one GrabCut graph cut that may move only pixels within
 ///    colour_band px of it: point_object follows it. With
-///    params.colour_refit, the points it moves off an object are left out
-///    and steps 2-6 re-run without them (points it moves onto one stay out
-///    of the extrusions either way).
+///    params.colour_refit (the default), the points it moves off an object
+///    are left out and steps 2-6 re-run without them (points it moves onto
+///    one stay out of the extrusions either way).
 /// 5. Layers of layer_height from the object's top (its n-th highest cell, n
 ///    the cells of the smallest polygon kept) down to its base (the lowest
 ///    height in a 2-cell ring around it: the platform, or the object it rests

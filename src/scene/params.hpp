@@ -46,8 +46,8 @@ struct ModelParams {
                                         ///< into one extrusion (absorbs SGBM edge fattening, about a block)
   int colour_band = 4;                  ///< px, 0..16: with a left image, silhouettes are re-drawn by colour
                                         ///< this far inside and out (docs/sensing.md, "Silhouettes by colour"); 0 = off
-  bool colour_refit = false;            ///< re-build the extrusions without the points the colour step moved off
-                                        ///< their object (tighter footprints; docs/sensing.md says why it is off)
+  bool colour_refit = true;             ///< re-build the extrusions without the points the colour step moved off
+                                        ///< their object (tighter footprints; docs/sensing.md, "Silhouettes by colour")
 };
 
 /// One weight per criterion (dimensionless, >= 0) of the weighted rank.

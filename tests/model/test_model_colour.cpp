@@ -85,11 +85,11 @@ TEST(ModelColour, FattenedSilhouetteReturnsToThePlatformByColour) {
   ASSERT_GT(ring, 300);
   ModelParams off;
   off.colour_band = 0;
-  ModelParams refit;
-  refit.colour_refit = true;
+  ModelParams labels_only;
+  labels_only.colour_refit = false;
   const SurfaceModel by_depth = build_model(f.cloud, Platform{}, {}, off, 42, f.left);
-  const SurfaceModel by_colour = build_model(f.cloud, Platform{}, {}, ModelParams{}, 42, f.left);
-  const SurfaceModel refitted = build_model(f.cloud, Platform{}, {}, refit, 42, f.left);
+  const SurfaceModel by_colour = build_model(f.cloud, Platform{}, {}, labels_only, 42, f.left);
+  const SurfaceModel refitted = build_model(f.cloud, Platform{}, {}, ModelParams{}, 42, f.left);
   ASSERT_EQ(by_depth.objects.size(), 1u);
   ASSERT_EQ(by_colour.objects.size(), 1u);
   ASSERT_EQ(refitted.objects.size(), 1u);
@@ -102,9 +102,10 @@ TEST(ModelColour, FattenedSilhouetteReturnsToThePlatformByColour) {
   EXPECT_LT(on_object(f, refitted, f.fattening), 0.05 * ring);
   EXPECT_GT(on_object(f, refitted, f.truth), 0.99 * box);
 
-  // By default the extrusions are depth's; with colour_refit they are re-built
-  // without the ring and the footprint nears the box's 24 cm^2 (the ring adds
-  // 2 px, about 2.5 mm, all round: +7 cm^2 to depth alone).
+  // Without colour_refit the extrusions are depth's; with it (the default)
+  // they are re-built without the ring and the footprint nears the box's
+  // 24 cm^2 (the ring adds 2 px, about 2.5 mm, all round: +7 cm^2 to depth
+  // alone).
   const double truth_area = f.box.size.x() * f.box.size.y();
   EXPECT_GT(footprint_area(by_depth), 1.15 * truth_area);
   EXPECT_DOUBLE_EQ(footprint_area(by_colour), footprint_area(by_depth));

@@ -149,10 +149,11 @@ TEST(ModelPipeline, GeneratedSeparatedObjectsKeepEveryObjectWhole) {
 }
 
 TEST(ModelPipeline, ColourSilhouettesRaiseTheSegmentationIouOfGeneratedObjects) {
-  // The same frames modelled with colour_band 0, the default (4) and with
-  // colour_refit. Measured over seeds 1-3 (15 objects): segmentation IoU
-  // 0.822 -> 0.965; the model's projection 0.832 unchanged by default, 0.860
-  // re-fitted (docs/sensing.md, "Silhouettes by colour").
+  // The same frames modelled with colour_band 0, with the default band (4)
+  // but colour_refit off, and with colour_refit. Measured over seeds 1-3
+  // (15 objects): segmentation IoU 0.822 -> 0.965; the model's projection
+  // 0.829 unchanged without colour_refit, 0.863 re-fitted (docs/sensing.md,
+  // "Silhouettes by colour").
   const auto mean = [](const std::vector<double>& v) {
     return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
   };
@@ -160,19 +161,22 @@ TEST(ModelPipeline, ColourSilhouettesRaiseTheSegmentationIouOfGeneratedObjects) 
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Scene scene = testing::generated_scene(seed, 5);
     const Sensed s = sense(scene);
-    ModelParams off = scene.model, refit = scene.model;
+    ModelParams off = scene.model, labels = scene.model, refit = scene.model;
     off.colour_band = 0;
+    labels.colour_refit = false;
     refit.colour_refit = true;
     const SurfaceModel depth_only = build_model(s.cloud, scene.platform, scene.obstacles, off, scene.seed, s.frame.left);
+    const SurfaceModel labels_only =
+        build_model(s.cloud, scene.platform, scene.obstacles, labels, scene.seed, s.frame.left);
     const SurfaceModel refitted = build_model(s.cloud, scene.platform, scene.obstacles, refit, scene.seed, s.frame.left);
     const size_t n = scene.objects.size();
     const cv::Size size = s.frame.mask.size();
     for (double iou : best_ious(point_label_image(depth_only.point_object, s.cloud, size, -1), depth_only.objects.size(), s.frame.mask, n))
       by_depth.push_back(iou);
-    for (double iou : best_ious(point_label_image(s.model.point_object, s.cloud, size, -1), s.model.objects.size(), s.frame.mask, n))
+    for (double iou : best_ious(point_label_image(labels_only.point_object, s.cloud, size, -1), labels_only.objects.size(), s.frame.mask, n))
       by_colour.push_back(iou);
     for (double iou : best_ious(depth_only, scene.rig, s.frame.mask, n)) model_by_depth.push_back(iou);
-    for (double iou : best_ious(s.model, scene.rig, s.frame.mask, n)) model_by_colour.push_back(iou);
+    for (double iou : best_ious(labels_only, scene.rig, s.frame.mask, n)) model_by_colour.push_back(iou);
     for (double iou : best_ious(refitted, scene.rig, s.frame.mask, n)) model_refitted.push_back(iou);
   }
   EXPECT_GT(mean(by_colour), 0.9);
