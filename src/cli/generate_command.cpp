@@ -52,6 +52,8 @@ void add_generate_command(CLI::App& app, std::function<void()>& run_command) {
   sub->add_option("--mesh-fraction", request->options.mesh_fraction,
                   "With --mesh-dir: share of objects that are meshes, [0, 1]")
       ->capture_default_str();
+  sub->add_flag("--projector", request->options.projector,
+                "Light the scene with the active-stereo dot projector (projector: {}, docs/render.md)");
   sub->add_option("--gripper", request->options.grippers,
                   "Gripper file written into the scene (repeatable; default: the three in grippers/)");
   sub->add_option("--out", request->out, "Scene file to write (atomically)")->required();

@@ -97,6 +97,15 @@ uniform float u_ambient;
 uniform float u_diffuse;
 uniform float u_specular;
 uniform float u_shininess;
+uniform int u_projector;           // 0: no projector
+uniform mat4 u_X_PC;               // this view's camera frame -> projector frame
+uniform vec4 u_projector_K;        // fx, fy, cx, cy of the projector's shadow map (px)
+uniform ivec2 u_projector_size;    // its width, height (px)
+uniform float u_inv_pitch;         // 1 / dot pitch (1/rad)
+uniform uint u_dot_salt;
+uniform uint u_dot_threshold;      // a cell is lit if its 24-bit hash is below this
+uniform float u_projector_power;
+uniform sampler2D u_shadow;        // projector-frame depth of the nearest surface (m)
 layout(location = 0) out vec4 o_colour;
 layout(location = 1) out float o_depth;
 layout(location = 2) out uint o_id;
@@ -126,6 +135,35 @@ float value_noise(vec3 x, uint salt) {
                  mix(lattice(h01, c.z + 1), lattice(h11, c.z + 1), w.x), w.y);
   return mix(z0, z1, w.z);
 }
+// Projector dot grid at unit-depth coordinates a / pitch: lit cells 1,
+// others 0, smoothstep-blended between cell centres (the optics' blur).
+float lit_cell(uint h) { return (h >> 8) < u_dot_threshold ? 1.0 : 0.0; }
+float dot_grid(vec2 a) {
+  vec2 i = floor(a);
+  vec2 f = a - i;
+  ivec2 c = ivec2(i);
+  vec2 w = f * f * (3.0 - 2.0 * f);
+  uint hx0 = mix_bits(uint(c.x) ^ u_dot_salt), hx1 = mix_bits(uint(c.x + 1) ^ u_dot_salt);
+  return mix(mix(lit_cell(mix_bits(hx0 ^ uint(c.y))), lit_cell(mix_bits(hx1 ^ uint(c.y))), w.x),
+             mix(lit_cell(mix_bits(hx0 ^ uint(c.y + 1))), lit_cell(mix_bits(hx1 ^ uint(c.y + 1))), w.x), w.y);
+}
+// Diffuse factor the projector adds at camera-frame point p_C with unit
+// normal n_C (facing the camera): 0 in its shadow or outside its frustum.
+float projector_light(vec3 p_C, vec3 n_C) {
+  vec3 q = (u_X_PC * vec4(p_C, 1.0)).xyz;
+  if (q.z <= 0.0) return 0.0;
+  vec2 a = q.xy / q.z;
+  ivec2 t = ivec2(floor(vec2(u_projector_K.x * a.x + u_projector_K.z, u_projector_K.y * a.y + u_projector_K.w) + 0.5));
+  if (t.x < 0 || t.y < 0 || t.x >= u_projector_size.x || t.y >= u_projector_size.y) return 0.0;
+  float r2 = dot(q, q);
+  float cos_i = dot(mat3(u_X_PC) * n_C, -q) * inversesqrt(r2);
+  if (cos_i <= 0.0) return 0.0;
+  // Depth bias: two shadow-map texels' worth of the surface's slope.
+  float tan_i = sqrt(max(1.0 - cos_i * cos_i, 0.0)) / max(cos_i, 0.2);
+  float bias = 0.002 + 2.0 * q.z / u_projector_K.x * tan_i;
+  if (q.z - bias > texelFetch(u_shadow, t, 0).r) return 0.0;
+  return u_projector_power * cos_i / r2 * dot_grid(a * u_inv_pitch);
+}
 void main() {
   vec3 x = v_p_O * u_inv_feature;
   float t = 0.6 * value_noise(x, u_salt.x) +
@@ -145,10 +183,29 @@ void main() {
   float diffuse = max(dot(n, u_light_C), 0.0);
   float specular = pow(max(dot(reflect(-u_light_C, n), view), 0.0), u_shininess);
   vec3 c = albedo * (u_ambient + u_diffuse * diffuse) + vec3(u_specular * specular);
+  if (u_projector != 0) c += albedo * projector_light(p_C, n);
   o_colour = vec4(clamp(c, 0.0, 1.0), 1.0);
   o_depth = p_C.z;
   o_id = u_id;
 }
+)";
+
+// The projector's shadow pass: each surface's depth along the projector's z.
+const char* const kShadowVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_p_O;
+uniform mat4 u_P;
+uniform mat4 u_X_CO;
+out float v_z;
+void main() {
+  vec4 p_C = u_X_CO * vec4(a_p_O, 1.0);
+  v_z = p_C.z;
+  gl_Position = u_P * p_C;
+}
+)";
+const char* const kShadowFragmentShader = R"(#version 330 core
+in float v_z;
+layout(location = 0) out float o_z;
+void main() { o_z = v_z; }
 )";
 
 /// kFragmentShader's mix_bits.
@@ -213,6 +270,34 @@ GLuint compile_shader(GLenum type, const char* source) {
   return shader;
 }
 
+/// A linked program of the two shader sources; throws std::runtime_error
+/// with the compiler's or linker's log.
+GLuint link_program(const char* vertex_source, const char* fragment_source) {
+  const GLuint vs = compile_shader(GL_VERTEX_SHADER, vertex_source);
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    char log[2048] = {};
+    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
+    glDeleteProgram(program);
+    throw std::runtime_error(std::string("shader link failed: ") + log);
+  }
+  return program;
+}
+
 Eigen::Matrix4f to_float(const Eigen::Isometry3d& X) { return X.matrix().cast<float>(); }
 
 /// A body to draw: its index range, pose, texture and instance id.
@@ -267,7 +352,39 @@ struct Renderer::Impl {
   render_detail::Geometry geometry;               ///< reused to keep its capacity
   GLint u_P = -1, u_X_CO = -1, u_R_CO = -1, u_light_C = -1, u_colour = -1, u_contrast = -1,
         u_inv_feature = -1, u_salt = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
-        u_shininess = -1;
+        u_shininess = -1, u_projector = -1, u_X_PC = -1, u_projector_K = -1, u_projector_size = -1,
+        u_inv_pitch = -1, u_dot_salt = -1, u_dot_threshold = -1, u_projector_power = -1, u_shadow = -1;
+  /// The projector's shadow map: an FBO of one R32F texture (depth along
+  /// the projector's z, m) and a depth buffer, drawn by shadow_program.
+  GLuint shadow_fbo = 0, shadow_texture = 0, shadow_z = 0, shadow_program = 0;
+  GLint s_P = -1, s_X_CO = -1;
+
+  /// Draws every item's depth as the projector at X_WP (the rig's
+  /// intrinsics) sees it into shadow_texture; leaves the main FBO and
+  /// program bound.
+  void draw_shadow(const std::vector<DrawItem>& items, const CameraRig& rig, const Eigen::Isometry3d& X_WP) {
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+    glUseProgram(shadow_program);
+    const GLenum attachment = GL_COLOR_ATTACHMENT0;
+    glDrawBuffers(1, &attachment);
+    glViewport(0, 0, rig.width, rig.height);
+    const GLfloat nothing[4] = {std::numeric_limits<float>::max(), 0.0f, 0.0f, 0.0f};
+    glClearBufferfv(GL_COLOR, 0, nothing);
+    const GLfloat one = 1.0f;
+    glClearBufferfv(GL_DEPTH, 0, &one);
+    const Eigen::Matrix4f P = gl_projection(rig).cast<float>();
+    glUniformMatrix4fv(s_P, 1, GL_FALSE, P.data());
+    const Eigen::Isometry3d X_PW = X_WP.inverse();
+    for (const DrawItem& item : items) {
+      const Eigen::Matrix4f M = to_float(X_PW * item.X_WO);
+      glUniformMatrix4fv(s_X_CO, 1, GL_FALSE, M.data());
+      glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glUseProgram(program);
+    check_gl("projector shadow pass");
+  }
 
   void make_current() {
     if (!OSMesaMakeCurrent(ctx.get(), dummy.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
@@ -275,8 +392,10 @@ struct Renderer::Impl {
     }
   }
 
+  /// Draws one camera view at X_WC; `X_WP`: the projector's pose when the
+  /// scene has one (its shadow map already drawn), else null.
   void draw_view(const std::vector<DrawItem>& items, const CameraRig& rig, const Eigen::Isometry3d& X_WC,
-                 bool ground_truth) {
+                 bool ground_truth, const Eigen::Isometry3d* X_WP) {
     const GLenum all[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
     glDrawBuffers(ground_truth ? 3 : 1, all);
     glViewport(0, 0, rig.width, rig.height);
@@ -296,6 +415,11 @@ struct Renderer::Impl {
     const Eigen::Vector3f light_C = (X_CW.linear() * Lighting::direction_W()).normalized().cast<float>();
     glUniformMatrix4fv(u_P, 1, GL_FALSE, P.data());
     glUniform3fv(u_light_C, 1, light_C.data());
+    glUniform1i(u_projector, X_WP ? 1 : 0);
+    if (X_WP) {
+      const Eigen::Matrix4f X_PC = to_float(X_WP->inverse() * X_WC);
+      glUniformMatrix4fv(u_X_PC, 1, GL_FALSE, X_PC.data());
+    }
     for (const DrawItem& item : items) {
       const Eigen::Isometry3d X_CO = X_CW * item.X_WO;
       const Eigen::Matrix4f M = to_float(X_CO);
@@ -360,27 +484,28 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("OSMesa framebuffer incomplete");
   }
 
-  const GLuint vs = compile_shader(GL_VERTEX_SHADER, kVertexShader);
-  GLuint fs = 0;
-  try {
-    fs = compile_shader(GL_FRAGMENT_SHADER, kFragmentShader);
-  } catch (...) {
-    glDeleteShader(vs);
-    throw;
+  m.program = link_program(kVertexShader, kFragmentShader);
+  m.shadow_program = link_program(kShadowVertexShader, kShadowFragmentShader);
+  m.s_P = glGetUniformLocation(m.shadow_program, "u_P");
+  m.s_X_CO = glGetUniformLocation(m.shadow_program, "u_X_CO");
+
+  glGenTextures(1, &m.shadow_texture);
+  glBindTexture(GL_TEXTURE_2D, m.shadow_texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenFramebuffers(1, &m.shadow_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.shadow_texture, 0);
+  glGenRenderbuffers(1, &m.shadow_z);
+  glBindRenderbuffer(GL_RENDERBUFFER, m.shadow_z);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.shadow_z);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("OSMesa projector shadow framebuffer incomplete");
   }
-  m.program = glCreateProgram();
-  glAttachShader(m.program, vs);
-  glAttachShader(m.program, fs);
-  glLinkProgram(m.program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint linked = GL_FALSE;
-  glGetProgramiv(m.program, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) {
-    char log[2048] = {};
-    glGetProgramInfoLog(m.program, sizeof(log), nullptr, log);
-    throw std::runtime_error(std::string("shader link failed: ") + log);
-  }
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+
   glUseProgram(m.program);
   auto loc = [&](const char* name) { return glGetUniformLocation(m.program, name); };
   m.u_P = loc("u_P");
@@ -396,6 +521,17 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
   m.u_diffuse = loc("u_diffuse");
   m.u_specular = loc("u_specular");
   m.u_shininess = loc("u_shininess");
+  m.u_projector = loc("u_projector");
+  m.u_X_PC = loc("u_X_PC");
+  m.u_projector_K = loc("u_projector_K");
+  m.u_projector_size = loc("u_projector_size");
+  m.u_inv_pitch = loc("u_inv_pitch");
+  m.u_dot_salt = loc("u_dot_salt");
+  m.u_dot_threshold = loc("u_dot_threshold");
+  m.u_projector_power = loc("u_projector_power");
+  m.u_shadow = loc("u_shadow");
+  glUniform1i(m.u_shadow, 0);
+  glUniform1i(m.u_projector, 0);
   glUniform1f(m.u_ambient, static_cast<float>(Lighting::ambient));
   glUniform1f(m.u_diffuse, static_cast<float>(Lighting::diffuse));
   glUniform1f(m.u_specular, static_cast<float>(Lighting::specular));
@@ -428,9 +564,12 @@ Renderer::~Renderer() {
     glDeleteBuffers(1, &m.ibo);
     glDeleteVertexArrays(1, &m.vao);
     glDeleteProgram(m.program);
-    const GLuint rbs[4] = {m.rb_colour, m.rb_depth_linear, m.rb_id, m.rb_z};
-    glDeleteRenderbuffers(4, rbs);
-    glDeleteFramebuffers(1, &m.fbo);
+    glDeleteProgram(m.shadow_program);
+    glDeleteTextures(1, &m.shadow_texture);
+    const GLuint rbs[5] = {m.rb_colour, m.rb_depth_linear, m.rb_id, m.rb_z, m.shadow_z};
+    glDeleteRenderbuffers(5, rbs);
+    const GLuint fbos[2] = {m.fbo, m.shadow_fbo};
+    glDeleteFramebuffers(2, fbos);
   }
 }
 
@@ -530,9 +669,27 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
   frame.left.create(rig.height, rig.width, CV_8UC3);
   frame.right.create(rig.height, rig.width, CV_8UC3);
 
+  Eigen::Isometry3d X_WP = rig.X_WL;
+  const Eigen::Isometry3d* projector_pose = nullptr;
+  if (scene.projector) {
+    const Projector& p = *scene.projector;
+    X_WP.translate(p.offset);
+    projector_pose = &X_WP;
+    m.draw_shadow(items, rig, X_WP);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, m.shadow_texture);
+    glUniform4f(m.u_projector_K, static_cast<float>(rig.fx), static_cast<float>(rig.fy), static_cast<float>(rig.cx),
+                static_cast<float>(rig.cy));
+    glUniform2i(m.u_projector_size, rig.width, rig.height);
+    glUniform1f(m.u_inv_pitch, static_cast<float>(1.0 / p.dot_pitch));
+    glUniform1ui(m.u_dot_salt, salts(p.seed)[0]);
+    glUniform1ui(m.u_dot_threshold, static_cast<GLuint>(std::lround(p.density * 16777216.0)));
+    glUniform1f(m.u_projector_power, static_cast<float>(p.power));
+  }
+
   // The projection maps OpenCV pixel row v to GL window row v, so the
   // bottom-up read-back already comes out in OpenCV's top-down row order.
-  m.draw_view(items, rig, rig.X_WL, ground_truth);
+  m.draw_view(items, rig, rig.X_WL, ground_truth, projector_pose);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.left.data);
   if (ground_truth) {
@@ -544,7 +701,7 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
   }
   check_gl("left read-back");
-  m.draw_view(items, rig, rig.X_WR(), false);
+  m.draw_view(items, rig, rig.X_WR(), false, projector_pose);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.right.data);
   check_gl("right read-back");

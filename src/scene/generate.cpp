@@ -420,7 +420,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
        (options.bagged_fraction > 0 ? " --bagged " + num(options.bagged_fraction, 3) : "") +
        (kinds_text.empty() ? "" : " --kinds " + kinds_text) +
        (options.mesh_dir.empty() ? "" : " --mesh-dir " + options.mesh_dir.string()) +
-       ". Format: docs/formats.md.\n";
+       (options.projector ? " --projector" : "") + ". Format: docs/formats.md.\n";
   y += "name: generated_" + std::to_string(options.seed) + "\n";
   y += "seed: " + std::to_string(options.seed) + "\n\n";
   y += "platform: {size: [0.6, 0.6], thickness: 0.02, friction: 0.6, "
@@ -428,6 +428,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   y += "camera:\n  width: 640\n  height: 480\n  focal_length: 600\n  baseline: 0.06\n  near: 0.05\n  far: 3.0\n"
        "  pose: {position: [0, 0, 0.75], quaternion: [1, 0, 0, 0]}\n\n";
   y += "sensor: {num_disparities: 64, min_disparity: 16, noise_stddev: 2}\n\n";
+  if (options.projector) y += "projector: {}\n\n";
   y += "objects:\n" + objects_yaml + "\n";
   y += "grippers:\n";
   for (const auto& g : grippers) y += "  - \"" + fs::absolute(g).lexically_normal().string() + "\"\n";

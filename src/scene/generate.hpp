@@ -19,6 +19,7 @@ struct GenerateOptions {
   std::filesystem::path mesh_dir;   ///< if not empty: meshes drawn from every assimp-readable file in it (metres)
   double mesh_fraction = 1.0;       ///< with mesh_dir: share of objects that are meshes, [0, 1]
   std::vector<std::filesystem::path> grippers;  ///< gripper files written into the scene (empty: the default set)
+  bool projector = false;        ///< write `projector: {}` (active stereo, default dots)
 };
 
 /// The procedural generator kinds: box, cylinder, shattered_cylinder, blob,

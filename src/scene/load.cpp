@@ -381,6 +381,20 @@ CameraRig read_camera(const Reader& r, const Platform& platform) {
   return c;
 }
 
+/// `projector: {offset, dot_pitch, density, power, seed}`; every key optional.
+Projector read_projector(const Reader& r, const CameraRig& rig, std::uint64_t scene_seed) {
+  r.keys({"offset", "dot_pitch", "density", "power", "seed"});
+  Projector p;
+  p.offset = Eigen::Vector3d(0.5 * rig.baseline, 0.0, 0.0);
+  if (const auto o = r.find("offset")) p.offset = o->as_vector(3, Range::closed(-Limits::max_extent, Limits::max_extent));
+  p.dot_pitch = r.number("dot_pitch", p.dot_pitch, Range::positive(0.1));
+  p.density = r.number("density", p.density, Range::open(0.0, 1.0));
+  p.power = r.number("power", p.power, Range::closed(0.0, 10.0));
+  p.seed = texture_seed(scene_seed, 1 + 2 * Limits::max_objects + Limits::max_obstacles);
+  if (const auto s = r.find("seed")) p.seed = s->as_uint64();
+  return p;
+}
+
 SensorParams read_sensor(const std::optional<Reader>& r, const CameraRig& rig) {
   SensorParams s;
   if (!r) return s;
@@ -554,7 +568,7 @@ InputError::InputError(std::filesystem::path file, int line, std::string key, st
 
 Scene load_scene(const std::filesystem::path& file) {
   const Reader root = Reader::open(file);
-  root.keys({"name", "seed", "platform", "camera", "sensor", "model", "objects", "obstacles", "grippers"});
+  root.keys({"name", "seed", "platform", "camera", "sensor", "projector", "model", "objects", "obstacles", "grippers"});
   Scene scene;
   scene.source = file;
   scene.name = root.string("name", file.stem().string());
@@ -562,6 +576,7 @@ Scene load_scene(const std::filesystem::path& file) {
   scene.platform = read_platform(root.mapping("platform"), scene.seed);
   scene.rig = read_camera(root.mapping("camera"), scene.platform);
   scene.sensor = read_sensor(root.find("sensor"), scene.rig);
+  if (const auto projector = root.find("projector")) scene.projector = read_projector(*projector, scene.rig, scene.seed);
   scene.model = read_model(root.find("model"));
 
   std::map<std::string, std::string> names;  // name -> key path of its first use

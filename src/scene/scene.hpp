@@ -109,6 +109,20 @@ struct CameraRig {
   }
 };
 
+/// Active-stereo projector: a seeded random-dot pattern cast from a point
+/// beside the left camera, along the left camera's axes (its image plane is
+/// the left camera's, shifted by `offset`), onto every surface it lights
+/// directly (what it cannot see lies in its shadow). The dots are fixed on
+/// the surfaces, so both cameras see the same pattern: texture for stereo
+/// where the surface has none.
+struct Projector {
+  Eigen::Vector3d offset{0.03, 0.0, 0.0};  ///< its centre in the left camera frame (m); default: mid-baseline
+  double dot_pitch = 0.003;  ///< angular pitch of the dot grid (rad, on the projector's unit-depth plane), (0, 0.1]
+  double density = 0.5;      ///< share of the grid's cells lit, (0, 1)
+  double power = 0.25;       ///< diffuse factor a lit cell adds to a surface facing it at 1 m (falls off as 1/d^2), [0, 10]
+  std::uint64_t seed = 0;    ///< dot pattern seed (derived from the scene seed if not given)
+};
+
 /// A whole scene file, validated.
 struct Scene {
   std::string name;
@@ -117,6 +131,7 @@ struct Scene {
   Platform platform;
   CameraRig rig;
   SensorParams sensor;
+  std::optional<Projector> projector;  ///< active stereo, if set
   ModelParams model;
   std::vector<ObjectSpec> objects;
   std::vector<ObstacleSpec> obstacles;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -390,6 +391,108 @@ TEST(Render, DeterministicAndSeededNoise) {
   EXPECT_LT(std::abs(corr), 0.05);
   // Same noise in all three channels (luminance noise).
   EXPECT_EQ(cv::norm(chl[0], chl[1], cv::NORM_INF, ok), 0.0);
+}
+
+/// Whether the segment from a to b passes through the axis-aligned box
+/// [lo, hi] (slab test).
+bool segment_hits_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& lo,
+                      const Eigen::Vector3d& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector3d d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-12) {
+      if (a[i] < lo[i] || a[i] > hi[i]) return false;
+      continue;
+    }
+    double ta = (lo[i] - a[i]) / d[i], tb = (hi[i] - a[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// The projector adds its dots to every platform pixel it lights, and leaves
+// alone the pixels in a post's shadow (found by casting the segment from the
+// seen platform point to the projector against the post) and those outside
+// its frustum. The dots are seeded.
+TEST(Render, ProjectorLightsWhatItSeesAndNotItsShadow) {
+  Scene scene = bare_scene(down_rig());
+  ObjectSpec post;
+  post.name = "post";
+  post.shape.kind = ShapeKind::Box;
+  post.shape.size = Eigen::Vector3d(0.04, 0.04, 0.15);
+  post.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.075);
+  post.texture.seed = 3;
+  scene.objects = {post};
+  Renderer renderer(640, 480);
+  const StereoFrame plain = renderer.render(scene, initial_poses(scene));
+  Projector projector;
+  projector.offset = Eigen::Vector3d(0.2, 0.0, 0.0);  // left camera frame: +x_W
+  projector.seed = 5;
+  scene.projector = projector;
+  const StereoFrame lit = renderer.render(scene, initial_poses(scene));
+  EXPECT_TRUE(same_bytes(plain.depth, lit.depth));
+  EXPECT_TRUE(same_bytes(plain.mask, lit.mask));
+
+  const CameraRig& rig = scene.rig;
+  Eigen::Isometry3d X_WP = rig.X_WL;
+  X_WP.translate(projector.offset);
+  const Eigen::Vector3d p_WP = X_WP.translation();
+  const Eigen::Vector3d half(0.02, 0.02, 0.075), centre(0.0, 0.0, 0.075);
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.003);
+  int shadow = 0, shadow_changed = 0, outside = 0, outside_changed = 0, open = 0, open_brighter = 0;
+  double open_gain = 0.0;
+  for (int v = 0; v < rig.height; ++v) {
+    for (int u = 0; u < rig.width; ++u) {
+      if (plain.mask.at<std::uint16_t>(v, u) != InstanceId::platform) continue;
+      const double z = plain.depth.at<float>(v, u);
+      const Eigen::Vector3d p_W = rig.X_WL * Eigen::Vector3d((u - rig.cx) / rig.fx * z, (v - rig.cy) / rig.fy * z, z);
+      const Eigen::Vector3d p_P = X_WP.inverse() * p_W;
+      const double up = rig.fx * p_P.x() / p_P.z() + rig.cx, vp = rig.fy * p_P.y() / p_P.z() + rig.cy;
+      const cv::Vec3b a = plain.left.at<cv::Vec3b>(v, u), b = lit.left.at<cv::Vec3b>(v, u);
+      const bool changed = a != b;
+      if (up < -2.0 || up > rig.width + 1.0 || vp < -2.0 || vp > rig.height + 1.0) {
+        ++outside;
+        outside_changed += changed;
+      } else if (up > 2.0 && up < rig.width - 3.0 && vp > 2.0 && vp < rig.height - 3.0) {
+        if (segment_hits_box(p_W, p_WP, centre - half + margin, centre + half - margin)) {
+          ++shadow;
+          shadow_changed += changed;
+        } else if (!segment_hits_box(p_W, p_WP, centre - half - margin, centre + half + margin)) {
+          ++open;
+          open_brighter += b[1] > a[1];
+          open_gain += static_cast<double>(b[1]) - a[1];
+        }
+      }
+    }
+  }
+  // Shadow: 0.15 m post, projector 0.2 m to its side, 0.75 m up: a 0.05 x
+  // 0.04 m patch (about 1300 px, less the 3 mm margins and what the post
+  // hides); outside the frustum: platform x_W < -0.2 m (about 80 x 480 px).
+  EXPECT_GT(shadow, 600);
+  EXPECT_EQ(shadow_changed, 0);
+  EXPECT_GT(outside, 20000);
+  EXPECT_EQ(outside_changed, 0);
+  EXPECT_GT(open, 100000);
+  // Half the cells lit, blended between cell centres: all but the pixels
+  // between four dark cells (1/16) gain light.
+  EXPECT_GT(open_brighter, 0.85 * open);
+  EXPECT_GT(open_gain / open, 10.0);
+
+  // Seeded: the same seed gives the same pair, another seed another one.
+  const StereoFrame again = renderer.render(scene, initial_poses(scene));
+  EXPECT_TRUE(same_bytes(lit.left, again.left));
+  EXPECT_TRUE(same_bytes(lit.right, again.right));
+  scene.projector->seed = 6;
+  const StereoFrame reseeded = renderer.render(scene, initial_poses(scene));
+  EXPECT_FALSE(same_bytes(lit.left, reseeded.left));
+  // And without the projector the renderer draws as before it was used.
+  scene.projector.reset();
+  const StereoFrame plain_again = renderer.render(scene, initial_poses(scene));
+  EXPECT_TRUE(same_bytes(plain.left, plain_again.left));
+  EXPECT_TRUE(same_bytes(plain.right, plain_again.right));
 }
 
 /// A closed axis-aligned box of full extents `size` as 12 triangles (CCW

@@ -125,6 +125,29 @@ TEST(Generate, EveryGeneratedSceneLoadsWithItsObjectsKindsAndBags) {
     EXPECT_TRUE(ob.shape.generator == "tube" || ob.shape.generator == "l_bracket") << ob.shape.generator;
 }
 
+// --projector writes the default projector, which loads at half the baseline
+// with a seed of its own; the objects are the passive scene's.
+TEST(Generate, ProjectorOptionWritesTheDefaultProjector) {
+  const testing::TempDir dir;
+  GenerateOptions o;
+  o.seed = 5;
+  o.objects = 3;
+  const Scene passive = load_generated(o, dir, "passive.yaml");
+  EXPECT_FALSE(passive.projector.has_value());
+  o.projector = true;
+  const Scene active = load_generated(o, dir, "active.yaml");
+  ASSERT_TRUE(active.projector.has_value());
+  EXPECT_DOUBLE_EQ(active.projector->offset.x(), 0.5 * active.rig.baseline);
+  EXPECT_DOUBLE_EQ(active.projector->offset.y(), 0.0);
+  EXPECT_DOUBLE_EQ(active.projector->dot_pitch, Projector{}.dot_pitch);
+  EXPECT_NE(active.projector->seed, 0u);
+  ASSERT_EQ(active.objects.size(), passive.objects.size());
+  for (std::size_t i = 0; i < active.objects.size(); ++i) {
+    EXPECT_TRUE(active.objects[i].X_WO.isApprox(passive.objects[i].X_WO));
+    EXPECT_EQ(active.objects[i].texture.seed, passive.objects[i].texture.seed);
+  }
+}
+
 TEST(Generate, BadOptionsAreInputErrorsNamingTheOption) {
   GenerateOptions o;
   o.objects = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -65,6 +66,52 @@ TEST(StereoOnRender, DepthMatchesGroundTruthOnObjects) {
   EXPECT_GE(all.density, 0.98);
   EXPECT_LE(all.median, 0.001);
   EXPECT_GE(all.within_5mm, 0.80);
+}
+
+// Active stereo: with every texture's contrast at zero, the demo scene's
+// objects show SGBM only their shading; the projector's dots (fixed on the
+// surfaces, seen alike by both cameras) make their interiors measurable.
+// Measured: within 2 mm 0.08 passive, 0.92 active (the rest: seen sides);
+// median 7.1 mm against 0.15 mm.
+TEST(StereoOnRender, ProjectorMakesTexturelessObjectsMeasurable) {
+  Scene scene = testing::demo_scene();
+  scene.platform.texture.contrast = 0.0;
+  for (ObjectSpec& o : scene.objects) o.texture.contrast = 0.0;
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  struct Result {
+    double within_2mm;  ///< share of interior object pixels within 2 mm of the truth
+    double median;      ///< m, median absolute error of the valid ones
+  };
+  const auto measure = [&](const Scene& s) {
+    const StereoFrame frame = renderer.render(s, {s.objects[0].X_WO, s.objects[1].X_WO});
+    const cv::Mat depth = depth_from_disparity(compute_disparity(frame.left, frame.right, s.sensor), s.rig);
+    cv::Mat interior;
+    cv::erode((frame.mask >= InstanceId::first_object) & (frame.mask < InstanceId::first_obstacle), interior,
+              cv::Mat(), cv::Point(-1, -1), 3);
+    std::vector<double> errors;
+    int pixels = 0, within = 0;
+    for (int v = 0; v < depth.rows; ++v)
+      for (int u = 0; u < depth.cols; ++u) {
+        if (!interior.at<std::uint8_t>(v, u)) continue;
+        ++pixels;
+        const float z = depth.at<float>(v, u);
+        if (!std::isfinite(z)) continue;
+        const double e = std::abs(z - frame.depth.at<float>(v, u));
+        errors.push_back(e);
+        within += e <= 0.002;
+      }
+    EXPECT_GT(pixels, 2000);
+    std::sort(errors.begin(), errors.end());
+    return Result{static_cast<double>(within) / pixels, errors.empty() ? 1.0 : errors[errors.size() / 2]};
+  };
+  const Result passive = measure(scene);
+  scene.projector = Projector{};
+  const Result active = measure(scene);
+  std::printf("within 2 mm: passive %.3f, active %.3f; median: passive %.2f mm, active %.2f mm\n",
+              passive.within_2mm, active.within_2mm, 1000 * passive.median, 1000 * active.median);
+  EXPECT_LT(passive.within_2mm, 0.5);
+  EXPECT_GT(active.within_2mm, 0.8);
+  EXPECT_LT(active.median, 0.001);
 }
 
 // The fattening trim against ground truth on generated separated scenes
