@@ -3,6 +3,7 @@
 #include "stereo/fattening.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -43,15 +44,14 @@ void for_stripes(int n, const Body& body) {
 }
 
 /// The images refine_subpixel matches: the left grey levels in the ROI and
-/// the right ones in the ROI's rows (and one row each side, so that the x
-/// gradient sees the image's own neighbours) at full width (the warp reaches
-/// left of the ROI), beside their x gradient. They do not depend on the
-/// disparity, so they are made beside SGBM's speckle filter.
+/// the right ones in the ROI's rows (and one row each side, which
+/// trim_fattening's window reaches) at full width (the warp reaches left of
+/// the ROI). They do not depend on the disparity, so they are made beside
+/// SGBM's speckle filter.
 struct RefineImages {
-  cv::Mat grey_left;           ///< CV_32F, ROI-sized
-  cv::Mat grey_right;          ///< CV_32F, rows right_row0.. of the right image, full width
-  cv::Mat right_and_gradient;  ///< CV_32FC2, grey level and x gradient (grey levels / px), as grey_right
-  int right_row0 = 0;          ///< right-image row of grey_right's first row
+  cv::Mat grey_left;   ///< CV_32F, ROI-sized
+  cv::Mat grey_right;  ///< CV_32F, rows right_row0.. of the right image, full width
+  int right_row0 = 0;  ///< right-image row of grey_right's first row
 };
 
 RefineImages refine_images(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi) {
@@ -68,88 +68,163 @@ RefineImages refine_images(const cv::Mat& left, const cv::Mat& right, const cv::
   }
   out.grey_left.convertTo(out.grey_left, CV_32F);
   grey_right.convertTo(out.grey_right, CV_32F);
-  cv::Mat gradient;
-  cv::Sobel(out.grey_right, gradient, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::merge(std::vector<cv::Mat>{out.grey_right, gradient}, out.right_and_gradient);
   return out;
 }
 
+/// Lanczos-3 interpolation weights along a row: for a sample at x = i + t
+/// (t in [0, 1)), tap k (i - 2 + k, k = 0..5) has weight value[k] and
+/// derivative weight slope[k] (d/dx of the interpolant), normalised so that
+/// a constant row interpolates to itself with zero slope. Tabulated at
+/// 1/kSteps px (0.0005 px at most from the exact position).
+class LanczosTable {
+ public:
+  static constexpr int kTaps = 6;
+  static constexpr int kSteps = 1024;
+  struct Weights {
+    std::array<float, kTaps> value;
+    std::array<float, kTaps> slope;
+  };
+
+  LanczosTable() : rows_(kSteps + 1) {
+    constexpr double a = 3.0, pi = 3.14159265358979323846;
+    for (int j = 0; j <= kSteps; ++j) {
+      const double t = static_cast<double>(j) / kSteps;
+      std::array<double, kTaps> w{}, dw{};
+      double sum = 0.0, dsum = 0.0;
+      for (int k = 0; k < kTaps; ++k) {
+        const double s = t - (k - 2);  // distance from tap to sample, |s| < 3
+        if (std::abs(s) < 1e-9) {
+          w[k] = 1.0;
+          dw[k] = 0.0;
+        } else {
+          const double x = pi * s, y = x / a;
+          w[k] = a * std::sin(x) * std::sin(y) / (x * x);
+          dw[k] = pi * (a * std::cos(x) * std::sin(y) + std::sin(x) * std::cos(y)) / (x * x) -
+                  2.0 * pi * a * std::sin(x) * std::sin(y) / (x * x * x);
+        }
+        sum += w[k];
+        dsum += dw[k];
+      }
+      for (int k = 0; k < kTaps; ++k) {
+        rows_[j].value[k] = static_cast<float>(w[k] / sum);
+        rows_[j].slope[k] = static_cast<float>((dw[k] - w[k] * dsum / sum) / sum);
+      }
+    }
+  }
+  const Weights& at(float t) const { return rows_[static_cast<int>(t * kSteps + 0.5f)]; }
+
+ private:
+  std::vector<Weights> rows_;
+};
+
+/// Grey level and x gradient (grey levels / px) of row `row` (`width`
+/// values) at x, Lanczos-3 interpolated, the row's ends replicated.
+cv::Vec2f sample_row(const float* row, int width, float x, const LanczosTable& table) {
+  const float fi = std::floor(x);
+  const int i = static_cast<int>(fi) - 2;
+  const LanczosTable::Weights& w = table.at(x - fi);
+  float value = 0.0f, slope = 0.0f;
+  if (i >= 0 && i + LanczosTable::kTaps <= width) {
+    for (int k = 0; k < LanczosTable::kTaps; ++k) {
+      value += w.value[k] * row[i + k];
+      slope += w.slope[k] * row[i + k];
+    }
+  } else {
+    for (int k = 0; k < LanczosTable::kTaps; ++k) {
+      const float r = row[std::clamp(i + k, 0, width - 1)];
+      value += w.value[k] * r;
+      slope += w.slope[k] * r;
+    }
+  }
+  return {value, slope};
+}
+
 /// One Gauss-Newton step of the grey-level match L(u, v) = R(u - d - delta, v)
-/// per pixel, summed over a window x window box: each window pixel is warped
-/// by its own disparity (bicubic), so one box filter gives every pixel's sums.
-/// delta = -sum(G e) / sum(G^2) with e = L - R_warped and G the warped x
-/// gradient of R. SGBM's parabola over its aggregated cost pulls sub-pixel
-/// values towards whole pixels (pixel locking); this re-fit on the images
-/// does not. Pixels whose 5x5 SGBM disparities spread by more than
-/// kMaxSpread (a seen side, an edge) and updates over kMaxStep are left alone.
-/// Only `roi` (left-image px) may hold finite disparities: the sums are zero
-/// outside it, so zero-padded box filters over the ROI alone give the same
-/// sums as over the whole image.
+/// per pixel, summed over a box: the (window / 2) | 1 box where its texture
+/// (sum of G^2) reaches kSmallWindowEnergy, else the window x window one
+/// (fine detail where the texture allows, steadiness where it is faint).
+/// Each box pixel is warped by its own disparity (Lanczos-3 along the row,
+/// which, unlike bicubic, has next to no phase error at fractional shifts),
+/// so box filters give every pixel's sums. delta = -sum(G e) / sum(G^2) with
+/// e = L - R_warped and G the interpolant's x gradient. SGBM's parabola over
+/// its aggregated cost pulls sub-pixel values towards whole pixels (pixel
+/// locking); this re-fit on the images does not. The step corrects the box's
+/// G^2-weighted mean disparity m, so a pixel within kMaxBaseOffset of m takes
+/// m + delta (what the box says, without SGBM's per-pixel scatter) and any
+/// other (an edge, a crease) its own d + delta. Pixels whose 5x5 SGBM
+/// disparities spread by more than kMaxSpread (a broken neighbourhood) and
+/// updates over kMaxStep are left alone. Only `roi` (left-image px) may hold
+/// finite disparities: the sums are zero outside it, so zero-padded box
+/// filters over the ROI alone give the same sums as over the whole image.
 void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi, cv::Mat& disparity) {
   // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
   // locking); larger steps come from windows whose residuals disagree.
   constexpr float kMaxStep = 0.3f;
-  constexpr float kMaxSpread = 0.5f;  // px, standard deviation of SGBM's disparities around a pixel
+  constexpr float kMaxSpread = 2.0f;  // px, standard deviation of SGBM's disparities around a pixel
+  constexpr float kMaxBaseOffset = 0.1f;  // px, |d - m| up to which the window's mean is the base
+  // (grey levels / px)^2 summed over the small window: above, its own
+  // texture pins the match (a sixth of the noise-limited sum of the large one).
+  constexpr float kSmallWindowEnergy = 2500.0f;
   constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
   constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
   const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
   const cv::Mat& grey_left = images.grey_left;
-  // Per ROI pixel: G e, G^2, and (for the window's disparity spread) the
-  // disparity, its square and 1. Each stripe warps its own rows (the warp of
-  // a pixel depends only on its map entry and the right image).
+  // Per ROI pixel: G e, G^2, G^2 d, and (for the window's disparity spread)
+  // the disparity, its square and 1.
+  static const LanczosTable table;
   const cv::Mat d_roi = disparity(roi);
   cv::Mat sums(roi.size(), CV_32FC4), spread(roi.size(), CV_32FC3);
   for_stripes(roi.height, [&](int begin, int end) {
-    cv::Mat map(end - begin, roi.width, CV_32FC2), warped;
-    for (int v = begin; v < end; ++v) {
-      const float* d = d_roi.ptr<float>(v);
-      cv::Vec2f* m = map.ptr<cv::Vec2f>(v - begin);
-      const float row = static_cast<float>(roi.y + v - images.right_row0);
-      for (int u = 0; u < roi.width; ++u) {
-        m[u] = cv::Vec2f(std::isfinite(d[u]) ? static_cast<float>(roi.x + u) - d[u] : -1.0f, row);
-      }
-    }
-    cv::remap(images.right_and_gradient, warped, map, cv::noArray(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
     for (int v = begin; v < end; ++v) {
       const float* d = d_roi.ptr<float>(v);
       const float* l = grey_left.ptr<float>(v);
-      const cv::Vec2f* w = warped.ptr<cv::Vec2f>(v - begin);
+      const float* right_row = images.grey_right.ptr<float>(roi.y + v - images.right_row0);
       cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
       cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
       for (int u = 0; u < roi.width; ++u) {
-        const bool usable = std::isfinite(d[u]) && static_cast<float>(roi.x + u) - d[u] >= 1.0f;
-        const float g = w[u][1];
-        out[u] = usable ? cv::Vec4f(g * (l[u] - w[u][0]), g * g, 0.0f, 0.0f) : cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
-        moments[u] = usable ? cv::Vec3f(d[u], d[u] * d[u], 1.0f) : cv::Vec3f(0.0f, 0.0f, 0.0f);
+        const float x = static_cast<float>(roi.x + u) - d[u];
+        if (!(std::isfinite(d[u]) && x >= 1.0f)) {
+          out[u] = cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
+          moments[u] = cv::Vec3f(0.0f, 0.0f, 0.0f);
+          continue;
+        }
+        const cv::Vec2f w = sample_row(right_row, images.grey_right.cols, x, table);
+        const float g = w[1];
+        out[u] = cv::Vec4f(g * (l[u] - w[0]), g * g, g * g * d[u], 0.0f);
+        moments[u] = cv::Vec3f(d[u], d[u] * d[u], 1.0f);
       }
     }
   });
-  // The two box filters side by side (each one a single call: their running
-  // sums are as over the whole image).
-  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+  // The three box filters side by side (each one a single call: their
+  // running sums are as over the whole image).
+  const int small_window = (window / 2) | 1;
+  cv::Mat small_sums, large_sums;
+  cv::parallel_for_(cv::Range(0, 3), [&](const cv::Range& r) {
     for (int i = r.start; i < r.end; ++i) {
-      if (i == 0) {
-        cv::boxFilter(sums, sums, -1, cv::Size(window, window), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-      } else {
-        cv::boxFilter(spread, spread, -1, cv::Size(kSpreadWindow, kSpreadWindow), cv::Point(-1, -1), false,
-                      cv::BORDER_CONSTANT);
-      }
+      const cv::Mat& in = i == 2 ? spread : sums;
+      cv::Mat& out = i == 0 ? small_sums : i == 1 ? large_sums : spread;
+      const int size = i == 0 ? small_window : i == 1 ? window : kSpreadWindow;
+      cv::boxFilter(in, out, -1, cv::Size(size, size), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
     }
   });
   for_stripes(roi.height, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       float* d = disparity.ptr<float>(roi.y + v) + roi.x;
-      const cv::Vec4f* sum = sums.ptr<cv::Vec4f>(v);
+      const cv::Vec4f* large_sum = large_sums.ptr<cv::Vec4f>(v);
+      const cv::Vec4f* small_sum = small_sums.ptr<cv::Vec4f>(v);
       const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
       for (int u = 0; u < roi.width; ++u) {
-        if (!std::isfinite(d[u]) || sum[u][1] < min_energy || moments[u][2] < 1.0f) continue;
-        // Steep or broken neighbourhoods (a seen side, an edge): the window's
-        // residuals disagree there, so the SGBM value is kept.
+        const cv::Vec4f& sum = small_sum[u][1] >= kSmallWindowEnergy ? small_sum[u] : large_sum[u];
+        if (!std::isfinite(d[u]) || sum[1] < min_energy || moments[u][2] < 1.0f) continue;
+        // Broken neighbourhoods (an occlusion edge): the window's residuals
+        // disagree there, so the SGBM value is kept.
         const float mean = moments[u][0] / moments[u][2];
         if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
         // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
-        const float step = -sum[u][0] / sum[u][1];
-        if (std::abs(step) <= kMaxStep) d[u] += step;
+        const float step = -sum[0] / sum[1];
+        if (std::abs(step) > kMaxStep) continue;
+        const float base = sum[2] / sum[1];
+        d[u] = (std::abs(d[u] - base) <= kMaxBaseOffset ? base : d[u]) + step;
       }
     }
   });

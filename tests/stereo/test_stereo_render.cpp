@@ -68,6 +68,41 @@ TEST(StereoOnRender, DepthMatchesGroundTruthOnObjects) {
   EXPECT_GE(all.within_5mm, 0.80);
 }
 
+// The sub-pixel re-fit at fractional disparities: the demo's platform seen
+// from heights where it lies at 48 + 0.25, 0.5 and 0.75 px. SGBM alone is
+// off by up to 0.19 px there (pixel locking); the re-fit with a bicubic warp
+// left 0.026 px of bias at a quarter pixel and 0.097 px median error at a
+// half. Measured now: |median| <= 0.003 px; median |error| 0.023-0.024 px,
+// 0.040 px at a half.
+TEST(StereoOnRender, SubpixelRefitIsUnbiasedAtFractionalDisparities) {
+  Scene scene = testing::demo_scene();
+  Renderer renderer(scene.rig.width, scene.rig.height);
+  const double fb = scene.rig.fx * scene.rig.baseline;
+  for (const double fraction : {0.0, 0.25, 0.5, 0.75}) {
+    scene.rig.X_WL.translation().z() = fb / (48.0 + fraction);
+    const StereoFrame frame = renderer.render(scene, {scene.objects[0].X_WO, scene.objects[1].X_WO});
+    const cv::Mat disparity = compute_disparity(frame.left, frame.right, scene.sensor);
+    // Platform pixels 10 px or more from anything else.
+    cv::Mat far_from_edges;
+    cv::distanceTransform(frame.mask == InstanceId::platform, far_from_edges, cv::DIST_L2, 3);
+    std::vector<double> signed_errors, errors;
+    for (int v = 0; v < disparity.rows; ++v)
+      for (int u = scene.sensor.min_disparity + scene.sensor.num_disparities; u < disparity.cols; ++u) {
+        if (far_from_edges.at<float>(v, u) < 10.0f) continue;
+        const float d = disparity.at<float>(v, u);
+        if (!std::isfinite(d)) continue;
+        const double e = d - fb / frame.depth.at<float>(v, u);
+        signed_errors.push_back(e);
+        errors.push_back(std::abs(e));
+      }
+    ASSERT_GT(signed_errors.size(), 100000u) << fraction;
+    std::nth_element(signed_errors.begin(), signed_errors.begin() + signed_errors.size() / 2, signed_errors.end());
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    EXPECT_LT(std::abs(signed_errors[signed_errors.size() / 2]), 0.01) << "fraction " << fraction;
+    EXPECT_LT(errors[errors.size() / 2], 0.05) << "fraction " << fraction;
+  }
+}
+
 // Active stereo: with every texture's contrast at zero, the demo scene's
 // objects show SGBM only their shading; the projector's dots (fixed on the
 // surfaces, seen alike by both cameras) make their interiors measurable.
