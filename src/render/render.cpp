@@ -82,7 +82,9 @@ void main() {
 // Solid texture: three octaves of hashed value noise on the integer lattice
 // of p_O / feature_size (octave scales 1, 2, 4 feature sizes), each octave
 // salted from the texture seed (u_salt, computed once per draw by salts()).
-const char* const kFragmentShader = R"(#version 330 core
+// Compiled twice: with PROJECTOR defined it adds the projector's dots (a
+// branch on a uniform instead costs llvmpipe a quarter of the frame).
+const char* const kFragmentShader = R"(
 in vec3 v_p_O;
 in vec3 v_n_O;
 uniform mat4 u_X_CO;
@@ -97,7 +99,7 @@ uniform float u_ambient;
 uniform float u_diffuse;
 uniform float u_specular;
 uniform float u_shininess;
-uniform int u_projector;           // 0: no projector
+#ifdef PROJECTOR
 uniform mat4 u_X_PC;               // this view's camera frame -> projector frame
 uniform vec4 u_projector_K;        // fx, fy, cx, cy of the projector's shadow map (px)
 uniform ivec2 u_projector_size;    // its width, height (px)
@@ -106,6 +108,7 @@ uniform uint u_dot_salt;
 uniform uint u_dot_threshold;      // a cell is lit if its 24-bit hash is below this
 uniform float u_projector_power;
 uniform sampler2D u_shadow;        // projector-frame depth of the nearest surface (m)
+#endif
 layout(location = 0) out vec4 o_colour;
 layout(location = 1) out float o_depth;
 layout(location = 2) out uint o_id;
@@ -135,6 +138,7 @@ float value_noise(vec3 x, uint salt) {
                  mix(lattice(h01, c.z + 1), lattice(h11, c.z + 1), w.x), w.y);
   return mix(z0, z1, w.z);
 }
+#ifdef PROJECTOR
 // Projector dot grid at unit-depth coordinates a / pitch: lit cells 1,
 // others 0, smoothstep-blended between cell centres (the optics' blur).
 float lit_cell(uint h) { return (h >> 8) < u_dot_threshold ? 1.0 : 0.0; }
@@ -164,6 +168,7 @@ float projector_light(vec3 p_C, vec3 n_C) {
   if (q.z - bias > texelFetch(u_shadow, t, 0).r) return 0.0;
   return u_projector_power * cos_i / r2 * dot_grid(a * u_inv_pitch);
 }
+#endif
 void main() {
   vec3 x = v_p_O * u_inv_feature;
   float t = 0.6 * value_noise(x, u_salt.x) +
@@ -183,7 +188,9 @@ void main() {
   float diffuse = max(dot(n, u_light_C), 0.0);
   float specular = pow(max(dot(reflect(-u_light_C, n), view), 0.0), u_shininess);
   vec3 c = albedo * (u_ambient + u_diffuse * diffuse) + vec3(u_specular * specular);
-  if (u_projector != 0) c += albedo * projector_light(p_C, n);
+#ifdef PROJECTOR
+  c += albedo * projector_light(p_C, n);
+#endif
   o_colour = vec4(clamp(c, 0.0, 1.0), 1.0);
   o_depth = p_C.z;
   o_id = u_id;
@@ -298,6 +305,19 @@ GLuint link_program(const char* vertex_source, const char* fragment_source) {
   return program;
 }
 
+/// The shading program (kVertexShader + kFragmentShader, with or without
+/// the projector) and its uniform locations (-1: not in this variant).
+struct ShadingProgram {
+  GLuint id = 0;
+  GLint u_P = -1, u_X_CO = -1, u_R_CO = -1, u_light_C = -1, u_colour = -1, u_contrast = -1,
+        u_inv_feature = -1, u_salt = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
+        u_shininess = -1, u_X_PC = -1, u_projector_K = -1, u_projector_size = -1, u_inv_pitch = -1,
+        u_dot_salt = -1, u_dot_threshold = -1, u_projector_power = -1;
+
+  /// Links the variant; with `projector` its shadow sampler reads unit 0.
+  explicit ShadingProgram(bool projector);
+};
+
 Eigen::Matrix4f to_float(const Eigen::Isometry3d& X) { return X.matrix().cast<float>(); }
 
 /// A body to draw: its index range, pose, texture and instance id.
@@ -341,27 +361,55 @@ Eigen::Matrix4d gl_projection(const CameraRig& rig) {
   return P;
 }
 
+ShadingProgram::ShadingProgram(bool projector) {
+  const std::string fragment = std::string("#version 330 core\n") + (projector ? "#define PROJECTOR\n" : "") +
+                               kFragmentShader;
+  id = link_program(kVertexShader, fragment.c_str());
+  auto loc = [&](const char* name) { return glGetUniformLocation(id, name); };
+  u_P = loc("u_P");
+  u_X_CO = loc("u_X_CO");
+  u_R_CO = loc("u_R_CO");
+  u_light_C = loc("u_light_C");
+  u_colour = loc("u_colour");
+  u_contrast = loc("u_contrast");
+  u_inv_feature = loc("u_inv_feature");
+  u_salt = loc("u_salt");
+  u_id = loc("u_id");
+  u_ambient = loc("u_ambient");
+  u_diffuse = loc("u_diffuse");
+  u_specular = loc("u_specular");
+  u_shininess = loc("u_shininess");
+  u_X_PC = loc("u_X_PC");
+  u_projector_K = loc("u_projector_K");
+  u_projector_size = loc("u_projector_size");
+  u_inv_pitch = loc("u_inv_pitch");
+  u_dot_salt = loc("u_dot_salt");
+  u_dot_threshold = loc("u_dot_threshold");
+  u_projector_power = loc("u_projector_power");
+  if (projector) {
+    glUseProgram(id);
+    glUniform1i(loc("u_shadow"), 0);
+  }
+}
+
 struct Renderer::Impl {
   std::unique_ptr<osmesa_context, ContextDeleter> ctx;
   std::vector<unsigned char> dummy = std::vector<unsigned char>(4 * kDummySize * kDummySize);
   int max_width = 0;
   int max_height = 0;
   GLuint fbo = 0, rb_colour = 0, rb_depth_linear = 0, rb_id = 0, rb_z = 0;
-  GLuint vao = 0, vbo = 0, ibo = 0, program = 0;
+  GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizeiptr vbo_capacity = 0, ibo_capacity = 0;  ///< bytes allocated in vbo, ibo
   render_detail::Geometry geometry;               ///< reused to keep its capacity
-  GLint u_P = -1, u_X_CO = -1, u_R_CO = -1, u_light_C = -1, u_colour = -1, u_contrast = -1,
-        u_inv_feature = -1, u_salt = -1, u_id = -1, u_ambient = -1, u_diffuse = -1, u_specular = -1,
-        u_shininess = -1, u_projector = -1, u_X_PC = -1, u_projector_K = -1, u_projector_size = -1,
-        u_inv_pitch = -1, u_dot_salt = -1, u_dot_threshold = -1, u_projector_power = -1, u_shadow = -1;
+  std::unique_ptr<ShadingProgram> plain;  ///< without the projector
+  std::unique_ptr<ShadingProgram> lit;    ///< with it
   /// The projector's shadow map: an FBO of one R32F texture (depth along
   /// the projector's z, m) and a depth buffer, drawn by shadow_program.
   GLuint shadow_fbo = 0, shadow_texture = 0, shadow_z = 0, shadow_program = 0;
   GLint s_P = -1, s_X_CO = -1;
 
   /// Draws every item's depth as the projector at X_WP (the rig's
-  /// intrinsics) sees it into shadow_texture; leaves the main FBO and
-  /// program bound.
+  /// intrinsics) sees it into shadow_texture; leaves the main FBO bound.
   void draw_shadow(const std::vector<DrawItem>& items, const CameraRig& rig, const Eigen::Isometry3d& X_WP) {
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
     glUseProgram(shadow_program);
@@ -382,7 +430,6 @@ struct Renderer::Impl {
                      reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
     }
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glUseProgram(program);
     check_gl("projector shadow pass");
   }
 
@@ -410,34 +457,35 @@ struct Renderer::Impl {
     const GLfloat one = 1.0f;
     glClearBufferfv(GL_DEPTH, 0, &one);
 
+    const ShadingProgram& p = X_WP ? *lit : *plain;
+    glUseProgram(p.id);
     const Eigen::Isometry3d X_CW = X_WC.inverse();
     const Eigen::Matrix4f P = gl_projection(rig).cast<float>();
     const Eigen::Vector3f light_C = (X_CW.linear() * Lighting::direction_W()).normalized().cast<float>();
-    glUniformMatrix4fv(u_P, 1, GL_FALSE, P.data());
-    glUniform3fv(u_light_C, 1, light_C.data());
-    glUniform1i(u_projector, X_WP ? 1 : 0);
+    glUniformMatrix4fv(p.u_P, 1, GL_FALSE, P.data());
+    glUniform3fv(p.u_light_C, 1, light_C.data());
     if (X_WP) {
       const Eigen::Matrix4f X_PC = to_float(X_WP->inverse() * X_WC);
-      glUniformMatrix4fv(u_X_PC, 1, GL_FALSE, X_PC.data());
+      glUniformMatrix4fv(p.u_X_PC, 1, GL_FALSE, X_PC.data());
     }
     for (const DrawItem& item : items) {
       const Eigen::Isometry3d X_CO = X_CW * item.X_WO;
       const Eigen::Matrix4f M = to_float(X_CO);
       const Eigen::Matrix3f R = X_CO.linear().cast<float>();
       const TextureSpec& tex = *item.texture;
-      glUniformMatrix4fv(u_X_CO, 1, GL_FALSE, M.data());
-      glUniformMatrix3fv(u_R_CO, 1, GL_FALSE, R.data());
-      glUniform3f(u_colour, static_cast<float>(tex.colour.x()), static_cast<float>(tex.colour.y()),
+      glUniformMatrix4fv(p.u_X_CO, 1, GL_FALSE, M.data());
+      glUniformMatrix3fv(p.u_R_CO, 1, GL_FALSE, R.data());
+      glUniform3f(p.u_colour, static_cast<float>(tex.colour.x()), static_cast<float>(tex.colour.y()),
                   static_cast<float>(tex.colour.z()));
-      glUniform1f(u_contrast, static_cast<float>(tex.contrast));
-      glUniform1f(u_inv_feature, static_cast<float>(1.0 / tex.feature_size));
+      glUniform1f(p.u_contrast, static_cast<float>(tex.contrast));
+      glUniform1f(p.u_inv_feature, static_cast<float>(1.0 / tex.feature_size));
       const std::array<std::uint32_t, 3> salt = salts(tex.seed);
-      glUniform3ui(u_salt, salt[0], salt[1], salt[2]);
-      glUniform1ui(u_id, static_cast<GLuint>(item.id));
-      glUniform1f(u_ambient, static_cast<float>(item.ambient));
-      glUniform1f(u_diffuse, static_cast<float>(item.diffuse));
-      glUniform1f(u_specular, static_cast<float>(item.specular));
-      glUniform1f(u_shininess, static_cast<float>(item.shininess));
+      glUniform3ui(p.u_salt, salt[0], salt[1], salt[2]);
+      glUniform1ui(p.u_id, static_cast<GLuint>(item.id));
+      glUniform1f(p.u_ambient, static_cast<float>(item.ambient));
+      glUniform1f(p.u_diffuse, static_cast<float>(item.diffuse));
+      glUniform1f(p.u_specular, static_cast<float>(item.specular));
+      glUniform1f(p.u_shininess, static_cast<float>(item.shininess));
       glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
                      reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
     }
@@ -484,7 +532,8 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("OSMesa framebuffer incomplete");
   }
 
-  m.program = link_program(kVertexShader, kFragmentShader);
+  m.plain = std::make_unique<ShadingProgram>(false);
+  m.lit = std::make_unique<ShadingProgram>(true);
   m.shadow_program = link_program(kShadowVertexShader, kShadowFragmentShader);
   m.s_P = glGetUniformLocation(m.shadow_program, "u_P");
   m.s_X_CO = glGetUniformLocation(m.shadow_program, "u_X_CO");
@@ -505,37 +554,6 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("OSMesa projector shadow framebuffer incomplete");
   }
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-
-  glUseProgram(m.program);
-  auto loc = [&](const char* name) { return glGetUniformLocation(m.program, name); };
-  m.u_P = loc("u_P");
-  m.u_X_CO = loc("u_X_CO");
-  m.u_R_CO = loc("u_R_CO");
-  m.u_light_C = loc("u_light_C");
-  m.u_colour = loc("u_colour");
-  m.u_contrast = loc("u_contrast");
-  m.u_inv_feature = loc("u_inv_feature");
-  m.u_salt = loc("u_salt");
-  m.u_id = loc("u_id");
-  m.u_ambient = loc("u_ambient");
-  m.u_diffuse = loc("u_diffuse");
-  m.u_specular = loc("u_specular");
-  m.u_shininess = loc("u_shininess");
-  m.u_projector = loc("u_projector");
-  m.u_X_PC = loc("u_X_PC");
-  m.u_projector_K = loc("u_projector_K");
-  m.u_projector_size = loc("u_projector_size");
-  m.u_inv_pitch = loc("u_inv_pitch");
-  m.u_dot_salt = loc("u_dot_salt");
-  m.u_dot_threshold = loc("u_dot_threshold");
-  m.u_projector_power = loc("u_projector_power");
-  m.u_shadow = loc("u_shadow");
-  glUniform1i(m.u_shadow, 0);
-  glUniform1i(m.u_projector, 0);
-  glUniform1f(m.u_ambient, static_cast<float>(Lighting::ambient));
-  glUniform1f(m.u_diffuse, static_cast<float>(Lighting::diffuse));
-  glUniform1f(m.u_specular, static_cast<float>(Lighting::specular));
-  glUniform1f(m.u_shininess, static_cast<float>(Lighting::shininess));
 
   glGenVertexArrays(1, &m.vao);
   glBindVertexArray(m.vao);
@@ -563,7 +581,8 @@ Renderer::~Renderer() {
     glDeleteBuffers(1, &m.vbo);
     glDeleteBuffers(1, &m.ibo);
     glDeleteVertexArrays(1, &m.vao);
-    glDeleteProgram(m.program);
+    glDeleteProgram(m.plain->id);
+    glDeleteProgram(m.lit->id);
     glDeleteProgram(m.shadow_program);
     glDeleteTextures(1, &m.shadow_texture);
     const GLuint rbs[5] = {m.rb_colour, m.rb_depth_linear, m.rb_id, m.rb_z, m.shadow_z};
@@ -678,13 +697,15 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     m.draw_shadow(items, rig, X_WP);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.shadow_texture);
-    glUniform4f(m.u_projector_K, static_cast<float>(rig.fx), static_cast<float>(rig.fy), static_cast<float>(rig.cx),
+    const ShadingProgram& lit = *m.lit;
+    glUseProgram(lit.id);
+    glUniform4f(lit.u_projector_K, static_cast<float>(rig.fx), static_cast<float>(rig.fy), static_cast<float>(rig.cx),
                 static_cast<float>(rig.cy));
-    glUniform2i(m.u_projector_size, rig.width, rig.height);
-    glUniform1f(m.u_inv_pitch, static_cast<float>(1.0 / p.dot_pitch));
-    glUniform1ui(m.u_dot_salt, salts(p.seed)[0]);
-    glUniform1ui(m.u_dot_threshold, static_cast<GLuint>(std::lround(p.density * 16777216.0)));
-    glUniform1f(m.u_projector_power, static_cast<float>(p.power));
+    glUniform2i(lit.u_projector_size, rig.width, rig.height);
+    glUniform1f(lit.u_inv_pitch, static_cast<float>(1.0 / p.dot_pitch));
+    glUniform1ui(lit.u_dot_salt, salts(p.seed)[0]);
+    glUniform1ui(lit.u_dot_threshold, static_cast<GLuint>(std::lround(p.density * 16777216.0)));
+    glUniform1f(lit.u_projector_power, static_cast<float>(p.power));
   }
 
   // The projection maps OpenCV pixel row v to GL window row v, so the
