@@ -152,9 +152,9 @@ cv::Ptr<cv::StereoSGBM> raw_sgbm(const graspcell::SensorParams& p) {
 /// (untimed, between the iterations) the raw SGBM call on the same frame:
 /// `sgbm_ms` and `ratio` = sense / raw SGBM, measured side by side so that
 /// load changes on a shared machine hit both alike.
-void BM_Sense(benchmark::State& state) {
+void sense(benchmark::State& state, const graspcell::Scene& scene) {
   DemoFrame& d = demo();
-  auto sgbm = raw_sgbm(d.scene.sensor);
+  auto sgbm = raw_sgbm(scene.sensor);
   cv::Mat raw;
   double sgbm_ms = 0.0;
   using clock = std::chrono::steady_clock;
@@ -166,17 +166,17 @@ void BM_Sense(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = clock::now();
     // The pair without ground truth, as an experiment senses.
-    const graspcell::StereoFrame frame = d.renderer.render(d.scene, d.X_WO, false);
+    const graspcell::StereoFrame frame = d.renderer.render(scene, d.X_WO, false);
     const auto t1 = clock::now();
     // SGBM searches only where the workspace can appear, and at full
     // resolution only around what rises above the platform (docs/sensing.md,
     // "Workspace", "Coarse to fine").
-    const cv::Mat disparity = graspcell::compute_scene_disparity(frame.left, frame.right, d.scene);
+    const cv::Mat disparity = graspcell::compute_scene_disparity(frame.left, frame.right, scene);
     const auto t2 = clock::now();
-    const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, d.scene.rig);
+    const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, scene.rig);
     const auto t3 = clock::now();
     const graspcell::SurfaceModel model =
-        graspcell::build_model(cloud, d.scene.platform, d.scene.obstacles, d.scene.model, d.scene.seed, frame.left);
+        graspcell::build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
     const auto t4 = clock::now();
     render_ms += ms(t0, t1);
     disparity_ms += ms(t1, t2);
@@ -200,7 +200,17 @@ void BM_Sense(benchmark::State& state) {
   state.counters["objects"] = static_cast<double>(objects);
   label(state);
 }
+void BM_Sense(benchmark::State& state) { sense(state, demo().scene); }
 BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
+
+/// BM_Sense with the scene's projector on at its defaults (active stereo:
+/// one more depth-only pass and the dots in the shader).
+void BM_SenseActive(benchmark::State& state) {
+  graspcell::Scene scene = demo().scene;
+  scene.projector = graspcell::Projector{};
+  sense(state, scene);
+}
+BENCHMARK(BM_SenseActive)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
