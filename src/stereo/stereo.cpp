@@ -161,11 +161,11 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
   // locking); larger steps come from windows whose residuals disagree.
   constexpr float kMaxStep = 0.3f;
   constexpr float kMaxSpread = 2.0f;  // px, standard deviation of SGBM's disparities around a pixel
-  constexpr float kMaxBaseOffset = 0.1f;  // px, |d - m| up to which the window's mean is the base
-  // (grey levels / px)^2 summed over the small window: above, its own
-  // texture pins the match (a sixth of the noise-limited sum of the large one).
-  constexpr float kSmallWindowEnergy = 2500.0f;
   constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
+  constexpr float kMaxBaseOffset = 0.1f;  // px, |d - m| up to which the box's mean is the base
+  // (grey levels / px)^2 summed over the small box: from here on its own
+  // texture is enough (1000 / 2500 / 5000 / 20000 measured, docs/sensing.md).
+  constexpr float kSmallWindowEnergy = 2500.0f;
   constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
   const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
   const cv::Mat& grey_left = images.grey_left;
