@@ -30,6 +30,7 @@ struct GeneratedScenes {
   std::vector<std::string> kinds;  ///< generator kinds drawn from (empty: all, generator_kinds())
   std::vector<std::filesystem::path> mesh_dirs;  ///< absolute; each scene draws one uniformly (empty: no meshes)
   double mesh_fraction = 1.0;    ///< [0, 1]: with mesh_dirs, share of a scene's objects that are meshes
+  bool projector = false;        ///< light every scene with the active-stereo projector (GenerateOptions)
 };
 
 /// Which candidates of a scene's plan are executed (`execute:`).

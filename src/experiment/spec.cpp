@@ -81,7 +81,8 @@ bool read_bool(const Reader& node) {
 }
 
 GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& mesh_dir_override) {
-  r.keys({"count", "seeds", "objects", "pile_fraction", "bagged_fraction", "kinds", "mesh_dirs", "mesh_fraction"});
+  r.keys({"count", "seeds", "objects", "pile_fraction", "bagged_fraction", "kinds", "mesh_dirs", "mesh_fraction",
+          "projector"});
   GeneratedScenes g;
   const auto count = r.find("count");
   const auto seeds = r.find("seeds");
@@ -110,6 +111,7 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
   g.pile_fraction = r.number("pile_fraction", g.pile_fraction, Range::closed(0.0, 1.0));
   g.bagged_fraction = r.number("bagged_fraction", g.bagged_fraction, Range::closed(0.0, 1.0));
   g.mesh_fraction = r.number("mesh_fraction", g.mesh_fraction, Range::closed(0.0, 1.0));
+  if (const auto projector = r.find("projector")) g.projector = read_bool(*projector);
   if (const auto kinds = r.find("kinds")) {
     const std::vector<std::string>& known = generator_kinds();
     for (const Reader& item : kinds->as_list()) {
@@ -233,6 +235,8 @@ json spec_to_json(const ExperimentSpec& spec) {
                       {"kinds", g.kinds},
                       {"mesh_dirs", paths(g.mesh_dirs)},
                       {"mesh_fraction", g.mesh_fraction}};
+    // Only when on: passive experiments keep the experiment.json they had.
+    if (g.projector) j["generated"]["projector"] = true;
   }
   return j;
 }

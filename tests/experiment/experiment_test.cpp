@@ -133,6 +133,11 @@ TEST_F(ExperimentFile, DefaultsAndRelativePaths) {
   // The same experiment seed and index give the same scene.
   EXPECT_EQ(experiment_scenes(spec, dir_).at(2).seed, scenes[2].seed);
   EXPECT_NE(scenes[1].seed, scenes[2].seed);
+  EXPECT_FALSE(spec.generated->projector);
+  EXPECT_FALSE(spec_to_json(spec)["generated"].contains("projector"));
+  const ExperimentSpec active = load_experiment(write("generated: {count: 1, projector: true}\n"));
+  EXPECT_TRUE(active.generated->projector);
+  EXPECT_EQ(spec_to_json(active)["generated"]["projector"], true);
 }
 
 TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
@@ -160,6 +165,7 @@ TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
       {"generated:\n  count: 1\n  objects: [3, 2]\n", "exp.yaml:3: generated.objects: max 2 < min 3"},
       {"generated:\n  count: 1\n  kinds: [box, teapot]\n", "exp.yaml:3: generated.kinds[1]: unknown generator kind 'teapot'"},
       {"generated:\n  count: 1\n  pile_fraction: 1.5\n", "exp.yaml:3: generated.pile_fraction:"},
+      {"generated:\n  count: 1\n  projector: yes please\n", "exp.yaml:3: generated.projector: expected true or false"},
       {"scenes: [missing.yaml]\n", "exp.yaml:1: scenes[0]: file not found"},
       {"name: x\n", "no scenes"},
       {"generated: {count: 1}\nweights: nowhere.yaml\n", "exp.yaml:2: weights: file not found"},
