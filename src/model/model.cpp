@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
+
 #include "model/model_internal.hpp"
 
 namespace graspcell {
@@ -52,11 +54,18 @@ void assign_points(const model_detail::HeightMap& map, const std::vector<int>& c
 void extrude_objects(const model_detail::HeightMap& map, const ModelParams& params, SurfaceModel* model) {
   const model_detail::Grid& grid = map.grid;
   std::vector<int> cell_object(static_cast<size_t>(grid.rows) * grid.cols, -1);
-  for (const auto& cells : model_detail::segment_components(map, params)) {
-    ModelObject object = model_detail::extrude_object(cells, map, params);
+  const std::vector<std::vector<cv::Point>> components = model_detail::segment_components(map, params);
+  // Extruded side by side, numbered in component order.
+  std::vector<ModelObject> extruded(components.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(components.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      extruded[static_cast<size_t>(k)] = model_detail::extrude_object(components[static_cast<size_t>(k)], map, params);
+  });
+  for (size_t k = 0; k < components.size(); ++k) {
+    ModelObject& object = extruded[k];
     if (object.extrusions.empty()) continue;
     object.id = static_cast<int>(model->objects.size());
-    for (const auto& q : cells) cell_object[static_cast<size_t>(q.y) * grid.cols + q.x] = object.id;
+    for (const auto& q : components[k]) cell_object[static_cast<size_t>(q.y) * grid.cols + q.x] = object.id;
     model->objects.push_back(std::move(object));
   }
   assign_points(map, cell_object, &model->point_object);
@@ -92,8 +101,8 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
   model.platform_offset = plane.d;
   model.point_object.assign(cloud.points_W.size(), -1);
 
-  const std::optional<model_detail::HeightMap> map =
-      model_detail::build_height_map(cloud, plane, obstacles, workspace, params);
+  const model_detail::KeptPoints kept = model_detail::keep_points(cloud, plane, obstacles, workspace, params);
+  const std::optional<model_detail::HeightMap> map = model_detail::build_height_map(kept, params);
   if (!map) return model;
   extrude_objects(*map, params, &model);
   if (left.empty() || params.colour_band == 0 || model.objects.empty()) return model;
@@ -120,9 +129,8 @@ SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
     second.platform_normal = plane.n;
     second.platform_offset = plane.d;
     second.point_object.assign(cloud.points_W.size(), -1);
-    const std::optional<model_detail::HeightMap> kept =
-        model_detail::build_height_map(cloud, plane, obstacles, workspace, params, left_out);
-    if (kept) extrude_objects(*kept, params, &second);
+    const std::optional<model_detail::HeightMap> second_map = model_detail::build_height_map(kept, params, left_out);
+    if (second_map) extrude_objects(*second_map, params, &second);
     heir = heirs(refined, model.objects.size(), second);
     if (std::find(heir.begin(), heir.end(), -1) == heir.end()) break;
     for (size_t i = 0; i < refined.size(); ++i) {

@@ -70,15 +70,30 @@ Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, co
 /// on every side (a mesh or compound shape by its vertices' bounding box).
 bool inside_any_obstacle(const std::vector<ObstacleSpec>& obstacles, const Eigen::Vector3d& p_W, double grow);
 
-/// Steps 2 and 3: drops the points outside `workspace`, below
+/// Step 2: the cloud's points above the platform, binned on the height
+/// map's grid. Per kept point (in cloud order) its cloud index, row-major
+/// cell, height above the plane (m) and whether it lies within
+/// kCentreFraction (segment.cpp) of its cell centre.
+struct KeptPoints {
+  Grid grid;
+  std::vector<int> index;
+  std::vector<int> cell;
+  std::vector<float> height;
+  std::vector<std::uint8_t> central;
+};
+
+/// Step 2: drops the points outside `workspace`, below
 /// params.platform_tolerance above `plane` or inside an obstacle grown by
-/// platform_tolerance, and rasterises the rest on a params.cell_size grid
-/// over `workspace` (per cell the median of its top cluster, sparse cells
-/// emptied, holes filled by a 3x3 closing). Nothing if no point is kept.
-/// Points i with `left_out[i]` set (when it is not empty) are dropped too.
-std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
-                                          const std::vector<ObstacleSpec>& obstacles,
-                                          const Workspace& workspace, const ModelParams& params,
+/// platform_tolerance, and bins the rest on a params.cell_size grid over
+/// `workspace`.
+KeptPoints keep_points(const PointCloud& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
+                       const Workspace& workspace, const ModelParams& params);
+
+/// Step 3: rasterises `kept` (per cell the median of its top cluster,
+/// sparse cells emptied, holes filled by a 3x3 closing), without the points
+/// of cloud index i where `left_out[i]` is set (when it is not empty).
+/// Nothing if no point remains.
+std::optional<HeightMap> build_height_map(const KeptPoints& kept, const ModelParams& params,
                                           const std::vector<bool>& left_out = {});
 
 /// Step 4: the objects' cells (col, row) of `map`, split at depth

@@ -1,9 +1,9 @@
 /// Steps 2 to 4 of build_model: the height map (top-cluster cell heights) and its segmentation at depth discontinuities.
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <map>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "model/model_internal.hpp"
@@ -37,7 +37,7 @@ constexpr double kWallContact = 0.5;
 /// Groups the kept points' heights (m) by cell (counting sort): fills
 /// map->cell_start and map->central_heights from map->point_cell and returns
 /// all the heights in the same order.
-std::vector<float> group_by_cell(const std::vector<float>& point_height, const std::vector<bool>& point_central,
+std::vector<float> group_by_cell(const std::vector<float>& point_height, const std::vector<std::uint8_t>& point_central,
                                  HeightMap* map) {
   const Grid& grid = map->grid;
   const std::vector<int>& point_cell = map->point_cell;
@@ -74,18 +74,21 @@ void set_top_cluster_heights(std::vector<float>* heights, const ModelParams& par
   // (tubes, broken cylinders) into fragments at false discontinuities. The
   // second highest ignores a single stereo outlier; a cell all on one surface
   // keeps about its plain median.
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
-      const size_t cell = static_cast<size_t>(r) * grid.cols + c;
-      const auto begin = heights_by_cell.begin() + cell_start[cell];
-      const auto end = heights_by_cell.begin() + cell_start[cell + 1];
-      if (begin == end) continue;
-      std::sort(begin, end, std::greater<float>());
-      const float anchor = end - begin >= 2 ? begin[1] : begin[0];
-      const auto cluster_end = std::partition_point(
-          begin, end, [&](float h) { return h >= anchor - static_cast<float>(params.platform_tolerance); });
-      height.at<float>(r, c) = begin[(cluster_end - begin - 1) / 2];
-    }
+  // Rows side by side: each cell's run and height are its own.
+  cv::parallel_for_(cv::Range(0, grid.rows), [&](const cv::Range& rows) {
+    for (int r = rows.start; r < rows.end; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        const size_t cell = static_cast<size_t>(r) * grid.cols + c;
+        const auto begin = heights_by_cell.begin() + cell_start[cell];
+        const auto end = heights_by_cell.begin() + cell_start[cell + 1];
+        if (begin == end) continue;
+        std::sort(begin, end, std::greater<float>());
+        const float anchor = end - begin >= 2 ? begin[1] : begin[0];
+        const auto cluster_end = std::partition_point(
+            begin, end, [&](float h) { return h >= anchor - static_cast<float>(params.platform_tolerance); });
+        height.at<float>(r, c) = begin[(cluster_end - begin - 1) / 2];
+      }
+  });
 }
 
 /// Empties the cells of map->height holding fewer than half `median_count`
@@ -151,12 +154,13 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
            std::abs(height.at<float>(n.y, n.x) - height.at<float>(q.y, q.x)) < params.discontinuity;
   };
   int next_id = 0;
+  // Breadth first: a vector with a read index is the FIFO queue.
+  std::vector<cv::Point> queue;
   const auto flood = [&](const cv::Point& seed, bool cores_only) {
-    std::deque<cv::Point> queue{seed};
+    queue.assign(1, seed);
     label.at<int>(seed.y, seed.x) = next_id;
-    while (!queue.empty()) {
-      const cv::Point q = queue.front();
-      queue.pop_front();
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const cv::Point q = queue[head];
       for (const cv::Point& step : steps) {
         const cv::Point n = q + step;
         if (!joins(q, n) || (cores_only && steep.at<std::uint8_t>(n.y, n.x))) continue;
@@ -170,13 +174,12 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
     for (int c = 0; c < grid.cols; ++c)
       if (occupied(map, {c, r}) && !steep.at<std::uint8_t>(r, c) && label.at<int>(r, c) == -1) flood({c, r}, true);
   {  // (b)
-    std::deque<cv::Point> queue;
+    queue.clear();
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.cols; ++c)
         if (label.at<int>(r, c) >= 0) queue.emplace_back(c, r);
-    while (!queue.empty()) {
-      const cv::Point q = queue.front();
-      queue.pop_front();
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const cv::Point q = queue[head];
       for (const cv::Point& step : steps) {
         const cv::Point n = q + step;
         if (!joins(q, n)) continue;
@@ -352,47 +355,85 @@ void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segm
 
 }  // namespace
 
-std::optional<HeightMap> build_height_map(const PointCloud& cloud, const Plane& plane,
-                                          const std::vector<ObstacleSpec>& obstacles,
-                                          const Workspace& workspace, const ModelParams& params,
-                                          const std::vector<bool>& left_out) {
-  HeightMap map;
-  Grid& grid = map.grid;
+KeptPoints keep_points(const PointCloud& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
+                       const Workspace& workspace, const ModelParams& params) {
+  KeptPoints kept;
+  Grid& grid = kept.grid;
   grid.cell = params.cell_size;
   grid.x0 = -workspace.half_x;
   grid.y0 = -workspace.half_y;
   grid.cols = std::max(1, static_cast<int>(std::ceil(2.0 * workspace.half_x / grid.cell)));
   grid.rows = std::max(1, static_cast<int>(std::ceil(2.0 * workspace.half_y / grid.cell)));
+  // Stripes of the cloud filtered side by side, then joined in cloud order.
+  constexpr int kStripes = 8;
+  const size_t n = cloud.points_W.size();
+  std::vector<KeptPoints> stripe(kStripes);
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
+    for (int s = range.start; s < range.end; ++s) {
+      KeptPoints& out = stripe[static_cast<size_t>(s)];
+      const size_t begin = n * static_cast<size_t>(s) / kStripes, end = n * static_cast<size_t>(s + 1) / kStripes;
+      for (size_t index = begin; index < end; ++index) {
+        const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
+        if (!p.allFinite() || !workspace.contains(p)) continue;
+        const double h = plane.height(p);
+        if (h < params.platform_tolerance) continue;
+        if (inside_any_obstacle(obstacles, p, params.platform_tolerance)) continue;
+        const double fx = (p.x() - grid.x0) / grid.cell, fy = (p.y() - grid.y0) / grid.cell;
+        const int col = std::clamp(static_cast<int>(fx), 0, grid.cols - 1);
+        const int row = std::clamp(static_cast<int>(fy), 0, grid.rows - 1);
+        out.index.push_back(static_cast<int>(index));
+        out.cell.push_back(row * grid.cols + col);
+        out.height.push_back(static_cast<float>(h));
+        out.central.push_back(std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
+      }
+    }
+  });
+  size_t total = 0;
+  for (const KeptPoints& s : stripe) total += s.index.size();
+  kept.index.reserve(total);
+  kept.cell.reserve(total);
+  kept.height.reserve(total);
+  kept.central.reserve(total);
+  for (const KeptPoints& s : stripe) {
+    kept.index.insert(kept.index.end(), s.index.begin(), s.index.end());
+    kept.cell.insert(kept.cell.end(), s.cell.begin(), s.cell.end());
+    kept.height.insert(kept.height.end(), s.height.begin(), s.height.end());
+    kept.central.insert(kept.central.end(), s.central.begin(), s.central.end());
+  }
+  return kept;
+}
+
+std::optional<HeightMap> build_height_map(const KeptPoints& kept, const ModelParams& params,
+                                          const std::vector<bool>& left_out) {
+  HeightMap map;
+  const Grid& grid = map.grid = kept.grid;
   map.count = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
   map.height = cv::Mat::zeros(grid.rows, grid.cols, CV_32F);
-  cv::Mat& count = map.count;
-  std::vector<int>& point_cell = map.point_cell;
+  int* count = map.count.ptr<int>();
   std::vector<float> point_height;
-  std::vector<bool> point_central;  // within kCentreFraction of its cell centre
-  std::vector<int>& point_index = map.point_index;
-  point_cell.reserve(cloud.points_W.size());
-  point_height.reserve(cloud.points_W.size());
-  point_central.reserve(cloud.points_W.size());
-  point_index.reserve(cloud.points_W.size());
-  for (size_t index = 0; index < cloud.points_W.size(); ++index) {
-    const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
-    if (!p.allFinite() || !workspace.contains(p) || (!left_out.empty() && left_out[index])) continue;
-    const double h = plane.height(p);
-    if (h < params.platform_tolerance) continue;
-    if (inside_any_obstacle(obstacles, p, params.platform_tolerance)) continue;
-    const double fx = (p.x() - grid.x0) / grid.cell, fy = (p.y() - grid.y0) / grid.cell;
-    const int col = std::clamp(static_cast<int>(fx), 0, grid.cols - 1);
-    const int row = std::clamp(static_cast<int>(fy), 0, grid.rows - 1);
-    point_central.push_back(std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
-    count.at<int>(row, col) += 1;
-    point_cell.push_back(row * grid.cols + col);
-    point_height.push_back(static_cast<float>(h));
-    point_index.push_back(static_cast<int>(index));
+  std::vector<std::uint8_t> point_central;
+  if (left_out.empty()) {
+    map.point_index = kept.index;
+    map.point_cell = kept.cell;
+    point_height = kept.height;
+    point_central = kept.central;
+  } else {
+    map.point_index.reserve(kept.index.size());
+    map.point_cell.reserve(kept.index.size());
+    point_height.reserve(kept.index.size());
+    point_central.reserve(kept.index.size());
+    for (size_t k = 0; k < kept.index.size(); ++k) {
+      if (left_out[static_cast<size_t>(kept.index[k])]) continue;
+      map.point_index.push_back(kept.index[k]);
+      map.point_cell.push_back(kept.cell[k]);
+      point_height.push_back(kept.height[k]);
+      point_central.push_back(kept.central[k]);
+    }
   }
+  for (int cell : map.point_cell) ++count[cell];
   std::vector<int> counts;
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c)
-      if (count.at<int>(r, c) > 0) counts.push_back(count.at<int>(r, c));
+  for (int cell = 0; cell < grid.rows * grid.cols; ++cell)
+    if (count[cell] > 0) counts.push_back(count[cell]);
   if (counts.empty()) return std::nullopt;
   std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
   const int median_count = counts[counts.size() / 2];
