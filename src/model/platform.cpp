@@ -130,14 +130,33 @@ Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, co
   const auto is_candidate = [&](const Eigen::Vector3f& p) {
     return std::abs(p.z()) < params.plane_search_band && workspace.contains(p.cast<double>());
   };
-  size_t near_plane = 0;
-  for (const auto& p : cloud.points_W) near_plane += is_candidate(p) ? 1 : 0;
+  // Counted, then picked, in stripes side by side: the picks are those of
+  // one pass in cloud order (every keep_every-th candidate).
+  constexpr int kStripes = 8;
+  const size_t n = cloud.points_W.size();
+  const auto stripe_begin = [&](int s) { return n * static_cast<size_t>(s) / kStripes; };
+  std::vector<size_t> stripe_count(kStripes, 0);
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
+    for (int s = range.start; s < range.end; ++s)
+      for (size_t i = stripe_begin(s); i < stripe_begin(s + 1); ++i)
+        stripe_count[static_cast<size_t>(s)] += is_candidate(cloud.points_W[i]) ? 1 : 0;
+  });
+  std::vector<size_t> seen_before(kStripes + 1, 0);  // candidates in the stripes before s
+  for (int s = 0; s < kStripes; ++s) seen_before[s + 1] = seen_before[s] + stripe_count[static_cast<size_t>(s)];
+  const size_t near_plane = seen_before[kStripes];
   const size_t keep_every = std::max<size_t>(1, (near_plane + kPlaneCandidates - 1) / kPlaneCandidates);
-  std::vector<Eigen::Vector3f> candidates;
-  candidates.reserve(near_plane / keep_every + 1);
-  size_t seen = 0;
-  for (const auto& p : cloud.points_W)
-    if (is_candidate(p) && seen++ % keep_every == 0) candidates.push_back(p);
+  const auto picks_before = [&](size_t seen) { return (seen + keep_every - 1) / keep_every; };
+  std::vector<Eigen::Vector3f> candidates(picks_before(near_plane));
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
+    for (int s = range.start; s < range.end; ++s) {
+      size_t seen = seen_before[static_cast<size_t>(s)];
+      size_t out = picks_before(seen);
+      for (size_t i = stripe_begin(s); i < stripe_begin(s + 1); ++i) {
+        if (!is_candidate(cloud.points_W[i])) continue;
+        if (seen++ % keep_every == 0) candidates[out++] = cloud.points_W[i];
+      }
+    }
+  });
   return ransac_plane(candidates, params, seed);
 }
 

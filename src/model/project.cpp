@@ -26,7 +26,7 @@ cv::Mat point_label_image(const std::vector<int>& labels, const PointCloud& clou
       throw std::invalid_argument("point labels: point " + std::to_string(i) + " has pixel " + std::to_string(p) +
                                   " outside the " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                                   " image");
-    image.at<int>(static_cast<int>(p / size.width), static_cast<int>(p % size.width)) = labels[i];
+    image.ptr<int>()[p] = labels[i];
   }
   return image;
 }

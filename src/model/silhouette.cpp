@@ -288,7 +288,10 @@ std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left
       }
   }
   std::vector<int> out(point_object.size());
-  for (size_t i = 0; i < out.size(); ++i) out[i] = refined.at<int>(cloud.pixel[i] / left.cols, cloud.pixel[i] % left.cols);
+  const int* refined_at = refined.ptr<int>();
+  cv::parallel_for_(cv::Range(0, static_cast<int>(out.size())), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) out[static_cast<size_t>(i)] = refined_at[cloud.pixel[static_cast<size_t>(i)]];
+  }, 8);
   return out;
 }
 
