@@ -665,6 +665,10 @@ PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const Came
   std::vector<PointCloud> parts(static_cast<std::size_t>((disparity.rows + kStripe - 1) / kStripe));
   for_stripes(disparity.rows, [&](int begin, int end) {
     PointCloud& part = parts[static_cast<std::size_t>(begin / kStripe)];
+    const std::size_t most = static_cast<std::size_t>(end - begin) * static_cast<std::size_t>(disparity.cols);
+    part.points_W.reserve(most);
+    part.pixel.reserve(most);
+    if (with_colour) part.rgb.reserve(most);
     for (int v = begin; v < end; ++v) {
       const float* d_row = disparity.ptr<float>(v);
       for (int u = 0; u < disparity.cols; ++u) {
@@ -682,17 +686,21 @@ PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const Came
       }
     }
   });
-  std::size_t points = 0;
-  for (const PointCloud& part : parts) points += part.points_W.size();
+  std::vector<std::size_t> first(parts.size() + 1, 0);  // the cloud index of each part's first point
+  for (std::size_t i = 0; i < parts.size(); ++i) first[i + 1] = first[i] + parts[i].points_W.size();
   PointCloud cloud;
-  cloud.points_W.reserve(points);
-  cloud.pixel.reserve(points);
-  if (with_colour) cloud.rgb.reserve(points);
-  for (const PointCloud& part : parts) {
-    cloud.points_W.insert(cloud.points_W.end(), part.points_W.begin(), part.points_W.end());
-    cloud.pixel.insert(cloud.pixel.end(), part.pixel.begin(), part.pixel.end());
-    cloud.rgb.insert(cloud.rgb.end(), part.rgb.begin(), part.rgb.end());
-  }
+  cloud.points_W.resize(first.back());
+  cloud.pixel.resize(first.back());
+  if (with_colour) cloud.rgb.resize(first.back());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(parts.size())), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      const PointCloud& part = parts[static_cast<std::size_t>(i)];
+      const std::size_t at = first[static_cast<std::size_t>(i)];
+      std::copy(part.points_W.begin(), part.points_W.end(), cloud.points_W.begin() + static_cast<std::ptrdiff_t>(at));
+      std::copy(part.pixel.begin(), part.pixel.end(), cloud.pixel.begin() + static_cast<std::ptrdiff_t>(at));
+      std::copy(part.rgb.begin(), part.rgb.end(), cloud.rgb.begin() + static_cast<std::ptrdiff_t>(at));
+    }
+  });
   return cloud;
 }
 
