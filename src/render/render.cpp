@@ -753,12 +753,18 @@ void add_sensor_noise(cv::Mat& image, double stddev, std::uint64_t seed) {
   cv::RNG rng(seed);
   cv::Mat noise(image.rows, image.cols, CV_32F);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, stddev);
-  // Rounded once to integers (pixel + rounded noise = rounded sum), then
-  // OpenCV's vectorised saturating add of the same value to all channels.
-  cv::Mat rounded, rounded3;
-  noise.convertTo(rounded, CV_16S);
-  cv::merge(std::vector<cv::Mat>{rounded, rounded, rounded}, rounded3);
-  cv::add(image, rounded3, image, cv::noArray(), CV_8U);
+  // Rounded once to an integer (pixel + rounded noise = rounded sum), added
+  // with saturation to all three channels.
+  for (int r = 0; r < image.rows; ++r) {
+    const float* n = noise.ptr<float>(r);
+    std::uint8_t* p = image.ptr<std::uint8_t>(r);
+    for (int c = 0; c < image.cols; ++c, p += 3) {
+      const int k = cv::saturate_cast<short>(n[c]);
+      p[0] = cv::saturate_cast<std::uint8_t>(p[0] + k);
+      p[1] = cv::saturate_cast<std::uint8_t>(p[1] + k);
+      p[2] = cv::saturate_cast<std::uint8_t>(p[2] + k);
+    }
+  }
 }
 
 }  // namespace graspcell
