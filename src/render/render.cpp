@@ -692,7 +692,7 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
   const Eigen::Isometry3d* projector_pose = nullptr;
   if (scene.projector) {
     const Projector& p = *scene.projector;
-    X_WP.translate(p.offset);
+    X_WP.translate(p.offset_in(rig));
     projector_pose = &X_WP;
     m.draw_shadow(items, rig, X_WP);
     glActiveTexture(GL_TEXTURE0);

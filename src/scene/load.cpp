@@ -382,10 +382,9 @@ CameraRig read_camera(const Reader& r, const Platform& platform) {
 }
 
 /// `projector: {offset, dot_pitch, density, power, seed}`; every key optional.
-Projector read_projector(const Reader& r, const CameraRig& rig, std::uint64_t scene_seed) {
+Projector read_projector(const Reader& r, std::uint64_t scene_seed) {
   r.keys({"offset", "dot_pitch", "density", "power", "seed"});
   Projector p;
-  p.offset = Eigen::Vector3d(0.5 * rig.baseline, 0.0, 0.0);
   if (const auto o = r.find("offset")) p.offset = o->as_vector(3, Range::closed(-Limits::max_extent, Limits::max_extent));
   p.dot_pitch = r.number("dot_pitch", p.dot_pitch, Range::positive(0.1));
   p.density = r.number("density", p.density, Range::open(0.0, 1.0));
@@ -576,7 +575,7 @@ Scene load_scene(const std::filesystem::path& file) {
   scene.platform = read_platform(root.mapping("platform"), scene.seed);
   scene.rig = read_camera(root.mapping("camera"), scene.platform);
   scene.sensor = read_sensor(root.find("sensor"), scene.rig);
-  if (const auto projector = root.find("projector")) scene.projector = read_projector(*projector, scene.rig, scene.seed);
+  if (const auto projector = root.find("projector")) scene.projector = read_projector(*projector, scene.seed);
   scene.model = read_model(root.find("model"));
 
   std::map<std::string, std::string> names;  // name -> key path of its first use

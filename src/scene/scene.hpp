@@ -116,11 +116,18 @@ struct CameraRig {
 /// the surfaces, so both cameras see the same pattern: texture for stereo
 /// where the surface has none.
 struct Projector {
-  Eigen::Vector3d offset{0.03, 0.0, 0.0};  ///< its centre in the left camera frame (m); default: mid-baseline
+  /// Its centre in the left camera frame (m); unset: mid-baseline,
+  /// (baseline / 2, 0, 0) of the rig it lights (offset_in).
+  std::optional<Eigen::Vector3d> offset;
   double dot_pitch = 0.003;  ///< angular pitch of the dot grid (rad, on the projector's unit-depth plane), (0, 0.1]
   double density = 0.5;      ///< share of the grid's cells lit, (0, 1)
   double power = 0.25;       ///< diffuse factor a lit cell adds to a surface facing it at 1 m (falls off as 1/d^2), [0, 10]
   std::uint64_t seed = 0;    ///< dot pattern seed (derived from the scene seed if not given)
+
+  /// `offset`, or mid-baseline of `rig` if it is unset (m, left camera frame).
+  Eigen::Vector3d offset_in(const CameraRig& rig) const {
+    return offset.value_or(Eigen::Vector3d(0.5 * rig.baseline, 0.0, 0.0));
+  }
 };
 
 /// A whole scene file, validated.

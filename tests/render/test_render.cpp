@@ -438,7 +438,7 @@ TEST(Render, ProjectorLightsWhatItSeesAndNotItsShadow) {
 
   const CameraRig& rig = scene.rig;
   Eigen::Isometry3d X_WP = rig.X_WL;
-  X_WP.translate(projector.offset);
+  X_WP.translate(projector.offset_in(scene.rig));
   const Eigen::Vector3d p_WP = X_WP.translation();
   const Eigen::Vector3d half(0.02, 0.02, 0.075), centre(0.0, 0.0, 0.075);
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.003);
@@ -493,6 +493,24 @@ TEST(Render, ProjectorLightsWhatItSeesAndNotItsShadow) {
   const StereoFrame plain_again = renderer.render(scene, initial_poses(scene));
   EXPECT_TRUE(same_bytes(plain.left, plain_again.left));
   EXPECT_TRUE(same_bytes(plain.right, plain_again.right));
+}
+
+// A projector without an offset sits mid-baseline of the rig it lights,
+// whatever the baseline: the same image as the offset given explicitly,
+// and not the image of a projector at another baseline's midpoint.
+TEST(Render, ProjectorWithoutOffsetSitsMidBaselineOfItsRig) {
+  Scene scene = demo_scene(down_rig(0.75));
+  scene.rig.baseline = 0.12;
+  Renderer renderer(640, 480);
+  scene.projector = Projector{};
+  const StereoFrame unset = renderer.render(scene, initial_poses(scene));
+  scene.projector->offset = Eigen::Vector3d(0.06, 0.0, 0.0);
+  const StereoFrame explicit_mid = renderer.render(scene, initial_poses(scene));
+  scene.projector->offset = Eigen::Vector3d(0.03, 0.0, 0.0);
+  const StereoFrame other = renderer.render(scene, initial_poses(scene));
+  EXPECT_TRUE(same_bytes(unset.left, explicit_mid.left));
+  EXPECT_TRUE(same_bytes(unset.right, explicit_mid.right));
+  EXPECT_FALSE(same_bytes(unset.left, other.left));
 }
 
 /// A closed axis-aligned box of full extents `size` as 12 triangles (CCW

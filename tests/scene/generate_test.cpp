@@ -137,8 +137,9 @@ TEST(Generate, ProjectorOptionWritesTheDefaultProjector) {
   o.projector = true;
   const Scene active = load_generated(o, dir, "active.yaml");
   ASSERT_TRUE(active.projector.has_value());
-  EXPECT_DOUBLE_EQ(active.projector->offset.x(), 0.5 * active.rig.baseline);
-  EXPECT_DOUBLE_EQ(active.projector->offset.y(), 0.0);
+  EXPECT_FALSE(active.projector->offset.has_value());
+  EXPECT_DOUBLE_EQ(active.projector->offset_in(active.rig).x(), 0.5 * active.rig.baseline);
+  EXPECT_DOUBLE_EQ(active.projector->offset_in(active.rig).y(), 0.0);
   EXPECT_DOUBLE_EQ(active.projector->dot_pitch, Projector{}.dot_pitch);
   EXPECT_NE(active.projector->seed, 0u);
   ASSERT_EQ(active.objects.size(), passive.objects.size());
