@@ -166,8 +166,10 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
   // (grey levels / px)^2 summed over the small box: from here on its own
   // texture is enough (1000 / 2500 / 5000 / 20000 measured, docs/sensing.md).
   constexpr float kSmallWindowEnergy = 2500.0f;
-  constexpr float kMinMeanSquaredGradient = 1.0f;  // (grey levels / px)^2: below, the window has no texture
-  const float min_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
+  // (grey levels / px)^2 per pixel of the large box, where the small one is
+  // short of kSmallWindowEnergy: below, the window has no texture.
+  constexpr float kMinMeanSquaredGradient = 1.0f;
+  const float min_large_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
   const cv::Mat& grey_left = images.grey_left;
   // Per ROI pixel: G e, G^2, G^2 d, and (for the window's disparity spread)
   // the disparity, its square and 1.
@@ -214,8 +216,9 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
       const cv::Vec4f* small_sum = small_sums.ptr<cv::Vec4f>(v);
       const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
       for (int u = 0; u < roi.width; ++u) {
-        const cv::Vec4f& sum = small_sum[u][1] >= kSmallWindowEnergy ? small_sum[u] : large_sum[u];
-        if (!std::isfinite(d[u]) || sum[1] < min_energy || moments[u][2] < 1.0f) continue;
+        const bool small = small_sum[u][1] >= kSmallWindowEnergy;
+        const cv::Vec4f& sum = small ? small_sum[u] : large_sum[u];
+        if (!std::isfinite(d[u]) || (!small && sum[1] < min_large_energy) || moments[u][2] < 1.0f) continue;
         // Broken neighbourhoods (an occlusion edge): the window's residuals
         // disagree there, so the SGBM value is kept.
         const float mean = moments[u][0] / moments[u][2];
