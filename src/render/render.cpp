@@ -262,18 +262,26 @@ void check_gl(const char* where) {
   if (e != GL_NO_ERROR) throw std::runtime_error(std::string("OpenGL error in ") + where + ": " + gl_error_string(e));
 }
 
+/// Throws std::runtime_error("shader <what> failed: <log>") after `destroy`
+/// if `status` of GL object `id` (read by `get`, log by `get_log`) is not GL_TRUE.
+template <typename Get, typename GetLog, typename Destroy>
+void require_status(GLuint id, GLenum status, Get get, GetLog get_log, Destroy destroy, const char* what) {
+  GLint ok = GL_FALSE;
+  get(id, status, &ok);
+  if (ok == GL_TRUE) return;
+  char log[2048] = {};
+  get_log(id, sizeof(log), nullptr, log);
+  destroy(id);
+  throw std::runtime_error(std::string("shader ") + what + " failed: " + log);
+}
+
+/// A compiled shader of `type` from `source`; throws std::runtime_error with
+/// the compiler's log.
 GLuint compile_shader(GLenum type, const char* source) {
   const GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {};
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    glDeleteShader(shader);
-    throw std::runtime_error(std::string("shader compile failed: ") + log);
-  }
+  require_status(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader, "compile");
   return shader;
 }
 
@@ -294,14 +302,7 @@ GLuint link_program(const char* vertex_source, const char* fragment_source) {
   glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint linked = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) {
-    char log[2048] = {};
-    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
-    glDeleteProgram(program);
-    throw std::runtime_error(std::string("shader link failed: ") + log);
-  }
+  require_status(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, "link");
   return program;
 }
 
