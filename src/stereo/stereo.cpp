@@ -701,7 +701,7 @@ PointCloud triangulate(const cv::Mat& disparity, const cv::Mat& left, const Came
       const std::size_t at = first[static_cast<std::size_t>(i)];
       std::copy(part.points_W.begin(), part.points_W.end(), cloud.points_W.begin() + static_cast<std::ptrdiff_t>(at));
       std::copy(part.pixel.begin(), part.pixel.end(), cloud.pixel.begin() + static_cast<std::ptrdiff_t>(at));
-      std::copy(part.rgb.begin(), part.rgb.end(), cloud.rgb.begin() + static_cast<std::ptrdiff_t>(at));
+      if (with_colour) std::copy(part.rgb.begin(), part.rgb.end(), cloud.rgb.begin() + static_cast<std::ptrdiff_t>(at));
     }
   });
   return cloud;
