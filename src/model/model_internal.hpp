@@ -80,6 +80,28 @@ struct KeptPoints {
   std::vector<int> cell;
   std::vector<float> height;
   std::vector<std::uint8_t> central;
+
+  void reserve(size_t n) {
+    index.reserve(n);
+    cell.reserve(n);
+    height.reserve(n);
+    central.reserve(n);
+  }
+  void push_back(int point_index, int point_cell, float point_height, bool point_central) {
+    index.push_back(point_index);
+    cell.push_back(point_cell);
+    height.push_back(point_height);
+    central.push_back(point_central);
+  }
+  /// Appends point k of `from`.
+  void push_back(const KeptPoints& from, size_t k) { push_back(from.index[k], from.cell[k], from.height[k], from.central[k] != 0); }
+  /// Appends all of `from`'s points.
+  void append(const KeptPoints& from) {
+    index.insert(index.end(), from.index.begin(), from.index.end());
+    cell.insert(cell.end(), from.cell.begin(), from.cell.end());
+    height.insert(height.end(), from.height.begin(), from.height.end());
+    central.insert(central.end(), from.central.begin(), from.central.end());
+  }
 };
 
 /// Step 2: drops the points outside `workspace`, below

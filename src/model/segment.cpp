@@ -381,25 +381,12 @@ KeptPoints keep_points(const PointCloud& cloud, const Plane& plane, const std::v
         const double fx = (p.x() - grid.x0) / grid.cell, fy = (p.y() - grid.y0) / grid.cell;
         const int col = std::clamp(static_cast<int>(fx), 0, grid.cols - 1);
         const int row = std::clamp(static_cast<int>(fy), 0, grid.rows - 1);
-        out.index.push_back(static_cast<int>(index));
-        out.cell.push_back(row * grid.cols + col);
-        out.height.push_back(static_cast<float>(h));
-        out.central.push_back(std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
+        out.push_back(static_cast<int>(index), row * grid.cols + col, static_cast<float>(h),
+                      std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
       }
     }
   });
-  size_t total = 0;
-  for (const KeptPoints& s : stripe) total += s.index.size();
-  kept.index.reserve(total);
-  kept.cell.reserve(total);
-  kept.height.reserve(total);
-  kept.central.reserve(total);
-  for (const KeptPoints& s : stripe) {
-    kept.index.insert(kept.index.end(), s.index.begin(), s.index.end());
-    kept.cell.insert(kept.cell.end(), s.cell.begin(), s.cell.end());
-    kept.height.insert(kept.height.end(), s.height.begin(), s.height.end());
-    kept.central.insert(kept.central.end(), s.central.begin(), s.central.end());
-  }
+  for (const KeptPoints& s : stripe) kept.append(s);
   return kept;
 }
 
@@ -410,26 +397,16 @@ std::optional<HeightMap> build_height_map(const KeptPoints& kept, const ModelPar
   map.count = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
   map.height = cv::Mat::zeros(grid.rows, grid.cols, CV_32F);
   int* count = map.count.ptr<int>();
-  std::vector<float> point_height;
-  std::vector<std::uint8_t> point_central;
+  KeptPoints points;
   if (left_out.empty()) {
-    map.point_index = kept.index;
-    map.point_cell = kept.cell;
-    point_height = kept.height;
-    point_central = kept.central;
+    points = kept;
   } else {
-    map.point_index.reserve(kept.index.size());
-    map.point_cell.reserve(kept.index.size());
-    point_height.reserve(kept.index.size());
-    point_central.reserve(kept.index.size());
-    for (size_t k = 0; k < kept.index.size(); ++k) {
-      if (left_out[static_cast<size_t>(kept.index[k])]) continue;
-      map.point_index.push_back(kept.index[k]);
-      map.point_cell.push_back(kept.cell[k]);
-      point_height.push_back(kept.height[k]);
-      point_central.push_back(kept.central[k]);
-    }
+    points.reserve(kept.index.size());
+    for (size_t k = 0; k < kept.index.size(); ++k)
+      if (!left_out[static_cast<size_t>(kept.index[k])]) points.push_back(kept, k);
   }
+  map.point_index = std::move(points.index);
+  map.point_cell = std::move(points.cell);
   for (int cell : map.point_cell) ++count[cell];
   std::vector<int> counts;
   for (int cell = 0; cell < grid.rows * grid.cols; ++cell)
@@ -437,7 +414,7 @@ std::optional<HeightMap> build_height_map(const KeptPoints& kept, const ModelPar
   if (counts.empty()) return std::nullopt;
   std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
   const int median_count = counts[counts.size() / 2];
-  std::vector<float> heights_by_cell = group_by_cell(point_height, point_central, &map);
+  std::vector<float> heights_by_cell = group_by_cell(points.height, points.central, &map);
   set_top_cluster_heights(&heights_by_cell, params, &map);
   close_sparse_cells(median_count, params, &map);
   return map;
