@@ -257,7 +257,8 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
     write_pfm(request.out / "disparity.pfm", disparity);
     write_ply(request.out / "cloud.ply", cloud);
     if (!depth_gt.empty()) {
-      json report = depth_error_report(depth_from_disparity(disparity, scene.rig), depth_gt, mask_gt);
+      json report = depth_error_report(depth_from_disparity(disparity, scene.rig), depth_gt, mask_gt,
+                                       scene.rig.fx * scene.rig.baseline);
       write_json(request.out / "depth_error.json", report);
       summary["depth_error"] = report;
     }

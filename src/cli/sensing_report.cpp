@@ -1,9 +1,13 @@
 #include "cli/sensing_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -144,8 +148,88 @@ cv::Mat draw_top_view(int size, int type, const SurfaceModel& model, const std::
 
 }  // namespace
 
-json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask) {
+namespace {
+
+/// Surface class of an object pixel (by_surface's order).
+constexpr const char* kSurfaceNames[6] = {"flat_interior", "flat_edge",  "sloped_interior",
+                                          "sloped_edge",   "steep_interior", "steep_edge"};
+
+/// The true disparity's change per pixel (px/px) at (r, c) of object `id`:
+/// the larger of the two axes, central where both neighbours are `id`, else
+/// one-sided, 0 where neither is.
+double disparity_slope(const cv::Mat& disparity, const cv::Mat& mask, int r, int c, int id) {
+  const auto same = [&](int rr, int cc) {
+    return rr >= 0 && cc >= 0 && rr < mask.rows && cc < mask.cols && mask.at<std::uint16_t>(rr, cc) == id &&
+           std::isfinite(disparity.at<float>(rr, cc));
+  };
+  const double d = disparity.at<float>(r, c);
+  double slope = 0.0;
+  for (const auto& [dr, dc] : {std::pair{0, 1}, std::pair{1, 0}}) {
+    const bool before = same(r - dr, c - dc), after = same(r + dr, c + dc);
+    double s = 0.0;
+    if (before && after)
+      s = 0.5 * (disparity.at<float>(r + dr, c + dc) - disparity.at<float>(r - dr, c - dc));
+    else if (after)
+      s = disparity.at<float>(r + dr, c + dc) - d;
+    else if (before)
+      s = d - disparity.at<float>(r - dr, c - dc);
+    slope = std::max(slope, std::abs(s));
+  }
+  return slope;
+}
+
+/// Whether a pixel other than object `id` lies within kEdgeDistance of (r, c).
+bool near_edge(const cv::Mat& mask, int r, int c, int id) {
+  for (int rr = r - kEdgeDistance; rr <= r + kEdgeDistance; ++rr)
+    for (int cc = c - kEdgeDistance; cc <= c + kEdgeDistance; ++cc)
+      if (rr < 0 || cc < 0 || rr >= mask.rows || cc >= mask.cols || mask.at<std::uint16_t>(rr, cc) != id) return true;
+  return false;
+}
+
+/// One surface class: counts, |error| median and p75, signed median (mm).
+json surface_stats(std::vector<float>& signed_errors, long truth_pixels, long object_pixels) {
+  json j;
+  j["share"] = object_pixels > 0 ? static_cast<double>(truth_pixels) / static_cast<double>(object_pixels) : 0.0;
+  j["truth_pixels"] = truth_pixels;
+  j["valid_fraction"] =
+      truth_pixels > 0 ? static_cast<double>(signed_errors.size()) / static_cast<double>(truth_pixels) : 0.0;
+  if (signed_errors.empty()) {
+    j["median_abs_mm"] = nullptr;
+    j["p75_abs_mm"] = nullptr;
+    j["median_signed_mm"] = nullptr;
+    return j;
+  }
+  std::vector<float> abs_errors(signed_errors.size());
+  std::transform(signed_errors.begin(), signed_errors.end(), abs_errors.begin(), [](float e) { return std::abs(e); });
+  std::sort(abs_errors.begin(), abs_errors.end());
+  std::sort(signed_errors.begin(), signed_errors.end());
+  const auto at = [](const std::vector<float>& v, double q) {
+    return 1000.0 * v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  j["median_abs_mm"] = at(abs_errors, 0.5);
+  j["p75_abs_mm"] = at(abs_errors, 0.75);
+  j["median_signed_mm"] = at(signed_errors, 0.5);
+  return j;
+}
+
+}  // namespace
+
+json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask,
+                        double fx_baseline) {
+  if (stereo_depth.type() != CV_32F || gt_depth.type() != CV_32F || gt_mask.type() != CV_16U ||
+      stereo_depth.size() != gt_depth.size() || gt_mask.size() != gt_depth.size())
+    throw std::invalid_argument(
+        "depth_error_report: stereo and true depth must be CV_32F and the mask CV_16U, all of one size");
+  cv::Mat true_disparity(gt_depth.size(), CV_32F);
+  for (int r = 0; r < gt_depth.rows; ++r)
+    for (int c = 0; c < gt_depth.cols; ++c) {
+      const float z = gt_depth.at<float>(r, c);
+      true_disparity.at<float>(r, c) = std::isfinite(z) && z > 0.0f ? static_cast<float>(fx_baseline / z)
+                                                                      : std::numeric_limits<float>::infinity();
+    }
   std::vector<float> object_errors, platform_errors;
+  std::array<std::vector<float>, 6> surface_errors;
+  std::array<long, 6> surface_truth{};
   long object_truth = 0, platform_truth = 0;
   for (int r = 0; r < gt_depth.rows; ++r) {
     for (int c = 0; c < gt_depth.cols; ++c) {
@@ -156,13 +240,24 @@ json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, co
       const bool platform = id == InstanceId::platform;
       if (!object && !platform) continue;
       (object ? object_truth : platform_truth)++;
+      int surface = 0;
+      if (object) {
+        const double slope = disparity_slope(true_disparity, gt_mask, r, c, id);
+        surface = 2 * (slope < kFlatSlope ? 0 : slope <= kSteepSlope ? 1 : 2) + (near_edge(gt_mask, r, c, id) ? 1 : 0);
+        ++surface_truth[static_cast<size_t>(surface)];
+      }
       const float measured = stereo_depth.at<float>(r, c);
       if (!std::isfinite(measured)) continue;
       (object ? object_errors : platform_errors).push_back(std::abs(measured - truth));
+      if (object) surface_errors[static_cast<size_t>(surface)].push_back(measured - truth);
     }
   }
-  return {{"objects", error_stats(object_errors, object_truth)},
-          {"platform", error_stats(platform_errors, platform_truth)}};
+  json objects = error_stats(object_errors, object_truth);
+  json by_surface;
+  for (size_t k = 0; k < 6; ++k)
+    by_surface[kSurfaceNames[k]] = surface_stats(surface_errors[k], surface_truth[k], object_truth);
+  objects["by_surface"] = by_surface;
+  return {{"objects", objects}, {"platform", error_stats(platform_errors, platform_truth)}};
 }
 
 namespace {

@@ -15,12 +15,31 @@
 
 namespace graspcell {
 
+/// Object pixels by surface, in depth_error_report's `by_surface`: the true
+/// disparity's change per pixel (px/px, the larger of the two image axes,
+/// central difference where both neighbours are the same object, else one
+/// side) is flat below kFlatSlope, steep above kSteepSlope and sloped
+/// between; a pixel is an edge within kEdgeDistance px (Chebyshev, inclusive)
+/// of a pixel of anything else.
+inline constexpr double kFlatSlope = 0.05;
+inline constexpr double kSteepSlope = 0.3;
+inline constexpr int kEdgeDistance = 3;
+
 /// Stereo depth (CV_32F m, inf = none) against ground truth depth and mask of
 /// the same left camera: density, median and 95th percentile absolute error
 /// (m) and the share within 5 mm, over object pixels and platform pixels.
 /// Each region also has `valid_fraction` (= density), `median_abs_mm` and
 /// `percentiles_abs_mm` {p50, p75, p90, p95, p99} (null when nothing matched).
-nlohmann::json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask);
+/// `objects.by_surface` splits the object pixels into flat / sloped / steep
+/// x interior / edge (keys `flat_interior` ... `steep_edge`), each with
+/// `share` (of the object pixels), `truth_pixels`, `valid_fraction`,
+/// `median_abs_mm`, `p75_abs_mm` and `median_signed_mm` (measured - true
+/// depth: positive is too far; null when nothing matched). `fx_baseline`:
+/// the rig's focal length x baseline (px m), which turns depth into
+/// disparity for the slope. Throws std::invalid_argument on images of
+/// different sizes or types other than CV_32F, CV_32F and CV_16U.
+nlohmann::json depth_error_report(const cv::Mat& stereo_depth, const cv::Mat& gt_depth, const cv::Mat& gt_mask,
+                                  double fx_baseline);
 
 /// Ground-truth objects with fewer visible pixels than this are listed in
 /// segmentation.json but left out of its mean IoU (an item almost hidden

@@ -1,8 +1,10 @@
 // segmentation_report: the segmentation's own pixel IoU (point labels mapped
 // to pixels) beside the model projection's, on hand-built label maps and on
-// the rendered demo scene.
+// the rendered demo scene; depth_error_report's split by surface on a
+// hand-built depth map.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 
 #include "cli/sensing_report.hpp"
@@ -102,6 +104,66 @@ TEST(SegmentationReport, LabelsNotOnePerPointThrow) {
   EXPECT_THROW(segmentation_report(model, cloud, small_rig(), square_mask(), {"square"}), std::invalid_argument);
   cloud.pixel.clear();
   EXPECT_THROW(segmentation_report(model, cloud, small_rig(), square_mask(), {"square"}), std::invalid_argument);
+}
+
+/// A 40 x 40 platform at 0.7 m with a flat square (object 0, rows and
+/// columns 10..19, 0.65 m) and a ramp (object 1, rows 10..29, columns
+/// 25..34) whose true disparity rises 0.5 px per column (steep) at
+/// fx_baseline 36 px m. Stereo: the square's interior 1 mm too far, its edge
+/// 2 mm too near; the ramp's interior 4 mm too far, its edge 8 mm too far on
+/// rows below 20 and missing above.
+TEST(DepthErrorReport, SplitsObjectPixelsBySlopeAndEdge) {
+  constexpr double kFxBaseline = 36.0;
+  cv::Mat truth(40, 40, CV_32F, cv::Scalar(0.7f)), mask(40, 40, CV_16U, cv::Scalar(InstanceId::platform));
+  const cv::Rect square(10, 10, 10, 10), ramp(25, 10, 10, 20);
+  truth(square).setTo(0.65f);
+  mask(square).setTo(InstanceId::first_object);
+  mask(ramp).setTo(InstanceId::first_object + 1);
+  for (int r = ramp.y; r < ramp.y + ramp.height; ++r)
+    for (int c = ramp.x; c < ramp.x + ramp.width; ++c)
+      truth.at<float>(r, c) = static_cast<float>(kFxBaseline / (50.0 + 0.5 * (c - ramp.x)));
+  cv::Mat stereo = truth.clone();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int r = 0; r < 40; ++r)
+    for (int c = 0; c < 40; ++c) {
+      const bool in_square = square.contains({c, r}), in_ramp = ramp.contains({c, r});
+      // Interior: nothing else within kEdgeDistance (3) px, so 3 px or more
+      // in from the object's outermost pixels.
+      const auto interior = [&](const cv::Rect& b) {
+        return c - b.x >= 3 && b.x + b.width - 1 - c >= 3 && r - b.y >= 3 && b.y + b.height - 1 - r >= 3;
+      };
+      if (in_square) stereo.at<float>(r, c) += interior(square) ? 0.001f : -0.002f;
+      if (in_ramp) {
+        if (interior(ramp)) stereo.at<float>(r, c) += 0.004f;
+        else if (r < 20) stereo.at<float>(r, c) += 0.008f;
+        else stereo.at<float>(r, c) = inf;
+      }
+    }
+  const json report = depth_error_report(stereo, truth, mask, kFxBaseline);
+  const json& by = report.at("objects").at("by_surface");
+  // Square: 10 x 10, interior rows and columns 13..16 (16 px); ramp: 10 x
+  // 20, interior columns 28..31 by rows 13..26 (56 px); 300 object pixels.
+  EXPECT_EQ(by.at("flat_interior").at("truth_pixels").get<long>(), 16);
+  EXPECT_EQ(by.at("flat_edge").at("truth_pixels").get<long>(), 84);
+  EXPECT_EQ(by.at("steep_interior").at("truth_pixels").get<long>(), 56);
+  EXPECT_EQ(by.at("steep_edge").at("truth_pixels").get<long>(), 144);
+  EXPECT_EQ(by.at("sloped_interior").at("truth_pixels").get<long>(), 0);
+  EXPECT_TRUE(by.at("sloped_edge").at("median_abs_mm").is_null());
+  EXPECT_NEAR(by.at("flat_edge").at("share").get<double>(), 84.0 / 300.0, 1e-12);
+  EXPECT_NEAR(by.at("flat_interior").at("median_signed_mm").get<double>(), 1.0, 1e-3);
+  EXPECT_NEAR(by.at("flat_edge").at("median_signed_mm").get<double>(), -2.0, 1e-3);
+  EXPECT_NEAR(by.at("flat_edge").at("median_abs_mm").get<double>(), 2.0, 1e-3);
+  EXPECT_NEAR(by.at("steep_interior").at("median_signed_mm").get<double>(), 4.0, 1e-3);
+  EXPECT_NEAR(by.at("steep_edge").at("median_signed_mm").get<double>(), 8.0, 1e-3);
+  // Ramp edge rows 10..19 matched: 10 rows x 10 columns minus interior rows
+  // 13..19 x columns 28..31 (28 px) = 72 of its 144 edge pixels.
+  EXPECT_NEAR(by.at("steep_edge").at("valid_fraction").get<double>(), 72.0 / 144.0, 1e-12);
+  EXPECT_EQ(report.at("objects").at("matched_pixels").get<long>(), 300 - 72);
+}
+
+TEST(DepthErrorReport, ImagesOfDifferentSizesThrow) {
+  const cv::Mat depth(10, 10, CV_32F, cv::Scalar(0.7f)), mask(10, 12, CV_16U, cv::Scalar(InstanceId::platform));
+  EXPECT_THROW(depth_error_report(depth, depth, mask, 36.0), std::invalid_argument);
 }
 
 TEST(SegmentationReport, RenderedDemoHasBothMeasuresHigh) {
