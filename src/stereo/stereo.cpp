@@ -146,9 +146,10 @@ cv::Vec2f sample_row(const float* row, int width, float x, const LanczosTable& t
 /// Each box pixel is warped by its own disparity (Lanczos-3 along the row,
 /// which, unlike bicubic, has next to no phase error at fractional shifts),
 /// so box filters give every pixel's sums. delta = -sum(G e) / sum(G^2) with
-/// e = L - R_warped and G the interpolant's x gradient. SGBM's parabola over
-/// its aggregated cost pulls sub-pixel values towards whole pixels (pixel
-/// locking); this re-fit on the images does not. The step corrects the box's
+/// e = L - R_warped and G the interpolant's x gradient, each pixel's terms
+/// scaled down where G^2 exceeds kMaxSquaredGradient (an intensity edge).
+/// SGBM's parabola over its aggregated cost pulls sub-pixel values towards
+/// whole pixels (pixel locking); this re-fit on the images does not. The step corrects the box's
 /// G^2-weighted mean disparity m, so a pixel within kMaxBaseOffset of m takes
 /// m + delta (what the box says, without SGBM's per-pixel scatter) and any
 /// other (an edge, a crease) its own d + delta. Pixels whose 5x5 SGBM
@@ -169,6 +170,12 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
   // (grey levels / px)^2 per pixel of the large box, where the small one is
   // short of kSmallWindowEnergy: below, the window has no texture.
   constexpr float kMinMeanSquaredGradient = 1.0f;
+  // (grey levels / px)^2: a pixel's weight G^2 in the box's sums stops
+  // growing here. A silhouette's intensity step (G^2 up to 1e4-1e5) would
+  // otherwise outweigh the texture of the whole box (about 150 per pixel),
+  // and its mismatched pixels set the step of every box that reaches it
+  // (300 / 400 / 600 measured, docs/sensing.md, "Gradient cap").
+  constexpr float kMaxSquaredGradient = 300.0f;
   const float min_large_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
   const cv::Mat& grey_left = images.grey_left;
   // Per ROI pixel: G e, G^2, G^2 d, and (for the window's disparity spread)
@@ -192,7 +199,8 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
         }
         const cv::Vec2f w = sample_row(right_row, images.grey_right.cols, x, table);
         const float g = w[1];
-        out[u] = cv::Vec4f(g * (l[u] - w[0]), g * g, g * g * d[u], 0.0f);
+        const float weight = g * g > kMaxSquaredGradient ? kMaxSquaredGradient / (g * g) : 1.0f;
+        out[u] = cv::Vec4f(weight * g * (l[u] - w[0]), weight * g * g, weight * g * g * d[u], 0.0f);
         moments[u] = cv::Vec3f(d[u], d[u] * d[u], 1.0f);
       }
     }
