@@ -149,14 +149,15 @@ cv::Vec2f sample_row(const float* row, int width, float x, const LanczosTable& t
 /// e = L - R_warped and G the interpolant's x gradient, each pixel's terms
 /// scaled down where G^2 exceeds kMaxSquaredGradient (an intensity edge).
 /// SGBM's parabola over its aggregated cost pulls sub-pixel values towards
-/// whole pixels (pixel locking); this re-fit on the images does not. The step corrects the box's
-/// G^2-weighted mean disparity m, so a pixel within kMaxBaseOffset of m takes
-/// m + delta (what the box says, without SGBM's per-pixel scatter) and any
-/// other (an edge, a crease) its own d + delta. Pixels whose 5x5 SGBM
-/// disparities spread by more than kMaxSpread (a broken neighbourhood) and
-/// updates over kMaxStep are left alone. Only `roi` (left-image px) may hold
-/// finite disparities: the sums are zero outside it, so zero-padded box
-/// filters over the ROI alone give the same sums as over the whole image.
+/// whole pixels (pixel locking); this re-fit on the images does not. The
+/// step corrects the box's G^2-weighted mean disparity m, so a pixel within
+/// kMaxBaseOffset of m takes m + delta (what the box says, without SGBM's
+/// per-pixel scatter) and any other (an edge, a crease) its own d + delta.
+/// Pixels whose 5x5 SGBM disparities spread by more than kMaxSpread (a
+/// broken neighbourhood) and updates over kMaxStep are left alone. Only
+/// `roi` (left-image px) may hold finite disparities: the sums are zero
+/// outside it, so zero-padded box filters over the ROI alone give the same
+/// sums as over the whole image.
 void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi, cv::Mat& disparity) {
   // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
   // locking); larger steps come from windows whose residuals disagree.
