@@ -6,11 +6,13 @@
 #include "model/model.hpp"
 
 #include "../tests/model/synthetic_cloud.hpp"
+#include "allocator.hpp"
 
 namespace {
 
 const graspcell::PointCloud& cloud() {
   static const graspcell::PointCloud c = [] {
+    graspcell::bench::keep_freed_heap();
     using graspcell::synthetic::Box;
     using graspcell::synthetic::Cylinder;
     graspcell::synthetic::SceneSpec spec;

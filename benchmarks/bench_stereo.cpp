@@ -4,7 +4,6 @@
 // call on the same frame (BM_Sense / BM_Sgbm3WayDemoFrame is the issue's
 // sensing-cost ratio).
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <chrono>
 
@@ -17,6 +16,7 @@
 #include "stereo/stereo.hpp"
 
 #include "../tests/stereo/demo_scene.hpp"
+#include "allocator.hpp"
 
 namespace {
 
@@ -107,10 +107,7 @@ struct DemoFrame {
 
 DemoFrame& demo() {
   static DemoFrame& d = [] () -> DemoFrame& {
-    // graspcell's own allocator setting (src/cli/main.cpp): keep freed heap
-    // at the top instead of returning it to the kernel and faulting it back.
-    mallopt(M_TOP_PAD, 64 << 20);
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    graspcell::bench::keep_freed_heap();
     static DemoFrame frame;
     return frame;
   }();
