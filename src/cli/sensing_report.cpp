@@ -18,11 +18,20 @@ using nlohmann::json;
 
 namespace {
 
+/// The q-quantile (q in [0, 1]) of sorted, non-empty values: the element at
+/// q (n - 1), rounded down.
+double quantile(const std::vector<float>& sorted, double q) {
+  return sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
+}
+
+/// part / whole, 0 when whole is 0.
+double share(double part, double whole) { return whole > 0.0 ? part / whole : 0.0; }
+
 json error_stats(std::vector<float>& errors, long truth_pixels) {
   json j;
   j["truth_pixels"] = truth_pixels;
   j["matched_pixels"] = errors.size();
-  j["density"] = truth_pixels > 0 ? static_cast<double>(errors.size()) / static_cast<double>(truth_pixels) : 0.0;
+  j["density"] = share(static_cast<double>(errors.size()), static_cast<double>(truth_pixels));
   if (errors.empty()) {
     j["valid_fraction"] = j["density"];
     j["median_abs_mm"] = nullptr;
@@ -33,7 +42,7 @@ json error_stats(std::vector<float>& errors, long truth_pixels) {
     return j;
   }
   std::sort(errors.begin(), errors.end());
-  const auto at = [&](double q) { return errors[static_cast<size_t>(q * static_cast<double>(errors.size() - 1))]; };
+  const auto at = [&](double q) { return quantile(errors, q); };
   j["valid_fraction"] = j["density"];
   j["median_abs_mm"] = 1000.0 * at(0.5);
   j["percentiles_abs_mm"] = {{"p50", 1000.0 * at(0.5)}, {"p75", 1000.0 * at(0.75)}, {"p90", 1000.0 * at(0.9)},
@@ -189,10 +198,9 @@ bool near_edge(const cv::Mat& mask, int r, int c, int id) {
 /// One surface class: counts, |error| median and p75, signed median (mm).
 json surface_stats(std::vector<float>& signed_errors, long truth_pixels, long object_pixels) {
   json j;
-  j["share"] = object_pixels > 0 ? static_cast<double>(truth_pixels) / static_cast<double>(object_pixels) : 0.0;
+  j["share"] = share(static_cast<double>(truth_pixels), static_cast<double>(object_pixels));
   j["truth_pixels"] = truth_pixels;
-  j["valid_fraction"] =
-      truth_pixels > 0 ? static_cast<double>(signed_errors.size()) / static_cast<double>(truth_pixels) : 0.0;
+  j["valid_fraction"] = share(static_cast<double>(signed_errors.size()), static_cast<double>(truth_pixels));
   if (signed_errors.empty()) {
     j["median_abs_mm"] = nullptr;
     j["p75_abs_mm"] = nullptr;
@@ -203,12 +211,9 @@ json surface_stats(std::vector<float>& signed_errors, long truth_pixels, long ob
   std::transform(signed_errors.begin(), signed_errors.end(), abs_errors.begin(), [](float e) { return std::abs(e); });
   std::sort(abs_errors.begin(), abs_errors.end());
   std::sort(signed_errors.begin(), signed_errors.end());
-  const auto at = [](const std::vector<float>& v, double q) {
-    return 1000.0 * v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
-  };
-  j["median_abs_mm"] = at(abs_errors, 0.5);
-  j["p75_abs_mm"] = at(abs_errors, 0.75);
-  j["median_signed_mm"] = at(signed_errors, 0.5);
+  j["median_abs_mm"] = 1000.0 * quantile(abs_errors, 0.5);
+  j["p75_abs_mm"] = 1000.0 * quantile(abs_errors, 0.75);
+  j["median_signed_mm"] = 1000.0 * quantile(signed_errors, 0.5);
   return j;
 }
 
