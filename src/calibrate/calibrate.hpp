@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -206,5 +207,39 @@ Calibration calibrate(const ResultRows& rows, const CriterionWeights& hand, cons
 
 /// calibration.json (docs/calibration.md, Outputs).
 nlohmann::json calibration_to_json(const Calibration& calibration);
+
+/// Wilson score interval at 95 % of `k` successes in `n` trials: {lo, hi},
+/// NaN when n <= 0.
+std::pair<double, double> wilson_interval(double k, double n);
+
+/// Trials of one class in compare_runs: executed in both runs, planned alike.
+struct AgreementCounts {
+  int trials = 0;
+  int same_success = 0;          ///< both lifted or both failed
+  int lifted_a = 0, lifted_b = 0;
+};
+
+/// How two runs of the same experiment agree trial by trial, e.g. under two
+/// lift protocols (docs/physics.md, "Protocol convergence"). Rows are matched
+/// by key; a matched row counts if it was executed in both runs and planned
+/// alike (equal criteria: a key whose criteria differ names another grasp,
+/// e.g. after a different settle, and is counted in `mismatched` only).
+struct Agreement {
+  AgreementCounts all;
+  Interval same_success;        ///< share of all.trials, Wilson 95 % (n = trials)
+  int only_a = 0, only_b = 0;   ///< executed in one run, absent or not executed in the other
+  int mismatched = 0;
+  double mean_abs_score_difference = 0.0;  ///< |lift score A - B| over all.trials (NaN if none)
+  /// trials by outcome in A, then outcome in B: "success" or the failure.
+  std::map<std::string, std::map<std::string, int>> outcomes;
+  std::map<std::string, AgreementCounts> by_gripper, by_object_kind;
+};
+
+/// Trial-by-trial agreement of runs `a` and `b`. Throws InputError (file
+/// "compare") if they have no trial in common.
+Agreement compare_runs(const ResultRows& a, const ResultRows& b);
+
+/// The JSON form of an Agreement (docs/experiments.md, "Comparing two runs").
+nlohmann::json agreement_to_json(const Agreement& agreement);
 
 }  // namespace graspcell

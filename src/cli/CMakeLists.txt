@@ -11,6 +11,7 @@ add_library(graspcell_cli
   stereo_command.cpp
   execute_grasps.cpp
   calibrate_command.cpp
+  compare_command.cpp
   report_command.cpp
   generate_command.cpp
   experiment_command.cpp

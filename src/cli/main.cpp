@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/calibrate_command.hpp"
+#include "cli/compare_command.hpp"
 #include "cli/experiment_command.hpp"
 #include "cli/generate_command.hpp"
 #include "cli/pipeline.hpp"
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
   // each adds its subcommand to `app` and, when parsed, sets `run_command`.
   std::function<void()> run_command;
   graspcell::add_calibrate_command(app, run_command);
+  graspcell::add_compare_command(app, run_command);
   graspcell::add_report_command(app, run_command);
   graspcell::add_generate_command(app, run_command);
   int command_status = 0;  // a command that ends with a status of its own (experiment: 130 interrupted)

@@ -105,15 +105,6 @@ double num_or_nan(const json& j) { return j.is_number() ? j.get<double>() : NAN;
 
 std::string pct(double v) { return std::isfinite(v) ? svg::fixed(100 * v, 1) + " %" : "&#8211;"; }
 
-/// Wilson score interval of k successes in n at 95 %.
-std::pair<double, double> wilson(double k, double n) {
-  if (n <= 0) return {NAN, NAN};
-  const double z = 1.959963984540054, p = k / n, z2 = z * z;
-  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
 double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
@@ -139,10 +130,10 @@ GroupStats group_stats(const std::string& name, const std::vector<TrialRow>& row
   if (d.groups.empty()) return g;
   const double n = static_cast<double>(d.groups.size());
   g.chosen = mean(top1_per_group(d.groups, rows, scores));
-  std::tie(g.chosen_lo, g.chosen_hi) = wilson(g.chosen * n, n);
+  std::tie(g.chosen_lo, g.chosen_hi) = wilson_interval(g.chosen * n, n);
   g.random = mean(random_per_group(d.groups, rows));
   g.oracle = mean(oracle_per_group(d.groups, rows));
-  std::tie(g.oracle_lo, g.oracle_hi) = wilson(g.oracle * n, n);
+  std::tie(g.oracle_lo, g.oracle_hi) = wilson_interval(g.oracle * n, n);
   return g;
 }
 

@@ -86,5 +86,38 @@ TEST_F(CalibrateCli, MissingFileExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "w.yaml"));
 }
 
+// `graspcell compare`: a run as a file or as its directory, the JSON beside
+// the summary; a bad line exits 2 naming file and line, and writes nothing.
+TEST_F(CalibrateCli, CompareCountsTheTrialsBothRunsExecuted) {
+  std::vector<testing::RowSpec> rows = testing::height_decides(10, 4, 5);
+  testing::write_rows(dir_ / "a.jsonl", rows);
+  for (std::size_t i = 0; i < rows.size(); i += 4) rows[i].success = !rows[i].success;
+  fs::create_directories(dir_ / "run_b");
+  testing::write_rows(dir_ / "run_b/results.jsonl", rows);
+  const testing::Result r = testing::run_graspcell(
+      "compare " + (dir_ / "a.jsonl").string() + " " + (dir_ / "run_b").string() + " --out " +
+          (dir_ / "out/agreement.json").string(),
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "out/agreement.json"));
+  EXPECT_EQ(j["trials"].get<int>(), 40);
+  EXPECT_EQ(j["same_success"].get<int>(), 30);
+  EXPECT_EQ(j["b"].get<std::string>(), (dir_ / "run_b/results.jsonl").string());
+  EXPECT_NE(r.out.find("40 trials in both runs: same success 75.0 %"), std::string::npos) << r.out;
+
+  {
+    std::ofstream out(dir_ / "a.jsonl", std::ios::app);
+    out << "{\"type\": \"trial\", \"key\": \n";
+  }
+  fs::remove_all(dir_ / "out");
+  const testing::Result bad = testing::run_graspcell(
+      "compare " + (dir_ / "a.jsonl").string() + " " + (dir_ / "run_b").string() + " --out " +
+          (dir_ / "out/agreement.json").string(),
+      dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find((dir_ / "a.jsonl").string() + ":41:"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 }  // namespace
 }  // namespace graspcell

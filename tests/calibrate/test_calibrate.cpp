@@ -263,5 +263,63 @@ TEST(Rows, TruncatedLastLineIsDroppedWithAWarning) {
   }
 }
 
+/// Rows of compare_runs' hand-counted case: candidate c of scene "s0" with
+/// the given gripper, outcome and lift score.
+RowSpec trial(int c, const std::string& gripper, bool success, double lift_score, bool executed = true) {
+  RowSpec r;
+  r.candidate = c;
+  r.gripper = gripper;
+  r.object_kind = gripper == "g" ? "box" : "cylinder";
+  r.criteria = only(0, 0.1 * c);
+  r.success = success;
+  r.lift_score = lift_score;
+  r.executed = executed;
+  return r;
+}
+
+// Four trials compared (two agree), two executed in A only (one of them not
+// executed in B), one in B only, one planned differently.
+TEST(CompareRuns, CountsAgreementByClassAndOutcome) {
+  RowSpec moved_a = trial(8, "g", true, 0.9), moved_b = trial(8, "g", true, 0.9);
+  moved_b.criteria = only(0, 0.5);
+  const ResultRows a = parse({trial(1, "g", true, 0.9), trial(2, "g", true, 0.8), trial(3, "g", false, 0.0),
+                              trial(4, "h", false, 0.0), trial(5, "g", true, 0.7), trial(6, "h", true, 0.6),
+                              moved_a});
+  const ResultRows b = parse({trial(1, "g", true, 0.7), trial(2, "g", false, 0.0), trial(3, "g", false, 0.0),
+                              trial(4, "h", true, 0.5), trial(6, "h", false, 0.0, false), trial(7, "h", true, 0.4),
+                              moved_b});
+  const Agreement ag = compare_runs(a, b);
+  EXPECT_EQ(ag.all.trials, 4);
+  EXPECT_EQ(ag.all.same_success, 2);
+  EXPECT_EQ(ag.all.lifted_a, 2);
+  EXPECT_EQ(ag.all.lifted_b, 2);
+  EXPECT_EQ(ag.only_a, 2);
+  EXPECT_EQ(ag.only_b, 1);
+  EXPECT_EQ(ag.mismatched, 1);
+  EXPECT_DOUBLE_EQ(ag.same_success.value, 0.5);
+  // Wilson 95 % of 2 in 4: (0.5 +- 1.96 sqrt(0.0625 + z^2/64)) / (1 + z^2/4).
+  EXPECT_NEAR(ag.same_success.lo, 0.15003, 1e-4);
+  EXPECT_NEAR(ag.same_success.hi, 0.84997, 1e-4);
+  EXPECT_NEAR(ag.mean_abs_score_difference, (0.2 + 0.8 + 0.0 + 0.5) / 4, 1e-12);
+  EXPECT_EQ(ag.outcomes.at("success").at("success"), 1);
+  EXPECT_EQ(ag.outcomes.at("success").at("slipped"), 1);
+  EXPECT_EQ(ag.outcomes.at("slipped").at("slipped"), 1);
+  EXPECT_EQ(ag.outcomes.at("slipped").at("success"), 1);
+  EXPECT_EQ(ag.by_gripper.at("g").trials, 3);
+  EXPECT_EQ(ag.by_gripper.at("g").same_success, 2);
+  EXPECT_EQ(ag.by_gripper.at("h").same_success, 0);
+  EXPECT_EQ(ag.by_object_kind.at("cylinder").lifted_b, 1);
+  const nlohmann::json j = agreement_to_json(ag);
+  EXPECT_EQ(j["lifted_only_in_a"].get<int>(), 1);
+  EXPECT_EQ(j["lifted_only_in_b"].get<int>(), 1);
+  EXPECT_EQ(j["outcomes"]["slipped"]["success"].get<int>(), 1);
+}
+
+TEST(CompareRuns, RunsWithoutACommonTrialThrow) {
+  EXPECT_THROW(compare_runs(parse({trial(1, "g", true, 0.9)}), parse({trial(2, "g", true, 0.9)})), InputError);
+  EXPECT_THROW(compare_runs(parse({trial(1, "g", true, 0.9)}), parse({trial(1, "g", true, 0.9, false)})),
+               InputError);
+}
+
 }  // namespace
 }  // namespace graspcell

@@ -1,0 +1,110 @@
+// Trial-by-trial agreement of two runs of one experiment.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "calibrate/calibrate.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace {
+
+using json = nlohmann::json;
+
+std::string outcome(const LiftRecord& lift) {
+  return lift.success ? "success" : lift.failure.value_or("failure");
+}
+
+void count(AgreementCounts& c, const LiftRecord& a, const LiftRecord& b) {
+  ++c.trials;
+  c.same_success += a.success == b.success ? 1 : 0;
+  c.lifted_a += a.success ? 1 : 0;
+  c.lifted_b += b.success ? 1 : 0;
+}
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json counts_json(const AgreementCounts& c) {
+  const double share = c.trials > 0 ? static_cast<double>(c.same_success) / c.trials
+                                    : std::numeric_limits<double>::quiet_NaN();
+  return {{"trials", c.trials},
+          {"same_success", c.same_success},
+          {"same_success_share", number(share)},
+          {"lifted_a", c.lifted_a},
+          {"lifted_b", c.lifted_b}};
+}
+
+}  // namespace
+
+std::pair<double, double> wilson_interval(double k, double n) {
+  if (!(n > 0)) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  const double z = 1.959963984540054, p = k / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Agreement compare_runs(const ResultRows& a, const ResultRows& b) {
+  std::unordered_map<std::string, const TrialRow*> in_b;
+  for (const TrialRow& row : b.trials) {
+    if (row.lift) in_b.emplace(row.key, &row);
+  }
+  Agreement out;
+  double score_difference = 0.0;
+  int matched_in_b = 0;
+  for (const TrialRow& row : a.trials) {
+    if (!row.lift) continue;
+    const auto it = in_b.find(row.key);
+    if (it == in_b.end()) {
+      ++out.only_a;
+      continue;
+    }
+    ++matched_in_b;
+    const TrialRow& other = *it->second;
+    if (row.criteria != other.criteria) {
+      ++out.mismatched;
+      continue;
+    }
+    const LiftRecord& la = *row.lift;
+    const LiftRecord& lb = *other.lift;
+    count(out.all, la, lb);
+    count(out.by_gripper[row.gripper], la, lb);
+    count(out.by_object_kind[row.object_kind], la, lb);
+    ++out.outcomes[outcome(la)][outcome(lb)];
+    score_difference += std::abs(la.score - lb.score);
+  }
+  out.only_b = static_cast<int>(in_b.size()) - matched_in_b;
+  if (out.all.trials == 0) {
+    throw InputError("compare", 0, "trials",
+                     "the two runs have no executed trial in common (same key and criteria)");
+  }
+  const double n = out.all.trials;
+  out.same_success.n = out.all.trials;
+  out.same_success.value = out.all.same_success / n;
+  std::tie(out.same_success.lo, out.same_success.hi) = wilson_interval(out.all.same_success, n);
+  out.mean_abs_score_difference = score_difference / n;
+  return out;
+}
+
+json agreement_to_json(const Agreement& agreement) {
+  json j = counts_json(agreement.all);
+  j["same_success_interval"] = {{"lo", number(agreement.same_success.lo)}, {"hi", number(agreement.same_success.hi)}};
+  j["lifted_only_in_a"] = (agreement.all.trials - agreement.all.same_success + agreement.all.lifted_a -
+                           agreement.all.lifted_b) / 2;
+  j["lifted_only_in_b"] = (agreement.all.trials - agreement.all.same_success + agreement.all.lifted_b -
+                           agreement.all.lifted_a) / 2;
+  j["mean_abs_score_difference"] = number(agreement.mean_abs_score_difference);
+  j["only_in_a"] = agreement.only_a;
+  j["only_in_b"] = agreement.only_b;
+  j["mismatched"] = agreement.mismatched;
+  j["outcomes"] = agreement.outcomes;
+  json by_gripper = json::object(), by_kind = json::object();
+  for (const auto& [name, c] : agreement.by_gripper) by_gripper[name] = counts_json(c);
+  for (const auto& [name, c] : agreement.by_object_kind) by_kind[name] = counts_json(c);
+  j["by_gripper"] = by_gripper;
+  j["by_object_kind"] = by_kind;
+  return j;
+}
+
+}  // namespace graspcell

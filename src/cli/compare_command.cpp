@@ -1,0 +1,76 @@
+#include "cli/compare_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "calibrate/calibrate.hpp"
+#include "io/io.hpp"
+
+namespace graspcell {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A run given as its directory means the results.jsonl in it.
+fs::path results_file(const fs::path& run) { return fs::is_directory(run) ? run / "results.jsonl" : run; }
+
+std::string line(const std::string& name, const AgreementCounts& c) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  %-24s %5d trials, same success %5.1f %%, lifted %d / %d\n", name.c_str(),
+                c.trials, 100.0 * c.same_success / c.trials, c.lifted_a, c.lifted_b);
+  return buf;
+}
+
+}  // namespace
+
+void run_compare(const CompareRequest& request, std::ostream& log) {
+  const fs::path file_a = results_file(request.a), file_b = results_file(request.b);
+  const Agreement agreement = compare_runs(read_results({file_a}), read_results({file_b}));
+  if (!request.out.empty()) {
+    const fs::path dir = request.out.parent_path();
+    if (!dir.empty()) fs::create_directories(dir);
+    nlohmann::json report = agreement_to_json(agreement);
+    report["a"] = file_a.string();
+    report["b"] = file_b.string();
+    write_json(request.out, report);
+  }
+  const Interval& s = agreement.same_success;
+  char head[256];
+  std::snprintf(head, sizeof head,
+                "%d trials in both runs: same success %.1f %% [%.1f, %.1f], lifted %d in A, %d in B, mean "
+                "|score A - B| %.3f\n",
+                agreement.all.trials, 100 * s.value, 100 * s.lo, 100 * s.hi, agreement.all.lifted_a,
+                agreement.all.lifted_b, agreement.mean_abs_score_difference);
+  log << "A: " << file_a.string() << "\nB: " << file_b.string() << "\n" << head;
+  if (agreement.only_a + agreement.only_b + agreement.mismatched > 0) {
+    log << "not compared: " << agreement.only_a << " executed in A only, " << agreement.only_b
+        << " in B only, " << agreement.mismatched << " planned differently\n";
+  }
+  log << "by gripper:\n";
+  for (const auto& [name, c] : agreement.by_gripper) log << line(name, c);
+  log << "by object kind:\n";
+  for (const auto& [name, c] : agreement.by_object_kind) log << line(name, c);
+  log << "outcomes that differ (A -> B):\n";
+  for (const auto& [in_a, row] : agreement.outcomes) {
+    for (const auto& [in_b, n] : row) {
+      if (in_a != in_b) log << "  " << in_a << " -> " << in_b << ": " << n << "\n";
+    }
+  }
+  if (!request.out.empty()) log << "wrote " << request.out.string() << "\n";
+}
+
+void add_compare_command(CLI::App& app, std::function<void()>& run_command) {
+  auto request = std::make_shared<CompareRequest>();
+  CLI::App* sub = app.add_subcommand(
+      "compare",
+      "Trial-by-trial agreement of two runs of one experiment, e.g. under two lift protocols "
+      "(docs/experiments.md, Comparing two runs)");
+  sub->add_option("a", request->a, "Run A: results.jsonl of `graspcell experiment`, or its directory")->required();
+  sub->add_option("b", request->b, "Run B: the same experiment run otherwise")->required();
+  sub->add_option("--out", request->out, "Agreement JSON to write");
+  sub->callback([request, &run_command] { run_command = [request] { run_compare(*request, std::cout); }; });
+}
+
+}  // namespace graspcell
