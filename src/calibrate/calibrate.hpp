@@ -229,14 +229,14 @@ struct Agreement {
   Interval same_success;        ///< share of all.trials, Wilson 95 % (n = trials)
   int only_a = 0, only_b = 0;   ///< executed in one run, absent or not executed in the other
   int mismatched = 0;
-  double mean_abs_score_difference = 0.0;  ///< |lift score A - B| over all.trials (NaN if none)
+  double mean_abs_score_difference = 0.0;  ///< mean |lift score A - B| over all.trials
   /// trials by outcome in A, then outcome in B: "success" or the failure.
   std::map<std::string, std::map<std::string, int>> outcomes;
   std::map<std::string, AgreementCounts> by_gripper, by_object_kind;
 };
 
-/// Trial-by-trial agreement of runs `a` and `b`. Throws InputError (file
-/// "compare") if they have no trial in common.
+/// Trial-by-trial agreement of runs `a` and `b`. Throws InputError (key
+/// "trials") if they have no trial in common.
 Agreement compare_runs(const ResultRows& a, const ResultRows& b);
 
 /// The JSON form of an Agreement (docs/experiments.md, "Comparing two runs").

@@ -7,6 +7,7 @@
 
 #include "calibrate/calibrate.hpp"
 #include "io/io.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
@@ -27,7 +28,13 @@ std::string line(const std::string& name, const AgreementCounts& c) {
 
 void run_compare(const CompareRequest& request, std::ostream& log) {
   const fs::path file_a = results_file(request.a), file_b = results_file(request.b);
-  const Agreement agreement = compare_runs(read_results({file_a}), read_results({file_b}));
+  const ResultRows a = read_results({file_a}), b = read_results({file_b});
+  Agreement agreement;
+  try {
+    agreement = compare_runs(a, b);
+  } catch (const InputError& e) {
+    throw InputError(file_b, 0, e.key(), e.message() + ": " + file_a.string() + " and " + file_b.string());
+  }
   if (!request.out.empty()) {
     const fs::path dir = request.out.parent_path();
     if (!dir.empty()) fs::create_directories(dir);

@@ -104,6 +104,11 @@ TEST_F(CalibrateCli, CompareCountsTheTrialsBothRunsExecuted) {
   EXPECT_EQ(j["same_success"].get<int>(), 30);
   EXPECT_EQ(j["b"].get<std::string>(), (dir_ / "run_b/results.jsonl").string());
   EXPECT_NE(r.out.find("40 trials in both runs: same success 75.0 %"), std::string::npos) << r.out;
+  std::ofstream(dir_ / "empty.jsonl").close();
+  const testing::Result none =
+      testing::run_graspcell("compare " + (dir_ / "a.jsonl").string() + " " + (dir_ / "empty.jsonl").string(), dir_);
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no executed trial in common"), std::string::npos) << none.err;
 
   {
     std::ofstream out(dir_ / "a.jsonl", std::ios::app);
