@@ -114,6 +114,7 @@ struct ExperimentRequest {
   bool resume = false;        ///< continue the run in `out`: finished scenes are kept, the rest run
   bool timing = true;         ///< false: no "wall_ms" / "timing_ms" fields (byte-comparable rows)
   std::optional<std::filesystem::path> mesh_dir;  ///< --mesh-dir: replaces the experiment's mesh_dirs
+  std::optional<std::filesystem::path> protocol;  ///< --protocol: replaces the experiment's lift protocol file
   std::optional<int> progress_tty;  ///< force the progress style (1 bar, 0 lines); default: isatty(stderr)
 };
 

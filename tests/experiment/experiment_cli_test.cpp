@@ -252,5 +252,51 @@ TEST_F(ExperimentCli, BadExperimentExitsTwoNamingFileLineKeyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --protocol: the trial protocol changes, the settle and so every plan stay
+// (the shipped reference protocol keeps the default settle), so compare sees
+// every executed trial of both runs; experiment.json records the override,
+// a resume without it is refused, and a bad protocol file exits 2.
+TEST_F(ExperimentCli, ProtocolOverrideKeepsThePlansForCompare) {
+  const std::string defaults = slurp(fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/lift_protocol.yaml");
+  std::string text = defaults;
+  const std::string iterations = "solver_iterations: 20 ";
+  ASSERT_NE(text.find(iterations), std::string::npos);
+  text.replace(text.find(iterations), iterations.size(), "solver_iterations: 12 ");
+  const fs::path protocol = root_ / "protocol_12.yaml";
+  std::ofstream(protocol) << text;
+  const fs::path out = root_ / "protocol_run";
+  const Result r = run_graspcell(
+      "experiment " + kSmoke + " --out " + out.string() + " --no-timing --protocol " + protocol.string(), root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json recorded = json::parse(slurp(out / "experiment.json"));
+  EXPECT_EQ(recorded["spec"]["protocol"].get<std::string>(), protocol.string());
+
+  int executed = 0;
+  for (const json& row : rows_of(reference_)) executed += row.contains("lift") && !row["lift"].is_null() ? 1 : 0;
+  ASSERT_GT(executed, 0);
+  const Result c = run_graspcell("compare " + (root_ / "ref").string() + " " + out.string() + " --out " +
+                                     (root_ / "agreement.json").string(),
+                                 root_);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const json agreement = json::parse(slurp(root_ / "agreement.json"));
+  EXPECT_EQ(agreement["trials"].get<int>(), executed);
+  EXPECT_EQ(agreement["mismatched"].get<int>(), 0);
+  EXPECT_EQ(agreement["only_in_a"].get<int>(), 0);
+  EXPECT_EQ(agreement["only_in_b"].get<int>(), 0);
+
+  const Result resume = run_graspcell("experiment " + kSmoke + " --out " + out.string() + " --no-timing --resume", root_);
+  EXPECT_EQ(resume.status, 2) << resume.err;
+
+  std::ofstream(root_ / "protocol_bad.yaml") << defaults << "solver_iteration: 10\n";
+  const int bad_line = static_cast<int>(std::count(defaults.begin(), defaults.end(), '\n')) + 1;
+  const Result bad = run_graspcell("experiment " + kSmoke + " --out " + (root_ / "protocol_bad_run").string() +
+                                       " --protocol " + (root_ / "protocol_bad.yaml").string(),
+                                   root_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("protocol_bad.yaml:" + std::to_string(bad_line) + ": solver_iteration"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(root_ / "protocol_bad_run"));
+}
+
 }  // namespace
 }  // namespace graspcell::testing

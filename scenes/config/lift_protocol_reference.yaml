@@ -1,0 +1,48 @@
+# The converged reference protocol of docs/physics.md, "Protocol convergence":
+# the defaults (lift_protocol.yaml) with steps of 1/480 s and 100 solver
+# iterations, about 10 times their solver work; settling unchanged, so a run
+# with it plans the same candidates as one with the defaults:
+#   graspcell experiment EXP --protocol scenes/config/lift_protocol_reference.yaml --out REF
+#   graspcell compare DIR REF
+time_step: 0.0020833333333333333 # s, fixed physics step (1/480)
+solver_iterations: 100          # constraint solver iterations per step
+pregrasp_offset: 0.05           # m, start this far back along the approach axis
+approach_speed: 0.1             # m/s
+close_speed: 0.05               # m/s per finger
+close_timeout: 1.5              # s
+lift_height: 0.10               # m
+lift_speed: 0.1                 # m/s
+hold_time: 1.0                  # s
+success_min_rise: 0.05          # m the object must rise with the gripper
+approach_max_push: 0.003        # m: an object pushed, or a finger deflected, farther during approach fails
+stall_speed: 0.002              # m/s: fingers slower than this are stalled
+stall_time: 0.1                 # s the fingers must stay stalled (after contact) to end closing
+missed_margin: 0.002            # m: fingers closed to within this of opening_min grasp nothing
+touch_distance: 0.001           # m: a contact point this close (or penetrating) is a touch
+rolling_friction: 0.0001        # objects' rolling friction coefficient (dimensionless)
+spinning_friction: 0.003        # m, objects' spinning friction coefficient
+pad_rolling_friction: true      # false: no rolling-friction rows at gripper contacts (faster, see docs/physics.md)
+max_body_speed: 50.0            # m/s: any body faster is an unstable simulation
+max_angular_speed: 500.0        # rad/s: any body faster is an unstable simulation
+max_penetration: 0.01           # m: any deeper contact is an unstable simulation
+score_slip_scale: 0.01          # m of slip that costs the full slip half of the score
+score_tilt_scale: 20.0          # deg of tilt that costs the full tilt half of the score
+approach_max_penetration: 0.001 # m: a gripper body deeper in an object during approach fails
+shake_enabled: true             # after hold, five tugs on the held object (docs/physics.md, Shake)
+shake_force_g: 1.0              # tug force, multiples of the held object's weight m g
+shake_lateral: 2.0              # L of the tug directions (0,0,1), (0,+-L,1), (+-L,0,1) in frame G (normalised)
+shake_tug_time: 0.5             # s per tug, ramps included
+shake_ramp_time: 0.05           # s, minimum-jerk force ramp at each end of a tug (<= shake_tug_time / 2)
+groove_depth: 0.003             # m a grooved pad's V (full pad width) is cut into the face (interface: grooved)
+pad_stiffness: 20000.0          # N/m, contact stiffness of padded fingers (interface: padded)
+pad_damping: 100.0              # N s/m, contact damping of padded fingers
+pad_friction_scale: 1.5         # padded pads' friction = gripper friction x this
+settle:                         # dropping the objects before rendering
+  time_step: 0.004166666666666667 # s (1/240)
+  max_time: 4.0                 # s
+  rest_speed: 0.002             # m/s: slower bodies are at rest
+  rest_angular_speed: 0.02      # rad/s: the angular analogue of rest_speed
+  rest_duration: 0.25           # s all bodies must stay below both speeds to be at rest
+  solver_iterations: 20         # sequential-impulse iterations per step
+  rolling_friction: 0.0001      # objects' rolling friction coefficient (dimensionless)
+  spinning_friction: 0.003      # m, objects' spinning friction coefficient
