@@ -226,6 +226,9 @@ struct AgreementCounts {
 /// e.g. after a different settle, and is counted in `mismatched` only).
 struct Agreement {
   AgreementCounts all;
+  /// Of all: each scene's chosen grasp (rank 1, the planner's best), the
+  /// trial behind the experiment's top-1 success.
+  AgreementCounts chosen;
   Interval same_success;        ///< share of all.trials, Wilson 95 % (n = trials)
   int only_a = 0, only_b = 0;   ///< executed in one run, absent or not executed in the other
   int mismatched = 0;

@@ -71,6 +71,7 @@ Agreement compare_runs(const ResultRows& a, const ResultRows& b) {
     count(out.all, la, lb);
     count(out.by_gripper[row.gripper], la, lb);
     count(out.by_object_kind[row.object_kind], la, lb);
+    if (row.rank == 1) count(out.chosen, la, lb);
     ++out.outcomes[outcome(la)][outcome(lb)];
     score_difference += std::abs(la.score - lb.score);
   }
@@ -102,6 +103,7 @@ json agreement_to_json(const Agreement& agreement) {
   json by_gripper = json::object(), by_kind = json::object();
   for (const auto& [name, c] : agreement.by_gripper) by_gripper[name] = counts_json(c);
   for (const auto& [name, c] : agreement.by_object_kind) by_kind[name] = counts_json(c);
+  j["chosen"] = counts_json(agreement.chosen);
   j["by_gripper"] = by_gripper;
   j["by_object_kind"] = by_kind;
   return j;

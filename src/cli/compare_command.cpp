@@ -55,6 +55,7 @@ void run_compare(const CompareRequest& request, std::ostream& log) {
     log << "not compared: " << agreement.only_a << " executed in A only, " << agreement.only_b
         << " in B only, " << agreement.mismatched << " planned differently\n";
   }
+  if (agreement.chosen.trials > 0) log << line("chosen grasps (rank 1)", agreement.chosen);
   log << "by gripper:\n";
   for (const auto& [name, c] : agreement.by_gripper) log << line(name, c);
   log << "by object kind:\n";

@@ -22,6 +22,7 @@ struct RowSpec {
   bool success = false;
   double lift_score = 0.0;
   std::string eliminated;  ///< "" = accepted
+  int rank = 0;            ///< 1-based rank among the accepted; 0 = null
 };
 
 inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experiment = {}) {
@@ -61,7 +62,7 @@ inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experim
           {"criteria_raw", raw},
           {"criteria", crit},
           {"score", num / den},
-          {"rank", nullptr},
+          {"rank", r.rank > 0 ? nlohmann::json(r.rank) : nlohmann::json(nullptr)},
           {"lift", lift}};
 }
 

@@ -281,11 +281,13 @@ RowSpec trial(int c, const std::string& gripper, bool success, double lift_score
 // executed in B), one in B only, one planned differently.
 TEST(CompareRuns, CountsAgreementByClassAndOutcome) {
   RowSpec moved_a = trial(8, "g", true, 0.9), moved_b = trial(8, "g", true, 0.9);
+  RowSpec chosen_a = trial(2, "g", true, 0.8), chosen_b = trial(2, "g", false, 0.0);
+  chosen_a.rank = chosen_b.rank = 1;
   moved_b.criteria = only(0, 0.5);
-  const ResultRows a = parse({trial(1, "g", true, 0.9), trial(2, "g", true, 0.8), trial(3, "g", false, 0.0),
+  const ResultRows a = parse({trial(1, "g", true, 0.9), chosen_a, trial(3, "g", false, 0.0),
                               trial(4, "h", false, 0.0), trial(5, "g", true, 0.7), trial(6, "h", true, 0.6),
                               moved_a});
-  const ResultRows b = parse({trial(1, "g", true, 0.7), trial(2, "g", false, 0.0), trial(3, "g", false, 0.0),
+  const ResultRows b = parse({trial(1, "g", true, 0.7), chosen_b, trial(3, "g", false, 0.0),
                               trial(4, "h", true, 0.5), trial(6, "h", false, 0.0, false), trial(7, "h", true, 0.4),
                               moved_b});
   const Agreement ag = compare_runs(a, b);
@@ -309,6 +311,10 @@ TEST(CompareRuns, CountsAgreementByClassAndOutcome) {
   EXPECT_EQ(ag.by_gripper.at("g").same_success, 2);
   EXPECT_EQ(ag.by_gripper.at("h").same_success, 0);
   EXPECT_EQ(ag.by_object_kind.at("cylinder").lifted_b, 1);
+  EXPECT_EQ(ag.chosen.trials, 1);
+  EXPECT_EQ(ag.chosen.same_success, 0);
+  EXPECT_EQ(ag.chosen.lifted_a, 1);
+  EXPECT_EQ(ag.chosen.lifted_b, 0);
   const nlohmann::json j = agreement_to_json(ag);
   EXPECT_EQ(j["lifted_only_in_a"].get<int>(), 1);
   EXPECT_EQ(j["lifted_only_in_b"].get<int>(), 1);
