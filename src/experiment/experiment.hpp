@@ -60,13 +60,19 @@ struct ExperimentLimits {
   static constexpr int max_selection = 10000;  ///< top + sample
 };
 
+/// Command-line replacements for parts of an experiment file.
+struct ExperimentOverrides {
+  std::optional<std::filesystem::path> mesh_dir;  ///< replaces every generated.mesh_dirs entry
+  std::optional<std::filesystem::path> protocol;  ///< replaces `protocol:` (its value is then not read)
+};
+
 /// Loads and validates an experiment file: every scene file is loaded, the
 /// weights, protocol and grippers too, generator kinds and mesh directories
 /// checked. `${VAR}` in a path expands to the environment variable (an unset
-/// one is an error); `mesh_dir_override`, if given, replaces every mesh_dirs
-/// entry. Throws InputError(FILE, LINE, KEY, ...).
-ExperimentSpec load_experiment(const std::filesystem::path& file,
-                               const std::optional<std::filesystem::path>& mesh_dir_override = std::nullopt);
+/// one is an error). Overridden parts are taken from `overrides` and the
+/// file's own entries for them are not read. Throws InputError(FILE, LINE,
+/// KEY, ...).
+ExperimentSpec load_experiment(const std::filesystem::path& file, const ExperimentOverrides& overrides = {});
 
 /// The spec as JSON (recorded in DIR/experiment.json; a resume must match it).
 nlohmann::json spec_to_json(const ExperimentSpec& spec);

@@ -330,8 +330,7 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
                      "need 0 <= i < N in i/N, got " + std::to_string(request.shard_index) + "/" +
                          std::to_string(request.shard_count));
   RunInputs in;
-  in.spec = load_experiment(request.experiment, request.mesh_dir);
-  if (request.protocol) in.spec.protocol = fs::absolute(*request.protocol).lexically_normal();
+  in.spec = load_experiment(request.experiment, {request.mesh_dir, request.protocol});
   in.weights = load_weights(in.spec.weights);
   in.plan_params = load_plan_params(in.spec.weights);
   in.protocol = load_protocol(in.spec.protocol);

@@ -151,7 +151,7 @@ ExecuteSelection read_execute(const Reader& r) {
 
 }  // namespace
 
-ExperimentSpec load_experiment(const fs::path& file, const std::optional<fs::path>& mesh_dir_override) {
+ExperimentSpec load_experiment(const fs::path& file, const ExperimentOverrides& overrides) {
   const Reader root = Reader::open(file);
   root.keys({"name", "seed", "scenes", "generated", "grippers", "weights", "protocol", "execute"});
   ExperimentSpec spec;
@@ -180,7 +180,7 @@ ExperimentSpec load_experiment(const fs::path& file, const std::optional<fs::pat
   }
   if (const auto generated = root.find("generated")) {
     generated->require_mapping();
-    spec.generated = read_generated(*generated, mesh_dir_override);
+    spec.generated = read_generated(*generated, overrides.mesh_dir);
     for (const std::string& id : ids)
       if (id.rfind("gen-", 0) == 0) root.fail_at("scenes", "scene file stem '" + id + "' clashes with generated ids");
   }
@@ -197,7 +197,10 @@ ExperimentSpec load_experiment(const fs::path& file, const std::optional<fs::pat
   }
   const fs::path data(GRASPCELL_DATA_DIR);
   spec.weights = root.has("weights") ? existing_file(root.at("weights")) : data / "scenes/config/weights.yaml";
-  spec.protocol = root.has("protocol") ? existing_file(root.at("protocol")) : data / "scenes/config/lift_protocol.yaml";
+  if (overrides.protocol)
+    spec.protocol = fs::absolute(*overrides.protocol).lexically_normal();
+  else
+    spec.protocol = root.has("protocol") ? existing_file(root.at("protocol")) : data / "scenes/config/lift_protocol.yaml";
   load_weights(spec.weights);
   load_plan_params(spec.weights);
   load_protocol(spec.protocol);

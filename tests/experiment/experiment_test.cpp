@@ -153,6 +153,22 @@ TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
             std::string::npos);
 }
 
+TEST_F(ExperimentFile, ProtocolOverrideReplacesTheFilesEntryUnread) {
+  const std::string missing = "generated: {count: 1}\nprotocol: no_such_protocol.yaml\n";
+  EXPECT_NE(error_of(missing).find("exp.yaml:2: protocol:"), std::string::npos) << error_of(missing);
+  const fs::path reference = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/lift_protocol_reference.yaml";
+  const ExperimentSpec spec = load_experiment(write(missing), {std::nullopt, reference});
+  EXPECT_EQ(spec.protocol, reference.lexically_normal());
+  EXPECT_EQ(spec_to_json(spec)["protocol"], reference.lexically_normal().string());
+  std::ofstream(dir_ / "bad_protocol.yaml") << "time_step: 0.004\nsolver_iteration: 20\n";
+  try {
+    load_experiment(write(missing), {std::nullopt, dir_ / "bad_protocol.yaml"});
+    ADD_FAILURE() << "a misspelt key in the override was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_protocol.yaml:2"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
   const struct {
     std::string text, expected;
