@@ -83,20 +83,23 @@ void BM_LiftTrial(benchmark::State& state) {
   p.solver_iterations = static_cast<int>(state.range(1));
   p.shake_enabled = state.range(2) != 0;
   p.pad_rolling_friction = state.range(4) != 0;
+  p.freeze_until_reached = state.range(5) != 0;
   const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
   time_trials(state, scene, st, g, grasp, p);
 }
 BENCHMARK(BM_LiftTrial)
-    ->ArgNames({"rate", "iters", "shake", "cyl", "padroll"})
-    ->Args({240, 20, 1, 0, 1})
-    ->Args({240, 20, 1, 0, 0})
-    ->Args({240, 10, 1, 0, 1})
-    ->Args({240, 20, 0, 0, 1})
-    ->Args({240, 10, 0, 0, 1})
-    ->Args({1000, 20, 1, 0, 1})
-    ->Args({240, 20, 1, 1, 1})
-    ->Args({240, 20, 1, 1, 0})
-    ->Args({240, 10, 1, 1, 1})
+    ->ArgNames({"rate", "iters", "shake", "cyl", "padroll", "freeze"})
+    ->Args({240, 20, 1, 0, 1, 1})
+    ->Args({240, 20, 1, 0, 1, 0})
+    ->Args({240, 20, 1, 0, 0, 1})
+    ->Args({240, 10, 1, 0, 1, 1})
+    ->Args({240, 20, 0, 0, 1, 1})
+    ->Args({240, 10, 0, 0, 1, 1})
+    ->Args({1000, 20, 1, 0, 1, 1})
+    ->Args({240, 20, 1, 1, 1, 1})
+    ->Args({240, 20, 1, 1, 1, 0})
+    ->Args({240, 20, 1, 1, 0, 1})
+    ->Args({240, 10, 1, 1, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 /// Eight box trials (default protocol) per iteration on `jobs` std::threads,

@@ -18,6 +18,8 @@ touch_distance: 0.001           # m: a contact point this close (or penetrating)
 rolling_friction: 0.0001        # objects' rolling friction coefficient (dimensionless)
 spinning_friction: 0.003        # m, objects' spinning friction coefficient
 pad_rolling_friction: true      # false: no rolling-friction rows at gripper contacts (faster, see docs/physics.md)
+freeze_until_reached: true      # objects held still until the gripper (or a released object) comes near (docs/physics.md)
+wake_distance: 0.01             # m: bounding-box distance that releases a frozen object
 max_body_speed: 50.0            # m/s: any body faster is an unstable simulation
 max_angular_speed: 500.0        # rad/s: any body faster is an unstable simulation
 max_penetration: 0.01           # m: any deeper contact is an unstable simulation

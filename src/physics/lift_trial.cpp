@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -270,6 +271,17 @@ void validate(const Scene& scene, const SettledScene& settled, const GripperSpec
   }
 }
 
+/// World-frame bounding box of the palm and fingers (m).
+void gripper_bounds(const GripperBodies& gb, btVector3& lo, btVector3& hi) {
+  gb.palm->getCollisionShape()->getAabb(gb.palm->getWorldTransform(), lo, hi);
+  for (const btRigidBody* f : gb.fingers) {
+    btVector3 flo, fhi;
+    f->getCollisionShape()->getAabb(f->getWorldTransform(), flo, fhi);
+    lo.setMin(flo);
+    hi.setMax(fhi);
+  }
+}
+
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / kPi; }
 
 }  // namespace
@@ -295,6 +307,23 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
   X_WG_pre.translation() -= p.pregrasp_offset * X_WG_grasp.linear().col(2);
   GripperBodies gb = build_gripper(world, gripper, X_WG_pre, grasp.opening, p);
   auto* palm_state = gb.palm->getMotionState();
+
+  // Objects frozen until reached, unless the settle left them moving; those
+  // near the gripper's path (pre-grasp, grasp, lifted) are released at once.
+  std::optional<physics::FrozenUntilReached> frozen;
+  if (p.freeze_until_reached && settled.at_rest) {
+    frozen.emplace(objects, p.wake_distance);
+    btVector3 lo0, hi0;
+    gripper_bounds(gb, lo0, hi0);
+    btVector3 lo = lo0, hi = hi0;
+    const Eigen::Vector3d approach = p.pregrasp_offset * X_WG_grasp.linear().col(2);
+    const Eigen::Vector3d lift(0, 0, p.lift_height);
+    for (const Eigen::Vector3d& d : {approach, Eigen::Vector3d(approach + lift)}) {
+      lo.setMin(lo0 + physics::to_bt(d));
+      hi.setMax(hi0 + physics::to_bt(d));
+    }
+    frozen->release_within(lo, hi);
+  }
 
   std::vector<Eigen::Vector3d> start(n);
   std::vector<double> max_disp(n, 0.0);
@@ -329,6 +358,7 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
     if (tug_body != nullptr) tug_body->applyCentralForce(physics::to_bt(tug_W));
     world.step(dt);
     ++steps;
+    if (frozen) frozen->wake_reached(world.dynamics());
     for (int f = 0; f < 3; ++f) {
       gb.sliders[f]->calculateTransforms(gb.palm->getCenterOfMassTransform(),
                                          gb.fingers[f]->getCenterOfMassTransform());

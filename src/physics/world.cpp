@@ -308,4 +308,96 @@ bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max
   return false;
 }
 
+FrozenUntilReached::FrozenUntilReached(const std::vector<ObjectBody>& objects, double wake_distance)
+    : bodies_(objects.size()),
+      boxes_(objects.size()),
+      frozen_(objects.size(), 1),
+      grow_(btScalar(wake_distance), btScalar(wake_distance), btScalar(wake_distance)) {
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Box& box = boxes_[i];
+    box.lo = btVector3(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+    box.hi = -box.lo;
+    for (btRigidBody* b : {objects[i].body, objects[i].bag}) {
+      if (b == nullptr) continue;
+      btVector3 lo, hi;
+      b->getCollisionShape()->getAabb(b->getWorldTransform(), lo, hi);
+      box.lo.setMin(lo);
+      box.hi.setMax(hi);
+      bodies_[i].push_back(Held{b, btScalar(1) / b->getInvMass(), b->getLocalInertia()});
+      b->setMassProps(0, btVector3(0, 0, 0));  // also sets CF_STATIC_OBJECT
+      b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      b->updateInertiaTensor();
+      b->setLinearVelocity(btVector3(0, 0, 0));
+      b->setAngularVelocity(btVector3(0, 0, 0));
+      b->forceActivationState(ISLAND_SLEEPING);
+    }
+  }
+}
+
+void FrozenUntilReached::release(std::size_t object) {
+  frozen_[object] = 0;
+  for (const Held& h : bodies_[object]) {
+    btRigidBody* b = h.body;
+    b->setCollisionFlags(b->getCollisionFlags() & ~btCollisionObject::CF_KINEMATIC_OBJECT);
+    b->setMassProps(h.mass, h.inertia);  // clears CF_STATIC_OBJECT
+    b->updateInertiaTensor();
+    b->setLinearVelocity(btVector3(0, 0, 0));
+    b->setAngularVelocity(btVector3(0, 0, 0));
+    b->setInterpolationWorldTransform(b->getWorldTransform());
+    b->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+    b->setInterpolationAngularVelocity(btVector3(0, 0, 0));
+    b->forceActivationState(DISABLE_DEACTIVATION);
+  }
+}
+
+int FrozenUntilReached::wake_reached(const btDiscreteDynamicsWorld& world) {
+  if (std::find(frozen_.begin(), frozen_.end(), 1) == frozen_.end()) return 0;
+  std::vector<Box> moving;
+  const btCollisionObjectArray& all = world.getCollisionObjectArray();
+  for (int k = 0; k < all.size(); ++k) {
+    const btCollisionObject* o = all[k];
+    // Frozen bodies are asleep; the platform and obstacles static (the palm
+    // is kinematic, and moves).
+    if (!o->isActive() || (o->isStaticObject() && !o->isKinematicObject())) continue;
+    Box box;
+    o->getCollisionShape()->getAabb(o->getWorldTransform(), box.lo, box.hi);
+    moving.push_back(box);
+  }
+  return release_reached_by(moving);
+}
+
+void FrozenUntilReached::release_within(const btVector3& lo, const btVector3& hi) {
+  std::vector<Box> moving = {Box{lo, hi}};
+  release_reached_by(moving);
+}
+
+void FrozenUntilReached::add_boxes(std::size_t object, std::vector<Box>& boxes) const {
+  for (const Held& h : bodies_[object]) {
+    Box box;
+    h.body->getCollisionShape()->getAabb(h.body->getWorldTransform(), box.lo, box.hi);
+    boxes.push_back(box);
+  }
+}
+
+int FrozenUntilReached::release_reached_by(std::vector<Box>& moving) {
+  auto reaches = [&](const Box& a, const Box& b) {
+    const btVector3 lo = b.lo - grow_, hi = b.hi + grow_;
+    return a.lo.x() <= hi.x() && lo.x() <= a.hi.x() && a.lo.y() <= hi.y() && lo.y() <= a.hi.y() &&
+           a.lo.z() <= hi.z() && lo.z() <= a.hi.z();
+  };
+  int released = 0;
+  for (bool more = true; more;) {
+    more = false;
+    for (std::size_t i = 0; i < frozen_.size(); ++i) {
+      if (!frozen_[i]) continue;
+      if (std::none_of(moving.begin(), moving.end(), [&](const Box& a) { return reaches(a, boxes_[i]); })) continue;
+      release(i);
+      add_boxes(i, moving);
+      ++released;
+      more = true;
+    }
+  }
+  return released;
+}
+
 }  // namespace graspcell::physics

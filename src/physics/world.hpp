@@ -124,6 +124,46 @@ struct ObjectBody {
 /// volume).
 std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO);
 
+/// Scene objects held still until something awake reaches them: each object
+/// (with its bag shell) is made kinematic, massless and asleep, so it costs
+/// no solver rows and no narrowphase against the platform or other frozen
+/// bodies. An object gets its mass back, for good, once the bounding box of
+/// an awake body (the palm, a finger, a released object) comes within
+/// `wake_distance` (m) of its own; released objects release the frozen ones
+/// their boxes reach in turn, in the same call.
+class FrozenUntilReached {
+ public:
+  FrozenUntilReached(const std::vector<ObjectBody>& objects, double wake_distance);
+  /// Releases every frozen object whose bounding box comes within the wake
+  /// distance of the world-frame box [lo, hi] (m), and those their boxes
+  /// reach in turn (e.g. before the first step, around the gripper's path).
+  void release_within(const btVector3& lo, const btVector3& hi);
+  /// After a step: releases every frozen object an awake body has reached.
+  /// Returns how many objects it released.
+  int wake_reached(const btDiscreteDynamicsWorld& world);
+  /// True while object `i` is still frozen.
+  bool frozen(std::size_t i) const { return frozen_[i] != 0; }
+
+ private:
+  struct Held {
+    btRigidBody* body;
+    btScalar mass;      ///< kg
+    btVector3 inertia;  ///< kg m^2, principal, frame C
+  };
+  struct Box {
+    btVector3 lo, hi;  ///< world frame (m)
+  };
+  void release(std::size_t object);
+  /// Releases, until none is left, the frozen objects that a box in `moving`
+  /// reaches, adding each one's boxes to `moving`; returns how many.
+  int release_reached_by(std::vector<Box>& moving);
+  void add_boxes(std::size_t object, std::vector<Box>& boxes) const;
+  std::vector<std::vector<Held>> bodies_;  ///< per object: the item, then its bag shell
+  std::vector<Box> boxes_;                 ///< per object: bounds of its bodies where frozen
+  std::vector<char> frozen_;
+  btVector3 grow_;                         ///< the wake distance along each axis (m)
+};
+
 /// True if any dynamic body's state is non-finite or faster than the limits
 /// (m/s, rad/s).
 bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max_angular_speed);

@@ -483,7 +483,7 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   r.keys({"time_step", "solver_iterations", "pregrasp_offset", "approach_speed", "close_speed", "close_timeout",
           "lift_height", "lift_speed", "hold_time", "success_min_rise", "approach_max_push", "stall_speed",
           "stall_time", "missed_margin", "touch_distance", "rolling_friction", "spinning_friction",
-          "pad_rolling_friction", "max_body_speed",
+          "pad_rolling_friction", "freeze_until_reached", "wake_distance", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
           "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
           "pad_stiffness", "pad_damping", "pad_friction_scale", "settle"});
@@ -519,6 +519,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
       r.number("approach_max_penetration", p.approach_max_penetration, Range::non_negative(1.0));
   p.shake_enabled = r.boolean("shake_enabled", p.shake_enabled);
   p.pad_rolling_friction = r.boolean("pad_rolling_friction", p.pad_rolling_friction);
+  p.freeze_until_reached = r.boolean("freeze_until_reached", p.freeze_until_reached);
+  p.wake_distance = r.number("wake_distance", p.wake_distance, Range::positive(0.1));
   p.shake_force_g = r.number("shake_force_g", p.shake_force_g, Range::non_negative(100.0));
   p.shake_lateral = r.number("shake_lateral", p.shake_lateral, Range::non_negative(100.0));
   p.shake_tug_time = r.number("shake_tug_time", p.shake_tug_time, Range::positive(60.0));

@@ -105,6 +105,13 @@ struct LiftProtocol {
   /// 16 % fewer instructions per trial but a bagged box fails its approach
   /// (docs/physics.md, "Where a trial's time goes").
   bool pad_rolling_friction = true;
+  /// true: every object (with its bag shell) starts the trial frozen (held
+  /// still like the platform) and is released, for good, once an awake body
+  /// (palm, finger, released object) comes within wake_distance of it.
+  /// Objects nothing reaches then cost nothing (docs/physics.md, "Objects
+  /// frozen until reached").
+  bool freeze_until_reached = true;
+  double wake_distance = 0.01;     ///< m: contact distance that releases a frozen object
   double max_body_speed = 50.0;    ///< m/s: any body faster is an unstable simulation
   double max_angular_speed = 500.0; ///< rad/s: any body faster is an unstable simulation
   double max_penetration = 0.01;   ///< m: any deeper contact is an unstable simulation

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "grasps.hpp"
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
 #include "scene/generators.hpp"
@@ -13,6 +14,8 @@
 
 namespace graspcell {
 namespace {
+using test::top_grasp;
+using test::top_height;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -43,23 +46,6 @@ Scene single_box_scene(const Eigen::Vector3d& size, double mass, const Eigen::Ve
   return s;
 }
 
-/// A top grasp: z_G = -z_W, y_G = +y_W (closing across the object's y
-/// side), x_G = y_G x z_G = -x_W; origin at p_WG.
-Grasp top_grasp(const Eigen::Vector3d& p_WG, double opening) {
-  Grasp g;
-  g.gripper = "default";
-  g.X_WG = Eigen::Isometry3d::Identity();
-  g.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
-  g.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
-  g.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
-  g.X_WG.translation() = p_WG;
-  g.opening = opening;
-  return g;
-}
-
-/// Origin height of a top grasp whose finger tips stop `clearance` above the
-/// platform.
-double top_height(const GripperSpec& g, double clearance) { return g.finger_length / 2 + clearance; }
 
 SettledScene settled(const Scene& s) {
   const SettledScene out = settle(s, SettleParams{});

@@ -235,6 +235,8 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.approach_max_penetration, d.approach_max_penetration);
   EXPECT_EQ(p.shake_enabled, d.shake_enabled);
   EXPECT_EQ(p.pad_rolling_friction, d.pad_rolling_friction);
+  EXPECT_EQ(p.freeze_until_reached, d.freeze_until_reached);
+  EXPECT_EQ(p.wake_distance, d.wake_distance);
   EXPECT_EQ(p.shake_force_g, d.shake_force_g);
   EXPECT_EQ(p.shake_lateral, d.shake_lateral);
   EXPECT_EQ(p.shake_tug_time, d.shake_tug_time);
@@ -272,6 +274,22 @@ TEST(LoadProtocol, PadRollingFrictionIsABoolean) {
   EXPECT_TRUE(LiftProtocol{}.pad_rolling_friction);
   EXPECT_FALSE(load_protocol(dir.write("p.yaml", "pad_rolling_friction: false\n")).pad_rolling_friction);
   EXPECT_THROW(load_protocol(dir.write("b.yaml", "pad_rolling_friction: 1\n")), InputError);
+}
+
+TEST(LoadProtocol, FreezeUntilReachedAndItsWakeDistance) {
+  TempDir dir;
+  EXPECT_TRUE(LiftProtocol{}.freeze_until_reached);
+  const LiftProtocol p =
+      load_protocol(dir.write("p.yaml", "freeze_until_reached: false\nwake_distance: 0.02\n"));
+  EXPECT_FALSE(p.freeze_until_reached);
+  EXPECT_EQ(p.wake_distance, 0.02);
+  EXPECT_THROW(load_protocol(dir.write("b.yaml", "freeze_until_reached: yes please\n")), InputError);
+  try {
+    load_protocol(dir.write("w.yaml", "time_step: 0.004\nwake_distance: 0\n"));
+    ADD_FAILURE() << "a zero wake distance was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("w.yaml:2: wake_distance"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LoadProtocol, ShakeValuesAreReadAndChecked) {
