@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -100,6 +101,37 @@ BENCHMARK(BM_LiftTrial)
     ->Args({240, 20, 1, 1, 1, 0})
     ->Args({240, 20, 1, 1, 0, 1})
     ->Args({240, 10, 1, 1, 1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+/// The demo box trial with `n` more objects on the platform, a ring of
+/// cylinders 0.15 m from the box that the gripper never reaches (the demo
+/// cylinder included): what bystanders cost a trial, frozen or simulated.
+void BM_LiftTrialBystanders(benchmark::State& state) {
+  Scene scene = demo_scene();
+  const ObjectSpec cylinder = scene.objects.at(1);
+  scene.objects.resize(1);
+  const Eigen::Vector3d box = scene.objects[0].X_WO.translation();
+  const int n = static_cast<int>(state.range(0));
+  for (int k = 0; k < n; ++k) {
+    ObjectSpec o = cylinder;
+    o.name = "cylinder_" + std::to_string(k);
+    const double a = 2.0 * 3.14159265358979323846 * k / std::max(n, 1);
+    o.X_WO.translation() = Eigen::Vector3d(box.x() + 0.15 * std::cos(a), box.y() + 0.15 * std::sin(a),
+                                           cylinder.X_WO.translation().z());
+    scene.objects.push_back(o);
+  }
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  LiftProtocol p;
+  p.freeze_until_reached = state.range(1) != 0;
+  time_trials(state, scene, st, g, box_grasp(st, g), p);
+}
+BENCHMARK(BM_LiftTrialBystanders)
+    ->ArgNames({"n", "freeze"})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({4, 1})
+    ->Args({4, 0})
     ->Unit(benchmark::kMillisecond);
 
 /// Eight box trials (default protocol) per iteration on `jobs` std::threads,
