@@ -54,6 +54,10 @@ void add_generate_command(CLI::App& app, std::function<void()>& run_command) {
       ->capture_default_str();
   sub->add_flag("--projector", request->options.projector,
                 "Light the scene with the active-stereo dot projector (projector: {}, docs/render.md)");
+  sub->add_option("--focal-length", request->options.focal_length,
+                  "The rig's focal length, px (640 x 480 images); the disparity range follows the rig")
+      ->capture_default_str();
+  sub->add_option("--baseline", request->options.baseline, "The rig's stereo baseline, m")->capture_default_str();
   sub->add_option("--gripper", request->options.grippers,
                   "Gripper file written into the scene (repeatable; default: the three in grippers/)");
   sub->add_option("--out", request->out, "Scene file to write (atomically)")->required();

@@ -112,6 +112,8 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
       options.mesh_dir = job.mesh_dir;
       options.mesh_fraction = in.spec.generated->mesh_fraction;
       options.projector = in.spec.generated->projector;
+      options.focal_length = in.spec.generated->focal_length;
+      options.baseline = in.spec.generated->baseline;
       options.grippers = in.spec.grippers;
       write_text(job.file, generate_scene_yaml(options));
       summary["generation_index"] = job.generation_index;

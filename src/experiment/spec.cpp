@@ -82,7 +82,7 @@ bool read_bool(const Reader& node) {
 
 GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& mesh_dir_override) {
   r.keys({"count", "seeds", "objects", "pile_fraction", "bagged_fraction", "kinds", "mesh_dirs", "mesh_fraction",
-          "projector"});
+          "projector", "focal_length", "baseline"});
   GeneratedScenes g;
   const auto count = r.find("count");
   const auto seeds = r.find("seeds");
@@ -112,6 +112,14 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
   g.bagged_fraction = r.number("bagged_fraction", g.bagged_fraction, Range::closed(0.0, 1.0));
   g.mesh_fraction = r.number("mesh_fraction", g.mesh_fraction, Range::closed(0.0, 1.0));
   if (const auto projector = r.find("projector")) g.projector = read_bool(*projector);
+  g.focal_length = r.number("focal_length", g.focal_length, Range::positive(1e4));
+  g.baseline = r.number("baseline", g.baseline, Range::positive(1.0));
+  const DisparityRange disparities = generated_disparity_range(g.focal_length, g.baseline);
+  if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
+    r.fail_at(r.has("baseline") ? "baseline" : "focal_length",
+              "this rig's disparity range (" + std::to_string(disparities.min_disparity) + " + " +
+                  std::to_string(disparities.num_disparities) + " px) does not fit the " + std::to_string(generated_image_width) + " px wide image");
+  }
   if (const auto kinds = r.find("kinds")) {
     const std::vector<std::string>& known = generator_kinds();
     for (const Reader& item : kinds->as_list()) {
@@ -240,6 +248,10 @@ json spec_to_json(const ExperimentSpec& spec) {
                       {"mesh_fraction", g.mesh_fraction}};
     // Only when on: passive experiments keep the experiment.json they had.
     if (g.projector) j["generated"]["projector"] = true;
+    if (g.focal_length != GeneratedScenes{}.focal_length || g.baseline != GeneratedScenes{}.baseline) {
+      j["generated"]["focal_length"] = g.focal_length;
+      j["generated"]["baseline"] = g.baseline;
+    }
   }
   return j;
 }

@@ -29,10 +29,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The workcell of scenes/demo.yaml: platform 0.6 x 0.6 m, camera 0.75 m
 // above its centre looking down. Objects apart are placed with their
-// footprint circles inside this rectangle (m), which both cameras see whole
-// up to 0.15 m above the platform.
+// footprint circles inside a rectangle that both cameras see whole up to
+// kSeenHeight above the platform: 0.40 x 0.32 m about the centre, or less
+// for a rig that does not see all of that (placement_area).
 constexpr double kPlaceHalfX = 0.20;
 constexpr double kPlaceHalfY = 0.16;
+constexpr double kSeenHeight = 0.15;      ///< m above the platform
+constexpr double kMinPlaceHalf = 0.05;    ///< m: a rig that sees less is an error
 constexpr double kGap = 0.012;            ///< m between footprint circles (>= 1 cm after rounding)
 constexpr int kLayouts = 50;              ///< layouts drawn before objects are said not to fit apart
 constexpr int kPlacementAttempts = 500;   ///< random centres tried per object and layout
@@ -40,6 +43,9 @@ constexpr double kDropClearance = 0.002;  ///< m above the platform (or the pile
 constexpr double kPileJitter = 0.005;     ///< m, xy jitter of a pile's objects
 constexpr double kPileGap = 0.003;        ///< m between a pile's objects and layers
 constexpr int kPileLayer = 3;             ///< objects in a pile's bottom ring
+constexpr double kCameraHeight = 0.75;    ///< m, the camera above the platform top
+constexpr double kNearestSeen = 0.3;      ///< m above the platform: the top of the disparity range
+constexpr double kFarthestSeen = 3.0;     ///< x kCameraHeight: the bottom of the disparity range
 
 class Rng {
  public:
@@ -255,7 +261,42 @@ Eigen::Vector4d random_quaternion(Rng& rng) {
                          b * std::cos(2 * kPi * u3));
 }
 
+/// Where objects apart are placed (m, world x and y): footprint circles
+/// inside centre_x +- half_x, +-half_y.
+struct PlacementArea {
+  double centre_x = 0.0;
+  double half_x = kPlaceHalfX;
+  double half_y = kPlaceHalfY;
+};
+
+/// The default area if the rig's two cameras (the right one at +baseline
+/// in x) see all of it up to kSeenHeight, else the part they both see, no
+/// larger than the default.
+PlacementArea placement_area(double focal_length, double baseline) {
+  const double z = kCameraHeight - kSeenHeight;
+  const double half_w = 0.5 * generated_image_width * z / focal_length, half_h = 0.5 * 480 * z / focal_length;
+  const double lo = baseline - half_w, hi = half_w;  // x seen by both cameras
+  PlacementArea a;
+  if (lo <= -a.half_x && hi >= a.half_x && half_h >= a.half_y) return a;
+  a.centre_x = 0.5 * (lo + hi);
+  a.half_x = std::min(a.half_x, 0.5 * (hi - lo));
+  a.half_y = std::min(a.half_y, half_h);
+  return a;
+}
+
 }  // namespace
+
+DisparityRange generated_disparity_range(double focal_length, double baseline) {
+  const double fb = focal_length * baseline;
+  // The tolerance keeps exact multiples (f B / 0.45 = 80 for the default
+  // rig) from rounding up a whole step.
+  const double lo = std::floor(fb / (kFarthestSeen * kCameraHeight) / 16.0 + 1e-9);
+  const double hi = std::ceil(fb / (kCameraHeight - kNearestSeen) / 16.0 - 1e-9);
+  DisparityRange r;
+  r.min_disparity = 16 * static_cast<int>(lo);
+  r.num_disparities = 16 * std::max(1, static_cast<int>(hi - lo));
+  return r;
+}
 
 std::string generate_scene_yaml(const GenerateOptions& options) {
   if (options.objects < 1 || options.objects > Limits::max_objects) {
@@ -268,6 +309,34 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   if (!(options.mesh_fraction >= 0.0 && options.mesh_fraction <= 1.0)) {
     throw option_error("--mesh-fraction", num(options.mesh_fraction) + " is out of range: must be in [0, 1]");
   }
+  if (!(options.focal_length > 0.0 && options.focal_length <= 1e4)) {
+    throw option_error("--focal-length", num(options.focal_length) + " is out of range: must be in (0, 10000] px");
+  }
+  if (!(options.baseline > 0.0 && options.baseline <= 1.0)) {
+    throw option_error("--baseline", num(options.baseline) + " is out of range: must be in (0, 1] m");
+  }
+  // Written as given: "600", not "600.0", for whole pixels.
+  std::string focal_text = num(options.focal_length, 3);
+  if (focal_text.size() > 2 && focal_text.compare(focal_text.size() - 2, 2, ".0") == 0) {
+    focal_text.resize(focal_text.size() - 2);
+  }
+  const DisparityRange disparities = generated_disparity_range(options.focal_length, options.baseline);
+  if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
+    throw option_error("--baseline", "the disparity range " + std::to_string(disparities.min_disparity) + " + " +
+                                         std::to_string(disparities.num_disparities) + " px of focal length " +
+                                         focal_text + " px and baseline " + num(options.baseline) +
+                                         " m does not fit the " + std::to_string(generated_image_width) + " px wide image");
+  }
+  const PlacementArea area = placement_area(options.focal_length, options.baseline);
+  if (area.half_x < kMinPlaceHalf || area.half_y < kMinPlaceHalf) {
+    throw option_error("--focal-length", "both cameras of focal length " + focal_text + " px and baseline " +
+                                             num(options.baseline) + " m see only " + num(2 * std::max(area.half_x, 0.0), 3) +
+                                             " x " + num(2 * area.half_y, 3) + " m of the platform " +
+                                             num(kSeenHeight, 2) + " m above it (at least " +
+                                             num(2 * kMinPlaceHalf, 2) + " x " + num(2 * kMinPlaceHalf, 2) + " needed)");
+  }
+  const bool default_rig = options.focal_length == GenerateOptions{}.focal_length &&
+                           options.baseline == GenerateOptions{}.baseline;
   std::vector<std::string> kinds = options.kinds;
   for (const std::string& k : kinds) {
     if (std::find(generator_kinds().begin(), generator_kinds().end(), k) == generator_kinds().end()) {
@@ -339,9 +408,9 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
         Footprint& f = apart[static_cast<size_t>(by_size[k])];
         bool ok = false;
         for (int attempt = 0; attempt < kPlacementAttempts && !ok; ++attempt) {
-          f.centre = Eigen::Vector2d(rng.uniform(-kPlaceHalfX + f.r, kPlaceHalfX - f.r),
-                                     rng.uniform(-kPlaceHalfY + f.r, kPlaceHalfY - f.r));
-          ok = f.r < kPlaceHalfX && f.r < kPlaceHalfY;
+          f.centre = Eigen::Vector2d(area.centre_x + rng.uniform(-area.half_x + f.r, area.half_x - f.r),
+                                     rng.uniform(-area.half_y + f.r, area.half_y - f.r));
+          ok = f.r < area.half_x && f.r < area.half_y;
           for (std::size_t m = 0; m < k && ok; ++m) {
             const Footprint& other = apart[static_cast<size_t>(by_size[m])];
             ok = (f.centre - other.centre).norm() >= f.r + other.r + kGap;
@@ -352,7 +421,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
     }
     if (!fits) {
       throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
-                                          num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
+                                          num(2 * area.half_x, 2) + " x " + num(2 * area.half_y, 2) +
                                           " m the cameras see; give fewer objects or --pile");
     }
   }
@@ -420,14 +489,17 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
        (options.bagged_fraction > 0 ? " --bagged " + num(options.bagged_fraction, 3) : "") +
        (kinds_text.empty() ? "" : " --kinds " + kinds_text) +
        (options.mesh_dir.empty() ? "" : " --mesh-dir " + options.mesh_dir.string()) +
-       (options.projector ? " --projector" : "") + ". Format: docs/formats.md.\n";
+       (options.projector ? " --projector" : "") +
+       (default_rig ? "" : " --focal-length " + focal_text + " --baseline " + num(options.baseline)) +
+       ". Format: docs/formats.md.\n";
   y += "name: generated_" + std::to_string(options.seed) + "\n";
   y += "seed: " + std::to_string(options.seed) + "\n\n";
   y += "platform: {size: [0.6, 0.6], thickness: 0.02, friction: 0.6, "
        "texture: {colour: [0.35, 0.35, 0.38], contrast: 0.7, feature_size: 0.004}}\n\n";
-  y += "camera:\n  width: 640\n  height: 480\n  focal_length: 600\n  baseline: 0.06\n  near: 0.05\n  far: 3.0\n"
-       "  pose: {position: [0, 0, 0.75], quaternion: [1, 0, 0, 0]}\n\n";
-  y += "sensor: {num_disparities: 64, min_disparity: 16, noise_stddev: 2}\n\n";
+  y += "camera:\n  width: " + std::to_string(generated_image_width) + "\n  height: 480\n  focal_length: " + focal_text + "\n  baseline: " + num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" +
+       "  pose: {position: [0, 0, " + num(kCameraHeight) + "], quaternion: [1, 0, 0, 0]}\n\n";
+  y += "sensor: {num_disparities: " + std::to_string(disparities.num_disparities) +
+       ", min_disparity: " + std::to_string(disparities.min_disparity) + ", noise_stddev: 2}\n\n";
   if (options.projector) y += "projector: {}\n\n";
   y += "objects:\n" + objects_yaml + "\n";
   y += "grippers:\n";

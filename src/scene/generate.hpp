@@ -20,7 +20,25 @@ struct GenerateOptions {
   double mesh_fraction = 1.0;       ///< with mesh_dir: share of objects that are meshes, [0, 1]
   std::vector<std::filesystem::path> grippers;  ///< gripper files written into the scene (empty: the default set)
   bool projector = false;        ///< write `projector: {}` (active stereo, default dots)
+  double focal_length = 600.0;   ///< px, the rig's focal length (640 x 480 images), > 0
+  double baseline = 0.06;        ///< m, the rig's stereo baseline, (0, 1]
 };
+
+/// Width of a generated scene's images (px); they are 480 px high.
+inline constexpr int generated_image_width = 640;
+
+/// The SGBM disparity search range (px) a generated scene gets for its rig:
+/// from 3 x the camera's height above the platform (0.75 m) down to 0.3 m
+/// above the platform, widened to multiples of 16. f = 600 px, B = 0.06 m
+/// give min 16, num 64.
+struct DisparityRange {
+  int min_disparity = 0;    ///< px
+  int num_disparities = 0;  ///< px, a positive multiple of 16
+};
+
+/// generate_scene_yaml's disparity range for focal length `focal_length`
+/// (px) and baseline `baseline` (m).
+DisparityRange generated_disparity_range(double focal_length, double baseline);
 
 /// The procedural generator kinds: box, cylinder, shattered_cylinder, blob,
 /// l_bracket, tube, bottle.

@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "scene/generate.hpp"
+#include "scene/load.hpp"
 
 namespace graspcell::testing {
 namespace {
@@ -250,6 +252,25 @@ TEST_F(ExperimentCli, BadExperimentExitsTwoNamingFileLineKeyAndWritesNothing) {
   EXPECT_EQ(shard.status, 2) << shard.err;
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// generated.focal_length and .baseline reach every generated scene's rig,
+// with the disparity range generate gives that rig.
+TEST_F(ExperimentCli, GeneratedRigReachesEveryScene) {
+  const fs::path file = root_ / "rig.yaml";
+  std::ofstream(file) << "generated: {count: 1, objects: [2, 2], focal_length: 700, baseline: 0.08}\n"
+                         "execute: {top: 1, sample: 0}\n";
+  const fs::path out = root_ / "rig_run";
+  const Result r = run_graspcell("experiment " + file.string() + " --out " + out.string() + " --no-timing", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Scene scene = load_scene(out / "scenes/gen-000000.yaml");
+  EXPECT_DOUBLE_EQ(scene.rig.fx, 700.0);
+  EXPECT_DOUBLE_EQ(scene.rig.baseline, 0.08);
+  const DisparityRange range = generated_disparity_range(700.0, 0.08);
+  EXPECT_EQ(scene.sensor.min_disparity, range.min_disparity);
+  EXPECT_EQ(scene.sensor.num_disparities, range.num_disparities);
+  const json recorded = json::parse(slurp(out / "experiment.json"));
+  EXPECT_EQ(recorded["spec"]["generated"]["baseline"].get<double>(), 0.08);
 }
 
 // --protocol: the trial protocol changes, the settle and so every plan stay

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "experiment/experiment.hpp"
+#include "scene/generate.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -138,6 +139,12 @@ TEST_F(ExperimentFile, DefaultsAndRelativePaths) {
   const ExperimentSpec active = load_experiment(write("generated: {count: 1, projector: true}\n"));
   EXPECT_TRUE(active.generated->projector);
   EXPECT_EQ(spec_to_json(active)["generated"]["projector"], true);
+  EXPECT_DOUBLE_EQ(spec.generated->baseline, GenerateOptions{}.baseline);
+  EXPECT_FALSE(spec_to_json(spec)["generated"].contains("baseline"));
+  const ExperimentSpec wide = load_experiment(write("generated: {count: 1, focal_length: 800, baseline: 0.1}\n"));
+  EXPECT_DOUBLE_EQ(wide.generated->focal_length, 800.0);
+  EXPECT_DOUBLE_EQ(wide.generated->baseline, 0.1);
+  EXPECT_EQ(spec_to_json(wide)["generated"]["focal_length"], 800.0);
 }
 
 TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
@@ -182,6 +189,8 @@ TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
       {"generated:\n  count: 1\n  kinds: [box, teapot]\n", "exp.yaml:3: generated.kinds[1]: unknown generator kind 'teapot'"},
       {"generated:\n  count: 1\n  pile_fraction: 1.5\n", "exp.yaml:3: generated.pile_fraction:"},
       {"generated:\n  count: 1\n  projector: yes please\n", "exp.yaml:3: generated.projector: expected true or false"},
+      {"generated:\n  count: 1\n  baseline: 0\n", "exp.yaml:3: generated.baseline:"},
+      {"generated:\n  count: 1\n  baseline: 0.5\n", "exp.yaml:3: generated.baseline: this rig's disparity range"},
       {"scenes: [missing.yaml]\n", "exp.yaml:1: scenes[0]: file not found"},
       {"name: x\n", "no scenes"},
       {"generated: {count: 1}\nweights: nowhere.yaml\n", "exp.yaml:2: weights: file not found"},

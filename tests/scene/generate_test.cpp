@@ -149,27 +149,103 @@ TEST(Generate, ProjectorOptionWritesTheDefaultProjector) {
   }
 }
 
+// The rig options set the camera and a disparity range that holds the
+// platform and everything up to 0.3 m above it (hand-computed: f B / 2.25 m
+// and f B / 0.45 m, widened to multiples of 16); a rig that sees the whole
+// placement rectangle keeps the default rig's objects.
+TEST(Generate, RigOptionsSetTheCameraAndADisparityRangeThatCoversTheWorkspace) {
+  EXPECT_EQ(generated_disparity_range(600, 0.06).min_disparity, 16);  // 16 .. 80 exactly
+  EXPECT_EQ(generated_disparity_range(600, 0.06).num_disparities, 64);
+  EXPECT_EQ(generated_disparity_range(800, 0.07).min_disparity, 16);  // 24.9 .. 124.4
+  EXPECT_EQ(generated_disparity_range(800, 0.07).num_disparities, 112);
+  EXPECT_EQ(generated_disparity_range(600, 0.1).min_disparity, 16);   // 26.7 .. 133.3
+  EXPECT_EQ(generated_disparity_range(600, 0.1).num_disparities, 128);
+  EXPECT_EQ(generated_disparity_range(1200, 0.12).min_disparity, 64);  // 64 .. 320 exactly
+  EXPECT_EQ(generated_disparity_range(1200, 0.12).num_disparities, 256);
+
+  const testing::TempDir dir;
+  GenerateOptions o;
+  o.seed = 3;
+  o.objects = 4;
+  const Scene standard = load_generated(o, dir, "standard.yaml");
+  EXPECT_EQ(generate_scene_yaml(o).find("--focal-length"), std::string::npos);
+  o.focal_length = 650;  // both cameras still see the default placement rectangle
+  o.baseline = 0.08;
+  const std::string text = generate_scene_yaml(o);
+  EXPECT_NE(text.find("--focal-length 650 --baseline 0.08"), std::string::npos);
+  const Scene wide = load_generated(o, dir, "wide.yaml");
+  EXPECT_DOUBLE_EQ(wide.rig.fx, 650.0);
+  EXPECT_DOUBLE_EQ(wide.rig.baseline, 0.08);
+  const double camera_height = wide.rig.X_WL.translation().z();
+  const double platform = 650.0 * 0.08 / camera_height;      // 69.3 px
+  const double top = 650.0 * 0.08 / (camera_height - 0.3);   // 115.6 px
+  EXPECT_LE(wide.sensor.min_disparity, platform);
+  EXPECT_GE(wide.sensor.min_disparity + wide.sensor.num_disparities, top);
+  EXPECT_EQ(wide.sensor.num_disparities % 16, 0);
+  ASSERT_EQ(wide.objects.size(), standard.objects.size());
+  for (std::size_t i = 0; i < wide.objects.size(); ++i) {
+    EXPECT_TRUE(wide.objects[i].X_WO.isApprox(standard.objects[i].X_WO));
+  }
+}
+
+// A rig that does not see the whole default placement rectangle (f = 850 px:
+// at 0.15 m above the platform both cameras see x in [-0.166, 0.226] m, y in
+// +-0.169 m) gets objects placed where both see them.
+TEST(Generate, ObjectsApartStayWhereBothCamerasOfANarrowRigSeeThem) {
+  const testing::TempDir dir;
+  const double z = 0.75 - 0.15, f = 850.0, b = 0.06;
+  const double lo = b - 320.0 * z / f, hi = 320.0 * z / f, half_y = 240.0 * z / f;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    GenerateOptions o;
+    o.seed = seed;
+    o.objects = 5;
+    o.focal_length = f;
+    o.baseline = b;
+    for (const ObjectSpec& ob : load_generated(o, dir, "narrow.yaml").objects) {
+      const Eigen::Vector3d p = ob.X_WO.translation();
+      EXPECT_GE(p.x(), lo) << "seed " << seed << " " << ob.name;
+      EXPECT_LE(p.x(), hi) << "seed " << seed << " " << ob.name;
+      EXPECT_LE(std::abs(p.y()), half_y) << "seed " << seed << " " << ob.name;
+    }
+  }
+}
+
+/// The option an InputError from generating `o` names ("" if none is thrown).
+std::string option_named(const GenerateOptions& o) {
+  try {
+    generate_scene_yaml(o);
+  } catch (const InputError& e) {
+    return e.key();
+  }
+  return "";
+}
+
 TEST(Generate, BadOptionsAreInputErrorsNamingTheOption) {
   GenerateOptions o;
   o.objects = 0;
-  try {
-    generate_scene_yaml(o);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "--objects");
-  }
+  EXPECT_EQ(option_named(o), "--objects");
   o.objects = 2;
   o.kinds = {"teapot"};
-  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  EXPECT_EQ(option_named(o), "--kinds");
   o.kinds.clear();
   o.bagged_fraction = 1.5;
-  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  EXPECT_EQ(option_named(o), "--bagged");
   o.bagged_fraction = 0;
   o.mesh_dir = "/nonexistent/meshes";
   EXPECT_THROW(generate_scene_yaml(o), InputError);
   o.mesh_dir.clear();
   o.objects = 60;  // cannot be placed apart in view
-  EXPECT_THROW(generate_scene_yaml(o), InputError);
+  EXPECT_EQ(option_named(o), "--objects");
+  o.objects = 2;
+  for (const double baseline : {0.0, 1.5, 0.5}) {  // 0.5 m: disparities up to 672 px in a 640 px image
+    o.baseline = baseline;
+    EXPECT_EQ(option_named(o), "--baseline") << baseline;
+  }
+  o.baseline = 0.06;
+  for (const double focal_length : {-600.0, 3000.0}) {  // 3000 px: both cameras see 0.07 x 0.10 m
+    o.focal_length = focal_length;
+    EXPECT_EQ(option_named(o), "--focal-length") << focal_length;
+  }
 }
 
 TEST(Generate, MeshDirectoryMeshesAreDrawnWithTheirCollisionFiles) {
