@@ -352,7 +352,7 @@ void FrozenUntilReached::release(std::size_t object) {
 
 int FrozenUntilReached::wake_reached(const btDiscreteDynamicsWorld& world) {
   if (std::find(frozen_.begin(), frozen_.end(), 1) == frozen_.end()) return 0;
-  std::vector<Box> moving;
+  moving_.clear();
   const btCollisionObjectArray& all = world.getCollisionObjectArray();
   for (int k = 0; k < all.size(); ++k) {
     const btCollisionObject* o = all[k];
@@ -361,9 +361,9 @@ int FrozenUntilReached::wake_reached(const btDiscreteDynamicsWorld& world) {
     if (!o->isActive() || (o->isStaticObject() && !o->isKinematicObject())) continue;
     Box box;
     o->getCollisionShape()->getAabb(o->getWorldTransform(), box.lo, box.hi);
-    moving.push_back(box);
+    moving_.push_back(box);
   }
-  return release_reached_by(moving);
+  return release_reached_by(moving_);
 }
 
 void FrozenUntilReached::release_within(const btVector3& lo, const btVector3& hi) {

@@ -160,6 +160,7 @@ class FrozenUntilReached {
   void add_boxes(std::size_t object, std::vector<Box>& boxes) const;
   std::vector<std::vector<Held>> bodies_;  ///< per object: the item, then its bag shell
   std::vector<Box> boxes_;                 ///< per object: bounds of its bodies where frozen
+  std::vector<Box> moving_;                ///< wake_reached's awake boxes, kept to reuse its storage
   std::vector<char> frozen_;
   btVector3 grow_;                         ///< the wake distance along each axis (m)
 };

@@ -10,6 +10,7 @@
 #include "physics/physics.hpp"
 #include "physics/world.hpp"
 #include "scene/bag.hpp"
+#include "grasps.hpp"
 
 namespace graspcell {
 namespace {
@@ -36,16 +37,10 @@ Scene box_scene(double mass, std::optional<double> bag_friction, std::uint64_t s
   return s;
 }
 
-/// A centred top grasp closing across the box's 0.04 m side (y_W): z_G = -z_W.
-Grasp top_grasp(const Eigen::Vector3d& c, const GripperSpec& g) {
-  Grasp grasp;
-  grasp.gripper = "default";
-  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
-  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
-  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
-  grasp.X_WG.translation() = Eigen::Vector3d(c.x(), c.y(), g.finger_length / 2 + 0.005);
-  grasp.opening = 0.07;
-  return grasp;
+/// A centred top grasp closing across the box's 0.04 m side (y_W), finger
+/// tips 5 mm above the platform.
+Grasp centred_top_grasp(const Eigen::Vector3d& c, const GripperSpec& g) {
+  return test::top_grasp(Eigen::Vector3d(c.x(), c.y(), test::top_height(g, 0.005)), 0.07);
 }
 
 struct Trial {
@@ -57,7 +52,7 @@ Trial lift(const Scene& s, const LiftProtocol& p = {}) {
   Trial t;
   t.settled = settle(s, SettleParams{});
   const GripperSpec g;
-  t.out = run_lift_trial(s, t.settled, g, top_grasp(t.settled.X_WO[0].translation(), g), p);
+  t.out = run_lift_trial(s, t.settled, g, centred_top_grasp(t.settled.X_WO[0].translation(), g), p);
   return t;
 }
 
