@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "cli/execute_grasps.hpp"
-#include "cli/sensing_report.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "cli/serialize.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"

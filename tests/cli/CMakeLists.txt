@@ -9,5 +9,3 @@ add_dependencies(test_execute graspcell)
 graspcell_test(test_generate_cli SOURCES generate_cli_test.cpp LIBS graspcell_io)
 target_compile_definitions(test_generate_cli PRIVATE GRASPCELL_EXE="$<TARGET_FILE:graspcell>")
 add_dependencies(test_generate_cli graspcell)
-
-graspcell_test(test_sensing_report SOURCES sensing_report_test.cpp LIBS graspcell_cli)

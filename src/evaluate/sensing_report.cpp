@@ -1,4 +1,4 @@
-#include "cli/sensing_report.hpp"
+#include "evaluate/sensing_report.hpp"
 
 #include <algorithm>
 #include <array>

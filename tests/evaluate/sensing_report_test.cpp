@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "cli/sensing_report.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "render/render.hpp"
 #include "scene/load.hpp"
 #include "stereo/stereo.hpp"
