@@ -54,6 +54,9 @@ struct ExperimentSpec {
   std::filesystem::path weights;   ///< criteria weights file (default scenes/config/weights.yaml)
   std::filesystem::path protocol;  ///< lift protocol file (default scenes/config/lift_protocol.yaml)
   ExecuteSelection execute;
+  /// Render ground truth too and give each scene row `sensing`: the depth
+  /// error and segmentation against it, as `graspcell sense` reports them.
+  bool sensing_truth = false;
 };
 
 /// Limits of an experiment file (docs/experiments.md).

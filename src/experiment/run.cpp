@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
 #include "cli/serialize.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
@@ -89,6 +91,31 @@ struct RendererSlot {
   }
 };
 
+/// A scene row's `sensing` (docs/outputs.md): the stereo depth and the
+/// segmentation against the render's ground truth, the figures of
+/// `graspcell sense`'s depth_error.json and segmentation.json.
+json sensing_against_truth(const Scene& scene, const StereoFrame& frame, const cv::Mat& disparity,
+                           const PointCloud& cloud, const SurfaceModel& model) {
+  const json depth = depth_error_report(depth_from_disparity(disparity, scene.rig), frame.depth, frame.mask,
+                                        scene.rig.fx * scene.rig.baseline);
+  std::vector<std::string> names;
+  for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
+  const json segmentation = segmentation_report(model, cloud, scene.rig, frame.mask, names);
+  auto region = [&](const char* name) {
+    const json& r = depth[name];
+    return json{{"valid_fraction", r["valid_fraction"]},
+                {"median_abs_mm", r["median_abs_mm"]},
+                {"percentiles_abs_mm", r["percentiles_abs_mm"]}};
+  };
+  return {{"objects", region("objects")},
+          {"platform", region("platform")},
+          {"mean_iou", segmentation["mean_iou"]},
+          {"mean_model_iou", segmentation["mean_model_iou"]},
+          {"ground_truth_objects", segmentation["ground_truth_objects"]},
+          {"model_objects", segmentation["model_objects"]},
+          {"merged_model_objects", segmentation["merged_model_objects"]}};
+}
+
 SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slot) {
   const auto scene_start = std::chrono::steady_clock::now();
   // Generated scenes are named relative to the output directory, so that rows
@@ -142,8 +169,9 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     summary["at_rest"] = settled.at_rest;
 
     t = std::chrono::steady_clock::now();
-    // No ground truth: an experiment scores lifts, not the sensing.
-    const StereoFrame frame = slot.get(scene.rig.width, scene.rig.height).render(scene, settled.X_WO, false);
+    // Ground truth only with sensing_truth: an experiment scores lifts.
+    const bool truth = in.spec.sensing_truth;
+    const StereoFrame frame = slot.get(scene.rig.width, scene.rig.height).render(scene, settled.X_WO, truth);
     timing["render"] = ms_since(t);
 
     t = std::chrono::steady_clock::now();
@@ -153,11 +181,12 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
 
     t = std::chrono::steady_clock::now();
     // Without colour_refit the colour step changes only the point labels,
-    // which an experiment does not use.
+    // which only the segmentation against ground truth uses.
     const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
-                                           scene.model.colour_refit ? frame.left : cv::Mat());
+                                           scene.model.colour_refit || truth ? frame.left : cv::Mat());
     timing["model"] = ms_since(t);
     summary["model_objects"] = model.objects.size();
+    if (truth) summary["sensing"] = sensing_against_truth(scene, frame, disparity, cloud, model);
 
     // The same limit as the single-scene pipeline (cli/pipeline.cpp).
     long count = 0;
@@ -321,6 +350,30 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+/// Means over scene rows of their `sensing` figures (each over the rows
+/// where it is a number: a scene without object pixels has null ones).
+struct SensingMeans {
+  struct Mean {
+    double sum = 0.0;
+    int n = 0;
+    void add(const json& v) {
+      if (!v.is_number()) return;
+      sum += v.get<double>();
+      ++n;
+    }
+    double mean() const { return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
+  };
+  int scenes = 0;
+  Mean median_abs_mm, valid_fraction, mean_iou, mean_model_iou;
+  void add(const json& s) {
+    ++scenes;
+    median_abs_mm.add(s["objects"]["median_abs_mm"]);
+    valid_fraction.add(s["objects"]["valid_fraction"]);
+    mean_iou.add(s["mean_iou"]);
+    mean_model_iou.add(s["mean_model_iou"]);
+  }
+};
+
 }  // namespace
 
 int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log) {
@@ -453,11 +506,14 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
   sort_rows(rows);
   std::string text;
   int trials = 0, lifted = 0;
+  SensingMeans sensing;
   for (const json& r : rows) {
     text += r.dump() + "\n";
     if (r["type"] == "trial") {
       ++trials;
       lifted += r["lift"].value("success", false) ? 1 : 0;
+    } else if (r.contains("sensing")) {
+      sensing.add(r["sensing"]);
     }
   }
   write_text(results, text);
@@ -470,6 +526,12 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
   line << ", " << trials << " trials, " << lifted << " lifted";
   if (trials > 0) line << " (" << 100.0 * lifted / trials << " %)";
   line << "; " << seconds << " s with " << request.jobs << " jobs -> " << results.string() << "\n";
+  if (sensing.scenes > 0) {
+    line.precision(3);
+    line << "sensing over " << sensing.scenes << " scenes (means of the scenes' figures): object depth error "
+         << sensing.median_abs_mm.mean() << " mm (median), valid " << 100.0 * sensing.valid_fraction.mean()
+         << " %, mean IoU " << sensing.mean_iou.mean() << ", model IoU " << sensing.mean_model_iou.mean() << "\n";
+  }
   out << line.str();
   if (failed.load() > 0) {
     log << "graspcell: " << failed.load() << " scenes failed; their scene rows hold the error\n";

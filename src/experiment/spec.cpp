@@ -161,7 +161,7 @@ ExecuteSelection read_execute(const Reader& r) {
 
 ExperimentSpec load_experiment(const fs::path& file, const ExperimentOverrides& overrides) {
   const Reader root = Reader::open(file);
-  root.keys({"name", "seed", "scenes", "generated", "grippers", "weights", "protocol", "execute"});
+  root.keys({"name", "seed", "scenes", "generated", "grippers", "weights", "protocol", "execute", "sensing_truth"});
   ExperimentSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.string("name", file.stem().string());
@@ -214,6 +214,7 @@ ExperimentSpec load_experiment(const fs::path& file, const ExperimentOverrides& 
   load_protocol(spec.protocol);
   load_settle(spec.protocol);
   if (const auto execute = root.find("execute")) spec.execute = read_execute(*execute);
+  if (const auto truth = root.find("sensing_truth")) spec.sensing_truth = read_bool(*truth);
   return spec;
 }
 
@@ -236,6 +237,8 @@ json spec_to_json(const ExperimentSpec& spec) {
               {"sample", spec.execute.sample},
               {"include_eliminated", spec.execute.include_eliminated}}},
             {"generated", nullptr}};
+  // Only when on: runs without it keep the experiment.json they had.
+  if (spec.sensing_truth) j["sensing_truth"] = true;
   if (spec.generated) {
     const GeneratedScenes& g = *spec.generated;
     j["generated"] = {{"first", g.first},

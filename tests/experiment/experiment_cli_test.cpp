@@ -103,6 +103,7 @@ TEST_F(ExperimentCli, ReferenceRunHasTheDocumentedRows) {
     if (r["type"] == "scene") {
       EXPECT_EQ(r["key"], r["scene"].get<std::string>() + "/scene");
       EXPECT_TRUE(r["error"].is_null()) << r.dump();
+      EXPECT_FALSE(r.contains("sensing"));
       continue;
     }
     ++trials;
@@ -252,6 +253,56 @@ TEST_F(ExperimentCli, BadExperimentExitsTwoNamingFileLineKeyAndWritesNothing) {
   EXPECT_EQ(shard.status, 2) << shard.err;
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// sensing_truth: each scene row gets `sensing`, the figures `graspcell sense`
+// writes for the same scene file, and the trials are those of the run
+// without it; the final line gives their means.
+TEST_F(ExperimentCli, SensingTruthRecordsWhatSenseReportsAndChangesNoTrial) {
+  const std::string body = "seed: 3\ngenerated: {count: 2, objects: [3, 3]}\nexecute: {top: 1, sample: 1}\n";
+  std::ofstream(root_ / "plain.yaml") << body;
+  std::ofstream(root_ / "truth.yaml") << body << "sensing_truth: true\n";
+  const Result plain = run_graspcell(
+      "experiment " + (root_ / "plain.yaml").string() + " --out " + (root_ / "plain_run").string() + " --no-timing",
+      root_);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const Result truth = run_graspcell(
+      "experiment " + (root_ / "truth.yaml").string() + " --out " + (root_ / "truth_run").string() + " --no-timing",
+      root_);
+  ASSERT_EQ(truth.status, 0) << truth.err;
+  EXPECT_NE(truth.out.find("sensing over 2 scenes"), std::string::npos) << truth.out;
+  EXPECT_EQ(plain.out.find("sensing over"), std::string::npos) << plain.out;
+
+  const std::vector<json> without = rows_of(slurp(root_ / "plain_run/results.jsonl"));
+  const std::vector<json> with = rows_of(slurp(root_ / "truth_run/results.jsonl"));
+  ASSERT_EQ(with.size(), without.size());
+  int scenes = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (with[i]["type"] == "trial") {
+      EXPECT_EQ(with[i], without[i]);
+      continue;
+    }
+    EXPECT_FALSE(without[i].contains("sensing"));
+    ASSERT_TRUE(with[i].contains("sensing")) << with[i].dump();
+    const json& sensing = with[i]["sensing"];
+    const fs::path sensed = root_ / ("sensed_" + std::to_string(scenes++));
+    const Result sense = run_graspcell(
+        "sense " + (root_ / "truth_run" / with[i]["scene_file"].get<std::string>()).string() + " --out " + sensed.string(),
+        root_);
+    ASSERT_EQ(sense.status, 0) << sense.err;
+    const json depth = json::parse(slurp(sensed / "depth_error.json"));
+    const json segmentation = json::parse(slurp(sensed / "segmentation.json"));
+    EXPECT_EQ(sensing["objects"]["median_abs_mm"], depth["objects"]["median_abs_mm"]);
+    EXPECT_EQ(sensing["objects"]["valid_fraction"], depth["objects"]["valid_fraction"]);
+    EXPECT_EQ(sensing["platform"]["median_abs_mm"], depth["platform"]["median_abs_mm"]);
+    EXPECT_EQ(sensing["mean_iou"], segmentation["mean_iou"]);
+    EXPECT_EQ(sensing["mean_model_iou"], segmentation["mean_model_iou"]);
+    EXPECT_EQ(sensing["ground_truth_objects"], segmentation["ground_truth_objects"]);
+  }
+  EXPECT_EQ(scenes, 2);
+  const json recorded = json::parse(slurp(root_ / "truth_run/experiment.json"));
+  EXPECT_EQ(recorded["spec"]["sensing_truth"], true);
+  EXPECT_FALSE(json::parse(slurp(root_ / "plain_run/experiment.json"))["spec"].contains("sensing_truth"));
 }
 
 // generated.focal_length and .baseline reach every generated scene's rig,

@@ -191,6 +191,7 @@ TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
       {"generated:\n  count: 1\n  projector: yes please\n", "exp.yaml:3: generated.projector: expected true or false"},
       {"generated:\n  count: 1\n  baseline: 0\n", "exp.yaml:3: generated.baseline:"},
       {"generated:\n  count: 1\n  baseline: 0.5\n", "exp.yaml:3: generated.baseline: this rig's disparity range"},
+      {"generated: {count: 1}\nsensing_truth: maybe\n", "exp.yaml:2: sensing_truth: expected true or false"},
       {"scenes: [missing.yaml]\n", "exp.yaml:1: scenes[0]: file not found"},
       {"name: x\n", "no scenes"},
       {"generated: {count: 1}\nweights: nowhere.yaml\n", "exp.yaml:2: weights: file not found"},
