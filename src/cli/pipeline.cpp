@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "cli/execute_grasps.hpp"
-#include "evaluate/sensing_report.hpp"
 #include "cli/serialize.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"

@@ -31,7 +31,7 @@ struct GeneratedScenes {
   std::vector<std::filesystem::path> mesh_dirs;  ///< absolute; each scene draws one uniformly (empty: no meshes)
   double mesh_fraction = 1.0;    ///< [0, 1]: with mesh_dirs, share of a scene's objects that are meshes
   bool projector = false;        ///< light every scene with the active-stereo projector (GenerateOptions)
-  double focal_length = 600.0;   ///< px, every scene's rig (GenerateOptions::focal_length)
+  double focal_length = 925.0;   ///< px, every scene's rig (GenerateOptions::focal_length)
   double baseline = 0.06;        ///< m, every scene's stereo baseline (GenerateOptions::baseline)
 };
 

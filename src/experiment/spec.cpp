@@ -118,7 +118,8 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
   if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
     r.fail_at(r.has("baseline") ? "baseline" : "focal_length",
               "this rig's disparity range (" + std::to_string(disparities.min_disparity) + " + " +
-                  std::to_string(disparities.num_disparities) + " px) does not fit the " + std::to_string(generated_image_width) + " px wide image");
+                  std::to_string(disparities.num_disparities) + " px) does not fit the " +
+                  std::to_string(generated_image_width) + " px wide image");
   }
   if (const auto kinds = r.find("kinds")) {
     const std::vector<std::string>& known = generator_kinds();

@@ -12,6 +12,7 @@
 
 #include "scene/generators.hpp"
 #include "scene/load.hpp"
+#include "scene/params.hpp"
 
 namespace graspcell {
 
@@ -46,6 +47,7 @@ constexpr int kPileLayer = 3;             ///< objects in a pile's bottom ring
 constexpr double kCameraHeight = 0.75;    ///< m, the camera above the platform top
 constexpr double kNearestSeen = 0.3;      ///< m above the platform: the top of the disparity range
 constexpr double kFarthestSeen = 3.0;     ///< x kCameraHeight: the bottom of the disparity range
+constexpr double kMarginFocalLength = 600.0;  ///< px: the focal length SensorParams::detail_margin is set for
 
 class Rng {
  public:
@@ -270,10 +272,10 @@ struct PlacementArea {
 };
 
 /// The default area if the rig's two cameras (the right one at +baseline
-/// in x) see all of it up to kSeenHeight, else the part they both see, no
-/// larger than the default.
-PlacementArea placement_area(double focal_length, double baseline) {
-  const double z = kCameraHeight - kSeenHeight;
+/// in x) see all of it up to `height` above the platform (m), else the part
+/// they both see there, no larger than the default.
+PlacementArea placement_area(double focal_length, double baseline, double height = kSeenHeight) {
+  const double z = kCameraHeight - height;
   const double half_w = 0.5 * generated_image_width * z / focal_length, half_h = 0.5 * 480 * z / focal_length;
   const double lo = baseline - half_w, hi = half_w;  // x seen by both cameras
   PlacementArea a;
@@ -325,15 +327,17 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
     throw option_error("--baseline", "the disparity range " + std::to_string(disparities.min_disparity) + " + " +
                                          std::to_string(disparities.num_disparities) + " px of focal length " +
                                          focal_text + " px and baseline " + num(options.baseline) +
-                                         " m does not fit the " + std::to_string(generated_image_width) + " px wide image");
+                                         " m does not fit the " + std::to_string(generated_image_width) +
+                                         " px wide image");
   }
   const PlacementArea area = placement_area(options.focal_length, options.baseline);
   if (area.half_x < kMinPlaceHalf || area.half_y < kMinPlaceHalf) {
     throw option_error("--focal-length", "both cameras of focal length " + focal_text + " px and baseline " +
-                                             num(options.baseline) + " m see only " + num(2 * std::max(area.half_x, 0.0), 3) +
-                                             " x " + num(2 * area.half_y, 3) + " m of the platform " +
-                                             num(kSeenHeight, 2) + " m above it (at least " +
-                                             num(2 * kMinPlaceHalf, 2) + " x " + num(2 * kMinPlaceHalf, 2) + " needed)");
+                                             num(options.baseline) + " m see only " +
+                                             num(2 * std::max(area.half_x, 0.0), 3) + " x " + num(2 * area.half_y, 3) +
+                                             " m of the platform " + num(kSeenHeight, 2) + " m above it (at least " +
+                                             num(2 * kMinPlaceHalf, 2) + " x " + num(2 * kMinPlaceHalf, 2) +
+                                             " needed)");
   }
   const bool default_rig = options.focal_length == GenerateOptions{}.focal_length &&
                            options.baseline == GenerateOptions{}.baseline;
@@ -385,6 +389,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   // placement in input order fails on layouts that exist.
   struct Footprint {
     double yaw = 0.0, r = 0.0, lo_z = 0.0;
+    PlacementArea area;  ///< where both cameras see it up to its top (or kSeenHeight, if lower)
     Eigen::Vector2d c_O = Eigen::Vector2d::Zero(), centre = Eigen::Vector2d::Zero();
   };
   std::vector<Footprint> apart(static_cast<size_t>(options.objects));
@@ -396,21 +401,29 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
       f.c_O = e.centre;
       f.r = e.radius;
       f.lo_z = e.lo_z;
+      const double top = std::min(e.hi_z - e.lo_z + kDropClearance, kSeenHeight);
+      f.area = placement_area(options.focal_length, options.baseline, top);
     }
     std::vector<int> by_size(static_cast<size_t>(options.objects));
     for (int i = 0; i < options.objects; ++i) by_size[static_cast<size_t>(i)] = i;
     std::stable_sort(by_size.begin(), by_size.end(),
                      [&](int a, int b) { return apart[static_cast<size_t>(a)].r > apart[static_cast<size_t>(b)].r; });
     bool fits = false;
-    for (int layout = 0; layout < kLayouts && !fits; ++layout) {
+    for (int layout = 0; layout < 2 * kLayouts && !fits; ++layout) {
+      // Objects that do not fit where both cameras see them are laid out in
+      // the default rectangle instead (their tops may leave one view).
+      if (layout == kLayouts) {
+        for (Footprint& f : apart) f.area = PlacementArea{};
+      }
       fits = true;
       for (std::size_t k = 0; k < by_size.size() && fits; ++k) {
         Footprint& f = apart[static_cast<size_t>(by_size[k])];
         bool ok = false;
         for (int attempt = 0; attempt < kPlacementAttempts && !ok; ++attempt) {
-          f.centre = Eigen::Vector2d(area.centre_x + rng.uniform(-area.half_x + f.r, area.half_x - f.r),
-                                     rng.uniform(-area.half_y + f.r, area.half_y - f.r));
-          ok = f.r < area.half_x && f.r < area.half_y;
+          const PlacementArea& a = f.area;
+          f.centre = Eigen::Vector2d(a.centre_x + rng.uniform(-a.half_x + f.r, a.half_x - f.r),
+                                     rng.uniform(-a.half_y + f.r, a.half_y - f.r));
+          ok = f.r < a.half_x && f.r < a.half_y;
           for (std::size_t m = 0; m < k && ok; ++m) {
             const Footprint& other = apart[static_cast<size_t>(by_size[m])];
             ok = (f.centre - other.centre).norm() >= f.r + other.r + kGap;
@@ -421,7 +434,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
     }
     if (!fits) {
       throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
-                                          num(2 * area.half_x, 2) + " x " + num(2 * area.half_y, 2) +
+                                          num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
                                           " m the cameras see; give fewer objects or --pile");
     }
   }
@@ -496,10 +509,18 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   y += "seed: " + std::to_string(options.seed) + "\n\n";
   y += "platform: {size: [0.6, 0.6], thickness: 0.02, friction: 0.6, "
        "texture: {colour: [0.35, 0.35, 0.38], contrast: 0.7, feature_size: 0.004}}\n\n";
-  y += "camera:\n  width: " + std::to_string(generated_image_width) + "\n  height: 480\n  focal_length: " + focal_text + "\n  baseline: " + num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" +
-       "  pose: {position: [0, 0, " + num(kCameraHeight) + "], quaternion: [1, 0, 0, 0]}\n\n";
+  y += "camera:\n  width: " + std::to_string(generated_image_width) + "\n  height: 480\n  focal_length: " + focal_text +
+       "\n  baseline: " + num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" + "  pose: {position: [0, 0, " +
+       num(kCameraHeight) + "], quaternion: [1, 0, 0, 0]}\n\n";
+  // The coarse-to-fine margin is in pixels: it grows with the image of the
+  // objects, rounded up to a multiple of 8 px (docs/sensing.md, "The rig and
+  // the passive goals": 25 px left 1.2 % of the objects' pixels off at 925 px).
+  const double scaled_margin = SensorParams{}.detail_margin * options.focal_length / kMarginFocalLength;
+  const int margin = 8 * static_cast<int>(std::ceil(scaled_margin / 8.0 - 1e-9));
   y += "sensor: {num_disparities: " + std::to_string(disparities.num_disparities) +
-       ", min_disparity: " + std::to_string(disparities.min_disparity) + ", noise_stddev: 2}\n\n";
+       ", min_disparity: " + std::to_string(disparities.min_disparity) + ", noise_stddev: 2" +
+       (margin != SensorParams{}.detail_margin ? ", detail_margin: " + std::to_string(margin) : std::string()) +
+       "}\n\n";
   if (options.projector) y += "projector: {}\n\n";
   y += "objects:\n" + objects_yaml + "\n";
   y += "grippers:\n";

@@ -20,7 +20,7 @@ struct GenerateOptions {
   double mesh_fraction = 1.0;       ///< with mesh_dir: share of objects that are meshes, [0, 1]
   std::vector<std::filesystem::path> grippers;  ///< gripper files written into the scene (empty: the default set)
   bool projector = false;        ///< write `projector: {}` (active stereo, default dots)
-  double focal_length = 600.0;   ///< px, the rig's focal length (640 x 480 images), > 0
+  double focal_length = 925.0;   ///< px, the rig's focal length (640 x 480 images), > 0 (docs/sensing.md, "The rig")
   double baseline = 0.06;        ///< m, the rig's stereo baseline, (0, 1]
 };
 

@@ -151,8 +151,8 @@ TEST(Generate, ProjectorOptionWritesTheDefaultProjector) {
 
 // The rig options set the camera and a disparity range that holds the
 // platform and everything up to 0.3 m above it (hand-computed: f B / 2.25 m
-// and f B / 0.45 m, widened to multiples of 16); a rig that sees the whole
-// placement rectangle keeps the default rig's objects.
+// and f B / 0.45 m, widened to multiples of 16); two rigs that see the whole
+// placement rectangle place the same objects alike.
 TEST(Generate, RigOptionsSetTheCameraAndADisparityRangeThatCoversTheWorkspace) {
   EXPECT_EQ(generated_disparity_range(600, 0.06).min_disparity, 16);  // 16 .. 80 exactly
   EXPECT_EQ(generated_disparity_range(600, 0.06).num_disparities, 64);
@@ -167,9 +167,12 @@ TEST(Generate, RigOptionsSetTheCameraAndADisparityRangeThatCoversTheWorkspace) {
   GenerateOptions o;
   o.seed = 3;
   o.objects = 4;
-  const Scene standard = load_generated(o, dir, "standard.yaml");
   EXPECT_EQ(generate_scene_yaml(o).find("--focal-length"), std::string::npos);
-  o.focal_length = 650;  // both cameras still see the default placement rectangle
+  EXPECT_DOUBLE_EQ(load_generated(o, dir, "default.yaml").rig.fx, 925.0);
+  o.focal_length = 600;  // the demo's rig, which sees the whole placement rectangle
+  EXPECT_NE(generate_scene_yaml(o).find("--focal-length 600 --baseline 0.06"), std::string::npos);
+  const Scene standard = load_generated(o, dir, "standard.yaml");
+  o.focal_length = 650;  // both cameras still see it
   o.baseline = 0.08;
   const std::string text = generate_scene_yaml(o);
   EXPECT_NE(text.find("--focal-length 650 --baseline 0.08"), std::string::npos);
@@ -208,6 +211,19 @@ TEST(Generate, ObjectsApartStayWhereBothCamerasOfANarrowRigSeeThem) {
       EXPECT_LE(std::abs(p.y()), half_y) << "seed " << seed << " " << ob.name;
     }
   }
+  // At 2000 px both cameras see only 0.13 x 0.14 m 0.15 m above the
+  // platform (0.18 x 0.18 m at the platform): six objects are laid out in the
+  // default 0.40 x 0.32 m instead.
+  GenerateOptions o;
+  o.objects = 6;
+  o.focal_length = 2000;
+  double widest = 0.0;
+  for (const ObjectSpec& ob : load_generated(o, dir, "tele.yaml").objects) {
+    EXPECT_LE(std::abs(ob.X_WO.translation().x()), 0.2) << ob.name;
+    EXPECT_LE(std::abs(ob.X_WO.translation().y()), 0.16) << ob.name;
+    widest = std::max(widest, std::abs(ob.X_WO.translation().x()));
+  }
+  EXPECT_GT(widest, 0.12);  // beyond what the left camera sees at the platform
 }
 
 /// The option an InputError from generating `o` names ("" if none is thrown).

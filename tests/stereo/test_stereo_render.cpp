@@ -297,18 +297,18 @@ TEST(StereoOnRender, CoarseToFineMatchesObjectsAtFullResolution) {
         if (objects.at<std::uint8_t>(v, u)) {
           ++object_pixels;
           object_same += (!std::isfinite(a) && !std::isfinite(b)) || std::abs(a - b) < 0.1f ? 1 : 0;
-        } else if (far_from_objects.at<std::uint8_t>(v, u)) {
+        } else if (far_from_objects.at<std::uint8_t>(v, u) && u - fb / frame.depth.at<float>(v, u) >= 1.0) {
+          // (the right camera sees the point: its match lies inside the right image)
           platform_errors.push_back(std::isfinite(b) ? std::abs(b - fb / frame.depth.at<float>(v, u)) : 1e9);
         }
       }
   }
   ASSERT_GT(object_pixels, 10000);
   ASSERT_GT(platform_errors.size(), 100000u);
-  // Region borders change SGBM's path costs a little: 0.4 % of the object
-  // pixels move by 0.1 px (1.4 mm) or more.
+  // Region borders change SGBM's path costs a little: under 1 % of the object
+  // pixels move by 0.1 px (1.0 mm at 0.75 m for the generated rig) or more.
   EXPECT_GT(object_same, 0.99 * object_pixels) << object_same << " of " << object_pixels;
-  // Full resolution there: median 0.024 px, 95th percentile 0.070 px; half
-  // resolution 0.031 and 0.114 (0.1 px is 1.6 mm of depth at 0.75 m).
+  // Platform pixels the right camera also sees, matched at half resolution.
   std::sort(platform_errors.begin(), platform_errors.end());
   EXPECT_LT(platform_errors[platform_errors.size() / 2], 0.05);
   EXPECT_LT(platform_errors[platform_errors.size() * 95 / 100], 0.15);
