@@ -9,7 +9,7 @@ foreach(stage render stereo model plan physics)
 endforeach()
 
 # BM_Sense (render + stereo + model) beside the raw SGBM call in one process.
-target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model)
+target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_scene)
 
 # bench_plan builds its real five-object model through render + stereo + model.
 target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model)

@@ -149,8 +149,8 @@ cv::Ptr<cv::StereoSGBM> raw_sgbm(const graspcell::SensorParams& p) {
 /// (untimed, between the iterations) the raw SGBM call on the same frame:
 /// `sgbm_ms` and `ratio` = sense / raw SGBM, measured side by side so that
 /// load changes on a shared machine hit both alike.
-void sense(benchmark::State& state, const graspcell::Scene& scene) {
-  DemoFrame& d = demo();
+void sense(benchmark::State& state, const graspcell::Scene& scene, graspcell::Renderer& renderer,
+           const std::vector<Eigen::Isometry3d>& X_WO) {
   auto sgbm = raw_sgbm(scene.sensor);
   cv::Mat raw;
   double sgbm_ms = 0.0;
@@ -163,7 +163,7 @@ void sense(benchmark::State& state, const graspcell::Scene& scene) {
   for (auto _ : state) {
     const auto t0 = clock::now();
     // The pair without ground truth, as an experiment senses.
-    const graspcell::StereoFrame frame = d.renderer.render(scene, d.X_WO, false);
+    const graspcell::StereoFrame frame = renderer.render(scene, X_WO, false);
     const auto t1 = clock::now();
     // SGBM searches only where the workspace can appear, and at full
     // resolution only around what rises above the platform (docs/sensing.md,
@@ -197,7 +197,7 @@ void sense(benchmark::State& state, const graspcell::Scene& scene) {
   state.counters["objects"] = static_cast<double>(objects);
   label(state);
 }
-void BM_Sense(benchmark::State& state) { sense(state, demo().scene); }
+void BM_Sense(benchmark::State& state) { sense(state, demo().scene, demo().renderer, demo().X_WO); }
 BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
 
 /// BM_Sense with the scene's projector on at its defaults (active stereo:
@@ -205,9 +205,28 @@ BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
 void BM_SenseActive(benchmark::State& state) {
   graspcell::Scene scene = demo().scene;
   scene.projector = graspcell::Projector{};
-  sense(state, scene);
+  sense(state, scene, demo().renderer, demo().X_WO);
 }
 BENCHMARK(BM_SenseActive)->Unit(benchmark::kMillisecond);
+
+/// BM_Sense on a generated scene (`graspcell generate --seed S --objects
+/// 5`, objects at their generated poses) with the generator's rig (focal:0)
+/// or `--focal-length` focal px; the raw SGBM call uses the scene's own
+/// disparity range.
+void BM_SenseGenerated(benchmark::State& state) {
+  graspcell::bench::keep_freed_heap();
+  const graspcell::Scene scene = graspcell::testing::generated_scene(static_cast<std::uint64_t>(state.range(1)), 5,
+                                                                     static_cast<double>(state.range(0)));
+  std::vector<Eigen::Isometry3d> X_WO;
+  for (const graspcell::ObjectSpec& o : scene.objects) X_WO.push_back(o.X_WO);
+  graspcell::Renderer renderer(scene.rig.width, scene.rig.height);
+  sense(state, scene, renderer, X_WO);
+  state.counters["num_disparities"] = scene.sensor.num_disparities;
+}
+BENCHMARK(BM_SenseGenerated)
+    ->ArgNames({"focal", "seed"})
+    ->ArgsProduct({{0, 600}, {1, 2, 3}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -43,11 +43,13 @@ inline Scene demo_scene() {
 }
 
 /// The scene of `graspcell generate --seed seed --objects objects` (objects
-/// apart, at their generated poses), loaded through a temporary file.
-inline Scene generated_scene(std::uint64_t seed, int objects) {
+/// apart, at their generated poses), loaded through a temporary file; a
+/// positive `focal_length` (px) is `--focal-length`.
+inline Scene generated_scene(std::uint64_t seed, int objects, double focal_length = 0.0) {
   GenerateOptions options;
   options.seed = seed;
   options.objects = objects;
+  if (focal_length > 0.0) options.focal_length = focal_length;
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
                                      ("graspcell_generated_" + std::to_string(seed) + "_" + std::to_string(objects) + ".yaml");
   std::ofstream(file) << generate_scene_yaml(options);
