@@ -114,12 +114,10 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
   if (const auto projector = r.find("projector")) g.projector = read_bool(*projector);
   g.focal_length = r.number("focal_length", g.focal_length, Range::positive(1e4));
   g.baseline = r.number("baseline", g.baseline, Range::positive(1.0));
-  const DisparityRange disparities = generated_disparity_range(g.focal_length, g.baseline);
-  if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
-    r.fail_at(r.has("baseline") ? "baseline" : "focal_length",
-              "this rig's disparity range (" + std::to_string(disparities.min_disparity) + " + " +
-                  std::to_string(disparities.num_disparities) + " px) does not fit the " +
-                  std::to_string(generated_image_width) + " px wide image");
+  if (const auto problem = generated_rig_problem(g.focal_length, g.baseline)) {
+    // The key at fault, or the other one if only that was given.
+    const std::string key = problem->baseline ? "baseline" : "focal_length";
+    r.fail_at(r.has(key) ? key : (problem->baseline ? "focal_length" : "baseline"), problem->message);
   }
   if (const auto kinds = r.find("kinds")) {
     const std::vector<std::string>& known = generator_kinds();

@@ -276,7 +276,8 @@ struct PlacementArea {
 /// they both see there, no larger than the default.
 PlacementArea placement_area(double focal_length, double baseline, double height = kSeenHeight) {
   const double z = kCameraHeight - height;
-  const double half_w = 0.5 * generated_image_width * z / focal_length, half_h = 0.5 * 480 * z / focal_length;
+  const double half_w = 0.5 * generated_image_width * z / focal_length;
+  const double half_h = 0.5 * generated_image_height * z / focal_length;
   const double lo = baseline - half_w, hi = half_w;  // x seen by both cameras
   PlacementArea a;
   if (lo <= -a.half_x && hi >= a.half_x && half_h >= a.half_y) return a;
@@ -284,6 +285,13 @@ PlacementArea placement_area(double focal_length, double baseline, double height
   a.half_x = std::min(a.half_x, 0.5 * (hi - lo));
   a.half_y = std::min(a.half_y, half_h);
   return a;
+}
+
+/// A focal length as written: "600", not "600.0", for whole pixels.
+std::string focal_length_text(double focal_length) {
+  std::string text = num(focal_length, 3);
+  if (text.size() > 2 && text.compare(text.size() - 2, 2, ".0") == 0) text.resize(text.size() - 2);
+  return text;
 }
 
 }  // namespace
@@ -298,6 +306,25 @@ DisparityRange generated_disparity_range(double focal_length, double baseline) {
   r.min_disparity = 16 * static_cast<int>(lo);
   r.num_disparities = 16 * std::max(1, static_cast<int>(hi - lo));
   return r;
+}
+
+std::optional<RigProblem> generated_rig_problem(double focal_length, double baseline) {
+  const std::string rig =
+      "focal length " + focal_length_text(focal_length) + " px and baseline " + num(baseline) + " m";
+  const DisparityRange disparities = generated_disparity_range(focal_length, baseline);
+  if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
+    return RigProblem{true, "the disparity range " + std::to_string(disparities.min_disparity) + " + " +
+                                std::to_string(disparities.num_disparities) + " px of " + rig + " does not fit the " +
+                                std::to_string(generated_image_width) + " px wide image"};
+  }
+  const PlacementArea area = placement_area(focal_length, baseline);
+  if (area.half_x < kMinPlaceHalf || area.half_y < kMinPlaceHalf) {
+    return RigProblem{false, "both cameras of " + rig + " see only " + num(2 * std::max(area.half_x, 0.0), 3) +
+                                 " x " + num(2 * area.half_y, 3) + " m of the platform " + num(kSeenHeight, 2) +
+                                 " m above it (at least " + num(2 * kMinPlaceHalf, 2) + " x " +
+                                 num(2 * kMinPlaceHalf, 2) + " needed)"};
+  }
+  return std::nullopt;
 }
 
 std::string generate_scene_yaml(const GenerateOptions& options) {
@@ -317,28 +344,11 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   if (!(options.baseline > 0.0 && options.baseline <= 1.0)) {
     throw option_error("--baseline", num(options.baseline) + " is out of range: must be in (0, 1] m");
   }
-  // Written as given: "600", not "600.0", for whole pixels.
-  std::string focal_text = num(options.focal_length, 3);
-  if (focal_text.size() > 2 && focal_text.compare(focal_text.size() - 2, 2, ".0") == 0) {
-    focal_text.resize(focal_text.size() - 2);
+  if (const auto problem = generated_rig_problem(options.focal_length, options.baseline)) {
+    throw option_error(problem->baseline ? "--baseline" : "--focal-length", problem->message);
   }
+  const std::string focal_text = focal_length_text(options.focal_length);
   const DisparityRange disparities = generated_disparity_range(options.focal_length, options.baseline);
-  if (disparities.min_disparity + disparities.num_disparities >= generated_image_width) {
-    throw option_error("--baseline", "the disparity range " + std::to_string(disparities.min_disparity) + " + " +
-                                         std::to_string(disparities.num_disparities) + " px of focal length " +
-                                         focal_text + " px and baseline " + num(options.baseline) +
-                                         " m does not fit the " + std::to_string(generated_image_width) +
-                                         " px wide image");
-  }
-  const PlacementArea area = placement_area(options.focal_length, options.baseline);
-  if (area.half_x < kMinPlaceHalf || area.half_y < kMinPlaceHalf) {
-    throw option_error("--focal-length", "both cameras of focal length " + focal_text + " px and baseline " +
-                                             num(options.baseline) + " m see only " +
-                                             num(2 * std::max(area.half_x, 0.0), 3) + " x " + num(2 * area.half_y, 3) +
-                                             " m of the platform " + num(kSeenHeight, 2) + " m above it (at least " +
-                                             num(2 * kMinPlaceHalf, 2) + " x " + num(2 * kMinPlaceHalf, 2) +
-                                             " needed)");
-  }
   const bool default_rig = options.focal_length == GenerateOptions{}.focal_length &&
                            options.baseline == GenerateOptions{}.baseline;
   std::vector<std::string> kinds = options.kinds;
@@ -509,9 +519,10 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   y += "seed: " + std::to_string(options.seed) + "\n\n";
   y += "platform: {size: [0.6, 0.6], thickness: 0.02, friction: 0.6, "
        "texture: {colour: [0.35, 0.35, 0.38], contrast: 0.7, feature_size: 0.004}}\n\n";
-  y += "camera:\n  width: " + std::to_string(generated_image_width) + "\n  height: 480\n  focal_length: " + focal_text +
-       "\n  baseline: " + num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" + "  pose: {position: [0, 0, " +
-       num(kCameraHeight) + "], quaternion: [1, 0, 0, 0]}\n\n";
+  y += "camera:\n  width: " + std::to_string(generated_image_width) + "\n  height: " +
+       std::to_string(generated_image_height) + "\n  focal_length: " + focal_text + "\n  baseline: " +
+       num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" + "  pose: {position: [0, 0, " + num(kCameraHeight) +
+       "], quaternion: [1, 0, 0, 0]}\n\n";
   // The coarse-to-fine margin is in pixels: it grows with the image of the
   // objects, rounded up to a multiple of 8 px (docs/sensing.md, "The rig and
   // the passive goals": 25 px left 1.2 % of the objects' pixels off at 925 px).

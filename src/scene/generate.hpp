@@ -4,6 +4,7 @@
 /// dropped into a pile, some wrapped in plastic bags.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,9 @@ struct GenerateOptions {
   double baseline = 0.06;        ///< m, the rig's stereo baseline, (0, 1]
 };
 
-/// Width of a generated scene's images (px); they are 480 px high.
+/// Size of a generated scene's images (px).
 inline constexpr int generated_image_width = 640;
+inline constexpr int generated_image_height = 480;
 
 /// The SGBM disparity search range (px) a generated scene gets for its rig:
 /// from 3 x the camera's height above the platform (0.75 m) down to 0.3 m
@@ -39,6 +41,18 @@ struct DisparityRange {
 /// generate_scene_yaml's disparity range for focal length `focal_length`
 /// (px) and baseline `baseline` (m).
 DisparityRange generated_disparity_range(double focal_length, double baseline);
+
+/// Why a generated scene cannot have the rig of focal length `focal_length`
+/// (px, > 0) and baseline `baseline` (m, > 0): its disparity range does not
+/// fit the image (`baseline` true), or both cameras see less than 0.10 x
+/// 0.10 m of the platform 0.15 m above it (`baseline` false).
+struct RigProblem {
+  bool baseline = false;  ///< the baseline's fault (else the focal length's)
+  std::string message;
+};
+
+/// The rig's problem, or none if generate_scene_yaml can use it.
+std::optional<RigProblem> generated_rig_problem(double focal_length, double baseline);
 
 /// The procedural generator kinds: box, cylinder, shattered_cylinder, blob,
 /// l_bracket, tube, bottle.
