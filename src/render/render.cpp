@@ -332,7 +332,14 @@ struct DrawItem {
   double diffuse = Lighting::diffuse;     ///< diffuse factor
   double specular = Lighting::specular;   ///< highlight strength of this surface
   double shininess = Lighting::shininess; ///< its Phong exponent
+  bool cull_back = false;  ///< closed and wound counter-clockwise seen from outside: back faces are never seen
 };
+
+/// Back faces culled for a closed item, drawn for any other.
+void set_culling(const DrawItem& item) {
+  if (item.cull_back) glEnable(GL_CULL_FACE);
+  else glDisable(GL_CULL_FACE);
+}
 
 /// Uploads `data` into `buffer`, reusing its storage when `capacity` (bytes)
 /// suffices: reallocating every frame costs page faults on large meshes.
@@ -427,6 +434,7 @@ struct Renderer::Impl {
     for (const DrawItem& item : items) {
       const Eigen::Matrix4f M = to_float(X_PW * item.X_WO);
       glUniformMatrix4fv(s_X_CO, 1, GL_FALSE, M.data());
+      set_culling(item);
       glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
                      reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
     }
@@ -487,6 +495,7 @@ struct Renderer::Impl {
       glUniform1f(p.u_diffuse, static_cast<float>(item.diffuse));
       glUniform1f(p.u_specular, static_cast<float>(item.specular));
       glUniform1f(p.u_shininess, static_cast<float>(item.shininess));
+      set_culling(item);
       glDrawElements(GL_TRIANGLES, item.count, GL_UNSIGNED_INT,
                      reinterpret_cast<const void*>(item.first * sizeof(unsigned)));
     }
@@ -569,6 +578,10 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
+  // The projection keeps OpenCV's rows as window rows, a mirror: a face wound
+  // counter-clockwise seen from outside is clockwise in the window.
+  glFrontFace(GL_CW);
+  glCullFace(GL_BACK);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);
@@ -637,6 +650,9 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     item.X_WO = X_WO;
     item.texture = &texture;
     item.id = id;
+    // A compound's render mesh is its pieces' hulls (pieces_mesh); a mesh
+    // file's winding is not known.
+    item.cull_back = shape.kind != ShapeKind::Mesh;
     items.push_back(item);
   };
   {
@@ -650,6 +666,7 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     item.count = static_cast<GLsizei>(geometry.indices.size());
     item.texture = &p.texture;
     item.id = InstanceId::platform;
+    item.cull_back = true;
     items.push_back(item);
   }
   // A bagged object is drawn as its bag: the camera, the depth and the mask
@@ -681,6 +698,9 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
     add(scene.obstacles[j].shape, scene.obstacles[j].X_WO, scene.obstacles[j].texture,
         InstanceId::first_obstacle + static_cast<int>(j));
   }
+  // The platform last: the depth test drops its fragments behind objects
+  // before they are shaded.
+  std::rotate(items.begin(), items.begin() + 1, items.end());
   upload(GL_ARRAY_BUFFER, m.vbo, geometry.vertices, m.vbo_capacity);
   upload(GL_ELEMENT_ARRAY_BUFFER, m.ibo, geometry.indices, m.ibo_capacity);
   check_gl("vertex upload");

@@ -10,6 +10,7 @@
 
 #include "render/render.hpp"
 #include "render/tessellate.hpp"
+#include "scene/generators.hpp"
 
 /// LeakSanitizer hook (read only in sanitizer builds): Mesa 22's OSMesa never
 /// frees the osmesa_buffer that OSMesaMakeCurrent attaches to a context, so
@@ -570,6 +571,49 @@ TEST(Render, MeshObjectAndObstacleIds) {
   cv::Mat diff;
   cv::absdiff(grey(fm.left), grey(fb.left), diff);
   EXPECT_LT(cv::mean(diff, both)[0], 1.0);
+}
+
+/// The first object covers the same pixels (over 1000) in `a` and `b`, at
+/// the same depths.
+void expect_same_object_pixels(const StereoFrame& a, const StereoFrame& b) {
+  const cv::Mat mine = a.mask == InstanceId::first_object;
+  EXPECT_GT(cv::countNonZero(mine), 1000);
+  EXPECT_EQ(cv::countNonZero(mine != (b.mask == InstanceId::first_object)), 0);
+  cv::Mat depth_diff;
+  cv::absdiff(a.depth, b.depth, depth_diff);
+  EXPECT_EQ(cv::countNonZero((depth_diff > 1e-6f) & mine), 0);
+}
+
+// Back faces are culled for the kinds whose surfaces are closed and wound
+// outward (box, cylinder, a generator's pieces, the platform), never for a
+// mesh file: a tube (its bore's walls face inward) and an L-bracket render
+// as the same triangles given as a mesh do, and a mesh wound inside out
+// covers the same pixels at the same depths as the right way round.
+TEST(Render, CullingKeepsEverySurfaceTheCameraSees) {
+  Renderer renderer(640, 480);
+  const CameraRig rig = down_rig(0.75);
+  for (const ShapeSpec& compound : {make_tube(TubeParams{}), make_l_bracket(LBracketParams{})}) {
+    Scene scene = bare_scene(rig);
+    ObjectSpec object;
+    object.shape = compound;
+    object.X_WO.translation() = Eigen::Vector3d(0.02, -0.03, 0.03);
+    object.X_WO.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
+    scene.objects = {object};
+    Scene as_mesh = scene;
+    as_mesh.objects[0].shape.kind = ShapeKind::Mesh;
+    expect_same_object_pixels(renderer.render(scene, initial_poses(scene)),
+                              renderer.render(as_mesh, initial_poses(as_mesh)));
+  }
+  Scene scene = bare_scene(rig);
+  ObjectSpec mesh;
+  mesh.shape.kind = ShapeKind::Mesh;
+  mesh.shape.mesh = box_mesh(Eigen::Vector3d(0.05, 0.03, 0.04));
+  mesh.X_WO.translation() = Eigen::Vector3d(0.05, 0.08, 0.02);
+  scene.objects = {mesh};
+  Scene inside_out = scene;
+  for (Eigen::Vector3i& t : inside_out.objects[0].shape.mesh.triangles) std::swap(t[1], t[2]);
+  expect_same_object_pixels(renderer.render(scene, initial_poses(scene)),
+                            renderer.render(inside_out, initial_poses(inside_out)));
 }
 
 // The GL projection puts OpenCV pixel (u, v) at window (u + 0.5, v + 0.5) and
