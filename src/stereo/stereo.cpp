@@ -548,15 +548,46 @@ DisparityPlane refit_plane(const cv::Mat& d, const cv::Rect& roi, DisparityPlane
   return plane;
 }
 
+/// SGBM's work on `r` searching `band` disparities (px^2): its pixels and the
+/// `band` unmatched columns compute_disparity pads it with on the left.
+double match_cost(const cv::Rect& r, int band) {
+  return static_cast<double>(r.width + band) * r.height;
+}
+
+/// Merges, greedily, the two rectangles whose bounding box saves most
+/// match_cost over matching them apart, until no merge saves any; rectangles
+/// that stay apart may overlap (compute_scene_disparity takes each pixel from
+/// the one it lies deepest in).
+void merge_regions(std::vector<cv::Rect>& boxes, int band) {
+  for (;;) {
+    double best_saving = -1.0;  // merging at no cost is one SGBM call fewer
+    std::size_t best_i = 0, best_j = 0;
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+        const double saving =
+            match_cost(boxes[i], band) + match_cost(boxes[j], band) - match_cost(boxes[i] | boxes[j], band);
+        if (saving > best_saving) {
+          best_saving = saving;
+          best_i = i;
+          best_j = j;
+        }
+      }
+    if (best_saving < 0.0) return;
+    boxes[best_i] |= boxes[best_j];
+    boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(best_j));
+  }
+}
+
 /// The full-resolution rectangles (inside `roi`) around what rises above the
 /// platform by more than `height` (m) in the half-resolution disparity
 /// `coarse`, each grown by `margin` (px): the parts of the view matched at
 /// full resolution. `coarse_left`: the half-size left image; `coarse_fb`:
-/// f b at half size (px m). Overlapping rectangles are merged, and the
-/// result is sorted by row, then column.
+/// f b at half size (px m); `band`: the disparities each will search (px).
+/// Rectangles are merged where one costs SGBM less than two (merge_regions),
+/// and sorted by row, then column.
 std::vector<cv::Rect> detail_regions(const cv::Mat& coarse, const cv::Mat& coarse_left, const cv::Rect& coarse_roi,
                                      const DisparityPlane& plane, double coarse_fb, double height, int margin,
-                                     const cv::Rect& roi) {
+                                     const cv::Rect& roi, int band) {
   // (grey levels / px)^2, 5x5 mean: below, the left image holds only sensor
   // noise (the dark background beyond the platform), and SGBM's matches
   // there are noise too.
@@ -595,19 +626,70 @@ std::vector<cv::Rect> detail_regions(const cv::Mat& coarse, const cv::Mat& coars
     const cv::Rect clipped = full & roi;
     if (clipped.area() > 0) boxes.push_back(clipped);
   }
-  for (bool merged = true; merged;) {
-    merged = false;
-    for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
-      for (std::size_t j = i + 1; j < boxes.size() && !merged; ++j)
-        if ((boxes[i] & boxes[j]).area() > 0) {
-          boxes[i] |= boxes[j];
-          boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
-          merged = true;
-        }
-  }
+  merge_regions(boxes, band);
   std::sort(boxes.begin(), boxes.end(),
             [](const cv::Rect& p, const cv::Rect& q) { return std::tie(p.y, p.x) < std::tie(q.y, q.x); });
   return boxes;
+}
+
+/// The window compute_scene_disparity matches the full-resolution region
+/// `r` in: its disparities those the half-resolution `coarse` holds under it
+/// (doubled), kDetailSlack px more at each end, widened to a multiple of 16
+/// inside `window`'s band.
+WorkspaceWindow detail_window(const cv::Mat& coarse, const cv::Rect& r, const WorkspaceWindow& window) {
+  // px: a full-resolution disparity may lie this far beyond the doubled
+  // coarse ones (half-resolution matches blur small steps and thin tops).
+  constexpr int kDetailSlack = 4;
+  const cv::Rect under = cv::Rect(cv::Point(r.x / 2, r.y / 2), cv::Point((r.x + r.width + 1) / 2, (r.y + r.height + 1) / 2)) &
+                         cv::Rect(0, 0, coarse.cols, coarse.rows);
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (int v = under.y; v < under.y + under.height; ++v) {
+    const float* c = coarse.ptr<float>(v);
+    for (int u = under.x; u < under.x + under.width; ++u) {
+      if (!std::isfinite(c[u])) continue;
+      lo = std::min(lo, c[u]);
+      hi = std::max(hi, c[u]);
+    }
+  }
+  WorkspaceWindow detail = window;
+  detail.roi = r;
+  if (!(hi >= lo)) return detail;
+  const int window_end = window.min_disparity + window.num_disparities;
+  const int first = std::max(window.min_disparity, static_cast<int>(std::floor(2.0f * lo)) - kDetailSlack);
+  const int end = std::min(window_end, static_cast<int>(std::ceil(2.0f * hi)) + kDetailSlack + 1);
+  detail.num_disparities = std::min(window.num_disparities, (std::max(end - first, 1) + 15) / 16 * 16);
+  // The rounding's spare disparities split between both ends, inside the window.
+  const int spare = detail.num_disparities - (end - first);
+  detail.min_disparity = std::clamp(first - spare / 2, window.min_disparity, window_end - detail.num_disparities);
+  return detail;
+}
+
+/// The regions of `detail` (each its ROI and band) dealt to `threads` threads
+/// by match_cost, largest first, each to the least loaded: the shares to
+/// match side by side, each region on one thread. Empty (match them one
+/// after another, each on all threads) for one thread or one region, or when
+/// the most loaded thread would carry more than kMaxShare of the work:
+/// OpenCV's own split of one region over 2 threads runs it about 1.5 times
+/// as fast as one thread does, so side by side pays only below 1 / 1.5.
+std::vector<std::vector<std::size_t>> side_by_side(const std::vector<WorkspaceWindow>& detail, int threads) {
+  constexpr double kMaxShare = 0.6;
+  if (threads < 2 || detail.size() < 2) return {};
+  std::vector<std::size_t> order(detail.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto cost = [&](std::size_t i) { return match_cost(detail[i].roi, detail[i].num_disparities); };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  const std::size_t n = std::min(static_cast<std::size_t>(threads), detail.size());
+  std::vector<std::vector<std::size_t>> shares(n);
+  std::vector<double> load(n, 0.0);
+  double total = 0.0;
+  for (const std::size_t i : order) {
+    const std::size_t t = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    shares[t].push_back(i);
+    load[t] += cost(i);
+    total += cost(i);
+  }
+  if (*std::max_element(load.begin(), load.end()) > kMaxShare * total) return {};
+  return shares;
 }
 
 }  // namespace
@@ -622,6 +704,12 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
   cv::Mat small_left, small_right;
   cv::resize(left, small_left, cv::Size(left.cols / 2, left.rows / 2), 0, 0, cv::INTER_AREA);
   cv::resize(right, small_right, small_left.size(), 0, 0, cv::INTER_AREA);
+  // On grey levels: a third less SGBM work per pixel, and over 100 scenes
+  // per set the same object and platform figures (docs/sensing.md).
+  if (small_left.channels() == 3) {
+    cv::cvtColor(small_left, small_left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(small_right, small_right, cv::COLOR_BGR2GRAY);
+  }
   SensorParams coarse = sensor;
   coarse.subpixel_window = sensor.subpixel_window > 0 ? (sensor.subpixel_window / 2) | 1 : 0;
   coarse.edge_trim = 0;
@@ -641,13 +729,17 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
                                            {1.0, 0.5, 0.25});
   const std::vector<cv::Rect> regions =
       detail_regions(coarse_disparity, small_left, small.roi, plane, 0.5 * scene.rig.fx * scene.rig.baseline,
-                     sensor.detail_height, sensor.detail_margin, window.roi);
-  double detail_area = 0.0;
-  for (const cv::Rect& r : regions) detail_area += r.area();
-  if (detail_area > kMaxDetailShare * window.roi.area()) return compute_disparity(left, right, sensor, window);
+                     sensor.detail_height, sensor.detail_margin, window.roi, window.num_disparities);
+  double detail_cost = 0.0;
+  for (const cv::Rect& r : regions) detail_cost += match_cost(r, window.num_disparities);
+  if (detail_cost > kMaxDetailShare * match_cost(window.roi, window.num_disparities))
+    return compute_disparity(left, right, sensor, window);
   // 3. Full resolution inside the regions, the coarse disparities (doubled)
-  //    elsewhere in the window.
+  //    elsewhere in the window. Where regions overlap, a pixel takes the
+  //    match of the one it lies deepest in (farthest from its sides, where
+  //    SGBM's paths start).
   cv::Mat disparity(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  cv::Mat depth_in(left.size(), CV_32S, cv::Scalar(-1));  // px, inside the region a pixel's match came from
   for_stripes(window.roi.height, [&](int begin, int end) {
     for (int v = window.roi.y + begin; v < window.roi.y + end; ++v) {
       const float* c = coarse_disparity.ptr<float>(std::min(v / 2, coarse_disparity.rows - 1));
@@ -656,10 +748,40 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
         d[u] = 2.0f * c[std::min(u / 2, coarse_disparity.cols - 1)];
     }
   });
-  for (const cv::Rect& r : regions) {
-    WorkspaceWindow detail = window;
-    detail.roi = r;
-    compute_disparity(left, right, sensor, detail)(r).copyTo(disparity(r));
+  std::vector<cv::Mat> fine(regions.size());  // each region's match, its own pixels
+  std::vector<WorkspaceWindow> detail(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i) detail[i] = detail_window(coarse_disparity, regions[i], window);
+  const auto match_region = [&](std::size_t i) {
+    fine[i] = compute_disparity(left, right, sensor, detail[i])(regions[i]).clone();
+  };
+  const std::vector<std::vector<std::size_t>> shares = side_by_side(detail, cv::getNumThreads());
+  if (shares.empty()) {
+    for (std::size_t i = 0; i < regions.size(); ++i) match_region(i);
+  } else {
+    // Each thread matches its share one region after another (OpenCV runs
+    // the parallel loops inside a parallel loop in turn: the same results).
+    cv::parallel_for_(cv::Range(0, static_cast<int>(shares.size())), [&](const cv::Range& range) {
+      for (int t = range.start; t < range.end; ++t)
+        for (const std::size_t i : shares[static_cast<std::size_t>(t)]) match_region(i);
+    }, static_cast<double>(shares.size()));
+  }
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const cv::Rect& r = regions[i];
+    for_stripes(r.height, [&](int begin, int end) {
+      for (int v = r.y + begin; v < r.y + end; ++v) {
+        const float* f = fine[i].ptr<float>(v - r.y);
+        float* d = disparity.ptr<float>(v);
+        std::int32_t* deepest = depth_in.ptr<std::int32_t>(v);
+        const int from_rows = std::min(v - r.y, r.y + r.height - 1 - v);
+        for (int u = r.x; u < r.x + r.width; ++u) {
+          const int depth = std::min({from_rows, u - r.x, r.x + r.width - 1 - u});
+          if (depth > deepest[u]) {
+            deepest[u] = depth;
+            d[u] = f[u - r.x];
+          }
+        }
+      }
+    });
   }
   return disparity;
 }

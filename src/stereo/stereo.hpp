@@ -50,10 +50,11 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Senso
 /// the scene's rig, platform and sensor (margin `scene.model.workspace_margin`):
 /// with `sensor.detail_height` > 0, coarse to fine (the window at half
 /// resolution, then compute_disparity at full resolution in rectangles
-/// around what rises more than detail_height above the platform, the coarse
-/// disparities doubled elsewhere; docs/sensing.md, "Coarse to fine"); with
-/// 0, compute_disparity over the whole window. What sense, plan and
-/// experiment run. The result does not depend on the thread count.
+/// around what rises more than detail_height above the platform, each over
+/// the disparities the coarse match saw in it, the coarse disparities
+/// doubled elsewhere; docs/sensing.md, "Coarse to fine"); with 0,
+/// compute_disparity over the whole window. What sense, plan and experiment
+/// run. The result does not depend on the thread count.
 cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene);
 
 /// Triangulates a disparity map of the rig's left camera into world points,

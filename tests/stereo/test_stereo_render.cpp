@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "render/render.hpp"
@@ -269,11 +271,15 @@ TEST(StereoOnRender, WorkspaceWindowCropsToTheFootprint) {
 }
 
 // Coarse to fine: on generated scenes (objects anywhere on the platform) the
-// full-resolution regions hold every object, so object pixels get the
-// disparities full-resolution matching gives them; the rest of the platform
-// keeps a sub-pixel half-resolution match of its own.
+// full-resolution regions hold every object, each region searching the
+// disparities its coarse match saw (plus slack), so object pixels are
+// matched as well as by full-resolution matching over the whole window: as
+// many valid, the same median error against the truth, most within 0.1 px
+// of it (a narrower search changes SGBM's path costs a little); the rest of
+// the platform keeps a sub-pixel half-resolution match of its own.
 TEST(StereoOnRender, CoarseToFineMatchesObjectsAtFullResolution) {
-  int object_pixels = 0, object_same = 0;
+  int object_pixels = 0, object_same = 0, everywhere_valid = 0, coarse_to_fine_valid = 0;
+  std::vector<double> everywhere_errors, coarse_to_fine_errors;  // px, object pixels valid in both
   std::vector<double> platform_errors;  // px
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Scene scene = testing::generated_scene(seed, 5);
@@ -294,24 +300,60 @@ TEST(StereoOnRender, CoarseToFineMatchesObjectsAtFullResolution) {
     for (int v = 0; v < frame.mask.rows; ++v)
       for (int u = 0; u < frame.mask.cols; ++u) {
         const float a = everywhere.at<float>(v, u), b = coarse_to_fine.at<float>(v, u);
+        const double truth = fb / frame.depth.at<float>(v, u);
         if (objects.at<std::uint8_t>(v, u)) {
           ++object_pixels;
           object_same += (!std::isfinite(a) && !std::isfinite(b)) || std::abs(a - b) < 0.1f ? 1 : 0;
-        } else if (far_from_objects.at<std::uint8_t>(v, u) && u - fb / frame.depth.at<float>(v, u) >= 1.0) {
+          everywhere_valid += std::isfinite(a) ? 1 : 0;
+          coarse_to_fine_valid += std::isfinite(b) ? 1 : 0;
+          if (std::isfinite(a) && std::isfinite(b)) {
+            everywhere_errors.push_back(std::abs(a - truth));
+            coarse_to_fine_errors.push_back(std::abs(b - truth));
+          }
+        } else if (far_from_objects.at<std::uint8_t>(v, u) && u - truth >= 1.0) {
           // (the right camera sees the point: its match lies inside the right image)
-          platform_errors.push_back(std::isfinite(b) ? std::abs(b - fb / frame.depth.at<float>(v, u)) : 1e9);
+          platform_errors.push_back(std::isfinite(b) ? std::abs(b - truth) : 1e9);
         }
       }
   }
   ASSERT_GT(object_pixels, 10000);
   ASSERT_GT(platform_errors.size(), 100000u);
-  // Region borders change SGBM's path costs a little: under 1 % of the object
-  // pixels move by 0.1 px (1.0 mm at 0.75 m for the generated rig) or more.
-  EXPECT_GT(object_same, 0.99 * object_pixels) << object_same << " of " << object_pixels;
+  const auto median = [](std::vector<double> e) {
+    std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+    return e[e.size() / 2];
+  };
+  EXPECT_GE(coarse_to_fine_valid, everywhere_valid - 0.003 * object_pixels)
+      << coarse_to_fine_valid << " against " << everywhere_valid << " of " << object_pixels;
+  EXPECT_LE(median(coarse_to_fine_errors), 1.03 * median(everywhere_errors))
+      << median(coarse_to_fine_errors) << " against " << median(everywhere_errors) << " px";
+  EXPECT_GT(object_same, 0.96 * object_pixels) << object_same << " of " << object_pixels;
   // Platform pixels the right camera also sees, matched at half resolution.
   std::sort(platform_errors.begin(), platform_errors.end());
   EXPECT_LT(platform_errors[platform_errors.size() / 2], 0.05);
   EXPECT_LT(platform_errors[platform_errors.size() * 95 / 100], 0.15);
+}
+
+// The full-resolution regions are matched side by side, one region per
+// thread, or one after another over all threads (docs/sensing.md, "Coarse to
+// fine"): the disparities are the same bytes on 1 to 4 threads.
+TEST(StereoOnRender, CoarseToFineIsTheSameOnAnyThreadCount) {
+  const int threads = cv::getNumThreads();
+  for (std::uint64_t seed : {1u, 2u}) {
+    const Scene scene = testing::generated_scene(seed, 5);
+    std::vector<Eigen::Isometry3d> poses;
+    for (const ObjectSpec& object : scene.objects) poses.push_back(object.X_WO);
+    Renderer renderer(scene.rig.width, scene.rig.height);
+    const StereoFrame frame = renderer.render(scene, poses, false);
+    cv::setNumThreads(1);
+    const cv::Mat one = compute_scene_disparity(frame.left, frame.right, scene);
+    for (int n : {2, 3, 4}) {
+      cv::setNumThreads(n);
+      const cv::Mat many = compute_scene_disparity(frame.left, frame.right, scene);
+      ASSERT_EQ(many.size(), one.size());
+      EXPECT_EQ(0, std::memcmp(many.data, one.data, one.total() * one.elemSize())) << "seed " << seed << ", " << n;
+    }
+  }
+  cv::setNumThreads(threads);
 }
 
 // A small cube in a corner of the platform, far from everything else, is
