@@ -53,24 +53,34 @@ class ColourModel {
     std::vector<double> along;
     along.reserve(samples.size());
     for (const Colour& c : samples) along.push_back(c[axis]);
-    std::sort(along.begin(), along.end());
     std::array<Colour, kComponents> centre;
+    size_t sorted_below = 0;  // along[0, sorted_below) holds no value above those after it
     for (int k = 0; k < kComponents; ++k) {
       const size_t q = (samples.size() * static_cast<size_t>(2 * k + 1)) / (2 * kComponents);
+      // The q-th smallest value, as a full sort would place it.
+      std::nth_element(along.begin() + static_cast<std::ptrdiff_t>(std::min(sorted_below, q)),
+                       along.begin() + static_cast<std::ptrdiff_t>(q), along.end());
+      sorted_below = q + 1;
       const double target = along[q];
       centre[static_cast<size_t>(k)] = *std::min_element(samples.begin(), samples.end(), [&](const Colour& a, const Colour& b) {
         return std::abs(a[axis] - target) < std::abs(b[axis] - target);
       });
     }
-    std::vector<int> label(samples.size(), 0);
+    std::vector<int> label(samples.size(), -1);
     for (int it = 0; it < kKMeansIterations; ++it) {
+      bool moved = false;
       for (size_t i = 0; i < samples.size(); ++i) {
         double best = INFINITY;
+        int nearest = 0;
         for (int k = 0; k < kComponents; ++k) {
           const double d = (samples[i] - centre[static_cast<size_t>(k)]).squaredNorm();
-          if (d < best) best = d, label[i] = k;
+          if (d < best) best = d, nearest = k;
         }
+        moved |= nearest != label[i];
+        label[i] = nearest;
       }
+      // Converged: the centres below would come out as they are.
+      if (!moved) break;
       std::array<Colour, kComponents> sum;
       std::array<int, kComponents> n{};
       sum.fill(Colour::Zero());
@@ -217,6 +227,9 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
   cv::Mat result = object / 255;
   if (vertices == 0) return result;
   cv::detail::GCGraph<double> graph(static_cast<unsigned>(vertices), static_cast<unsigned>(8 * vertices));
+  // Per vertex, the n-link weights to its neighbours 4-7 (after it in
+  // row-major order): a later vertex's link to it is the same weight.
+  std::vector<std::array<double, 4>> later_links(static_cast<size_t>(vertices));
   for (int v = 0; v < roi.height; ++v)
     for (int u = 0; u < roi.width; ++u) {
       const int self = vertex.at<int>(v, u);
@@ -227,9 +240,12 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
       for (int k = 0; k < 8; ++k) {
         const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
         if (nv < 0 || nu < 0 || nv >= roi.height || nu >= roi.width) continue;
-        const double w = (k % 2 == 1 ? diagonal : 1.0) * kGamma *
-                         std::exp(-beta * (c - at(features, nv, nu)).squaredNorm());
         const int other = vertex.at<int>(nv, nu);
+        // Neighbour k + 4 of neighbour k (k < 4) is this pixel.
+        const double w = k < 4 && other >= 0 ? later_links[static_cast<size_t>(other)][static_cast<size_t>(k)]
+                                             : (k % 2 == 1 ? diagonal : 1.0) * kGamma *
+                                                   std::exp(-beta * (c - at(features, nv, nu)).squaredNorm());
+        if (k >= 4) later_links[static_cast<size_t>(self)][static_cast<size_t>(k - 4)] = w;
         if (other >= 0) {
           if (other < self) graph.addEdges(self, other, w, w);
         } else if (object.at<uchar>(nv, nu)) {
