@@ -47,7 +47,6 @@ constexpr int kPileLayer = 3;             ///< objects in a pile's bottom ring
 constexpr double kCameraHeight = 0.75;    ///< m, the camera above the platform top
 constexpr double kNearestSeen = 0.3;      ///< m above the platform: the top of the disparity range
 constexpr double kFarthestSeen = 3.0;     ///< x kCameraHeight: the bottom of the disparity range
-constexpr double kMarginFocalLength = 600.0;  ///< px: the focal length SensorParams::detail_margin is set for
 
 class Rng {
  public:
@@ -523,15 +522,8 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
        std::to_string(generated_image_height) + "\n  focal_length: " + focal_text + "\n  baseline: " +
        num(options.baseline) + "\n  near: 0.05\n  far: 3.0\n" + "  pose: {position: [0, 0, " + num(kCameraHeight) +
        "], quaternion: [1, 0, 0, 0]}\n\n";
-  // The coarse-to-fine margin is in pixels: it grows with the image of the
-  // objects, rounded up to a multiple of 8 px (docs/sensing.md, "The rig and
-  // the passive goals": 25 px left 1.2 % of the objects' pixels off at 925 px).
-  const double scaled_margin = SensorParams{}.detail_margin * options.focal_length / kMarginFocalLength;
-  const int margin = 8 * static_cast<int>(std::ceil(scaled_margin / 8.0 - 1e-9));
   y += "sensor: {num_disparities: " + std::to_string(disparities.num_disparities) +
-       ", min_disparity: " + std::to_string(disparities.min_disparity) + ", noise_stddev: 2" +
-       (margin != SensorParams{}.detail_margin ? ", detail_margin: " + std::to_string(margin) : std::string()) +
-       "}\n\n";
+       ", min_disparity: " + std::to_string(disparities.min_disparity) + ", noise_stddev: 2}\n\n";
   if (options.projector) y += "projector: {}\n\n";
   y += "objects:\n" + objects_yaml + "\n";
   y += "grippers:\n";

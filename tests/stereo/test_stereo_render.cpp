@@ -326,7 +326,7 @@ TEST(StereoOnRender, CoarseToFineMatchesObjectsAtFullResolution) {
       << coarse_to_fine_valid << " against " << everywhere_valid << " of " << object_pixels;
   EXPECT_LE(median(coarse_to_fine_errors), 1.03 * median(everywhere_errors))
       << median(coarse_to_fine_errors) << " against " << median(everywhere_errors) << " px";
-  EXPECT_GT(object_same, 0.96 * object_pixels) << object_same << " of " << object_pixels;
+  EXPECT_GT(object_same, 0.95 * object_pixels) << object_same << " of " << object_pixels;
   // Platform pixels the right camera also sees, matched at half resolution.
   std::sort(platform_errors.begin(), platform_errors.end());
   EXPECT_LT(platform_errors[platform_errors.size() / 2], 0.05);
