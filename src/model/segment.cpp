@@ -124,6 +124,7 @@ bool occupied(const HeightMap& map, const cv::Point& p) {
 /// components.
 struct Segments {
   cv::Mat label;
+  cv::Rect box;             ///< the occupied cells' bounding box: every label lies inside it
   int count = 0;            ///< labels 0 .. count - 1
   std::vector<int> parent;  ///< union-find parent per label
   /// The root of label i (path halving).
@@ -170,13 +171,16 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
     }
     ++next_id;
   };
-  for (int r = 0; r < grid.rows; ++r)  // (a)
-    for (int c = 0; c < grid.cols; ++c)
+  // No cell outside the occupied cells' box is occupied: the loops over
+  // cells run inside it.
+  const cv::Rect box = cv::boundingRect(height > 0.0f);
+  for (int r = box.y; r < box.y + box.height; ++r)  // (a)
+    for (int c = box.x; c < box.x + box.width; ++c)
       if (occupied(map, {c, r}) && !steep.at<std::uint8_t>(r, c) && label.at<int>(r, c) == -1) flood({c, r}, true);
   {  // (b)
     queue.clear();
-    for (int r = 0; r < grid.rows; ++r)
-      for (int c = 0; c < grid.cols; ++c)
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c)
         if (label.at<int>(r, c) >= 0) queue.emplace_back(c, r);
     for (size_t head = 0; head < queue.size(); ++head) {
       const cv::Point q = queue[head];
@@ -188,11 +192,12 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
       }
     }
   }
-  for (int r = 0; r < grid.rows; ++r)  // (c)
-    for (int c = 0; c < grid.cols; ++c)
+  for (int r = box.y; r < box.y + box.height; ++r)  // (c)
+    for (int c = box.x; c < box.x + box.width; ++c)
       if (occupied(map, {c, r}) && label.at<int>(r, c) == -1) flood({c, r}, false);
   Segments segments;
   segments.label = label;
+  segments.box = box;
   segments.count = next_id;
   segments.parent.resize(static_cast<size_t>(next_id));
   for (int i = 0; i < next_id; ++i) segments.parent[static_cast<size_t>(i)] = i;
@@ -206,15 +211,14 @@ Segments grow_segments(const HeightMap& map, const ModelParams& params) {
 /// boundary cell edge, so the count is the boundary's length in cells.
 template <typename Group>
 std::map<std::pair<int, int>, std::vector<float>> jumps_across(const HeightMap& map, const cv::Mat& label,
-                                                               const Group& group) {
-  const Grid& grid = map.grid;
+                                                               const cv::Rect& box, const Group& group) {
   const cv::Mat& height = map.height;
   const auto group_at = [&](const cv::Point& p) {
     return occupied(map, p) && label.at<int>(p.y, p.x) >= 0 ? group(label.at<int>(p.y, p.x)) : -1;
   };
   std::map<std::pair<int, int>, std::vector<float>> across;
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
+  for (int r = box.y; r < box.y + box.height; ++r)
+    for (int c = box.x; c < box.x + box.width; ++c) {
       if (label.at<int>(r, c) < 0) continue;
       const int a = group(label.at<int>(r, c));
       for (const cv::Point& step : {cv::Point(1, 0), cv::Point(0, 1)}) {
@@ -249,7 +253,7 @@ float median(std::vector<float>* values) {
 void merge_across_edges(const HeightMap& map, const ModelParams& params, Segments* segments) {
   std::vector<int>& parent = segments->parent;
   const auto root = [&](int i) { return segments->root(i); };
-  for (auto& [pair, jumps] : jumps_across(map, segments->label, [](int l) { return l; })) {
+  for (auto& [pair, jumps] : jumps_across(map, segments->label, segments->box, [](int l) { return l; })) {
     for (float& jump : jumps) jump = std::abs(jump);
     if (median(&jumps) < params.discontinuity) parent[static_cast<size_t>(root(pair.second))] = root(pair.first);
   }
@@ -265,18 +269,19 @@ void merge_fragments(const HeightMap& map, const ModelParams& params, Segments* 
   const Grid& grid = map.grid;
   const cv::Mat& height = map.height;
   const cv::Mat& label = segments->label;
+  const cv::Rect& box = segments->box;
   std::vector<int>& parent = segments->parent;
   const int next_id = segments->count;
   const auto root = [&](int i) { return segments->root(i); };
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<long> size(static_cast<size_t>(next_id), 0);
-    for (int r = 0; r < grid.rows; ++r)
-      for (int c = 0; c < grid.cols; ++c)
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c)
         if (label.at<int>(r, c) >= 0) ++size[static_cast<size_t>(root(label.at<int>(r, c)))];
     std::map<std::pair<int, int>, std::vector<float>> contacts;  // height of first minus second
-    for (int r = 0; r < grid.rows; ++r)
-      for (int c = 0; c < grid.cols; ++c) {
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c) {
         if (label.at<int>(r, c) < 0) continue;
         const int a = root(label.at<int>(r, c));
         for (const cv::Point& n : {cv::Point(c + 1, r), cv::Point(c, r + 1)}) {
@@ -321,10 +326,11 @@ void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segm
   const cv::Mat& label = segments->label;
   const auto root = [&](int i) { return segments->root(i); };
   std::vector<std::vector<cv::Point>> cells(static_cast<size_t>(segments->count));
-  for (int r = 0; r < map.grid.rows; ++r)
-    for (int c = 0; c < map.grid.cols; ++c)
+  const cv::Rect& box = segments->box;
+  for (int r = box.y; r < box.y + box.height; ++r)
+    for (int c = box.x; c < box.x + box.width; ++c)
       if (label.at<int>(r, c) >= 0) cells[static_cast<size_t>(root(label.at<int>(r, c)))].emplace_back(c, r);
-  auto across = jumps_across(map, label, root);
+  auto across = jumps_across(map, label, segments->box, root);
   // Neighbours smaller than params.min_object_area (slivers of seen sides
   // and fringes, which extrude_object drops) do not count.
   const double min_cells = params.min_object_area / (cell * cell);
@@ -434,7 +440,6 @@ std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, con
   // the boundary): a small step within one object is no ramp between two;
   // (e) small fragments join a neighbour (merge_fragments); (f) a slender
   // wall standing on one lower segment's edge joins it (merge_walls).
-  const Grid& grid = map.grid;
   Segments segments = grow_segments(map, params);
   merge_across_edges(map, params, &segments);
   merge_fragments(map, params, &segments);
@@ -443,8 +448,9 @@ std::vector<std::vector<cv::Point>> segment_components(const HeightMap& map, con
   const int next_id = segments.count;
   std::vector<std::vector<cv::Point>> components;
   std::vector<int> component_of(static_cast<size_t>(next_id), -1);
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
+  const cv::Rect& box = segments.box;
+  for (int r = box.y; r < box.y + box.height; ++r)
+    for (int c = box.x; c < box.x + box.width; ++c) {
       const int l = label.at<int>(r, c);
       if (l < 0) continue;
       int& index = component_of[static_cast<size_t>(segments.root(l))];
