@@ -582,7 +582,8 @@ void merge_regions(std::vector<cv::Rect>& boxes, int band) {
 /// platform by more than `height` (m) in the half-resolution disparity
 /// `coarse`, each grown by `margin` (px): the parts of the view matched at
 /// full resolution. `coarse_left`: the half-size left image; `coarse_fb`:
-/// f b at half size (px m); `band`: the disparities each will search (px).
+/// f b at half size (px m); `band`: the window's disparity band (px), which
+/// the merge costs rectangles by.
 /// Rectangles are merged where one costs SGBM less than two (merge_regions),
 /// and sorted by row, then column.
 std::vector<cv::Rect> detail_regions(const cv::Mat& coarse, const cv::Mat& coarse_left, const cv::Rect& coarse_roi,
