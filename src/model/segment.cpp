@@ -330,7 +330,7 @@ void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segm
   for (int r = box.y; r < box.y + box.height; ++r)
     for (int c = box.x; c < box.x + box.width; ++c)
       if (label.at<int>(r, c) >= 0) cells[static_cast<size_t>(root(label.at<int>(r, c)))].emplace_back(c, r);
-  auto across = jumps_across(map, label, segments->box, root);
+  auto across = jumps_across(map, label, box, root);
   // Neighbours smaller than params.min_object_area (slivers of seen sides
   // and fringes, which extrude_object drops) do not count.
   const double min_cells = params.min_object_area / (cell * cell);
