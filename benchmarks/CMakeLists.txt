@@ -12,7 +12,7 @@ endforeach()
 target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_scene)
 
 # bench_plan builds its real five-object model through render + stereo + model.
-target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model)
+target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model graspcell_core)
 
 # Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
 add_executable(bench_middlebury bench_middlebury.cpp)

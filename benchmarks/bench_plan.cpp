@@ -16,7 +16,7 @@
 
 #include "../tests/plan/fixtures.hpp"
 #include "../tests/plan/real_scenes.hpp"
-#include "plan/pool.hpp"
+#include "core/worker_pool.hpp"
 
 namespace graspcell {
 namespace {

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "plan/criteria.hpp"
-#include "plan/pool.hpp"
+#include "core/worker_pool.hpp"
 
 namespace graspcell {
 namespace {
@@ -86,7 +86,7 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const size_t threads = params.threads > 0 ? static_cast<size_t>(params.threads) : std::min(hw, 2u);
-  plan_detail::WorkerPool pool(threads);
+  WorkerPool pool(threads);
 
   std::vector<int> live;
   for (const auto& c : candidates)

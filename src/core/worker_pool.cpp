@@ -1,6 +1,6 @@
-#include "plan/pool.hpp"
+#include "core/worker_pool.hpp"
 
-namespace graspcell::plan_detail {
+namespace graspcell {
 namespace {
 
 constexpr std::uint64_t kIndexBits = 32;
@@ -81,4 +81,4 @@ void WorkerPool::run(size_t count, const std::function<void(size_t)>& job) {
   if (error_) std::rethrow_exception(error_);
 }
 
-}  // namespace graspcell::plan_detail
+}  // namespace graspcell

@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "plan/pool.hpp"
+#include "core/worker_pool.hpp"
 
-namespace graspcell::plan_detail {
+namespace graspcell {
 namespace {
 
 TEST(WorkerPool, EveryIndexExactlyOncePerRun) {
@@ -41,4 +41,4 @@ TEST(WorkerPool, RethrowsAfterEveryCallReturned) {
 }
 
 }  // namespace
-}  // namespace graspcell::plan_detail
+}  // namespace graspcell

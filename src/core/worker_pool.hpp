@@ -1,6 +1,6 @@
 #pragma once
-/// A fixed pool of worker threads for one plan() call: threads are created
-/// once and reused for every batch. Internal to the plan stage.
+/// A fixed pool of worker threads for any index loop (plan candidates, lift
+/// trials, experiment scenes): threads are created once and reused.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace graspcell::plan_detail {
+namespace graspcell {
 
 /// Runs index loops on `threads` threads (the caller's included). Each call
 /// of the job must write only its own slot: then the results do not depend
@@ -54,4 +54,4 @@ class WorkerPool {
   std::exception_ptr error_;
 };
 
-}  // namespace graspcell::plan_detail
+}  // namespace graspcell

@@ -1,0 +1,1 @@
+graspcell_test(test_core SOURCES worker_pool_test.cpp LIBS graspcell_core)
