@@ -1,14 +1,12 @@
 #include "cli/execute_grasps.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "cli/serialize.hpp"
+#include "core/clock.hpp"
 #include "io/grasp_file.hpp"
 #include "io/io.hpp"
 #include "scene/load.hpp"
@@ -16,36 +14,6 @@
 namespace graspcell {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
-                                    const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
-                                    const LiftProtocol& protocol, int jobs) {
-  if (jobs < 1) throw std::invalid_argument("run_trials: jobs must be >= 1, got " + std::to_string(jobs));
-  if (grippers.size() != grasps.size()) throw std::invalid_argument("run_trials: one gripper per grasp expected");
-  const std::size_t n = grasps.size();
-  std::vector<LiftOutcome> outcomes(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0};
-  // Each worker takes the next index and writes only its own slot.
-  auto work = [&]() {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        outcomes[i] = run_lift_trial(scene, settled, *grippers[i], grasps[i], protocol);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(n, 1));
-  std::vector<std::thread> threads;
-  for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-  return outcomes;
-}
 
 json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing) {
   json row = outcome_to_json(outcome, timing);
@@ -56,21 +24,13 @@ json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool t
   return row;
 }
 
-void execute_grasp_file(const RunRequest& request, const Scene& scene, const std::vector<GripperSpec>& grippers,
-                        const LiftProtocol& protocol, const SettleParams& settle_params, std::ostream& out,
-                        std::ostream& log) {
-  const auto start = std::chrono::steady_clock::now();
-  if (!request.grasps) throw std::logic_error("execute_grasp_file: no grasps file");
-  if (grippers.empty()) throw std::logic_error("execute_grasp_file: no gripper loaded");
-  const fs::path& file = *request.grasps;
-  if (request.jobs < 1) throw InputError(file, 0, "--jobs", "must be >= 1");
+namespace {
 
-  // Read and check everything before writing anything.
-  const std::vector<GraspEntry> entries = read_grasp_file(file, grippers.front().name, request.top);
-  std::vector<Grasp> grasps;
-  std::vector<const GripperSpec*> specs;
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const GraspEntry& e = entries[i];
+/// The grasps of request.grasps, each checked against the loaded grippers.
+std::vector<TrialRequest> read_trials(const RunRequest& request, const std::vector<GripperSpec>& grippers) {
+  const fs::path& file = *request.grasps;
+  std::vector<TrialRequest> trials;
+  for (const GraspEntry& e : read_grasp_file(file, grippers.front().name, request.top)) {
     const std::string key = e.line > 0 ? std::string() : "candidates[id " + std::to_string(e.id.value_or(-1)) + "].";
     const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == e.gripper; });
     if (g == grippers.end())
@@ -84,50 +44,78 @@ void execute_grasp_file(const RunRequest& request, const Scene& scene, const std
     grasp.gripper = e.gripper;
     grasp.X_WG = e.X_WG;
     grasp.opening = e.width;
-    grasps.push_back(grasp);
-    specs.push_back(&*g);
+    trials.push_back({grasp, e.id, "given"});
   }
-  SettledScene settled;
-  bool reused = false;
-  if (request.from) {
+  return trials;
+}
+
+/// Writes settled.json as soon as the scene is settled (or reused).
+class SettledWriter : public LoopObserver {
+ public:
+  SettledWriter(const fs::path& file, const Scene& scene) : file_(file), scene_(scene) {}
+  void stage_done(Stage stage, bool, const LoopResult& result) override {
+    if (stage == Stage::Settle) write_json(file_, settled_to_json(*result.settled, scene_));
+  }
+
+ private:
+  fs::path file_;
+  const Scene& scene_;
+};
+
+}  // namespace
+
+void execute_grasp_file(const RunRequest& request, const LoopInputs& in, std::ostream& out, std::ostream& log) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!request.grasps) throw std::logic_error("execute_grasp_file: no grasps file");
+  if (in.grippers.empty()) throw std::logic_error("execute_grasp_file: no gripper loaded");
+  const fs::path& file = *request.grasps;
+  if (request.jobs < 1) throw InputError(file, 0, "--jobs", "must be >= 1");
+
+  // Read and check everything before writing anything.
+  LoopGiven given;
+  given.grasps = read_trials(request, in.grippers);
+  const bool reused = request.from.has_value();
+  if (reused) {
     const fs::path settled_file = *request.from / "settled.json";
     if (!fs::is_regular_file(settled_file)) throw InputError(settled_file, 0, "--from", "the earlier run has no such file");
-    settled = settled_from_json(read_json(settled_file), scene, settled_file);
-    reused = true;
+    given.settled = settled_from_json(read_json(settled_file), in.scene, settled_file);
   }
 
   fs::create_directories(request.out);
-  if (!reused) settled = settle(scene, settle_params);
-  write_json(request.out / "settled.json", settled_to_json(settled, scene));
+  LoopRequest loop_request;
+  loop_request.last = Stage::Execute;
+  loop_request.trial_jobs = request.jobs;
+  SettledWriter writer(request.out / "settled.json", in.scene);
+  Loop loop;
+  const LoopResult result = loop.run(in, loop_request, std::move(given), &writer);
 
-  const std::vector<LiftOutcome> outcomes = run_trials(scene, settled, specs, grasps, protocol, request.jobs);
   std::string rows;
   int lifted = 0;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    json row = trial_row(static_cast<int>(i), grasps[i], outcomes[i], request.timing);
-    if (entries[i].id) row["candidate"] = *entries[i].id;
+  for (std::size_t i = 0; i < result.trials.size(); ++i) {
+    const TrialResult& t = result.trials[i];
+    json row = trial_row(static_cast<int>(i), t.request.grasp, t.outcome, request.timing);
+    if (t.request.candidate) row["candidate"] = *t.request.candidate;
     rows += row.dump() + "\n";
-    lifted += outcomes[i].success ? 1 : 0;
+    lifted += t.outcome.success ? 1 : 0;
   }
   // All rows go to a temporary file that is fsynced and renamed: a killed run
   // leaves the old trials.jsonl or the complete new one, never a part.
   write_text(request.out / "trials.jsonl", rows);
 
-  json summary = {{"scene", scene.name},
+  json summary = {{"scene", in.scene.name},
                   {"scene_file", fs::absolute(request.scene).string()},
                   {"grasps_file", fs::absolute(file).string()},
                   {"settled", reused ? "reused" : "settled"},
-                  {"trials", outcomes.size()},
+                  {"trials", result.trials.size()},
                   {"lifted", lifted}};
   if (request.timing) {
-    summary["timing_ms"] = {
-        {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()}};
+    summary["timing_ms"] = {{"total", ms_since(start)}};
     summary["jobs"] = request.jobs;
   }
   write_json(request.out / "summary.json", summary);
-  log << "execute: " << outcomes.size() << " grasps from " << file.string() << (reused ? " (settled scene reused)" : "")
-      << "\n";
-  out << "executed " << outcomes.size() << " grasps: " << lifted << " lifted\n";
+  log << "execute: " << result.trials.size() << " grasps from " << file.string()
+      << (reused ? " (settled scene reused)" : "") << "\n";
+  out << "executed " << result.trials.size() << " grasps: " << lifted << " lifted\n";
 }
 
 }  // namespace graspcell

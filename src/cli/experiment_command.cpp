@@ -1,5 +1,10 @@
 #include "cli/experiment_command.hpp"
 
+#include <signal.h>
+#include <stdlib.h>
+
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -9,6 +14,52 @@
 
 namespace graspcell {
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Set by SIGINT/SIGTERM during an experiment: the signal's number.
+std::atomic<int> g_stop_signal{0};
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal.store(sig);
+  // A second signal ends the process at once (finished rows are safe on disk).
+  std::signal(sig, SIG_DFL);
+}
+
+/// SIGINT/SIGTERM handlers for the experiment's lifetime: the first signal
+/// asks the run to stop after the scenes in flight (ExperimentRequest::stop_signal).
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// Runs the experiment with the process-wide settings a batch run wants.
+int run_experiment_process(ExperimentRequest request) {
+  // Each scene runs single-threaded; --jobs is the parallelism. llvmpipe reads
+  // LP_NUM_THREADS when its first context is made (a user's value is kept).
+  setenv("LP_NUM_THREADS", "1", 0);
+  const StopSignals signals;
+  request.stop_signal = &g_stop_signal;
+  return run_experiment(request, std::cout, std::cerr);
+}
+
+}  // namespace
 
 void add_experiment_commands(CLI::App& app, std::function<void()>& run_command, int& exit_status) {
   auto request = std::make_shared<ExperimentRequest>();
@@ -44,7 +95,7 @@ void add_experiment_commands(CLI::App& app, std::function<void()>& run_command, 
       if (request->shard_count < 1 || request->shard_index < 0 || request->shard_index >= request->shard_count)
         throw CLI::ValidationError("--shard", "expected i/N with 0 <= i < N, got '" + *shard + "'");
     }
-    run_command = [request, &exit_status] { exit_status = run_experiment(*request, std::cout, std::cerr); };
+    run_command = [request, &exit_status] { exit_status = run_experiment_process(*request); };
   });
 
   auto inputs = std::make_shared<std::vector<fs::path>>();

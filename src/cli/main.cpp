@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       {"render", "Settle and render: left.png, right.png, camera.yaml, depth_gt.pfm, mask_gt.png",
        graspcell::Stage::Render, true},
       {"sense", "... and stereo + surface model: disparity.pfm, cloud.ply, depth_error.json, model.json",
-       graspcell::Stage::Sense, true},
+       graspcell::Stage::Model, true},
       {"plan", "... and plan: grasps.json (every candidate, seven criteria), overlay.png", graspcell::Stage::Plan,
        true},
       {"execute", "... and execute the best grasp in Bullet: trial.json", graspcell::Stage::Execute, true},

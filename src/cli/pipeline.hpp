@@ -1,19 +1,20 @@
 #pragma once
-/// The loop, stage by stage, with its files (docs/outputs.md). Thin
-/// orchestration: each stage's work lives in its own library.
+/// `graspcell run|render|sense|plan|execute`: the loop (loop/loop.hpp) with
+/// its files (docs/outputs.md). The stages run in the loop; this front end
+/// reads what `--from`, `--cloud` and `--grasps` give and writes each stage's
+/// files as the loop reports it done.
 #include <filesystem>
 #include <optional>
 #include <ostream>
 #include <vector>
 
-namespace graspcell {
+#include "loop/loop.hpp"
 
-/// The last stage a run performs.
-enum class Stage { Render = 0, Sense = 1, Plan = 2, Execute = 3 };
+namespace graspcell {
 
 /// What `graspcell run|render|sense|plan|execute` was asked to do.
 struct RunRequest {
-  Stage last = Stage::Execute;
+  Stage last = Stage::Execute;                 ///< render: Render, sense: Model, plan: Plan, run and execute: Execute
   std::filesystem::path scene;
   std::filesystem::path out;
   std::optional<std::filesystem::path> from;   ///< reuse this run's outputs of the stages before `last`

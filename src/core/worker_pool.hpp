@@ -31,18 +31,26 @@ class WorkerPool {
   /// thrown by a call is rethrown here after every call has returned.
   void run(size_t count, const std::function<void(size_t)>& job);
 
+  /// A job that is also told which worker runs it: `worker` in [0, threads()),
+  /// 0 the caller.
+  using IndexedJob = std::function<void(size_t index, size_t worker)>;
+
+  /// As run(), with the worker's number: one worker's calls never overlap,
+  /// so per-worker state (an OSMesa context, say) needs no lock.
+  void run_on_workers(size_t count, const IndexedJob& job);
+
   size_t threads() const { return workers_.size() + 1; }
 
  private:
-  void worker_loop();
+  void worker_loop(size_t worker);
   /// Takes tickets of generation `generation` and runs their jobs.
-  void drain(std::uint64_t generation, const std::function<void(size_t)>* job, size_t count);
+  void drain(std::uint64_t generation, const IndexedJob* job, size_t count, size_t worker);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable start_;
   std::condition_variable done_;
-  const std::function<void(size_t)>* job_ = nullptr;  ///< under mutex_
+  const IndexedJob* job_ = nullptr;  ///< under mutex_
   size_t count_ = 0;                                  ///< under mutex_
   std::uint64_t generation_ = 0;                      ///< under mutex_; one per run()
   /// Tickets: generation (high 32 bits) and next index (low 32), taken by

@@ -2,6 +2,7 @@
 /// `graspcell experiment`: many scenes through the whole loop, the chosen
 /// candidates of each executed as lift trials, one results.jsonl row per
 /// trial (docs/experiments.md, docs/outputs.md "results.jsonl").
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -12,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plan/plan.hpp"
+#include "loop/loop.hpp"
 
 namespace graspcell {
 
@@ -33,13 +34,6 @@ struct GeneratedScenes {
   bool projector = false;        ///< light every scene with the active-stereo projector (GenerateOptions)
   double focal_length = 925.0;   ///< px, every scene's rig (GenerateOptions::focal_length)
   double baseline = 0.06;        ///< m, every scene's stereo baseline (GenerateOptions::baseline)
-};
-
-/// Which candidates of a scene's plan are executed (`execute:`).
-struct ExecuteSelection {
-  int top = 5;      ///< the K best accepted candidates by score (ties: lower id), >= 0
-  int sample = 5;   ///< M more, one drawn from each of M equal score-quantile strata of the rest, >= 0
-  bool include_eliminated = false;  ///< the rest also holds eliminated candidates (not degenerate, not pruned)
 };
 
 /// A whole experiment file, validated; every path absolute.
@@ -100,18 +94,6 @@ struct SceneJob {
 /// seed (filled in when run). Generated files go to `out_dir`/scenes/.
 std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const std::filesystem::path& out_dir);
 
-/// Which candidates to execute and why: (candidate id, "top" | "sample"),
-/// top ones first in rank order, then samples in stratum order. Top K: the
-/// best accepted candidates (score descending, ties to the lower id). The
-/// rest (accepted candidates below the top K, and with include_eliminated
-/// the eliminated ones except "degenerate_segment" and "pruned"), ordered the
-/// same way, is cut into `sample` strata of equal size (stratum s holds
-/// positions [floor(s n / M), floor((s + 1) n / M))); one candidate is drawn
-/// uniformly from each non-empty stratum with a std::mt19937_64 seeded by
-/// `seed`. Pure and deterministic.
-std::vector<std::pair<int, std::string>> select_candidates(const PlanResult& plan, const ExecuteSelection& selection,
-                                                           std::uint64_t seed);
-
 /// splitmix64 mix of (a, b): the experiment's seed derivation.
 std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b);
 
@@ -127,11 +109,15 @@ struct ExperimentRequest {
   std::optional<std::filesystem::path> mesh_dir;  ///< --mesh-dir: replaces the experiment's mesh_dirs
   std::optional<std::filesystem::path> protocol;  ///< --protocol: replaces the experiment's lift protocol file
   std::optional<int> progress_tty;  ///< force the progress style (1 bar, 0 lines); default: isatty(stderr)
+  /// Stop token: once it holds a non-zero value (the number of the signal
+  /// that asked, e.g. SIGINT), scenes not yet started are left for --resume.
+  /// Null: run to the end. The caller owns it (e.g. a signal handler sets it).
+  const std::atomic<int>* stop_signal = nullptr;
 };
 
 /// Runs the experiment. Progress goes to `log`, the result line to `out`.
-/// Returns the exit status: 0 done, 130 interrupted (SIGINT/SIGTERM: finished
-/// scenes kept, resume to finish), 1 if a scene failed (its scene row holds
+/// Returns the exit status: 0 done, 130 interrupted (request.stop_signal set:
+/// finished scenes kept, resume to finish), 1 if a scene failed (its scene row holds
 /// the error). Throws InputError on bad input, before anything is written.
 int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log);
 

@@ -12,23 +12,18 @@
 #include <cstring>
 #include <limits>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
 #include "cli/serialize.hpp"
-#include "evaluate/sensing_report.hpp"
+#include "core/clock.hpp"
+#include "core/worker_pool.hpp"
 #include "io/io.hpp"
-#include "model/model.hpp"
-#include "physics/physics.hpp"
-#include "render/render.hpp"
 #include "scene/generate.hpp"
 #include "scene/load.hpp"
-#include "stereo/stereo.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
@@ -47,24 +42,11 @@ struct RunInputs {
   bool timing = true;
 };
 
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 /// 64-bit FNV-1a of a scene id: the scene's sampling stream, stable across runs.
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
   return h;
-}
-
-std::vector<GripperSpec> scene_grippers(const RunInputs& in, const Scene& scene) {
-  if (!in.grippers.empty()) return in.grippers;
-  std::vector<fs::path> files = scene.grippers;
-  if (files.empty()) files.push_back(fs::path(GRASPCELL_DATA_DIR) / "grippers/two_one_flat.yaml");
-  std::vector<GripperSpec> grippers;
-  for (const fs::path& f : files) grippers.push_back(load_gripper(f));
-  return grippers;
 }
 
 /// A finished scene: its rows as one block of lines, the scene row last.
@@ -75,32 +57,12 @@ struct SceneBlock {
   bool failed = false;
 };
 
-/// The renderer of one worker thread (an OSMesa context is per thread),
-/// recreated only when a scene needs a larger image.
-struct RendererSlot {
-  std::unique_ptr<Renderer> renderer;
-  int width = 0, height = 0;
-  Renderer& get(int w, int h) {
-    if (!renderer || w > width || h > height) {
-      renderer.reset();
-      width = std::max(w, width);
-      height = std::max(h, height);
-      renderer = std::make_unique<Renderer>(width, height);
-    }
-    return *renderer;
-  }
-};
-
 /// A scene row's `sensing` (docs/outputs.md): the stereo depth and the
 /// segmentation against the render's ground truth, the figures of
 /// `graspcell sense`'s depth_error.json and segmentation.json.
-json sensing_against_truth(const Scene& scene, const StereoFrame& frame, const cv::Mat& disparity,
-                           const PointCloud& cloud, const SurfaceModel& model) {
-  const json depth = depth_error_report(depth_from_disparity(disparity, scene.rig), frame.depth, frame.mask,
-                                        scene.rig.fx * scene.rig.baseline);
-  std::vector<std::string> names;
-  for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
-  const json segmentation = segmentation_report(model, cloud, scene.rig, frame.mask, names);
+json sensing_against_truth(const SensingEvaluation& sensing) {
+  const json& depth = sensing.depth_error;
+  const json& segmentation = sensing.segmentation;
   auto region = [&](const char* name) {
     const json& r = depth[name];
     return json{{"valid_fraction", r["valid_fraction"]},
@@ -116,7 +78,79 @@ json sensing_against_truth(const Scene& scene, const StereoFrame& frame, const c
           {"merged_model_objects", segmentation["merged_model_objects"]}};
 }
 
-SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slot) {
+/// Fills a scene row as the loop's stages end: each stage's time, the
+/// settle's at_rest, the model's object count and sensing figures. A stage
+/// that throws leaves the fields of the stages before it.
+class SceneRowObserver : public LoopObserver {
+ public:
+  SceneRowObserver(json& summary, json& timing) : summary_(summary), timing_(timing) {}
+  void stage_done(Stage stage, bool, const LoopResult& result) override {
+    timing_[stage_name(stage)] = result.timing_ms[stage];
+    if (stage == Stage::Settle) summary_["at_rest"] = result.settled->at_rest;
+    if (stage == Stage::Model) {
+      summary_["model_objects"] = result.model->objects.size();
+      if (result.sensing) summary_["sensing"] = sensing_against_truth(*result.sensing);
+    }
+  }
+
+ private:
+  json& summary_;
+  json& timing_;
+};
+
+/// Writes a generated scene's file (job.file) and records its origin in the scene row.
+void write_generated_scene(const SceneJob& job, const GeneratedScenes& generated,
+                           const std::vector<fs::path>& grippers, json& summary) {
+  GenerateOptions options;
+  options.seed = job.seed;
+  options.objects = job.objects;
+  options.pile = job.pile;
+  options.bagged_fraction = generated.bagged_fraction;
+  options.kinds = generated.kinds;
+  options.mesh_dir = job.mesh_dir;
+  options.mesh_fraction = generated.mesh_fraction;
+  options.projector = generated.projector;
+  options.focal_length = generated.focal_length;
+  options.baseline = generated.baseline;
+  options.grippers = grippers;
+  write_text(job.file, generate_scene_yaml(options));
+  summary["generation_index"] = job.generation_index;
+  if (!job.mesh_dir.empty()) summary["mesh_dir"] = job.mesh_dir.string();
+}
+
+/// The loop's inputs for one scene: the experiment's parameters, its grippers
+/// (or the scene's own), every candidate fully evaluated on one thread.
+LoopInputs scene_inputs(const SceneJob& job, const RunInputs& in) {
+  LoopInputs inputs;
+  inputs.scene = load_scene(job.file);
+  inputs.grippers = in.grippers.empty() ? load_grippers(gripper_files(inputs.scene, {})) : in.grippers;
+  inputs.weights = in.weights;
+  inputs.plan_params = in.plan_params;
+  inputs.plan_params.exhaustive = true;  // every candidate gets all its criteria
+  inputs.plan_params.threads = 1;        // scenes are the unit of parallelism (--jobs)
+  inputs.protocol = in.protocol;
+  inputs.settle = in.settle;
+  return inputs;
+}
+
+/// The scene row's description of the loaded scene.
+void describe_scene(const Scene& scene, const std::vector<GripperSpec>& grippers, json& summary) {
+  summary["seed"] = scene.seed;
+  summary["objects"] = scene.objects.size();
+  json kinds = json::array();
+  int bagged = 0;
+  for (const ObjectSpec& o : scene.objects) {
+    kinds.push_back(o.shape.generator);
+    bagged += o.bag ? 1 : 0;
+  }
+  summary["object_kinds"] = kinds;
+  summary["bagged_objects"] = bagged;
+  json gripper_names = json::array();
+  for (const GripperSpec& g : grippers) gripper_names.push_back(g.name);
+  summary["grippers"] = gripper_names;
+}
+
+SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
   const auto scene_start = std::chrono::steady_clock::now();
   // Generated scenes are named relative to the output directory, so that rows
   // do not depend on where a run (or a shard) wrote them.
@@ -128,81 +162,22 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
   SceneBlock block;
   std::string rows;
   try {
-    auto t = std::chrono::steady_clock::now();
-    if (job.generated) {
-      GenerateOptions options;
-      options.seed = job.seed;
-      options.objects = job.objects;
-      options.pile = job.pile;
-      options.bagged_fraction = in.spec.generated->bagged_fraction;
-      options.kinds = in.spec.generated->kinds;
-      options.mesh_dir = job.mesh_dir;
-      options.mesh_fraction = in.spec.generated->mesh_fraction;
-      options.projector = in.spec.generated->projector;
-      options.focal_length = in.spec.generated->focal_length;
-      options.baseline = in.spec.generated->baseline;
-      options.grippers = in.spec.grippers;
-      write_text(job.file, generate_scene_yaml(options));
-      summary["generation_index"] = job.generation_index;
-      if (!job.mesh_dir.empty()) summary["mesh_dir"] = job.mesh_dir.string();
-    }
-    const Scene scene = load_scene(job.file);
-    timing["load"] = ms_since(t);  // generation, scene file, meshes
-    summary["seed"] = scene.seed;
-    summary["objects"] = scene.objects.size();
-    json kinds = json::array();
-    int bagged = 0;
-    for (const ObjectSpec& o : scene.objects) {
-      kinds.push_back(o.shape.generator);
-      bagged += o.bag ? 1 : 0;
-    }
-    summary["object_kinds"] = kinds;
-    summary["bagged_objects"] = bagged;
-    const std::vector<GripperSpec> grippers = scene_grippers(in, scene);
-    json gripper_names = json::array();
-    for (const GripperSpec& g : grippers) gripper_names.push_back(g.name);
-    summary["grippers"] = gripper_names;
+    const auto t = std::chrono::steady_clock::now();
+    if (job.generated) write_generated_scene(job, *in.spec.generated, in.spec.grippers, summary);
+    const LoopInputs inputs = scene_inputs(job, in);
+    timing["load"] = ms_since(t);  // generation, scene file, meshes, grippers
+    const Scene& scene = inputs.scene;
+    const std::vector<GripperSpec>& grippers = inputs.grippers;
+    describe_scene(scene, grippers, summary);
 
-    t = std::chrono::steady_clock::now();
-    const SettledScene settled = settle(scene, in.settle);
-    timing["settle"] = ms_since(t);
-    summary["at_rest"] = settled.at_rest;
-
-    t = std::chrono::steady_clock::now();
+    LoopRequest request;
     // Ground truth only with sensing_truth: an experiment scores lifts.
-    const bool truth = in.spec.sensing_truth;
-    const StereoFrame frame = slot.get(scene.rig.width, scene.rig.height).render(scene, settled.X_WO, truth);
-    timing["render"] = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
-    const cv::Mat disparity = compute_scene_disparity(frame.left, frame.right, scene);
-    const PointCloud cloud = triangulate(disparity, frame.left, scene.rig);
-    timing["stereo"] = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
-    // Without colour_refit the colour step changes only the point labels,
-    // which only the segmentation against ground truth uses.
-    const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
-                                           scene.model.colour_refit || truth ? frame.left : cv::Mat());
-    timing["model"] = ms_since(t);
-    summary["model_objects"] = model.objects.size();
-    if (truth) summary["sensing"] = sensing_against_truth(scene, frame, disparity, cloud, model);
-
-    // The same limit as the single-scene pipeline (cli/pipeline.cpp).
-    long count = 0;
-    for (const ModelObject& o : model.objects)
-      for (const Extrusion& e : o.extrusions) count += 2 * static_cast<long>(e.polygon.size() * grippers.size());
-    if (count > Limits::max_candidates)
-      throw InputError(job.file, 0, "model",
-                       "the surface model gives " + std::to_string(count) + " grasp candidates, over the limit of " +
-                           std::to_string(Limits::max_candidates));
-
-    t = std::chrono::steady_clock::now();
-    PlanParams params = in.plan_params;
-    params.exhaustive = true;  // every candidate gets all its criteria
-    params.threads = 1;        // scenes are the unit of parallelism (--jobs)
-    const PlanResult result = plan(model, grippers, scene.obstacles, in.weights, params);
-    timing["plan"] = ms_since(t);
+    request.ground_truth = request.label_by_colour = request.evaluate_sensing = in.spec.sensing_truth;
+    request.selection = in.spec.execute;
+    request.selection_seed = derive_seed(in.spec.seed, fnv1a(job.id));
+    SceneRowObserver observer(summary, timing);
+    const LoopResult loop_result = loop.run(inputs, request, {}, &observer);
+    const PlanResult& result = *loop_result.plan;
 
     std::vector<int> accepted;
     for (const Candidate& c : result.candidates)
@@ -218,13 +193,14 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     summary["accepted"] = accepted.size();
     summary["best"] = result.best ? json(*result.best) : json(nullptr);
 
-    const auto chosen = select_candidates(result, in.spec.execute, derive_seed(in.spec.seed, fnv1a(job.id)));
-    t = std::chrono::steady_clock::now();
+    const SettledScene& settled = *loop_result.settled;
     std::optional<bool> best_lifted;
-    for (const auto& [id, selection] : chosen) {
+    for (const TrialResult& trial : loop_result.trials) {
+      const int id = *trial.request.candidate;
+      const std::string& selection = trial.request.selection;
+      const LiftOutcome& outcome = trial.outcome;
       const Candidate& c = result.candidates[static_cast<std::size_t>(id)];
       const GripperSpec& gripper = grippers[static_cast<std::size_t>(c.gripper)];
-      const LiftOutcome outcome = run_lift_trial(scene, settled, gripper, c.grasp, in.protocol);
       // The ground-truth object whose settled origin is nearest the grasp centre.
       int nearest = -1;
       double best_d = std::numeric_limits<double>::infinity();
@@ -264,7 +240,6 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
       block.lifted += outcome.success ? 1 : 0;
       if (result.best && id == *result.best) best_lifted = outcome.success;
     }
-    timing["execute"] = ms_since(t);
     summary["executed"] = block.trials;
     summary["lifted"] = block.lifted;
     summary["best_lifted"] = best_lifted ? json(*best_lifted) : json(nullptr);
@@ -310,36 +285,6 @@ class ResultsLog {
   fs::path file_;
   int fd_ = -1;
   std::mutex mutex_;
-};
-
-std::atomic<int> g_stop_signal{0};
-
-extern "C" void on_stop_signal(int sig) {
-  g_stop_signal.store(sig);
-  // A second signal ends the process at once (finished rows are safe on disk).
-  std::signal(sig, SIG_DFL);
-}
-
-/// Installs SIGINT/SIGTERM handlers for the run's lifetime.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
 };
 
 std::string shell_quote(const std::string& s) {
@@ -390,7 +335,7 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
   in.plan_params = load_plan_params(in.spec.weights);
   in.protocol = load_protocol(in.spec.protocol);
   in.settle = load_settle(in.spec.protocol);
-  for (const fs::path& g : in.spec.grippers) in.grippers.push_back(load_gripper(g));
+  in.grippers = load_grippers(in.spec.grippers);
   in.timing = request.timing;
 
   const std::vector<SceneJob> all = experiment_scenes(in.spec, request.out);
@@ -446,47 +391,34 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
     if (!done.count(j.id)) pending.push_back(j);
   if (!done.empty()) log << "resume: " << done.size() << " of " << mine.size() << " scenes already done\n";
 
-  // Each scene runs single-threaded; --jobs is the parallelism. llvmpipe reads
-  // LP_NUM_THREADS when its first context is made (a user's value is kept).
-  setenv("LP_NUM_THREADS", "1", 0);
-
   ResultsLog log_file(results);
   const bool tty = request.progress_tty ? *request.progress_tty != 0 : ::isatty(STDERR_FILENO) != 0;
   Progress progress(log, tty, static_cast<int>(mine.size()), static_cast<int>(done.size()));
-  StopSignals signals;
-  std::atomic<std::size_t> next{0};
+  const auto stop_requested = [&] { return request.stop_signal && request.stop_signal->load() != 0; };
+  std::atomic<bool> write_failed{false};
   std::atomic<int> failed{0};
   std::atomic<std::size_t> appended{0};
   std::exception_ptr write_error;
-  std::mutex error_mutex;
-  auto work = [&]() {
-    RendererSlot slot;
-    while (g_stop_signal.load() == 0) {
-      const std::size_t i = next++;
-      if (i >= pending.size()) break;
-      const SceneBlock block = run_scene(pending[i], in, slot);
-      try {
-        log_file.append(block.text);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!write_error) write_error = std::current_exception();
-        g_stop_signal.store(-1);
-        break;
-      }
-      ++appended;
-      if (block.failed) ++failed;
-      progress.scene_done(block.trials, block.lifted, block.failed);
-    }
-  };
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(request.jobs), std::max<std::size_t>(pending.size(), 1));
-  std::vector<std::thread> threads;
-  for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
+  std::vector<Loop> loops(workers);  // one OSMesa context per worker thread
+  WorkerPool pool(workers);
+  pool.run_on_workers(pending.size(), [&](std::size_t i, std::size_t worker) {
+    if (stop_requested() || write_failed.load()) return;
+    const SceneBlock block = run_scene(pending[i], in, loops[worker]);
+    try {
+      log_file.append(block.text);
+    } catch (...) {
+      if (!write_failed.exchange(true)) write_error = std::current_exception();
+      return;
+    }
+    ++appended;
+    if (block.failed) ++failed;
+    progress.scene_done(block.trials, block.lifted, block.failed);
+  });
   progress.finish();
   if (write_error) std::rethrow_exception(write_error);
 
-  const int stop = g_stop_signal.load();
+  const int stop = request.stop_signal ? request.stop_signal->load() : 0;
   const bool complete = appended.load() == pending.size();
   if (!complete) {
     std::string command = "graspcell experiment " + shell_quote(request.experiment.string()) + " --out " +

@@ -1,8 +1,8 @@
-// Which candidates of a plan an experiment executes (docs/experiments.md, "Selection").
+// Which candidates of a plan the execute stage runs (docs/experiments.md, "Selection").
 #include <algorithm>
 #include <random>
 
-#include "experiment/experiment.hpp"
+#include "loop/loop.hpp"
 
 namespace graspcell {
 

@@ -1,0 +1,266 @@
+#include "loop/loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <stdexcept>
+
+#include "core/clock.hpp"
+#include "core/data_dir.hpp"
+#include "core/worker_pool.hpp"
+#include "evaluate/sensing_report.hpp"
+#include "scene/load.hpp"
+#include "stereo/stereo.hpp"
+
+namespace graspcell {
+namespace fs = std::filesystem;
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::Settle: return "settle";
+    case Stage::Render: return "render";
+    case Stage::Stereo: return "stereo";
+    case Stage::Model: return "model";
+    case Stage::Plan: return "plan";
+    case Stage::Execute: return "execute";
+  }
+  return "?";
+}
+
+std::vector<fs::path> gripper_files(const Scene& scene, const std::vector<fs::path>& overrides) {
+  if (!overrides.empty()) return overrides;
+  if (!scene.grippers.empty()) return scene.grippers;
+  return {data_dir() / "grippers/two_one_flat.yaml"};
+}
+
+std::vector<GripperSpec> load_grippers(const std::vector<fs::path>& files) {
+  std::vector<GripperSpec> grippers;
+  for (const fs::path& file : files) {
+    grippers.push_back(load_gripper(file));
+    for (std::size_t i = 0; i + 1 < grippers.size(); ++i)
+      if (grippers[i].name == grippers.back().name)
+        throw InputError(file, 0, "name", "gripper name '" + grippers.back().name + "' is used twice");
+  }
+  return grippers;
+}
+
+LoopInputs load_loop_inputs(const fs::path& scene_file, const std::vector<fs::path>& gripper_overrides,
+                            const fs::path& weights_file, const fs::path& protocol_file) {
+  LoopInputs in;
+  in.scene = load_scene(scene_file);
+  in.grippers = load_grippers(gripper_files(in.scene, gripper_overrides));
+  in.weights = load_weights(weights_file);
+  in.plan_params = load_plan_params(weights_file);
+  in.protocol = load_protocol(protocol_file);
+  in.settle = load_settle(protocol_file);
+  return in;
+}
+
+void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, const fs::path& scene_file) {
+  long candidates = 0;
+  for (const ModelObject& o : model.objects)
+    for (const Extrusion& e : o.extrusions) candidates += 2 * static_cast<long>(e.polygon.size() * grippers);
+  if (candidates > Limits::max_candidates)
+    throw InputError(scene_file, 0, "model",
+                     "the surface model gives " + std::to_string(candidates) + " grasp candidates, over the limit of " +
+                         std::to_string(Limits::max_candidates) +
+                         " (coarser model settings: layer_height, polygon_tolerance; or fewer grippers)");
+}
+
+std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
+                                    const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
+                                    const LiftProtocol& protocol, int jobs) {
+  if (jobs < 1) throw std::invalid_argument("run_trials: jobs must be >= 1, got " + std::to_string(jobs));
+  if (grippers.size() != grasps.size()) throw std::invalid_argument("run_trials: one gripper per grasp expected");
+  const std::size_t n = grasps.size();
+  std::vector<LiftOutcome> outcomes(n);
+  std::vector<std::exception_ptr> errors(n);
+  // Each call writes only its own slot; errors are kept per index so that the
+  // lowest-index one is rethrown whatever the schedule.
+  WorkerPool pool(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(n, 1)));
+  pool.run(n, [&](std::size_t i) {
+    try {
+      outcomes[i] = run_lift_trial(scene, settled, *grippers[i], grasps[i], protocol);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return outcomes;
+}
+
+namespace {
+
+/// Which stages a run computes, from the request and what is given.
+struct StagePlan {
+  bool settle = false, render = false, stereo = false, model = false, plan = false, execute = false;
+};
+
+StagePlan stages_to_run(const LoopRequest& request, const LoopGiven& given) {
+  const auto upto = [&](Stage s) { return static_cast<int>(request.last) >= static_cast<int>(s); };
+  StagePlan p;
+  p.execute = request.last == Stage::Execute;
+  p.plan = upto(Stage::Plan) && !given.grasps;
+  p.model = upto(Stage::Model) && !given.model && (p.plan || !upto(Stage::Plan));
+  p.stereo = upto(Stage::Stereo) && !given.cloud && !given.model && (p.model || request.last == Stage::Stereo);
+  p.render = !given.frame && (p.stereo || request.last == Stage::Render);
+  p.settle = !given.settled && (p.render || p.execute || request.last == Stage::Settle);
+  return p;
+}
+
+/// The grasps to execute: given ones, an experiment's selection, or the best.
+std::vector<TrialRequest> trials_to_run(const LoopRequest& request, const LoopGiven& given, const PlanResult* plan) {
+  if (given.grasps) return *given.grasps;
+  std::vector<TrialRequest> trials;
+  if (!plan) return trials;
+  const auto from_plan = [&](int id, std::string why) {
+    const Candidate& c = plan->candidates[static_cast<std::size_t>(id)];
+    trials.push_back({c.grasp, id, std::move(why)});
+  };
+  if (request.selection) {
+    for (const auto& [id, why] : select_candidates(*plan, *request.selection, request.selection_seed)) from_plan(id, why);
+  } else if (plan->best) {
+    from_plan(*plan->best, "best");
+  }
+  return trials;
+}
+
+const GripperSpec& gripper_named(const std::vector<GripperSpec>& grippers, const std::string& name,
+                                 const fs::path& scene_file) {
+  const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == name; });
+  if (g == grippers.end())
+    throw InputError(scene_file, 0, "gripper", "the grasp uses gripper '" + name + "', which this run does not load");
+  return *g;
+}
+
+/// One run of the stages: the inputs, the result so far and the observer.
+class Run {
+ public:
+  Run(const LoopInputs& in, const LoopRequest& request, LoopObserver* observer)
+      : in_(in), request_(request), observer_(observer) {}
+
+  LoopResult& result() { return result_; }
+
+  /// Ends stage `s`: its time since `start` (unless already taken), then the observer.
+  void done(Stage s, bool computed, std::chrono::steady_clock::time_point start) {
+    if (result_.timing_ms[s] < 0) result_.timing_ms[s] = ms_since(start);
+    if (observer_) observer_->stage_done(s, computed, result_);
+  }
+
+  void settle() { result_.settled = graspcell::settle(in_.scene, in_.settle); }
+
+  void render(Renderer& renderer) {
+    result_.frame = renderer.render(in_.scene, result_.settled->X_WO, request_.ground_truth);
+  }
+
+  void stereo() {
+    const Scene& scene = in_.scene;
+    result_.disparity = compute_scene_disparity(result_.frame->left, result_.frame->right, scene);
+    result_.cloud = triangulate(result_.disparity, result_.frame->left, scene.rig);
+  }
+
+  void model() {
+    const Scene& scene = in_.scene;
+    // Without colour_refit the colour step changes only the point labels.
+    const bool colour = result_.frame && (request_.label_by_colour || scene.model.colour_refit);
+    result_.model = build_model(*result_.cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
+                                colour ? result_.frame->left : cv::Mat());
+  }
+
+  /// With ground truth and stereo run: the sensing figures (timed apart from the model).
+  void evaluate() {
+    if (!request_.evaluate_sensing || !result_.frame || result_.frame->depth.empty() || result_.disparity.empty())
+      return;
+    const auto start = std::chrono::steady_clock::now();
+    evaluate_sensing();
+    result_.timing_ms.evaluate = ms_since(start);
+  }
+
+  void plan() {
+    check_candidate_limit(*result_.model, in_.grippers.size(), in_.scene.source);
+    result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, in_.plan_params);
+  }
+
+  void execute(const std::vector<TrialRequest>& trials) {
+    std::vector<const GripperSpec*> grippers;
+    std::vector<Grasp> grasps;
+    for (const TrialRequest& t : trials) {
+      grippers.push_back(&gripper_named(in_.grippers, t.grasp.gripper, in_.scene.source));
+      grasps.push_back(t.grasp);
+    }
+    const std::vector<LiftOutcome> outcomes =
+        run_trials(in_.scene, *result_.settled, grippers, grasps, in_.protocol, request_.trial_jobs);
+    for (std::size_t i = 0; i < trials.size(); ++i) result_.trials.push_back({trials[i], outcomes[i]});
+  }
+
+ private:
+  void evaluate_sensing() {
+    const Scene& scene = in_.scene;
+    const StereoFrame& frame = *result_.frame;
+    std::vector<std::string> names;
+    for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
+    SensingEvaluation e;
+    e.depth_error = depth_error_report(depth_from_disparity(result_.disparity, scene.rig), frame.depth, frame.mask,
+                                       scene.rig.fx * scene.rig.baseline);
+    e.segmentation = segmentation_report(*result_.model, *result_.cloud, scene.rig, frame.mask, names);
+    result_.sensing = std::move(e);
+  }
+
+  const LoopInputs& in_;
+  const LoopRequest& request_;
+  LoopObserver* observer_;
+  LoopResult result_;
+};
+
+}  // namespace
+
+Loop::Loop() = default;
+Loop::~Loop() = default;
+
+Renderer& Loop::renderer(int width, int height) {
+  if (!renderer_ || width > width_ || height > height_) {
+    renderer_.reset();
+    width_ = std::max(width, width_);
+    height_ = std::max(height, height_);
+    renderer_ = std::make_unique<Renderer>(width_, height_);
+  }
+  return *renderer_;
+}
+
+LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopGiven given, LoopObserver* observer) {
+  if (request.trial_jobs < 1) throw std::invalid_argument("Loop::run: trial_jobs must be >= 1");
+  const StagePlan p = stages_to_run(request, given);
+  Run run(inputs, request, observer);
+  LoopResult& r = run.result();
+  auto start = std::chrono::steady_clock::now();
+  // Each stage: take the given output or compute it, then report it.
+  const auto stage = [&](Stage s, bool compute, bool is_given, auto&& work) {
+    start = std::chrono::steady_clock::now();
+    if (compute) work();
+    if (compute || is_given) run.done(s, compute, start);
+  };
+  r.settled = std::move(given.settled);
+  stage(Stage::Settle, p.settle, r.settled.has_value(), [&] { run.settle(); });
+  r.frame = std::move(given.frame);
+  stage(Stage::Render, p.render, r.frame.has_value(),
+        [&] { run.render(renderer(inputs.scene.rig.width, inputs.scene.rig.height)); });
+  r.cloud = std::move(given.cloud);
+  stage(Stage::Stereo, p.stereo, r.cloud.has_value(), [&] { run.stereo(); });
+  r.model = std::move(given.model);
+  start = std::chrono::steady_clock::now();
+  if (p.model) {
+    run.model();
+    r.timing_ms[Stage::Model] = ms_since(start);
+    run.evaluate();
+  }
+  if (p.model || r.model) run.done(Stage::Model, p.model, start);
+  stage(Stage::Plan, p.plan, false, [&] { run.plan(); });
+  if (p.execute) {
+    const std::vector<TrialRequest> trials = trials_to_run(request, given, r.plan ? &*r.plan : nullptr);
+    stage(Stage::Execute, true, false, [&] { run.execute(trials); });
+  }
+  return std::move(r);
+}
+
+}  // namespace graspcell

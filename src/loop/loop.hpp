@@ -1,0 +1,189 @@
+#pragma once
+/// The one loop: settle -> render -> stereo -> model -> plan -> execute, up to
+/// a requested last stage, any stage's output given instead of computed.
+/// Every front end (the `graspcell` verbs, experiments, benchmarks) runs the
+/// stages through it; none sequences them itself (docs/architecture.md).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "model/model.hpp"
+#include "physics/physics.hpp"
+#include "plan/plan.hpp"
+#include "render/render.hpp"
+#include "scene/gripper.hpp"
+#include "scene/params.hpp"
+#include "scene/scene.hpp"
+
+namespace graspcell {
+
+/// The loop's stages, in order.
+enum class Stage { Settle = 0, Render = 1, Stereo = 2, Model = 3, Plan = 4, Execute = 5 };
+
+/// "settle", "render", "stereo", "model", "plan", "execute".
+const char* stage_name(Stage stage);
+
+/// What a run reads and never changes, loaded and validated once: the scene
+/// and every stage's parameters.
+struct LoopInputs {
+  Scene scene;
+  std::vector<GripperSpec> grippers;  ///< candidates are planned for each; names unique
+  CriteriaWeights weights;
+  PlanParams plan_params;
+  LiftProtocol protocol;
+  SettleParams settle;
+};
+
+/// The gripper files a scene uses: `overrides` if any, else the scene's
+/// `grippers`, else the shipped default (data_dir()/grippers/two_one_flat.yaml).
+std::vector<std::filesystem::path> gripper_files(const Scene& scene,
+                                                 const std::vector<std::filesystem::path>& overrides);
+
+/// Loads gripper files in order. Throws InputError(file, 0, "name", ...) when
+/// two grippers share a name (a plan names its gripper by name).
+std::vector<GripperSpec> load_grippers(const std::vector<std::filesystem::path>& files);
+
+/// Loads the scene, its grippers (gripper_files(scene, gripper_overrides)),
+/// the weights and plan parameters from `weights_file`, and the lift protocol
+/// and settle parameters from `protocol_file`. Throws InputError.
+LoopInputs load_loop_inputs(const std::filesystem::path& scene_file,
+                            const std::vector<std::filesystem::path>& gripper_overrides,
+                            const std::filesystem::path& weights_file, const std::filesystem::path& protocol_file);
+
+/// Which candidates of a plan the execute stage runs besides (or instead of)
+/// the best (`execute:` of an experiment file).
+struct ExecuteSelection {
+  int top = 5;      ///< the K best accepted candidates by score (ties: lower id), >= 0
+  int sample = 5;   ///< M more, one drawn from each of M equal score-quantile strata of the rest, >= 0
+  bool include_eliminated = false;  ///< the rest also holds eliminated candidates (not degenerate, not pruned)
+};
+
+/// Which candidates to execute and why: (candidate id, "top" | "sample"),
+/// top ones first in rank order, then samples in stratum order. Top K: the
+/// best accepted candidates (score descending, ties to the lower id). The
+/// rest (accepted candidates below the top K, and with include_eliminated
+/// the eliminated ones except "degenerate_segment" and "pruned"), ordered the
+/// same way, is cut into `sample` strata of equal size (stratum s holds
+/// positions [floor(s n / M), floor((s + 1) n / M))); one candidate is drawn
+/// uniformly from each non-empty stratum with a std::mt19937_64 seeded by
+/// `seed`. Pure and deterministic.
+std::vector<std::pair<int, std::string>> select_candidates(const PlanResult& plan, const ExecuteSelection& selection,
+                                                           std::uint64_t seed);
+
+/// One grasp for the execute stage to run.
+struct TrialRequest {
+  Grasp grasp;
+  std::optional<int> candidate;   ///< its id in the plan, if it came from one
+  std::string selection;          ///< why it runs: "best", "top", "sample" or "given"
+};
+
+/// A grasp that was run and what happened.
+struct TrialResult {
+  TrialRequest request;
+  LiftOutcome outcome;
+};
+
+/// What to run.
+struct LoopRequest {
+  Stage last = Stage::Execute;      ///< the last stage to run
+  bool ground_truth = true;         ///< render the ground-truth depth and mask too
+  bool label_by_colour = true;      ///< model: give it the left image (colour labels; colour_refit needs it anyway)
+  bool evaluate_sensing = false;    ///< with ground truth: depth error and segmentation against it (LoopResult::sensing)
+  /// Execute: these candidates (an experiment's selection, seeded by
+  /// selection_seed) instead of the plan's best.
+  std::optional<ExecuteSelection> selection;
+  std::uint64_t selection_seed = 0;
+  int trial_jobs = 1;               ///< execute: trial worker threads, >= 1 (outcomes never depend on it)
+};
+
+/// Stage outputs given instead of computed (`--from`, `--cloud`, `--grasps`).
+/// A stage runs only when its output is neither given nor unneeded: a given
+/// model skips render and stereo; given grasps skip everything before execute.
+struct LoopGiven {
+  std::optional<SettledScene> settled;
+  std::optional<StereoFrame> frame;   ///< the images (ground truth may be empty; right may be empty if stereo is not run)
+  std::optional<PointCloud> cloud;    ///< a world-frame point cloud: stereo is not run
+  std::optional<SurfaceModel> model;
+  std::optional<std::vector<TrialRequest>> grasps;  ///< execute these: plan is not run
+};
+
+/// The sensing figures against the render's ground truth (evaluate/sensing_report.hpp).
+struct SensingEvaluation {
+  nlohmann::json depth_error;   ///< depth_error_report
+  nlohmann::json segmentation;  ///< segmentation_report
+};
+
+/// Wall time of each stage that ran or was given (ms; -1: not reached).
+struct StageTimes {
+  double ms[6] = {-1, -1, -1, -1, -1, -1};
+  double evaluate = -1;  ///< the sensing figures against ground truth (not a stage of the loop proper)
+  double& operator[](Stage s) { return ms[static_cast<int>(s)]; }
+  double operator[](Stage s) const { return ms[static_cast<int>(s)]; }
+};
+
+/// Every stage's output, given or computed (absent: not reached).
+struct LoopResult {
+  std::optional<SettledScene> settled;
+  std::optional<StereoFrame> frame;
+  cv::Mat disparity;                   ///< CV_32F px, empty unless stereo ran
+  std::optional<PointCloud> cloud;
+  std::optional<SurfaceModel> model;
+  std::optional<SensingEvaluation> sensing;
+  std::optional<PlanResult> plan;
+  std::vector<TrialResult> trials;     ///< in request order (the best alone unless selection or given grasps)
+  StageTimes timing_ms;
+};
+
+/// Told of every stage as it ends, with everything produced so far; for
+/// progress and for writing a stage's files as soon as it is done.
+class LoopObserver {
+ public:
+  virtual ~LoopObserver() = default;
+  /// `computed`: the stage ran (false: its output was given).
+  virtual void stage_done(Stage stage, bool computed, const LoopResult& result) = 0;
+};
+
+/// The limit on grasp candidates of a model: Limits::max_candidates. Throws
+/// InputError(scene_file, 0, "model", ...) with the count and what to coarsen.
+void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, const std::filesystem::path& scene_file);
+
+/// The loop, with the resources it reuses across runs (an OSMesa context,
+/// grown to the largest image asked for). One per thread.
+class Loop {
+ public:
+  Loop();
+  ~Loop();
+  Loop(const Loop&) = delete;
+  Loop& operator=(const Loop&) = delete;
+
+  /// Runs the stages of `request` on `inputs`, taking `given` outputs as
+  /// they are. Deterministic in the inputs (timing aside). Throws InputError
+  /// when the model exceeds the candidate limit or a given grasp names a
+  /// gripper that `inputs` does not hold; other failures of a stage propagate.
+  LoopResult run(const LoopInputs& inputs, const LoopRequest& request, LoopGiven given = {},
+                 LoopObserver* observer = nullptr);
+
+ private:
+  Renderer& renderer(int width, int height);
+  std::unique_ptr<Renderer> renderer_;
+  int width_ = 0, height_ = 0;
+};
+
+/// Runs trial i = run_lift_trial(scene, settled, *grippers[i], grasps[i],
+/// protocol) for every i on `jobs` threads (each trial its own world) and
+/// returns the outcomes in input order; they do not depend on `jobs` (except
+/// wall_ms). Rethrows the exception of the lowest-index trial that threw,
+/// after every trial has returned. Throws std::invalid_argument if jobs < 1
+/// or the sizes differ.
+std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
+                                    const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
+                                    const LiftProtocol& protocol, int jobs);
+
+}  // namespace graspcell
