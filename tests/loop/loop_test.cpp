@@ -1,0 +1,173 @@
+// The one loop: stages up to a requested one, given outputs taken as they
+// are, the observer told of each stage, on the real demo scene.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <vector>
+
+#include "scene/load.hpp"
+#include "loop/loop.hpp"
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kSource = GRASPCELL_SOURCE_DIR;
+
+LoopInputs demo_inputs() {
+  return load_loop_inputs(kSource / "scenes/demo.yaml", {}, kSource / "scenes/config/weights.yaml",
+                          kSource / "scenes/config/lift_protocol.yaml");
+}
+
+/// Records the stages in the order the loop reports them.
+struct StageLog : LoopObserver {
+  std::vector<std::pair<Stage, bool>> seen;
+  void stage_done(Stage stage, bool computed, const LoopResult&) override { seen.emplace_back(stage, computed); }
+};
+
+/// The demo scene through the whole loop, shared by the tests that compare with it.
+class DemoLoop : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    inputs_ = new LoopInputs(demo_inputs());
+    full_ = new LoopResult(Loop().run(*inputs_, LoopRequest{}));
+  }
+  static void TearDownTestSuite() {
+    delete inputs_;
+    delete full_;
+  }
+  static LoopInputs* inputs_;
+  static LoopResult* full_;
+};
+LoopInputs* DemoLoop::inputs_ = nullptr;
+LoopResult* DemoLoop::full_ = nullptr;
+
+TEST_F(DemoLoop, RunsEveryStageInOrderAndExecutesTheBest) {
+  ASSERT_TRUE(full_->plan && full_->plan->best);
+  ASSERT_EQ(full_->trials.size(), 1u);
+  EXPECT_EQ(full_->trials[0].request.candidate, full_->plan->best);
+  EXPECT_EQ(full_->trials[0].request.selection, "best");
+  EXPECT_TRUE(full_->trials[0].outcome.success) << "the demo's chosen grasp lifts its object";
+  for (int s = 0; s <= static_cast<int>(Stage::Execute); ++s) EXPECT_GE(full_->timing_ms.ms[s], 0.0) << s;
+}
+
+TEST_F(DemoLoop, StopsAtTheRequestedStage) {
+  StageLog log;
+  LoopRequest request;
+  request.last = Stage::Render;
+  const LoopResult r = Loop().run(*inputs_, request, {}, &log);
+  EXPECT_TRUE(r.settled && r.frame);
+  EXPECT_FALSE(r.cloud || r.model || r.plan);
+  EXPECT_TRUE(r.trials.empty());
+  const std::vector<std::pair<Stage, bool>> expected{{Stage::Settle, true}, {Stage::Render, true}};
+  EXPECT_EQ(log.seen, expected);
+  // Same scene, same seed: the same images as the full run's.
+  EXPECT_EQ(cv::norm(r.frame->left, full_->frame->left, cv::NORM_INF), 0.0);
+}
+
+TEST_F(DemoLoop, AGivenModelSkipsRenderAndStereoAndPlansTheSame) {
+  StageLog log;
+  LoopRequest request;
+  request.last = Stage::Plan;
+  LoopGiven given;
+  given.settled = full_->settled;
+  given.model = full_->model;
+  const LoopResult r = Loop().run(*inputs_, request, given, &log);
+  EXPECT_FALSE(r.frame || r.cloud);
+  const std::vector<std::pair<Stage, bool>> expected{
+      {Stage::Settle, false}, {Stage::Model, false}, {Stage::Plan, true}};
+  EXPECT_EQ(log.seen, expected);
+  ASSERT_TRUE(r.plan);
+  EXPECT_EQ(r.plan->best, full_->plan->best);
+  ASSERT_EQ(r.plan->candidates.size(), full_->plan->candidates.size());
+  for (std::size_t i = 0; i < r.plan->candidates.size(); ++i)
+    EXPECT_EQ(r.plan->candidates[i].score, full_->plan->candidates[i].score) << i;
+}
+
+TEST_F(DemoLoop, GivenGraspsSkipEveryStageButSettleAndExecute) {
+  StageLog log;
+  LoopGiven given;
+  const TrialRequest best = full_->trials[0].request;
+  given.grasps = std::vector<TrialRequest>{best, best};
+  LoopRequest request;
+  request.trial_jobs = 2;
+  const LoopResult r = Loop().run(*inputs_, request, given, &log);
+  const std::vector<std::pair<Stage, bool>> expected{{Stage::Settle, true}, {Stage::Execute, true}};
+  EXPECT_EQ(log.seen, expected);
+  ASSERT_EQ(r.trials.size(), 2u);
+  for (const TrialResult& t : r.trials) {
+    EXPECT_EQ(t.outcome.success, full_->trials[0].outcome.success);
+    EXPECT_EQ(t.outcome.slip_mm, full_->trials[0].outcome.slip_mm) << "a trial is deterministic on any thread";
+    EXPECT_EQ(t.outcome.lift_height, full_->trials[0].outcome.lift_height);
+  }
+}
+
+TEST_F(DemoLoop, ASelectionRunsTheSelectedCandidatesInOrder) {
+  LoopRequest request;
+  request.selection = ExecuteSelection{2, 2, false};
+  request.selection_seed = 42;
+  LoopGiven given;
+  given.settled = full_->settled;
+  given.model = full_->model;
+  const LoopResult r = Loop().run(*inputs_, request, given);
+  const auto chosen = select_candidates(*r.plan, *request.selection, request.selection_seed);
+  ASSERT_EQ(r.trials.size(), chosen.size());
+  ASSERT_EQ(chosen.size(), 4u);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    EXPECT_EQ(r.trials[i].request.candidate, chosen[i].first);
+    EXPECT_EQ(r.trials[i].request.selection, chosen[i].second);
+  }
+  EXPECT_EQ(r.trials[0].request.candidate, full_->plan->best);
+  EXPECT_EQ(r.trials[0].outcome.slip_mm, full_->trials[0].outcome.slip_mm);
+}
+
+TEST_F(DemoLoop, AGraspForAGripperNotLoadedIsAnInputError) {
+  LoopGiven given;
+  TrialRequest t = full_->trials[0].request;
+  t.grasp.gripper = "no_such_gripper";
+  given.grasps = std::vector<TrialRequest>{t};
+  EXPECT_THROW(Loop().run(*inputs_, LoopRequest{}, given), InputError);
+}
+
+TEST(CandidateLimit, CountsTwoCandidatesPerSegmentAndGripper) {
+  SurfaceModel model;
+  ModelObject object;
+  Extrusion e;
+  // One polygon of n vertices: 2 n candidates per gripper.
+  const long n = Limits::max_candidates / 2;
+  e.polygon.resize(static_cast<std::size_t>(n), Eigen::Vector2d::Zero());
+  object.extrusions.push_back(e);
+  model.objects.push_back(object);
+  EXPECT_NO_THROW(check_candidate_limit(model, 1, "scene.yaml"));
+  try {
+    check_candidate_limit(model, 2, "scene.yaml");
+    FAIL() << "two grippers double the count past the limit";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find(std::to_string(4 * n)), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("scene.yaml"), std::string::npos) << err.what();
+  }
+}
+
+TEST(Grippers, TheSameNameTwiceIsAnInputError) {
+  const fs::path g = kSource / "grippers/two_one_flat.yaml";
+  EXPECT_EQ(load_grippers({g}).size(), 1u);
+  try {
+    load_grippers({g, g});
+    FAIL() << "two grippers named alike";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("used twice"), std::string::npos) << err.what();
+  }
+}
+
+TEST(Grippers, TheSceneDecidesUnlessOverridden) {
+  Scene scene;
+  EXPECT_EQ(gripper_files(scene, {}).size(), 1u) << "the shipped default";
+  EXPECT_TRUE(fs::is_regular_file(gripper_files(scene, {})[0]));
+  scene.grippers = {"a.yaml", "b.yaml"};
+  EXPECT_EQ(gripper_files(scene, {}), scene.grippers);
+  EXPECT_EQ(gripper_files(scene, {"c.yaml"}), std::vector<fs::path>{"c.yaml"});
+}
+
+}  // namespace
+}  // namespace graspcell
