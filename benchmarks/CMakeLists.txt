@@ -11,11 +11,16 @@ endforeach()
 # BM_Sense (render + stereo + model) beside the raw SGBM call in one process.
 target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_scene)
 
-# bench_plan builds its real five-object model through render + stereo + model.
-target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model graspcell_core)
+# bench_plan builds its real five-object model through the loop (render + stereo + model).
+target_link_libraries(bench_plan PRIVATE graspcell_loop graspcell_render graspcell_stereo graspcell_model graspcell_core)
 
 # Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
 add_executable(bench_middlebury bench_middlebury.cpp)
 target_link_libraries(bench_middlebury PRIVATE graspcell_stereo graspcell_io opencv_imgproc benchmark::benchmark)
 target_compile_definitions(bench_middlebury PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspcell_warnings(bench_middlebury)
+
+# BM_TrialsOnThreads runs the product's trial runner (loop's run_trials).
+target_link_libraries(bench_physics PRIVATE graspcell_loop)
+# BM_Sense runs the loop's sensing stages.
+target_link_libraries(bench_stereo PRIVATE graspcell_loop)

@@ -7,15 +7,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "loop/loop.hpp"
 #include "physics/physics.hpp"
 #include "scene/convex.hpp"
 #include "scene/load.hpp"
@@ -134,9 +133,9 @@ BENCHMARK(BM_LiftTrialBystanders)
     ->Args({4, 0})
     ->Unit(benchmark::kMillisecond);
 
-/// Eight box trials (default protocol) per iteration on `jobs` std::threads,
-/// each trial its own world, as `graspcell execute --jobs` runs them.
-/// trials_per_s of jobs 2 over jobs 1 is the parallel speed-up.
+/// Eight box trials (default protocol) per iteration on `jobs` threads by the
+/// product's trial runner (run_trials, loop/loop.hpp), as `graspcell execute
+/// --jobs` runs them. trials_per_s of jobs 2 over jobs 1 is the parallel speed-up.
 void BM_TrialsOnThreads(benchmark::State& state) {
   const Scene scene = demo_scene();
   const SettledScene st = settle(scene, SettleParams{});
@@ -145,19 +144,11 @@ void BM_TrialsOnThreads(benchmark::State& state) {
   const Grasp grasp = box_grasp(st, g);
   const int jobs = static_cast<int>(state.range(0));
   constexpr int kTrials = 8;
+  const std::vector<const GripperSpec*> grippers(kTrials, &g);
+  const std::vector<Grasp> grasps(kTrials, grasp);
   double sim_s = 0.0;
-  for (auto _ : state) {
-    std::vector<double> sims(kTrials, 0.0);
-    std::atomic<int> next{0};
-    auto work = [&]() {
-      for (int i = next++; i < kTrials; i = next++) sims[static_cast<std::size_t>(i)] = run_lift_trial(scene, st, g, grasp, p).sim_s;
-    };
-    std::vector<std::thread> threads;
-    for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
-    work();
-    for (std::thread& t : threads) t.join();
-    for (double s : sims) sim_s += s;
-  }
+  for (auto _ : state)
+    for (const LiftOutcome& o : run_trials(scene, st, grippers, grasps, p, jobs)) sim_s += o.sim_s;
   state.counters["trials_per_s"] =
       benchmark::Counter(static_cast<double>(kTrials) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);

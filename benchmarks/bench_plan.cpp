@@ -211,8 +211,8 @@ struct RealFive {
   ModelBounds bounds;
   RealFive() {
     const Scene scene = test::load_scene_text(test::seeded_scene_yaml(1), "bench_plan");
-    Renderer renderer(scene.rig.width, scene.rig.height);
-    sensed = test::sense_scene(scene, renderer);
+    Loop loop;
+    sensed = test::sense_scene(scene, loop);
     bounds = model_bounds(sensed.model);
     for (const Candidate& c : generate_candidates(sensed.model, grippers, PlanParams{}))
       if (!c.eliminated && !below_platform(grippers[c.gripper], c.grasp.X_WG, c.grasp.opening)) candidates.push_back(c);

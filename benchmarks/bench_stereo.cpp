@@ -11,6 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "loop/loop.hpp"
 #include "model/model.hpp"
 #include "render/render.hpp"
 #include "stereo/stereo.hpp"
@@ -103,6 +104,7 @@ struct DemoFrame {
   std::vector<Eigen::Isometry3d> X_WO{scene.objects[0].X_WO, scene.objects[1].X_WO};
   graspcell::Renderer renderer{scene.rig.width, scene.rig.height};
   graspcell::StereoFrame frame = renderer.render(scene, X_WO);
+  graspcell::Loop loop;  ///< BM_Sense's: its own OSMesa context
 };
 
 DemoFrame& demo() {
@@ -143,61 +145,52 @@ cv::Ptr<cv::StereoSGBM> raw_sgbm(const graspcell::SensorParams& p) {
                                 cv::StereoSGBM::MODE_SGBM_3WAY);
 }
 
-/// The whole sensing stage on the demo frame: render the pair (and ground
-/// truth) + compute_disparity in the workspace window (SGBM, sub-pixel
-/// re-fit, hole filling) + triangulate + build_model. Counters: mean ms per stage, and
-/// (untimed, between the iterations) the raw SGBM call on the same frame:
-/// `sgbm_ms` and `ratio` = sense / raw SGBM, measured side by side so that
-/// load changes on a shared machine hit both alike.
-void sense(benchmark::State& state, const graspcell::Scene& scene, graspcell::Renderer& renderer,
+/// The whole sensing stage on the demo frame, run by the loop (loop/loop.hpp)
+/// as an experiment senses: render the pair (no ground truth) +
+/// compute_disparity in the workspace window (SGBM, sub-pixel re-fit, hole
+/// filling) + triangulate + build_model. Counters: mean ms per stage (the
+/// loop's own stage timings), and (untimed, between the iterations) the raw
+/// SGBM call on the same frame: `sgbm_ms` and `ratio` = sense / raw SGBM,
+/// measured side by side so that load changes on a shared machine hit both alike.
+void sense(benchmark::State& state, const graspcell::Scene& scene, graspcell::Loop& loop,
            const std::vector<Eigen::Isometry3d>& X_WO) {
   auto sgbm = raw_sgbm(scene.sensor);
   cv::Mat raw;
   double sgbm_ms = 0.0;
   using clock = std::chrono::steady_clock;
-  const auto ms = [](clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
-  };
-  double render_ms = 0.0, disparity_ms = 0.0, cloud_ms = 0.0, model_ms = 0.0;
+  graspcell::LoopInputs inputs;
+  inputs.scene = scene;
+  graspcell::LoopRequest request;
+  request.last = graspcell::Stage::Model;
+  request.ground_truth = false;
+  double render_ms = 0.0, stereo_ms = 0.0, model_ms = 0.0;
   size_t objects = 0;
   for (auto _ : state) {
-    const auto t0 = clock::now();
-    // The pair without ground truth, as an experiment senses.
-    const graspcell::StereoFrame frame = renderer.render(scene, X_WO, false);
-    const auto t1 = clock::now();
-    // SGBM searches only where the workspace can appear, and at full
-    // resolution only around what rises above the platform (docs/sensing.md,
-    // "Workspace", "Coarse to fine").
-    const cv::Mat disparity = graspcell::compute_scene_disparity(frame.left, frame.right, scene);
-    const auto t2 = clock::now();
-    const graspcell::PointCloud cloud = graspcell::triangulate(disparity, frame.left, scene.rig);
-    const auto t3 = clock::now();
-    const graspcell::SurfaceModel model =
-        graspcell::build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
-    const auto t4 = clock::now();
-    render_ms += ms(t0, t1);
-    disparity_ms += ms(t1, t2);
-    cloud_ms += ms(t2, t3);
-    model_ms += ms(t3, t4);
-    objects = model.objects.size();
-    benchmark::DoNotOptimize(model.objects.data());
+    graspcell::LoopGiven given;
+    given.settled.emplace();
+    given.settled->X_WO = X_WO;
+    const graspcell::LoopResult r = loop.run(inputs, request, std::move(given));
+    render_ms += r.timing_ms[graspcell::Stage::Render];
+    stereo_ms += r.timing_ms[graspcell::Stage::Stereo];
+    model_ms += r.timing_ms[graspcell::Stage::Model];
+    objects = r.model->objects.size();
+    benchmark::DoNotOptimize(r.model->objects.data());
     state.PauseTiming();
     const auto s0 = clock::now();
-    sgbm->compute(frame.left, frame.right, raw);
-    sgbm_ms += ms(s0, clock::now());
+    sgbm->compute(r.frame->left, r.frame->right, raw);
+    sgbm_ms += std::chrono::duration<double, std::milli>(clock::now() - s0).count();
     state.ResumeTiming();
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["sgbm_ms"] = sgbm_ms / n;
-  state.counters["ratio"] = (render_ms + disparity_ms + cloud_ms + model_ms) / sgbm_ms;
+  state.counters["ratio"] = (render_ms + stereo_ms + model_ms) / sgbm_ms;
   state.counters["render_ms"] = render_ms / n;
-  state.counters["disparity_ms"] = disparity_ms / n;
-  state.counters["cloud_ms"] = cloud_ms / n;
+  state.counters["stereo_ms"] = stereo_ms / n;
   state.counters["model_ms"] = model_ms / n;
   state.counters["objects"] = static_cast<double>(objects);
   label(state);
 }
-void BM_Sense(benchmark::State& state) { sense(state, demo().scene, demo().renderer, demo().X_WO); }
+void BM_Sense(benchmark::State& state) { sense(state, demo().scene, demo().loop, demo().X_WO); }
 BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
 
 /// BM_Sense with the scene's projector on at its defaults (active stereo:
@@ -205,7 +198,7 @@ BENCHMARK(BM_Sense)->Unit(benchmark::kMillisecond);
 void BM_SenseActive(benchmark::State& state) {
   graspcell::Scene scene = demo().scene;
   scene.projector = graspcell::Projector{};
-  sense(state, scene, demo().renderer, demo().X_WO);
+  sense(state, scene, demo().loop, demo().X_WO);
 }
 BENCHMARK(BM_SenseActive)->Unit(benchmark::kMillisecond);
 
@@ -219,8 +212,8 @@ void BM_SenseGenerated(benchmark::State& state) {
                                                                      static_cast<double>(state.range(0)));
   std::vector<Eigen::Isometry3d> X_WO;
   for (const graspcell::ObjectSpec& o : scene.objects) X_WO.push_back(o.X_WO);
-  graspcell::Renderer renderer(scene.rig.width, scene.rig.height);
-  sense(state, scene, renderer, X_WO);
+  graspcell::Loop loop;
+  sense(state, scene, loop, X_WO);
   state.counters["num_disparities"] = scene.sensor.num_disparities;
 }
 BENCHMARK(BM_SenseGenerated)

@@ -2,9 +2,9 @@
 /// Real surface models for the plan tests and benchmarks: seeded scene files
 /// of boxes and upright cylinders resting on the platform (written here as
 /// YAML text, loaded by load_scene), rendered, matched by SGBM and turned
-/// into the extrusion model exactly as `graspcell sense` does
-/// (src/cli/pipeline.cpp). The objects stand apart, at rest, so settling
-/// would not move them and is skipped: render takes the scene's poses.
+/// into the extrusion model by the loop (loop/loop.hpp), as `graspcell sense`
+/// does. The objects stand apart, at rest, so settling would not move them
+/// and is skipped: the loop is given the scene's poses as settled.
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "loop/loop.hpp"
 #include "model/model.hpp"
 #include "render/render.hpp"
 #include "scene/load.hpp"
@@ -83,18 +84,21 @@ struct SensedScene {
   double stereo_ms = 0.0;  ///< compute_disparity + triangulate, as summary.json's timing_ms.stereo
 };
 
-/// Render (objects at their scene poses) -> SGBM -> triangulate -> model.
-inline SensedScene sense_scene(const Scene& scene, Renderer& renderer) {
+/// Render (objects at their scene poses) -> SGBM -> triangulate -> model, in `loop`.
+inline SensedScene sense_scene(const Scene& scene, Loop& loop) {
   SensedScene out;
   out.scene = scene;
-  std::vector<Eigen::Isometry3d> X_WO;
-  for (const auto& o : scene.objects) X_WO.push_back(o.X_WO);
-  out.frame = renderer.render(scene, X_WO);
-  const StereoFrame& frame = out.frame;
-  const auto t0 = std::chrono::steady_clock::now();
-  const PointCloud cloud = triangulate(compute_scene_disparity(frame.left, frame.right, scene), frame.left, scene.rig);
-  out.stereo_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  out.model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, frame.left);
+  LoopInputs inputs;
+  inputs.scene = scene;
+  LoopGiven given;
+  given.settled.emplace();
+  for (const auto& o : scene.objects) given.settled->X_WO.push_back(o.X_WO);
+  LoopRequest request;
+  request.last = Stage::Model;
+  LoopResult r = loop.run(inputs, request, std::move(given));
+  out.frame = std::move(*r.frame);
+  out.stereo_ms = r.timing_ms[Stage::Stereo];
+  out.model = std::move(*r.model);
   return out;
 }
 

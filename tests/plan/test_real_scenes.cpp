@@ -19,14 +19,14 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 namespace graspcell {
 namespace {
 
-/// One OSMesa context for the whole suite (creating one costs tens of ms).
-Renderer& renderer() {
-  static Renderer r(640, 480);
-  return r;
+/// One loop (one OSMesa context) for the whole suite (creating one costs tens of ms).
+Loop& loop() {
+  static Loop l;
+  return l;
 }
 
 SurfaceModel sensed_model(const std::string& yaml, const std::string& stem) {
-  return test::sense_scene(test::load_scene_text(yaml, stem), renderer()).model;
+  return test::sense_scene(test::load_scene_text(yaml, stem), loop()).model;
 }
 
 PlanResult run(const SurfaceModel& m, const std::vector<GripperSpec>& g, bool exhaustive, int threads = 0,
