@@ -319,11 +319,8 @@ struct SensingMeans {
   }
 };
 
-}  // namespace
-
-int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log) {
-  const auto start = std::chrono::steady_clock::now();
-  // Validate everything before anything is written.
+/// Validates the request and loads everything every scene reads.
+RunInputs load_run_inputs(const ExperimentRequest& request) {
   if (request.jobs < 1) throw InputError("", 0, "--jobs", "must be >= 1");
   if (request.shard_count < 1 || request.shard_index < 0 || request.shard_index >= request.shard_count)
     throw InputError("", 0, "--shard",
@@ -337,69 +334,100 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
   in.settle = load_settle(in.spec.protocol);
   in.grippers = load_grippers(in.spec.grippers);
   in.timing = request.timing;
+  return in;
+}
 
+/// The output directory's files and this shard's scenes.
+struct RunLayout {
+  fs::path results, meta_file;
+  std::vector<SceneJob> mine;  ///< this shard's scenes
+  json shard, meta;            ///< experiment.json's shard and whole content
+};
+
+RunLayout run_layout(const ExperimentRequest& request, const RunInputs& in) {
+  RunLayout l;
   const std::vector<SceneJob> all = experiment_scenes(in.spec, request.out);
-  std::vector<SceneJob> mine;
   for (const SceneJob& j : all)
-    if (j.index % request.shard_count == request.shard_index) mine.push_back(j);
+    if (j.index % request.shard_count == request.shard_index) l.mine.push_back(j);
+  l.results = request.out / "results.jsonl";
+  l.meta_file = request.out / "experiment.json";
+  l.shard = request.shard_count > 1 ? json({request.shard_index, request.shard_count}) : json(nullptr);
+  l.meta = {{"spec", spec_to_json(in.spec)}, {"shard", l.shard}, {"scenes_total", all.size()},
+            {"scenes_in_shard", l.mine.size()}};
+  return l;
+}
 
-  const fs::path results = request.out / "results.jsonl";
-  const fs::path meta_file = request.out / "experiment.json";
-  const json shard = request.shard_count > 1 ? json({request.shard_index, request.shard_count}) : json(nullptr);
-  const json meta = {{"spec", spec_to_json(in.spec)},
-                     {"shard", shard},
-                     {"scenes_total", all.size()},
-                     {"scenes_in_shard", mine.size()}};
+/// With --resume, the finished scenes' rows of the run in the directory
+/// (`rewrite`: unfinished rows were dropped, so the file must be rewritten).
+/// Throws InputError if the directory holds results without --resume, or of
+/// another experiment or shard.
+std::vector<StoredRow> resumable_rows(const ExperimentRequest& request, const RunLayout& l, std::ostream& log,
+                                      bool& rewrite) {
   std::error_code ec;
-  std::vector<StoredRow> kept;
-  bool rewrite = false;
-  if (fs::exists(results, ec) && fs::file_size(results, ec) > 0) {
-    if (!request.resume)
-      throw InputError(results, 0, "--out", "already holds results: add --resume to finish that run, or use another --out");
-    if (!fs::is_regular_file(meta_file, ec))
-      throw InputError(meta_file, 0, "--resume", "missing: this directory was not written by graspcell experiment");
-    const json old = read_json(meta_file);
-    if (old.value("spec", json()) != meta["spec"])
-      throw InputError(meta_file, 0, "--resume",
-                       "the experiment differs from the one this directory was started with (" +
-                           old.value("spec", json()).value("file", std::string("?")) + ")");
-    if (old.value("shard", json()) != shard)
-      throw InputError(meta_file, 0, "--shard", "differs from the run being resumed (" + old["shard"].dump() + ")");
-    bool truncated = false;
-    int dropped = 0;
-    kept = complete_scenes(read_result_rows(results, log, &truncated), &dropped);
-    rewrite = truncated || dropped > 0;
-    if (rewrite)
-      log << "resume: " << dropped + (truncated ? 1 : 0) << " rows of unfinished scenes dropped; those scenes rerun\n";
-  }
+  rewrite = false;
+  if (!fs::exists(l.results, ec) || fs::file_size(l.results, ec) == 0) return {};
+  if (!request.resume)
+    throw InputError(l.results, 0, "--out", "already holds results: add --resume to finish that run, or use another --out");
+  if (!fs::is_regular_file(l.meta_file, ec))
+    throw InputError(l.meta_file, 0, "--resume", "missing: this directory was not written by graspcell experiment");
+  const json old = read_json(l.meta_file);
+  if (old.value("spec", json()) != l.meta["spec"])
+    throw InputError(l.meta_file, 0, "--resume",
+                     "the experiment differs from the one this directory was started with (" +
+                         old.value("spec", json()).value("file", std::string("?")) + ")");
+  if (old.value("shard", json()) != l.shard)
+    throw InputError(l.meta_file, 0, "--shard", "differs from the run being resumed (" + old["shard"].dump() + ")");
+  bool truncated = false;
+  int dropped = 0;
+  std::vector<StoredRow> kept = complete_scenes(read_result_rows(l.results, log, &truncated), &dropped);
+  rewrite = truncated || dropped > 0;
+  if (rewrite)
+    log << "resume: " << dropped + (truncated ? 1 : 0) << " rows of unfinished scenes dropped; those scenes rerun\n";
+  return kept;
+}
 
-  // From here on the output directory is written.
+/// Writes the directory's experiment.json (and the kept rows, if they must
+/// be rewritten) and returns the scenes still to run.
+std::vector<SceneJob> prepare_output(const ExperimentRequest& request, const RunLayout& l,
+                                     const std::vector<StoredRow>& kept, bool rewrite, std::set<std::string>& done,
+                                     std::ostream& log) {
   fs::create_directories(request.out);
-  if (std::any_of(mine.begin(), mine.end(), [](const SceneJob& j) { return j.generated; }))
+  if (std::any_of(l.mine.begin(), l.mine.end(), [](const SceneJob& j) { return j.generated; }))
     fs::create_directories(request.out / "scenes");
-  write_json(meta_file, meta);
-  std::set<std::string> done;
+  write_json(l.meta_file, l.meta);
   for (const StoredRow& r : kept)
     if (r.row["type"] == "scene") done.insert(r.row["scene"].get<std::string>());
   if (rewrite) {
     std::string text;
     for (const StoredRow& r : kept) text += r.row.dump() + "\n";
-    write_text(results, text);
+    write_text(l.results, text);
   }
   std::vector<SceneJob> pending;
-  for (const SceneJob& j : mine)
+  for (const SceneJob& j : l.mine)
     if (!done.count(j.id)) pending.push_back(j);
-  if (!done.empty()) log << "resume: " << done.size() << " of " << mine.size() << " scenes already done\n";
+  if (!done.empty()) log << "resume: " << done.size() << " of " << l.mine.size() << " scenes already done\n";
+  return pending;
+}
 
+/// How the scene workers ended.
+struct WorkDone {
+  std::size_t appended = 0;  ///< scenes whose rows are on disk
+  int failed = 0;            ///< of those, scenes that failed (their scene row holds the error)
+};
+
+/// Runs `pending` on request.jobs workers (one Loop each), each finished
+/// scene appended to results.jsonl at once; stops taking scenes once the stop
+/// token is set. Rethrows a write error after every worker has stopped.
+WorkDone run_scenes(const ExperimentRequest& request, const RunInputs& in, const std::vector<SceneJob>& pending,
+                    const fs::path& results, Progress& progress) {
   ResultsLog log_file(results);
-  const bool tty = request.progress_tty ? *request.progress_tty != 0 : ::isatty(STDERR_FILENO) != 0;
-  Progress progress(log, tty, static_cast<int>(mine.size()), static_cast<int>(done.size()));
   const auto stop_requested = [&] { return request.stop_signal && request.stop_signal->load() != 0; };
   std::atomic<bool> write_failed{false};
   std::atomic<int> failed{0};
   std::atomic<std::size_t> appended{0};
   std::exception_ptr write_error;
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(request.jobs), std::max<std::size_t>(pending.size(), 1));
+  const std::size_t workers =
+      std::min<std::size_t>(static_cast<std::size_t>(request.jobs), std::max<std::size_t>(pending.size(), 1));
   std::vector<Loop> loops(workers);  // one OSMesa context per worker thread
   WorkerPool pool(workers);
   pool.run_on_workers(pending.size(), [&](std::size_t i, std::size_t worker) {
@@ -417,24 +445,27 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
   });
   progress.finish();
   if (write_error) std::rethrow_exception(write_error);
+  return {appended.load(), failed.load()};
+}
 
+/// What an interrupted run prints: how far it got and the command that finishes it.
+void report_interrupted(const ExperimentRequest& request, const RunLayout& l, int done, std::ostream& log) {
   const int stop = request.stop_signal ? request.stop_signal->load() : 0;
-  const bool complete = appended.load() == pending.size();
-  if (!complete) {
-    std::string command = "graspcell experiment " + shell_quote(request.experiment.string()) + " --out " +
-                          shell_quote(request.out.string()) + " --resume";
-    if (request.shard_count > 1)
-      command += " --shard " + std::to_string(request.shard_index) + "/" + std::to_string(request.shard_count);
-    if (!request.timing) command += " --no-timing";
-    log << "interrupted (" << (stop == SIGTERM ? "SIGTERM" : "SIGINT") << "): " << progress.done() << " of "
-        << mine.size() << " scenes done, their rows kept in " << results.string() << "\nfinish with: " << command
-        << "\n";
-    return 130;
-  }
+  std::string command = "graspcell experiment " + shell_quote(request.experiment.string()) + " --out " +
+                        shell_quote(request.out.string()) + " --resume";
+  if (request.shard_count > 1)
+    command += " --shard " + std::to_string(request.shard_index) + "/" + std::to_string(request.shard_count);
+  if (!request.timing) command += " --no-timing";
+  log << "interrupted (" << (stop == SIGTERM ? "SIGTERM" : "SIGINT") << "): " << done << " of " << l.mine.size()
+      << " scenes done, their rows kept in " << l.results.string() << "\nfinish with: " << command << "\n";
+}
 
-  // The run is complete: rewrite results.jsonl sorted, atomically.
+/// Rewrites a complete run's results.jsonl sorted (atomically) and returns
+/// its result line: scenes, trials, lifted, time, and the sensing means.
+std::string finish_results(const ExperimentRequest& request, const RunInputs& in, const RunLayout& l,
+                           double seconds, std::ostream& log) {
   std::vector<json> rows;
-  for (StoredRow& r : read_result_rows(results, log)) rows.push_back(std::move(r.row));
+  for (StoredRow& r : read_result_rows(l.results, log)) rows.push_back(std::move(r.row));
   sort_rows(rows);
   std::string text;
   int trials = 0, lifted = 0;
@@ -448,25 +479,47 @@ int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ost
       sensing.add(r["sensing"]);
     }
   }
-  write_text(results, text);
-  const double seconds = ms_since(start) / 1000.0;
+  write_text(l.results, text);
   std::ostringstream line;
   line.setf(std::ios::fixed);
   line.precision(1);
-  line << "experiment " << in.spec.name << ": " << mine.size() << " scenes";
+  line << "experiment " << in.spec.name << ": " << l.mine.size() << " scenes";
   if (request.shard_count > 1) line << " (shard " << request.shard_index << "/" << request.shard_count << ")";
   line << ", " << trials << " trials, " << lifted << " lifted";
   if (trials > 0) line << " (" << 100.0 * lifted / trials << " %)";
-  line << "; " << seconds << " s with " << request.jobs << " jobs -> " << results.string() << "\n";
+  line << "; " << seconds << " s with " << request.jobs << " jobs -> " << l.results.string() << "\n";
   if (sensing.scenes > 0) {
     line.precision(3);
     line << "sensing over " << sensing.scenes << " scenes (means of the scenes' figures): object depth error "
          << sensing.median_abs_mm.mean() << " mm (median), valid " << 100.0 * sensing.valid_fraction.mean()
          << " %, mean IoU " << sensing.mean_iou.mean() << ", model IoU " << sensing.mean_model_iou.mean() << "\n";
   }
-  out << line.str();
-  if (failed.load() > 0) {
-    log << "graspcell: " << failed.load() << " scenes failed; their scene rows hold the error\n";
+  return line.str();
+}
+
+}  // namespace
+
+int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log) {
+  const auto start = std::chrono::steady_clock::now();
+  // Validate everything before anything is written.
+  const RunInputs in = load_run_inputs(request);
+  const RunLayout layout = run_layout(request, in);
+  bool rewrite = false;
+  const std::vector<StoredRow> kept = resumable_rows(request, layout, log, rewrite);
+
+  // From here on the output directory is written.
+  std::set<std::string> done;
+  const std::vector<SceneJob> pending = prepare_output(request, layout, kept, rewrite, done, log);
+  const bool tty = request.progress_tty ? *request.progress_tty != 0 : ::isatty(STDERR_FILENO) != 0;
+  Progress progress(log, tty, static_cast<int>(layout.mine.size()), static_cast<int>(done.size()));
+  const WorkDone work = run_scenes(request, in, pending, layout.results, progress);
+  if (work.appended != pending.size()) {
+    report_interrupted(request, layout, progress.done(), log);
+    return 130;
+  }
+  out << finish_results(request, in, layout, ms_since(start) / 1000.0, log);
+  if (work.failed > 0) {
+    log << "graspcell: " << work.failed << " scenes failed; their scene rows hold the error\n";
     return 1;
   }
   return 0;
