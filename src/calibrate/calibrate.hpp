@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "physics/lift_failure.hpp"
+#include "plan/elimination.hpp"
 #include "scene/params.hpp"
 
 namespace graspcell {
@@ -36,7 +38,7 @@ CriterionWeights to_weights(const CriterionVector& values);
 /// The lift outcome of an executed candidate (a row's "lift").
 struct LiftRecord {
   bool success = false;
-  std::optional<std::string> failure;  ///< null on success, else the reason
+  std::optional<LiftFailure> failure;  ///< null on success, else the reason
   double score = 0.0;                  ///< lift stability, [0, 1]
   double slip_mm = 0.0, tilt_deg = 0.0, disturbance_mm = 0.0;
   int min_contacts = 0;
@@ -53,7 +55,7 @@ struct TrialRow {
   std::string object;         ///< object id (as text)
   std::string object_kind;    ///< box, cylinder, ..., mesh
   bool pile = false, bagged = false;
-  std::optional<std::string> eliminated;  ///< null or the planner's reason
+  std::optional<Elimination> eliminated;  ///< null or the planner's reason
   CriterionVector criteria{};  ///< normalised scores in [0, 1] (null read as 0)
   double score = 0.0;          ///< weighted score under the experiment's weights
   std::optional<int> rank;     ///< 1-based among the scene's accepted candidates

@@ -13,7 +13,7 @@ namespace {
 using json = nlohmann::json;
 
 std::string outcome(const LiftRecord& lift) {
-  return lift.success ? "success" : lift.failure.value_or("failure");
+  return lift.success ? "success" : lift.failure ? name(*lift.failure) : "failure";
 }
 
 void count(AgreementCounts& c, const LiftRecord& a, const LiftRecord& b) {

@@ -111,10 +111,12 @@ TrialRow parse_trial(const Fields& f, const std::string& origin) {
   t.pile = f.boolean(r, "pile", "pile", false);
   t.bagged = f.boolean(r, "bagged", "bagged", false);
   const json& elim = f.get(r, "eliminated", "eliminated");
-  if (elim.is_string())
-    t.eliminated = elim.get<std::string>();
-  else if (!elim.is_null())
+  if (elim.is_string()) {
+    t.eliminated = elimination_from_name(elim.get<std::string>());
+    if (!t.eliminated) f.fail("eliminated", "unknown elimination reason " + elim.dump() + " (docs/criteria.md)");
+  } else if (!elim.is_null()) {
     f.fail("eliminated", "expected null or a reason, got " + elim.dump());
+  }
   const json& crit = f.get(r, "criteria", "criteria");
   if (!crit.is_object()) f.fail("criteria", "expected an object of normalised scores, got " + crit.dump());
   for (int i = 0; i < kCriterionCount; ++i) {
@@ -132,7 +134,10 @@ TrialRow parse_trial(const Fields& f, const std::string& origin) {
     if (!lift->is_object()) f.fail("lift", "expected null or an object, got " + lift->dump());
     LiftRecord l;
     l.success = f.boolean(*lift, "success", "lift.success", std::nullopt);
-    if (const json* fail = f.find(*lift, "failure"); fail != nullptr && fail->is_string()) l.failure = fail->get<std::string>();
+    if (const json* fail = f.find(*lift, "failure"); fail != nullptr && fail->is_string()) {
+      l.failure = lift_failure_from_name(fail->get<std::string>());
+      if (!l.failure) f.fail("lift.failure", "unknown lift failure " + fail->dump() + " (docs/physics.md)");
+    }
     l.score = f.number(*lift, "score", "lift.score", std::nullopt);
     if (!(l.score >= 0.0 && l.score <= 1.0)) f.fail("lift.score", "lift score " + std::to_string(l.score) + " is not in [0, 1]");
     l.slip_mm = f.number(*lift, "slip_mm", "lift.slip_mm", 0.0, NAN);

@@ -316,7 +316,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
         const GripperSpec& gripper = gripper_named(in.grippers, best->grasp.gripper, request.out / "grasps.json");
         outcome = run_lift_trial(scene, settled, gripper, best->grasp, in.protocol);
       } else {
-        outcome.failure = "no grasp";
+        outcome.failure = LiftFailure::NoGrasp;
       }
       timing["execute"] = ms_since(stage_start);
       json trial = outcome_to_json(outcome);
@@ -328,7 +328,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
         out << "not executed: no grasp\n";
       } else {
         out << (outcome.success ? "lifted" : "not lifted");
-        if (outcome.failure) out << ": " << *outcome.failure;
+        if (outcome.failure) out << ": " << name(*outcome.failure);
         out << std::fixed << std::setprecision(2) << " (rose " << outcome.lift_height * 1000 << " mm, slip "
             << outcome.slip_mm << " mm, tilt " << outcome.tilt_deg << " deg)\n";
       }

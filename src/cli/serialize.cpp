@@ -169,7 +169,7 @@ json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grip
          {"normalised", scores_to_json(c.scores)},
          {"score", c.score},
          {"bound", c.bound},
-         {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)}});
+         {"eliminated", c.eliminated ? json(name(*c.eliminated)) : json(nullptr)}});
   }
   json names = json::array();
   for (const GripperSpec& g : grippers) names.push_back(g.name);
@@ -219,7 +219,7 @@ std::optional<StoredGrasp> best_grasp_from_json(const json& j, const fs::path& f
 
 json outcome_to_json(const LiftOutcome& o, bool timing) {
   json j = {{"success", o.success},
-            {"failure", o.failure ? json(*o.failure) : json(nullptr)},
+            {"failure", o.failure ? json(name(*o.failure)) : json(nullptr)},
             {"object", o.object},
             {"lift_height", o.lift_height},
             {"slip_mm", o.slip_mm},

@@ -252,7 +252,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
                   {"candidate", id},
                   {"candidate_kind", c.kind == GraspKind::Top ? "top" : "side"},
                   {"selection", selection},
-                  {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)},
+                  {"eliminated", c.eliminated ? json(name(*c.eliminated)) : json(nullptr)},
                   {"criteria_raw", criteria_to_json(c.values, c.bound)},
                   {"criteria", scores_to_json(c.scores)},
                   {"score", c.score},

@@ -17,7 +17,7 @@ std::vector<std::pair<int, std::string>> select_candidates(const PlanResult& pla
   for (const Candidate& k : c) {
     if (!k.eliminated)
       accepted.push_back(k.id);
-    else if (*k.eliminated != "degenerate_segment" && *k.eliminated != "pruned")
+    else if (*k.eliminated != Elimination::DegenerateSegment && *k.eliminated != Elimination::Pruned)
       eliminated.push_back(k.id);
   }
   std::sort(accepted.begin(), accepted.end(), better);

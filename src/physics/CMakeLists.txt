@@ -1,4 +1,4 @@
-add_library(graspcell_physics world.cpp mass_properties.cpp settle.cpp lift_trial.cpp)
+add_library(graspcell_physics world.cpp mass_properties.cpp settle.cpp lift_trial.cpp lift_failure.cpp)
 target_include_directories(graspcell_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # physics.hpp includes plan/plan.hpp (header-only use of struct Grasp), which
 # reaches opencv2/core.hpp through model/ and stereo/ headers: include paths

@@ -284,243 +284,315 @@ void gripper_bounds(const GripperBodies& gb, btVector3& lo, btVector3& hi) {
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / kPi; }
 
-}  // namespace
 
-LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
-                           const Grasp& grasp, const LiftProtocol& protocol) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  validate(scene, settled, gripper, grasp, protocol);
-  const LiftProtocol& p = protocol;
-  const double dt = p.time_step;
+/// Finger position servo gain while the gripper is open (1/s).
+constexpr double kServoGain = 20.0;
 
+physics::WorldSettings world_settings(const LiftProtocol& p) {
   physics::WorldSettings ws;
   ws.solver_iterations = p.solver_iterations;
   ws.rolling_friction = p.rolling_friction;
   ws.spinning_friction = p.spinning_friction;
   ws.gripper_rolling_friction = p.pad_rolling_friction;
-  physics::World world(ws);
-  const std::vector<physics::ObjectBody> objects = physics::add_scene(world, scene, settled.X_WO);
-  const std::size_t n = objects.size();
+  return ws;
+}
 
-  const Eigen::Isometry3d X_WG_grasp = grasp.X_WG;
+/// The grasp pose backed off by the pre-grasp offset along -z_G.
+Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG_grasp, const LiftProtocol& p) {
   Eigen::Isometry3d X_WG_pre = X_WG_grasp;
   X_WG_pre.translation() -= p.pregrasp_offset * X_WG_grasp.linear().col(2);
-  GripperBodies gb = build_gripper(world, gripper, X_WG_pre, grasp.opening, p);
-  auto* palm_state = gb.palm->getMotionState();
+  return X_WG_pre;
+}
 
-  // Objects frozen until reached, unless the settle left them moving; those
-  // near the gripper's path (pre-grasp, grasp, lifted) are released at once.
-  std::optional<physics::FrozenUntilReached> frozen;
-  if (p.freeze_until_reached && settled.at_rest) {
-    frozen.emplace(objects, p.wake_distance);
+/// One lift trial: a fresh world with the scene at its settled poses and the
+/// gripper open at the pre-grasp pose, and the state the phases share. The
+/// phases run in order (approach, close, lift_and_hold, shake); each returns
+/// the failure that ends the trial, or null to go on; finish() gives the outcome.
+class LiftTrial {
+ public:
+  LiftTrial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper, const Grasp& grasp,
+            const LiftProtocol& protocol)
+      : scene_(scene),
+        gripper_(gripper),
+        p_(protocol),
+        dt_(protocol.time_step),
+        world_(world_settings(protocol)),
+        objects_(physics::add_scene(world_, scene, settled.X_WO)),
+        n_(objects_.size()),
+        X_WG_grasp_(grasp.X_WG),
+        X_WG_(pregrasp_pose(grasp.X_WG, protocol)),
+        gb_(build_gripper(world_, gripper, X_WG_, grasp.opening, protocol)),
+        palm_state_(gb_.palm->getMotionState()),
+        hold_target_(grasp.opening / 2 + gripper.finger_thickness / 2) {
+    if (p_.freeze_until_reached && settled.at_rest) freeze_objects_off_the_path();
+    start_.resize(n_);
+    max_disp_.assign(n_, 0.0);
+    for (std::size_t i = 0; i < n_; ++i) start_[i] = objects_[i].X_WO().translation();
+    for (int f = 0; f < 3; ++f) slide_[f] = -gb_.sign[f] * hold_target_;
+  }
+
+  /// Pre-grasp to grasp along +z_G. Only objects the gripper has touched
+  /// count as pushed: one still settling was not moved by it. A gripper sunk
+  /// into an object or the platform (e.g. spawned inside it) is a collision,
+  /// even when the sunk contact also makes the step unstable.
+  std::optional<LiftFailure> approach() {
+    const long n_approach = phase_steps(p_.pregrasp_offset / p_.approach_speed);
+    std::vector<char> touched(n_, 0);
+    for (long k = 1; k <= n_approach; ++k) {
+      Eigen::Isometry3d X = X_WG_grasp_;
+      const double back = p_.pregrasp_offset * (1.0 - smooth(static_cast<double>(k) / n_approach));
+      X.translation() -= back * X_WG_grasp_.linear().col(2);
+      const bool stable = step(X, false);
+      bool pushed = last_.gripper_object_depth > p_.approach_max_penetration;
+      if (!stable && !pushed && !last_.gripper_static) return LiftFailure::UnstableSimulation;
+      for (std::size_t i = 0; i < n_; ++i) {
+        touched[i] = touched[i] || last_.touched[i];
+        pushed = pushed || (touched[i] && max_disp_[i] > p_.approach_max_push);
+      }
+      for (int f = 0; f < 3; ++f) {
+        pushed = pushed || std::abs(slide_[f] + gb_.sign[f] * hold_target_) > p_.approach_max_push;
+      }
+      if (last_.gripper_static || pushed) {
+        out_.object = nearest_object();
+        return LiftFailure::CollisionDuringApproach;
+      }
+    }
+    return std::nullopt;
+  }
+
+  /// Closes until the fingers stall on an object held from both sides, close
+  /// fully, or time out; the held object's pose in G is then the reference
+  /// for slip and tilt. Stalled: held from both sides for the last
+  /// stall_time, over which the opening changed by less than stall_speed *
+  /// stall_time (a window, not the per-step speed, which chatters on curved
+  /// or edge contacts).
+  std::optional<LiftFailure> close() {
+    const long n_close = phase_steps(p_.close_timeout);
+    const long window = std::max(1L, phase_steps(p_.stall_time));
+    std::vector<double> openings;
+    long held_steps = 0;
+    for (long k = 1; k <= n_close; ++k) {
+      if (!step(X_WG_grasp_, true)) return LiftFailure::UnstableSimulation;
+      const double opening = slide_[1] - slide_[0] - gripper_.finger_thickness;
+      openings.push_back(opening);
+      if (opening <= gripper_.opening_min + p_.missed_margin) break;
+      held_steps = held_object() >= 0 ? held_steps + 1 : 0;
+      if (held_steps > window &&
+          std::abs(opening - openings[openings.size() - 1 - static_cast<std::size_t>(window)]) <
+              p_.stall_speed * p_.stall_time) {
+        break;
+      }
+    }
+    out_.object = held_object();
+    if (out_.object < 0) {
+      out_.object = nearest_object();
+      return LiftFailure::Missed;
+    }
+    held_ = static_cast<std::size_t>(out_.object);
+    X_GO_closed_ = X_WG_.inverse() * objects_[held_].X_WO();
+    return std::nullopt;
+  }
+
+  /// Lifts along +z_W, then holds; counts the fewest contacts on the held object.
+  std::optional<LiftFailure> lift_and_hold() {
+    int min_contacts = std::numeric_limits<int>::max();
+    const long n_lift = phase_steps(p_.lift_height / p_.lift_speed);
+    const long n_hold = phase_steps(p_.hold_time);
+    for (long k = 1; k <= n_lift + n_hold; ++k) {
+      Eigen::Isometry3d X = X_WG_grasp_;
+      const double tau = n_lift > 0 ? static_cast<double>(std::min(k, n_lift)) / n_lift : 1.0;
+      X.translation().z() += p_.lift_height * smooth(tau);
+      if (!step(X, true)) return LiftFailure::UnstableSimulation;
+      min_contacts = std::min(min_contacts, held_contacts());
+    }
+    out_.min_contacts = n_lift + n_hold > 0 ? min_contacts : held_contacts();
+    if (!still_held()) return LiftFailure::DroppedDuringLift;
+    return std::nullopt;
+  }
+
+  /// GraspDataGen's tug test: with the palm still, five tugs on the held
+  /// object's centre of mass along (0,0,1), (0,±L,1), (±L,0,1) in frame G
+  /// (normalised; +z_G pulls the object out past the finger tips), each of
+  /// peak shake_force_g × m g with minimum-jerk ramps at both ends.
+  std::optional<LiftFailure> shake() {
+    const double peak = p_.shake_force_g * scene_.objects[held_].mass * physics::kGravity;
+    const double L = p_.shake_lateral;
+    const std::array<Eigen::Vector3d, 5> tugs_G = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, L, 1),
+                                                   Eigen::Vector3d(0, -L, 1), Eigen::Vector3d(L, 0, 1),
+                                                   Eigen::Vector3d(-L, 0, 1)};
+    const long n_tug = phase_steps(p_.shake_tug_time);
+    const Eigen::Isometry3d X_WG_lifted = X_WG_;
+    tug_body_ = objects_[held_].body;
+    for (const Eigen::Vector3d& d_G : tugs_G) {
+      const Eigen::Vector3d d_W = X_WG_lifted.linear() * d_G.normalized();
+      for (long k = 1; k <= n_tug; ++k) {
+        const double t = (static_cast<double>(k) - 0.5) * dt_;  // mid-step time into the tug (s)
+        const double envelope = p_.shake_ramp_time > 0.0
+                                    ? std::min(smooth(t / p_.shake_ramp_time),
+                                               smooth((p_.shake_tug_time - t) / p_.shake_ramp_time))
+                                    : 1.0;
+        tug_W_ = peak * envelope * d_W;
+        if (!step(X_WG_lifted, true)) return LiftFailure::UnstableSimulation;
+        out_.min_contacts = std::min(out_.min_contacts, held_contacts());
+      }
+      if (last_.single[held_] == 0 || last_.pair[held_] == 0) break;  // already lost
+    }
+    tug_body_ = nullptr;
+    if (!still_held()) return LiftFailure::DroppedDuringShake;
+    return std::nullopt;
+  }
+
+  /// The outcome: `failure` (null: success), simulated time, disturbance of
+  /// the other objects, the stability score, and the wall time since `wall_start`.
+  LiftOutcome finish(const std::optional<LiftFailure>& failure, std::chrono::steady_clock::time_point wall_start) {
+    out_.failure = failure;
+    out_.success = !failure.has_value();
+    out_.sim_s = static_cast<double>(steps_) * dt_;
+    double disturbance = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (static_cast<int>(i) != out_.object) disturbance = std::max(disturbance, max_disp_[i]);
+    }
+    out_.disturbance_mm = disturbance * 1000.0;
+    out_.score = 0.0;
+    if (out_.success) {
+      out_.score = 1.0 - 0.5 * std::min(out_.slip_mm / 1000.0 / p_.score_slip_scale, 1.0) -
+                   0.5 * std::min(out_.tilt_deg / p_.score_tilt_scale, 1.0);
+    }
+    out_.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+    return out_;
+  }
+
+ private:
+  /// Freezes the objects until reached, releasing at once those near the
+  /// gripper's path (pre-grasp, grasp, lifted).
+  void freeze_objects_off_the_path() {
+    frozen_.emplace(objects_, p_.wake_distance);
     btVector3 lo0, hi0;
-    gripper_bounds(gb, lo0, hi0);
+    gripper_bounds(gb_, lo0, hi0);
     btVector3 lo = lo0, hi = hi0;
-    const Eigen::Vector3d approach = p.pregrasp_offset * X_WG_grasp.linear().col(2);
-    const Eigen::Vector3d lift(0, 0, p.lift_height);
+    const Eigen::Vector3d approach = p_.pregrasp_offset * X_WG_grasp_.linear().col(2);
+    const Eigen::Vector3d lift(0, 0, p_.lift_height);
     for (const Eigen::Vector3d& d : {approach, Eigen::Vector3d(approach + lift)}) {
       lo.setMin(lo0 + physics::to_bt(d));
       hi.setMax(hi0 + physics::to_bt(d));
     }
-    frozen->release_within(lo, hi);
+    frozen_->release_within(lo, hi);
   }
 
-  std::vector<Eigen::Vector3d> start(n);
-  std::vector<double> max_disp(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) start[i] = objects[i].X_WO().translation();
-
-  LiftOutcome out;
-  long steps = 0;
-  Eigen::Isometry3d X_WG = X_WG_pre;
-  Contacts last;
-  // Slider positions = y_G of each finger's centre (m), after the last step.
-  const double hold_target = grasp.opening / 2 + gripper.finger_thickness / 2;
-  std::array<double, 3> slide{};
-  for (int f = 0; f < 3; ++f) slide[f] = -gb.sign[f] * hold_target;
-  const double servo_gain = 20.0;  // 1/s, finger position servo while the gripper is open
-  // Shake: a force on one object's centre of mass, applied every step.
-  btRigidBody* tug_body = nullptr;
-  Eigen::Vector3d tug_W = Eigen::Vector3d::Zero();
-
-  // Moves the palm to X_WG, commands the fingers (closing or holding open),
-  // steps once and measures. Returns false on an unstable simulation.
-  auto step = [&](const Eigen::Isometry3d& X_target, bool closing) {
-    X_WG = X_target;
-    palm_state->setWorldTransform(physics::to_bt(X_WG * gb.X_GP));
+  /// Moves the palm to X_target, commands the fingers (closing, or holding
+  /// open with the position servo), applies the tug, steps once and
+  /// measures. Returns false on an unstable simulation.
+  bool step(const Eigen::Isometry3d& X_target, bool closing) {
+    X_WG_ = X_target;
+    palm_state_->setWorldTransform(physics::to_bt(X_WG_ * gb_.X_GP));
     for (int f = 0; f < 3; ++f) {
-      double v = gb.sign[f] * p.close_speed;
+      double v = gb_.sign[f] * p_.close_speed;
       if (!closing) {
-        const double target = -gb.sign[f] * hold_target;
-        v = std::clamp(servo_gain * (target - slide[f]), -p.close_speed, p.close_speed);
+        const double target = -gb_.sign[f] * hold_target_;
+        v = std::clamp(kServoGain * (target - slide_[f]), -p_.close_speed, p_.close_speed);
       }
-      gb.sliders[f]->setTargetLinMotorVelocity(btScalar(v));
+      gb_.sliders[f]->setTargetLinMotorVelocity(btScalar(v));
     }
-    if (tug_body != nullptr) tug_body->applyCentralForce(physics::to_bt(tug_W));
-    world.step(dt);
-    ++steps;
-    if (frozen) frozen->wake_reached(world.dynamics());
+    if (tug_body_ != nullptr) tug_body_->applyCentralForce(physics::to_bt(tug_W_));
+    world_.step(dt_);
+    ++steps_;
+    if (frozen_) frozen_->wake_reached(world_.dynamics());
     for (int f = 0; f < 3; ++f) {
-      gb.sliders[f]->calculateTransforms(gb.palm->getCenterOfMassTransform(),
-                                         gb.fingers[f]->getCenterOfMassTransform());
-      slide[f] = gb.sliders[f]->getLinearPos();
+      gb_.sliders[f]->calculateTransforms(gb_.palm->getCenterOfMassTransform(),
+                                          gb_.fingers[f]->getCenterOfMassTransform());
+      slide_[f] = gb_.sliders[f]->getLinearPos();
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      max_disp[i] = std::max(max_disp[i], (objects[i].X_WO().translation() - start[i]).norm());
+    for (std::size_t i = 0; i < n_; ++i) {
+      max_disp_[i] = std::max(max_disp_[i], (objects_[i].X_WO().translation() - start_[i]).norm());
     }
-    last = contacts(world.dynamics(), n, p.touch_distance);
-    return !(physics::unstable(world.dynamics(), p.max_body_speed, p.max_angular_speed) ||
-             last.deepest < -p.max_penetration);
-  };
-  auto finish = [&](const std::optional<std::string>& failure) {
-    out.failure = failure;
-    out.success = !failure.has_value();
-    out.sim_s = static_cast<double>(steps) * dt;
-    double disturbance = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (static_cast<int>(i) != out.object) disturbance = std::max(disturbance, max_disp[i]);
-    }
-    out.disturbance_mm = disturbance * 1000.0;
-    out.score = 0.0;
-    if (out.success) {
-      out.score = 1.0 - 0.5 * std::min(out.slip_mm / 1000.0 / p.score_slip_scale, 1.0) -
-                  0.5 * std::min(out.tilt_deg / p.score_tilt_scale, 1.0);
-    }
-    out.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
-    return out;
-  };
-  auto phase_steps = [&](double duration) { return std::lround(std::ceil(duration / dt - 1e-9)); };
-  auto nearest_object = [&]() {
+    last_ = contacts(world_.dynamics(), n_, p_.touch_distance);
+    return !(physics::unstable(world_.dynamics(), p_.max_body_speed, p_.max_angular_speed) ||
+             last_.deepest < -p_.max_penetration);
+  }
+
+  /// Whole steps covering `duration` (s).
+  long phase_steps(double duration) const { return std::lround(std::ceil(duration / dt_ - 1e-9)); }
+
+  /// The object whose centre is nearest the grasp point, -1 if none.
+  int nearest_object() const {
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double d = (objects[i].X_WO().translation() - X_WG_grasp.translation()).norm();
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double d = (objects_[i].X_WO().translation() - X_WG_grasp_.translation()).norm();
       if (d < best_d) {
         best_d = d;
         best = static_cast<int>(i);
       }
     }
     return best;
-  };
-  const std::string unstable = "unstable simulation";
-
-  // Approach: pre-grasp to grasp along +z_G. Only objects the gripper has
-  // touched count as pushed: one still settling was not moved by it. A
-  // gripper sunk into an object or the platform (e.g. spawned inside it) is a
-  // collision, even when the sunk contact also makes the step unstable.
-  const long n_approach = phase_steps(p.pregrasp_offset / p.approach_speed);
-  std::vector<char> touched(n, 0);
-  for (long k = 1; k <= n_approach; ++k) {
-    Eigen::Isometry3d X = X_WG_grasp;
-    const double back = p.pregrasp_offset * (1.0 - smooth(static_cast<double>(k) / n_approach));
-    X.translation() -= back * X_WG_grasp.linear().col(2);
-    const bool stable = step(X, false);
-    bool pushed = last.gripper_object_depth > p.approach_max_penetration;
-    if (!stable && !pushed && !last.gripper_static) return finish(unstable);
-    for (std::size_t i = 0; i < n; ++i) {
-      touched[i] = touched[i] || last.touched[i];
-      pushed = pushed || (touched[i] && max_disp[i] > p.approach_max_push);
-    }
-    for (int f = 0; f < 3; ++f) pushed = pushed || std::abs(slide[f] + gb.sign[f] * hold_target) > p.approach_max_push;
-    if (last.gripper_static || pushed) {
-      out.object = nearest_object();
-      return finish("collision during approach");
-    }
   }
 
-  // Close until the fingers stall on an object held from both sides, close
-  // fully, or time out.
-  auto held_object = [&]() {
+  /// The object touched by both finger sides with the most contact points in
+  /// the last step, -1 if none.
+  int held_object() const {
     int best = -1;
     int best_count = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const int count = last.single[i] + last.pair[i];
-      if (last.single[i] > 0 && last.pair[i] > 0 && count > best_count) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      const int count = last_.single[i] + last_.pair[i];
+      if (last_.single[i] > 0 && last_.pair[i] > 0 && count > best_count) {
         best = static_cast<int>(i);
         best_count = count;
       }
     }
     return best;
-  };
-  const long n_close = phase_steps(p.close_timeout);
-  // Stalled: held from both sides for the last stall_time, over which the
-  // opening changed by less than stall_speed * stall_time (a window, not the
-  // per-step speed, which chatters on curved or edge contacts).
-  const long window = std::max(1L, phase_steps(p.stall_time));
-  std::vector<double> openings;
-  long held_steps = 0;
-  for (long k = 1; k <= n_close; ++k) {
-    if (!step(X_WG_grasp, true)) return finish(unstable);
-    const double opening = slide[1] - slide[0] - gripper.finger_thickness;
-    openings.push_back(opening);
-    if (opening <= gripper.opening_min + p.missed_margin) break;
-    held_steps = held_object() >= 0 ? held_steps + 1 : 0;
-    if (held_steps > window &&
-        std::abs(opening - openings[openings.size() - 1 - static_cast<std::size_t>(window)]) <
-            p.stall_speed * p.stall_time) {
-      break;
-    }
   }
-  out.object = held_object();
-  if (out.object < 0) {
-    out.object = nearest_object();
-    return finish("missed");
-  }
-  const std::size_t held = static_cast<std::size_t>(out.object);
-  const Eigen::Isometry3d X_GO_closed = X_WG.inverse() * objects[held].X_WO();
 
-  // Lift along +z_W, then hold.
-  int min_contacts = std::numeric_limits<int>::max();
-  const long n_lift = phase_steps(p.lift_height / p.lift_speed);
-  const long n_hold = phase_steps(p.hold_time);
-  for (long k = 1; k <= n_lift + n_hold; ++k) {
-    Eigen::Isometry3d X = X_WG_grasp;
-    const double tau = n_lift > 0 ? static_cast<double>(std::min(k, n_lift)) / n_lift : 1.0;
-    X.translation().z() += p.lift_height * smooth(tau);
-    if (!step(X, true)) return finish(unstable);
-    min_contacts = std::min(min_contacts, last.single[held] + last.pair[held]);
-  }
-  out.min_contacts = n_lift + n_hold > 0 ? min_contacts : last.single[held] + last.pair[held];
-  // Measures the held object against the gripper now; true if it is still
-  // raised and touches both finger sides.
-  auto still_held = [&]() {
-    const Eigen::Isometry3d X_WO_end = objects[held].X_WO();
-    const Eigen::Isometry3d X_GO_end = X_WG.inverse() * X_WO_end;
-    out.lift_height = X_WO_end.translation().z() - start[held].z();
-    out.slip_mm = (X_GO_end.translation() - X_GO_closed.translation()).norm() * 1000.0;
-    out.tilt_deg = angle_deg(X_GO_closed.linear().transpose() * X_GO_end.linear());
-    return out.lift_height >= p.success_min_rise && last.single[held] > 0 && last.pair[held] > 0;
-  };
-  if (!still_held()) return finish("dropped during lift");
-  if (!p.shake_enabled) return finish(std::nullopt);
+  /// Finger contact points on the held object in the last step.
+  int held_contacts() const { return last_.single[held_] + last_.pair[held_]; }
 
-  // Shake (GraspDataGen's tug test): with the palm still, five tugs on the
-  // held object's centre of mass along (0,0,1), (0,±L,1), (±L,0,1) in frame G
-  // (normalised; +z_G pulls the object out past the finger tips), each of
-  // peak shake_force_g × m g with minimum-jerk ramps at both ends.
-  const double peak = p.shake_force_g * scene.objects[held].mass * physics::kGravity;
-  const double L = p.shake_lateral;
-  const std::array<Eigen::Vector3d, 5> tugs_G = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, L, 1),
-                                                 Eigen::Vector3d(0, -L, 1), Eigen::Vector3d(L, 0, 1),
-                                                 Eigen::Vector3d(-L, 0, 1)};
-  const long n_tug = phase_steps(p.shake_tug_time);
-  const Eigen::Isometry3d X_WG_lifted = X_WG;
-  tug_body = objects[held].body;
-  for (const Eigen::Vector3d& d_G : tugs_G) {
-    const Eigen::Vector3d d_W = X_WG_lifted.linear() * d_G.normalized();
-    for (long k = 1; k <= n_tug; ++k) {
-      const double t = (static_cast<double>(k) - 0.5) * dt;  // mid-step time into the tug (s)
-      const double envelope = p.shake_ramp_time > 0.0 ? std::min(smooth(t / p.shake_ramp_time),
-                                                                 smooth((p.shake_tug_time - t) / p.shake_ramp_time))
-                                                      : 1.0;
-      tug_W = peak * envelope * d_W;
-      if (!step(X_WG_lifted, true)) return finish(unstable);
-      out.min_contacts = std::min(out.min_contacts, last.single[held] + last.pair[held]);
-    }
-    if (last.single[held] == 0 || last.pair[held] == 0) break;  // already lost
+  /// Measures the held object against the gripper now (rise, slip, tilt);
+  /// true if it is still raised and touches both finger sides.
+  bool still_held() {
+    const Eigen::Isometry3d X_WO_end = objects_[held_].X_WO();
+    const Eigen::Isometry3d X_GO_end = X_WG_.inverse() * X_WO_end;
+    out_.lift_height = X_WO_end.translation().z() - start_[held_].z();
+    out_.slip_mm = (X_GO_end.translation() - X_GO_closed_.translation()).norm() * 1000.0;
+    out_.tilt_deg = angle_deg(X_GO_closed_.linear().transpose() * X_GO_end.linear());
+    return out_.lift_height >= p_.success_min_rise && last_.single[held_] > 0 && last_.pair[held_] > 0;
   }
-  tug_body = nullptr;
-  if (!still_held()) return finish("dropped during shake");
-  return finish(std::nullopt);
+
+  const Scene& scene_;
+  const GripperSpec& gripper_;
+  const LiftProtocol& p_;
+  const double dt_;  ///< s
+  physics::World world_;
+  const std::vector<physics::ObjectBody> objects_;
+  const std::size_t n_;
+  const Eigen::Isometry3d X_WG_grasp_;
+  Eigen::Isometry3d X_WG_;  ///< the gripper's pose commanded in the last step
+  GripperBodies gb_;
+  btMotionState* palm_state_;
+  const double hold_target_;  ///< y_G of an open finger's centre (m)
+  std::optional<physics::FrozenUntilReached> frozen_;  ///< objects frozen until reached, if any
+  std::vector<Eigen::Vector3d> start_;  ///< objects' initial positions (m, frame W)
+  std::vector<double> max_disp_;        ///< objects' largest displacement so far (m)
+  std::array<double, 3> slide_{};       ///< slider positions = y_G of each finger's centre (m), after the last step
+  Contacts last_;                       ///< contacts of the last step
+  long steps_ = 0;
+  btRigidBody* tug_body_ = nullptr;  ///< shake: the body tugged every step, if any
+  Eigen::Vector3d tug_W_ = Eigen::Vector3d::Zero();  ///< shake: the tug force (N, frame W)
+  std::size_t held_ = 0;                             ///< the held object, once closed
+  Eigen::Isometry3d X_GO_closed_ = Eigen::Isometry3d::Identity();  ///< its pose in G at the end of closing
+  LiftOutcome out_;
+};
+
+}  // namespace
+
+LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
+                           const Grasp& grasp, const LiftProtocol& protocol) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  validate(scene, settled, gripper, grasp, protocol);
+  LiftTrial trial(scene, settled, gripper, grasp, protocol);
+  std::optional<LiftFailure> failure = trial.approach();
+  if (!failure) failure = trial.close();
+  if (!failure) failure = trial.lift_and_hold();
+  if (!failure && protocol.shake_enabled) failure = trial.shake();
+  return trial.finish(failure, wall_start);
 }
 
 }  // namespace graspcell

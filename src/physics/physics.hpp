@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "physics/lift_failure.hpp"
 #include "plan/plan.hpp"
 #include "scene/gripper.hpp"
 #include "scene/params.hpp"
@@ -26,8 +27,7 @@ SettledScene settle(const Scene& scene, const SettleParams& params);
 /// Outcome of one lift trial.
 struct LiftOutcome {
   bool success = false;          ///< object held between the fingers, raised with the gripper
-  std::optional<std::string> failure; ///< null, or "collision during approach", "missed",
-                                      ///< "dropped during lift", "dropped during shake", "unstable simulation"
+  std::optional<LiftFailure> failure;  ///< null on success, else why the trial failed
   int object = -1;               ///< scene object held (or the nearest to the grasp), -1 if none
   double lift_height = 0.0;      ///< m the object rose
   double slip_mm = 0.0;          ///< object displacement in frame G, end of closing to end (of hold, or of shake) (mm)

@@ -110,7 +110,7 @@ std::vector<Candidate> generate_candidates(const SurfaceModel& model,
             if (X_WG) {
               c.grasp.X_WG = *X_WG;
             } else {
-              c.eliminated = "degenerate_segment";
+              c.eliminated = Elimination::DegenerateSegment;
             }
             candidates.push_back(std::move(c));
           }

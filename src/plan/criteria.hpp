@@ -273,7 +273,7 @@ std::optional<Eigen::Isometry3d> candidate_pose(const ModelObject& object, int e
 
 /// All candidates, ordered by object, extrusion, segment, gripper, kind (Top
 /// first); ids are their indices. Criteria are not evaluated; a zero-length
-/// segment's candidates are eliminated as "degenerate_segment".
+/// segment's candidates are eliminated as Elimination::DegenerateSegment.
 std::vector<Candidate> generate_candidates(const SurfaceModel& model,
                                            const std::vector<GripperSpec>& grippers,
                                            const PlanParams& params);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "plan/elimination.hpp"
 #include "scene/gripper.hpp"
 #include "scene/params.hpp"
 #include "scene/scene.hpp"
@@ -68,10 +69,8 @@ struct Candidate {
   CriteriaValues values;
   CriteriaScores scores;
   double score = 0.0;       ///< weighted sum of the scores
-  std::optional<std::string> eliminated;  ///< null, or (first that applies) "degenerate_segment",
-                                          ///< "collision", "no_contact", "clearance", "below_min_score",
-                                          ///< or "pruned" (its score bound cannot beat its gripper's best)
-  /// True if the candidate was not fully evaluated (pruning: "pruned", or
+  std::optional<Elimination> eliminated;  ///< null, or the first reason that applies (Elimination's order)
+  /// True if the candidate was not fully evaluated (pruning: Pruned, or
   /// eliminated by a cheap exact test): then `scores` and `score` are upper
   /// bounds, and of `values` only the pose-only ones (and collision) are computed.
   bool bound = false;
@@ -82,7 +81,7 @@ struct Candidate {
 struct PlanTiming {
   int candidates_evaluated = 0;  ///< candidates fully evaluated: collision and every pad ray
   int candidates_coarse = 0;     ///< candidates whose collision and coarse pad rays were computed (the evaluated ones included)
-  int candidates_pruned = 0;     ///< candidates eliminated as "pruned"
+  int candidates_pruned = 0;     ///< candidates eliminated as Elimination::Pruned
   double ms = 0.0;               ///< wall time of plan(), ms
 };
 
@@ -101,7 +100,7 @@ struct PlanResult {
 /// extrusion, segment, gripper, kind. Unless `params.exhaustive`, candidates
 /// are refined (cheap bound, coarse bound, full evaluation) best bound first,
 /// and those that cannot beat the best so far of their gripper are eliminated
-/// as "pruned": best and best_per_gripper are identical to an exhaustive
+/// as Elimination::Pruned: best and best_per_gripper are identical to an exhaustive
 /// plan; best_per_object is, wherever best_per_object_exact says so
 /// (docs/criteria.md, Pruning).
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,

@@ -306,7 +306,8 @@ std::string gallery_section(const ResultRows& rows, const Dataset& data, const s
       }
     }
     s += image.empty() ? svg::mini_bars(names, std::vector<double>(t.criteria.begin(), t.criteria.end())) : image;
-    s += std::string("<p class=\"outcome\">") + (l.success ? "lifted" : "failed: " + escape_html(l.failure.value_or("unknown"))) +
+    const std::string outcome = l.success ? "lifted" : "failed: " + escape_html(l.failure ? name(*l.failure) : "unknown");
+    s += "<p class=\"outcome\">" + outcome +
          "</p><dl><dt>object</dt><dd>" + escape_html(t.object_kind) + (t.bagged ? " (bagged)" : "") +
          (t.pile ? ", pile" : "") + "</dd><dt>gripper</dt><dd>" + escape_html(t.gripper) + "</dd><dt>candidate</dt><dd>" +
          std::to_string(t.candidate) + " " + escape_html(t.candidate_kind) + "</dd><dt>rank score</dt><dd>" +

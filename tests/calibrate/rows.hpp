@@ -40,7 +40,8 @@ inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experim
   }
   nlohmann::json lift = nullptr;
   if (r.executed) {
-    lift = {{"success", r.success}, {"failure", r.success ? nlohmann::json(nullptr) : nlohmann::json("slipped")},
+    lift = {{"success", r.success},
+            {"failure", r.success ? nlohmann::json(nullptr) : nlohmann::json("dropped during lift")},
             {"slip_mm", r.success ? 0.5 : 30.0}, {"tilt_deg", 1.0}, {"min_contacts", 2}, {"disturbance_mm", 0.0},
             {"score", r.lift_score}, {"sim_s", 3.0}};
   }

@@ -242,6 +242,41 @@ TEST(Rows, BadLinesNameFileAndLine) {
   fs::remove_all(dir);
 }
 
+TEST(Rows, ReasonsAreReadByNameAndUnknownOnesRejected) {
+  RowSpec eliminated;
+  eliminated.eliminated = "no_contact";
+  RowSpec failed;
+  failed.candidate = 1;
+  const ResultRows rows = parse({eliminated, failed});
+  ASSERT_EQ(rows.trials.size(), 2u);
+  EXPECT_EQ(rows.trials[0].eliminated, Elimination::NoContact);
+  ASSERT_TRUE(rows.trials[1].lift);
+  EXPECT_EQ(rows.trials[1].lift->failure, LiftFailure::DroppedDuringLift);
+
+  const fs::path dir = temp_dir();
+  const fs::path file = dir / "results.jsonl";
+  nlohmann::json unknown_elimination = testing::row_json(RowSpec{});
+  unknown_elimination["eliminated"] = "too_far";
+  nlohmann::json unknown_failure = testing::row_json(RowSpec{});
+  unknown_failure["lift"]["failure"] = "slipped";
+  const std::vector<std::pair<nlohmann::json, std::string>> cases = {{unknown_elimination, "eliminated"},
+                                                                      {unknown_failure, "lift.failure"}};
+  for (const auto& [row, key] : cases) {
+    {
+      std::ofstream out(file);
+      out << row.dump() << "\n";
+    }
+    try {
+      read_results({file});
+      FAIL() << "no error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 1);
+      EXPECT_EQ(e.key(), key);
+    }
+  }
+  fs::remove_all(dir);
+}
+
 // As experiment --resume: a last line cut short by a kill is dropped with a
 // warning naming file and line; the same text inside the file is an error.
 TEST(Rows, TruncatedLastLineIsDroppedWithAWarning) {
@@ -304,9 +339,9 @@ TEST(CompareRuns, CountsAgreementByClassAndOutcome) {
   EXPECT_NEAR(ag.same_success.hi, 0.84997, 1e-4);
   EXPECT_NEAR(ag.mean_abs_score_difference, (0.2 + 0.8 + 0.0 + 0.5) / 4, 1e-12);
   EXPECT_EQ(ag.outcomes.at("success").at("success"), 1);
-  EXPECT_EQ(ag.outcomes.at("success").at("slipped"), 1);
-  EXPECT_EQ(ag.outcomes.at("slipped").at("slipped"), 1);
-  EXPECT_EQ(ag.outcomes.at("slipped").at("success"), 1);
+  EXPECT_EQ(ag.outcomes.at("success").at("dropped during lift"), 1);
+  EXPECT_EQ(ag.outcomes.at("dropped during lift").at("dropped during lift"), 1);
+  EXPECT_EQ(ag.outcomes.at("dropped during lift").at("success"), 1);
   EXPECT_EQ(ag.by_gripper.at("g").trials, 3);
   EXPECT_EQ(ag.by_gripper.at("g").same_success, 2);
   EXPECT_EQ(ag.by_gripper.at("h").same_success, 0);
@@ -318,7 +353,7 @@ TEST(CompareRuns, CountsAgreementByClassAndOutcome) {
   const nlohmann::json j = agreement_to_json(ag);
   EXPECT_EQ(j["lifted_only_in_a"].get<int>(), 1);
   EXPECT_EQ(j["lifted_only_in_b"].get<int>(), 1);
-  EXPECT_EQ(j["outcomes"]["slipped"]["success"].get<int>(), 1);
+  EXPECT_EQ(j["outcomes"]["dropped during lift"]["success"].get<int>(), 1);
 }
 
 TEST(CompareRuns, RunsWithoutACommonTrialThrow) {

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 /// A plan of `n` candidates with score = id / n (so id n-1 is best); ids in
 /// `eliminated` get that reason.
-PlanResult fake_plan(int n, const std::vector<std::pair<int, std::string>>& eliminated = {}) {
+PlanResult fake_plan(int n, const std::vector<std::pair<int, Elimination>>& eliminated = {}) {
   PlanResult p;
   for (int i = 0; i < n; ++i) {
     Candidate c;
@@ -70,7 +70,10 @@ TEST(SelectCandidates, SmallPoolTakesEverything) {
 }
 
 TEST(SelectCandidates, EliminatedOnlyWhenAskedAndNeverDegenerateOrPruned) {
-  const PlanResult plan = fake_plan(6, {{5, "collision"}, {4, "degenerate_segment"}, {3, "pruned"}, {2, "clearance"}});
+  const PlanResult plan = fake_plan(6, {{5, Elimination::Collision},
+                                        {4, Elimination::DegenerateSegment},
+                                        {3, Elimination::Pruned},
+                                        {2, Elimination::Clearance}});
   ExecuteSelection sel;
   sel.top = 5;
   sel.sample = 5;

@@ -110,10 +110,10 @@ TEST(BagPhysics, CentredTopGraspLiftsABaggedBoxWithMoreSlipThanBare) {
   const Trial bag = lift(box_scene(0.2, 0.3));
   std::cout << "bare: success " << bare.out.success << " slip " << bare.out.slip_mm << " mm tilt "
             << bare.out.tilt_deg << " deg, " << bare.out.wall_ms << " ms\n"
-            << "bag:  success " << bag.out.success << " " << bag.out.failure.value_or("") << " slip "
+            << "bag:  success " << bag.out.success << " " << (bag.out.failure ? name(*bag.out.failure) : "") << " slip "
             << bag.out.slip_mm << " mm tilt " << bag.out.tilt_deg << " deg, " << bag.out.wall_ms << " ms\n";
-  ASSERT_TRUE(bare.out.success) << bare.out.failure.value_or("");
-  ASSERT_TRUE(bag.out.success) << bag.out.failure.value_or("");
+  ASSERT_TRUE(bare.out.success) << (bare.out.failure ? name(*bare.out.failure) : "");
+  ASSERT_TRUE(bag.out.success) << (bag.out.failure ? name(*bag.out.failure) : "");
   EXPECT_EQ(bag.out.object, 0);
   EXPECT_GE(bag.out.min_contacts, 2);
   // Measured 0.49 mm in the bag vs 0.009 mm bare (with the shake).
@@ -129,10 +129,10 @@ TEST(BagPhysics, LowFrictionBagOnAHeavyItemSlipsMoreOrDrops) {
   const Trial bare = lift(box_scene(0.6, std::nullopt));
   const Trial slick = lift(box_scene(0.6, 0.1));
   std::cout << "0.6 kg bare: success " << bare.out.success << " slip " << bare.out.slip_mm << " mm; bag mu 0.1: "
-            << slick.out.failure.value_or("success") << " slip " << slick.out.slip_mm << " mm\n";
-  ASSERT_TRUE(bare.out.success) << bare.out.failure.value_or("");
-  EXPECT_NE(slick.out.failure.value_or(""), "unstable simulation");
-  EXPECT_NE(slick.out.failure.value_or(""), "collision during approach");
+            << (slick.out.failure ? name(*slick.out.failure) : "success") << " slip " << slick.out.slip_mm << " mm\n";
+  ASSERT_TRUE(bare.out.success) << (bare.out.failure ? name(*bare.out.failure) : "");
+  EXPECT_NE(slick.out.failure, LiftFailure::UnstableSimulation);
+  EXPECT_NE(slick.out.failure, LiftFailure::CollisionDuringApproach);
   EXPECT_TRUE(!slick.out.success || slick.out.slip_mm > bare.out.slip_mm + 1.0);
   EXPECT_FALSE(slick.out.success);
 }
@@ -157,7 +157,7 @@ TEST(BagPhysics, FingersComingDownOnAFlapCatchIt) {
     grasp.opening = 0.09;
     return run_lift_trial(s, st, g, grasp, {});
   };
-  EXPECT_EQ(run(bagged).failure.value_or("success"), "collision during approach");
+  EXPECT_EQ(run(bagged).failure, LiftFailure::CollisionDuringApproach);
   EXPECT_TRUE(run(box_scene(0.2, std::nullopt)).success);
 }
 
@@ -167,7 +167,7 @@ TEST(BagPhysics, BaggedTrialsAreDeterministicAndStable) {
   EXPECT_EQ(a.out.success, b.out.success);
   EXPECT_EQ(a.out.slip_mm, b.out.slip_mm);
   EXPECT_EQ(a.out.tilt_deg, b.out.tilt_deg);
-  EXPECT_NE(a.out.failure.value_or(""), "unstable simulation");
+  EXPECT_NE(a.out.failure, LiftFailure::UnstableSimulation);
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ TEST(FrozenUntilReached, AFarBystanderChangesNoTrialAndIsNotDisturbed) {
   awake.freeze_until_reached = false;
   const LiftOutcome a = run_lift_trial(s, st, g, grasp, awake);
   const LiftOutcome f = run_lift_trial(s, st, g, grasp, LiftProtocol{});
-  ASSERT_TRUE(f.success) << f.failure.value_or("");
+  ASSERT_TRUE(f.success) << (f.failure ? name(*f.failure) : "");
   EXPECT_EQ(f.success, a.success);
   EXPECT_EQ(f.object, a.object);
   EXPECT_EQ(f.sim_s, a.sim_s);

@@ -94,7 +94,7 @@ TEST(Lift, CentredTopGraspOnTheDemoBoxHolds) {
   const GripperSpec g;
   const Eigen::Vector3d c = st.X_WO[0].translation();
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {});
-  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_TRUE(out.success) << (out.failure ? name(*out.failure) : "");
   EXPECT_FALSE(out.failure.has_value());
   EXPECT_EQ(out.object, 0);
   EXPECT_LT(out.slip_mm, 1.0);
@@ -133,7 +133,7 @@ TEST(Lift, GraspOnThinAirIsMissed) {
   const GripperSpec g;
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.1, 0.2, top_height(g, 0.005)}, 0.06), {});
   EXPECT_FALSE(out.success);
-  EXPECT_EQ(out.failure, std::optional<std::string>("missed"));
+  EXPECT_EQ(out.failure, LiftFailure::Missed);
   EXPECT_EQ(out.score, 0.0);
   EXPECT_LT(out.disturbance_mm, 0.5);
 }
@@ -152,7 +152,7 @@ TEST(Lift, SideGraspOnATallBoxHolds) {
   grasp.X_WG.translation() = Eigen::Vector3d(0.0, 0.0, 0.075);
   grasp.opening = 0.07;
   const LiftOutcome out = run_lift_trial(s, st, g, grasp, {});
-  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_TRUE(out.success) << (out.failure ? name(*out.failure) : "");
   EXPECT_EQ(out.object, 0);
   EXPECT_LT(out.slip_mm, 2.0);
   EXPECT_GE(out.lift_height, LiftProtocol{}.success_min_rise);
@@ -173,7 +173,7 @@ TEST(Lift, ApproachThroughAnObstacleIsACollision) {
   const Eigen::Vector3d c = st.X_WO[0].translation();
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), p);
   EXPECT_FALSE(out.success);
-  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+  EXPECT_EQ(out.failure, LiftFailure::CollisionDuringApproach);
   EXPECT_EQ(out.object, 0);
 }
 
@@ -182,7 +182,7 @@ TEST(Lift, TipsIntoThePlatformIsACollision) {
   const SettledScene st = settled(s);
   const GripperSpec g;
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.1, 0.2, top_height(g, -0.005)}, 0.06), {});
-  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+  EXPECT_EQ(out.failure, LiftFailure::CollisionDuringApproach);
 }
 
 TEST(Lift, FingersLandingOnTheObjectIsACollision) {
@@ -193,7 +193,7 @@ TEST(Lift, FingersLandingOnTheObjectIsACollision) {
   const GripperSpec g;
   const Eigen::Vector3d c = st.X_WO[0].translation();
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.035), {});
-  EXPECT_EQ(out.failure, std::optional<std::string>("collision during approach"));
+  EXPECT_EQ(out.failure, LiftFailure::CollisionDuringApproach);
   EXPECT_EQ(out.object, 0);
 }
 
@@ -214,7 +214,7 @@ TEST(Lift, TopGraspOnTheDemoCylinderHolds) {
     for (int j = -1; j <= 1; ++j) {
       const Eigen::Vector3d p(c.x() + 0.0002 * i, c.y() + 0.0002 * j, 0.07);
       const LiftOutcome held = run_lift_trial(s, st, g, top_grasp(p, 0.08), no_shake);
-      EXPECT_TRUE(held.success) << i << " " << j << ": " << held.failure.value_or("");
+      EXPECT_TRUE(held.success) << i << " " << j << ": " << (held.failure ? name(*held.failure) : "");
       EXPECT_EQ(held.object, 1);
       slips.push_back(held.slip_mm);
       tilts.push_back(held.tilt_deg);
@@ -225,7 +225,7 @@ TEST(Lift, TopGraspOnTheDemoCylinderHolds) {
   EXPECT_LT(slips[4], 1.0);
   EXPECT_LT(tilts[4], 2.0);
   const LiftOutcome shaken = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), 0.07}, 0.08), {});
-  EXPECT_TRUE(shaken.success) << shaken.failure.value_or("");
+  EXPECT_TRUE(shaken.success) << (shaken.failure ? name(*shaken.failure) : "");
   EXPECT_EQ(shaken.object, 1);
 }
 
@@ -237,7 +237,7 @@ TEST(Lift, HeavyBoxIsDropped) {
   const GripperSpec g;
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({0.0, 0.0, top_height(g, 0.005)}, 0.06), {});
   EXPECT_FALSE(out.success);
-  EXPECT_EQ(out.failure, std::optional<std::string>("dropped during lift"));
+  EXPECT_EQ(out.failure, LiftFailure::DroppedDuringLift);
   EXPECT_LT(out.lift_height, LiftProtocol{}.success_min_rise);
   EXPECT_EQ(out.score, 0.0);
 }
@@ -249,7 +249,7 @@ TEST(Lift, OffCentroidGraspOnALongBarTiltsMore) {
   const double z = top_height(g, 0.005);
   const LiftOutcome centred = run_lift_trial(s, st, g, top_grasp({0.0, 0.0, z}, 0.06), {});
   const LiftOutcome offset = run_lift_trial(s, st, g, top_grasp({0.11, 0.0, z}, 0.06), {});
-  EXPECT_TRUE(centred.success) << centred.failure.value_or("");
+  EXPECT_TRUE(centred.success) << (centred.failure ? name(*centred.failure) : "");
   EXPECT_LT(centred.tilt_deg, 1.0);
   EXPECT_GT(offset.tilt_deg, centred.tilt_deg + 2.0);
   EXPECT_GT(centred.score, offset.score);
@@ -311,7 +311,7 @@ TEST(Lift, MeshObjectWithOffsetCentreSettlesAndIsLifted) {
   const GripperSpec g;
   const Eigen::Vector3d c = st.X_WO[0] * p_OoCm_O;
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {});
-  EXPECT_TRUE(out.success) << out.failure.value_or("");
+  EXPECT_TRUE(out.success) << (out.failure ? name(*out.failure) : "");
   EXPECT_LT(out.slip_mm, 1.0);
 }
 
@@ -326,7 +326,7 @@ TEST(Lift, BlowUpIsReportedAsAFailure) {
   const Eigen::Vector3d c = st.X_WO[0].translation();
   const LiftOutcome out = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), p);
   EXPECT_FALSE(out.success);
-  EXPECT_EQ(out.failure, std::optional<std::string>("unstable simulation"));
+  EXPECT_EQ(out.failure, LiftFailure::UnstableSimulation);
   EXPECT_EQ(out.score, 0.0);
 }
 
@@ -340,8 +340,8 @@ TEST(Shake, GoodGraspSurvivesTheFiveTugs) {
   no_shake.shake_enabled = false;
   const LiftOutcome with = run_lift_trial(s, st, g, grasp, {});
   const LiftOutcome without = run_lift_trial(s, st, g, grasp, no_shake);
-  EXPECT_TRUE(with.success) << with.failure.value_or("");
-  EXPECT_TRUE(without.success) << without.failure.value_or("");
+  EXPECT_TRUE(with.success) << (with.failure ? name(*with.failure) : "");
+  EXPECT_TRUE(without.success) << (without.failure ? name(*without.failure) : "");
   // Five tugs of shake_tug_time each follow the hold.
   const LiftProtocol p;
   EXPECT_NEAR(with.sim_s - without.sim_s, 5 * p.shake_tug_time, 2 * p.time_step);
@@ -360,16 +360,16 @@ TEST(Shake, MarginalGraspHoldsTheLiftButDropsInTheShake) {
   LiftProtocol no_shake;
   no_shake.shake_enabled = false;
   const LiftOutcome held = run_lift_trial(s, st, g, grasp, no_shake);
-  EXPECT_TRUE(held.success) << held.failure.value_or("");
+  EXPECT_TRUE(held.success) << (held.failure ? name(*held.failure) : "");
   const LiftOutcome shaken = run_lift_trial(s, st, g, grasp, {});
   EXPECT_FALSE(shaken.success);
-  EXPECT_EQ(shaken.failure, std::optional<std::string>("dropped during shake"));
+  EXPECT_EQ(shaken.failure, LiftFailure::DroppedDuringShake);
   EXPECT_EQ(shaken.score, 0.0);
   // A gentler shake (0.25 g: 24.5 N needed) is survived.
   LiftProtocol gentle;
   gentle.shake_force_g = 0.25;
   const LiftOutcome survived = run_lift_trial(s, st, g, grasp, gentle);
-  EXPECT_TRUE(survived.success) << survived.failure.value_or("");
+  EXPECT_TRUE(survived.success) << (survived.failure ? name(*survived.failure) : "");
 }
 
 TEST(Coulomb, GripForceAtWhichTheLiftFailsMatchesThePrediction) {
@@ -438,7 +438,7 @@ TEST(Interface, GroovedPadsHoldAStandingCylinderThroughTheShakeBetterThanFlat) {
     const Grasp grasp = top_grasp({0.0, 0.0, 0.07}, 0.08);
     const LiftOutcome f = run_lift_trial(s, st, flat, grasp, {});
     const LiftOutcome v = run_lift_trial(s, st, grooved, grasp, {});
-    EXPECT_TRUE(v.success) << "friction " << friction << ": " << v.failure.value_or("");
+    EXPECT_TRUE(v.success) << "friction " << friction << ": " << (v.failure ? name(*v.failure) : "");
     EXPECT_LT(v.tilt_deg, 5.0) << "friction " << friction;
     flat_held += f.success ? 1 : 0;
     flat_tilt += f.success ? f.tilt_deg : 90.0;
@@ -461,8 +461,8 @@ TEST(Interface, PaddedPadsHoldABoxThatSlipsOutOfFlatPads) {
   const Grasp grasp = top_grasp({0.0, 0.0, top_height(flat, 0.005)}, 0.06);
   const LiftOutcome f = run_lift_trial(s, st, flat, grasp, p);
   const LiftOutcome pd = run_lift_trial(s, st, padded, grasp, p);
-  EXPECT_EQ(f.failure, std::optional<std::string>("dropped during lift"));
-  EXPECT_TRUE(pd.success) << pd.failure.value_or("");
+  EXPECT_EQ(f.failure, LiftFailure::DroppedDuringLift);
+  EXPECT_TRUE(pd.success) << (pd.failure ? name(*pd.failure) : "");
 }
 
 TEST(Lift, BadInputThrows) {

@@ -47,14 +47,14 @@ inline void expect_same_bests(const PlanResult& full, const PlanResult& pruned, 
       // Not fully evaluated: its score is a bound of the true one.
       EXPECT_LE(a.score, b.score) << label << " candidate " << i << ": the bound is below the score";
     }
-    if (b.eliminated == std::optional<std::string>("pruned")) {
+    if (b.eliminated == Elimination::Pruned) {
       ++pruned_count;
       EXPECT_TRUE(b.bound) << label << " candidate " << i;
       continue;
     }
     // Eliminated by a cheap exact test, or evaluated: the same reason.
     EXPECT_EQ(a.eliminated, b.eliminated) << label << " candidate " << i;
-    if (b.eliminated == std::optional<std::string>("degenerate_segment") || b.bound) continue;
+    if (b.eliminated == Elimination::DegenerateSegment || b.bound) continue;
     EXPECT_EQ(a.values.clearance, b.values.clearance);
     EXPECT_EQ(a.values.friction_alignment, b.values.friction_alignment);
     EXPECT_EQ(a.values.surface_contact, b.values.surface_contact);

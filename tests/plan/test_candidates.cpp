@@ -40,7 +40,7 @@ TEST(GenerateCandidates, ZeroLengthSegmentIsDegenerate) {
   const auto c = generate_candidates(m, {test::default_gripper()}, PlanParams{});
   ASSERT_EQ(c.size(), 10u);
   for (const auto& x : c) EXPECT_EQ(x.eliminated.has_value(), x.segment == 1) << x.id;
-  EXPECT_EQ(c[2].eliminated.value(), "degenerate_segment");
+  EXPECT_EQ(c[2].eliminated, Elimination::DegenerateSegment);
 }
 
 TEST(ChordMidpoint, Table) {

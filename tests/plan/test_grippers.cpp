@@ -54,7 +54,7 @@ TEST(Grippers, OnlyThePaddedOneSpansAWideBox) {
     EXPECT_NEAR(best.values.clearance, 0.005, 1e-12);
     for (const auto& c : r.candidates)
       if (c.gripper < 2 && c.kind == GraspKind::Top) {
-        EXPECT_EQ(c.eliminated.value_or(""), "collision") << c.id;
+        EXPECT_EQ(c.eliminated, Elimination::Collision) << c.id;
       }
   }
 }
@@ -71,7 +71,7 @@ TEST(Grippers, OnlyTheGroovedOneHoldsASmallPost) {
   EXPECT_NEAR(r.candidates[static_cast<size_t>(*r.best)].values.clearance, (0.08 - 0.025) / 2, 1e-12);
   for (const auto& c : r.candidates)
     if (c.gripper != 1 && c.kind == GraspKind::Top) {
-      EXPECT_EQ(c.eliminated.value_or(""), "no_contact") << c.id;
+      EXPECT_EQ(c.eliminated, Elimination::NoContact) << c.id;
     }
 }
 

@@ -32,7 +32,7 @@ TEST(Plan, BoxWiderThanOpeningAlongOneAxisOnly) {
   ASSERT_EQ(r.candidates.size(), 8u);
   for (const auto& c : r.candidates) {
     if (c.kind == GraspKind::Side || c.segment % 2 == 1) {
-      EXPECT_EQ(c.eliminated.value_or(""), "collision") << c.id;
+      EXPECT_EQ(c.eliminated, Elimination::Collision) << c.id;
     } else {
       EXPECT_FALSE(c.eliminated) << c.id;
       EXPECT_NEAR(c.values.clearance, 0.03, 1e-12);
@@ -51,7 +51,7 @@ TEST(Plan, NarrowClearanceEliminates) {
   const auto r = plan(single(box_object(0, 0, 0, 0.096, 0.04, 0.05)), {test::default_gripper()}, {}, CriteriaWeights{});
   for (const auto& c : r.candidates)
     if (c.kind == GraspKind::Top) {
-      EXPECT_EQ(c.eliminated.value_or("none"), c.segment % 2 ? "clearance" : "none");
+      EXPECT_EQ(c.eliminated, c.segment % 2 ? std::optional<Elimination>(Elimination::Clearance) : std::nullopt);
     }
 }
 
@@ -60,7 +60,7 @@ TEST(Plan, NoContactBetweenThePairFingers) {
   const auto r = plan(single(box_object(0, 0, 0, 0.02, 0.02, 0.05)), {test::default_gripper()}, {}, CriteriaWeights{});
   for (const auto& c : r.candidates)
     if (c.kind == GraspKind::Top) {
-      EXPECT_EQ(c.eliminated.value_or(""), "no_contact");
+      EXPECT_EQ(c.eliminated, Elimination::NoContact);
     }
   EXPECT_FALSE(r.best);
 }
@@ -96,7 +96,7 @@ TEST(Plan, ObstacleAboveAnObjectEliminatesItsGrasps) {
   const auto r = plan(m, {test::default_gripper()}, {shelf}, CriteriaWeights{});
   for (const auto& c : r.candidates)
     if (c.object == 0) {
-      EXPECT_EQ(c.eliminated.value_or(""), "collision") << c.id;
+      EXPECT_EQ(c.eliminated, Elimination::Collision) << c.id;
     }
   ASSERT_TRUE(r.best);
   EXPECT_EQ(r.candidates[*r.best].object, 1);
@@ -114,12 +114,13 @@ TEST(Plan, MinScoreEliminatesEverything) {
   p.exhaustive = true;  // every reason
   const auto r = plan(test::demo_model(), {test::default_gripper()}, {}, w, p);
   EXPECT_FALSE(r.best);
-  const std::set<std::string> reasons{"collision", "no_contact", "clearance", "below_min_score"};
+  const std::set<Elimination> reasons{Elimination::Collision, Elimination::NoContact, Elimination::Clearance,
+                                     Elimination::BelowMinScore};
   int below = 0;
   for (const auto& c : r.candidates) {
     ASSERT_TRUE(c.eliminated);
-    EXPECT_TRUE(reasons.count(*c.eliminated)) << *c.eliminated;
-    below += *c.eliminated == "below_min_score";
+    EXPECT_TRUE(reasons.count(*c.eliminated)) << name(*c.eliminated);
+    below += *c.eliminated == Elimination::BelowMinScore;
   }
   EXPECT_GT(below, 0);
 }
@@ -131,7 +132,7 @@ TEST(Plan, DemoSideGraspsHitThePlatform) {
   ASSERT_EQ(r.candidates.size(), 56u);
   for (const auto& c : r.candidates)
     if (c.kind == GraspKind::Side) {
-      EXPECT_EQ(c.eliminated.value_or(""), "collision");
+      EXPECT_EQ(c.eliminated, Elimination::Collision);
     }
   ASSERT_TRUE(r.best);
   expect_best_is_argmax(r);
