@@ -150,20 +150,9 @@ void merge_straight_lines(double tolerance, std::vector<Line>* lines_out) {
   }
 }
 
-/// Polygon of one contour: approxPolyDP picks the corners, each simplified
-/// edge is refitted by least squares to the contour cells it spans,
-/// consecutive edges that are straight within polygon_tolerance are merged
-/// (merge_straight_lines), the edges are moved outward by kEdgeOffset cells
-/// (contour points are boundary cell centres), and consecutive edges
-/// intersect in the vertices. A short edge between two long
-/// ones (a corner clipped by the raster) is replaced by the long edges'
-/// intersection. World xy, CCW.
-Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid,
-                         const ModelParams& params) {
-  std::vector<cv::Point> approx;
-  cv::approxPolyDP(contour, approx, params.polygon_tolerance / grid.cell, true);
-  if (approx.size() < 3) return {};
-  // approxPolyDP returns a cyclic subsequence of the contour: recover the indices.
+/// The contour indices of approxPolyDP's corners `approx` (a cyclic
+/// subsequence of `contour`), in order; empty if they cannot be recovered.
+std::vector<size_t> corner_indices(const std::vector<cv::Point>& contour, const std::vector<cv::Point>& approx) {
   const size_t m = contour.size();
   const auto first = std::find(contour.begin(), contour.end(), approx[0]);
   if (first == contour.end()) return {};
@@ -175,7 +164,15 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
       ++k;
     }
   if (index.size() != approx.size()) return {};
+  return index;
+}
 
+/// One line per simplified edge (corner k to corner k+1, contour indices
+/// `index`), fitted by least squares to the contour cells it spans; ordered
+/// CCW in world xy.
+std::vector<Line> edge_lines(const std::vector<cv::Point>& contour, const std::vector<cv::Point>& approx,
+                             const std::vector<size_t>& index, const Grid& grid) {
+  const size_t m = contour.size();
   const size_t n = approx.size();
   std::vector<Eigen::Vector2d> corner(n);
   for (size_t k = 0; k < n; ++k) corner[k] = grid.centre(approx[k].x, approx[k].y);
@@ -196,12 +193,14 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
       lines[k].start = corner[(n - k) % n];
     }
   }
-  merge_straight_lines(params.polygon_tolerance, &lines);
-  // For CCW, the outward normal of direction t is (t.y, -t.x).
-  for (auto& l : lines) l.point += kEdgeOffset * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
+  return lines;
+}
 
-  // Drop short edges flanked by long ones when the long ones meet nearby.
-  const double short_edge = 2.0 * (params.polygon_tolerance + grid.cell);
+/// Drops edges shorter than `short_edge` (m) flanked by edges at least
+/// twice as long when the long ones meet within `short_edge` of it (a corner
+/// clipped by the raster), while more than three edges remain.
+void drop_clipped_corners(double short_edge, std::vector<Line>* lines_io) {
+  std::vector<Line>& lines = *lines_io;
   for (bool changed = true; changed && lines.size() > 3;) {
     changed = false;
     for (size_t k = 0; k < lines.size() && lines.size() > 3; ++k) {
@@ -216,12 +215,16 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
       changed = true;
     }
   }
+}
+
+/// The vertices where consecutive edges intersect; where they are nearly
+/// parallel or meet farther than `short_edge` (m) from the edge's start, the
+/// corner itself, moved outward by kEdgeOffset cells.
+Polygon2 edge_intersections(const std::vector<Line>& lines, double short_edge, const Grid& grid) {
   Polygon2 polygon;
   for (size_t k = 0; k < lines.size(); ++k) {
     const Line& prev = lines[(k + lines.size() - 1) % lines.size()];
     Eigen::Vector2d p;
-    // Nearly parallel neighbours (or a far-away meeting point): the corner
-    // itself, moved outward by kEdgeOffset cells.
     const Eigen::Vector2d outward = Eigen::Vector2d(prev.dir.y() + lines[k].dir.y(),
                                                     -prev.dir.x() - lines[k].dir.x());
     const Eigen::Vector2d fallback =
@@ -230,8 +233,13 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
     if (!intersect(prev, lines[k], &p) || (p - lines[k].start).norm() > short_edge) p = fallback;
     polygon.push_back(p);
   }
-  // Final pass: drop vertices within polygon_tolerance of their neighbours'
-  // chord (small steps left by the raster), the closest first.
+  return polygon;
+}
+
+/// Drops vertices within `tolerance` (m) of their neighbours' chord (small
+/// steps left by the raster), the closest first, while more than three remain.
+void drop_raster_steps(double tolerance, Polygon2* polygon_io) {
+  Polygon2& polygon = *polygon_io;
   while (polygon.size() > 3) {
     size_t worst = 0;
     double smallest = std::numeric_limits<double>::infinity();
@@ -243,9 +251,34 @@ Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid
         worst = k;
       }
     }
-    if (smallest >= params.polygon_tolerance) break;
+    if (smallest >= tolerance) break;
     polygon.erase(polygon.begin() + static_cast<long>(worst));
   }
+}
+
+/// Polygon of one contour: approxPolyDP picks the corners, each simplified
+/// edge is refitted by least squares to the contour cells it spans,
+/// consecutive edges that are straight within polygon_tolerance are merged
+/// (merge_straight_lines), the edges are moved outward by kEdgeOffset cells
+/// (contour points are boundary cell centres), and consecutive edges
+/// intersect in the vertices. A short edge between two long
+/// ones (a corner clipped by the raster) is replaced by the long edges'
+/// intersection. World xy, CCW.
+Polygon2 contour_polygon(const std::vector<cv::Point>& contour, const Grid& grid,
+                         const ModelParams& params) {
+  std::vector<cv::Point> approx;
+  cv::approxPolyDP(contour, approx, params.polygon_tolerance / grid.cell, true);
+  if (approx.size() < 3) return {};
+  const std::vector<size_t> index = corner_indices(contour, approx);
+  if (index.empty()) return {};
+  std::vector<Line> lines = edge_lines(contour, approx, index, grid);
+  merge_straight_lines(params.polygon_tolerance, &lines);
+  // For CCW, the outward normal of direction t is (t.y, -t.x).
+  for (auto& l : lines) l.point += kEdgeOffset * grid.cell * Eigen::Vector2d(l.dir.y(), -l.dir.x());
+  const double short_edge = 2.0 * (params.polygon_tolerance + grid.cell);
+  drop_clipped_corners(short_edge, &lines);
+  Polygon2 polygon = edge_intersections(lines, short_edge, grid);
+  drop_raster_steps(params.polygon_tolerance, &polygon);
   if (signed_area(polygon) < 0.0) return {};
   return polygon;
 }

@@ -174,6 +174,67 @@ Colour at(const cv::Mat& features, int v, int u) {
   return {f[0], f[1], f[2]};
 }
 
+/// GrabCut's n-link contrast scale: half the inverse mean squared colour
+/// difference over the region's neighbour pairs (0 for a flat region).
+double contrast_beta(const cv::Mat& features) {
+  double sum_sq = 0.0;
+  long pairs = 0;
+  for (int v = 0; v < features.rows; ++v)
+    for (int u = 0; u < features.cols; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
+        if (nv < 0 || nu < 0 || nu >= features.cols) continue;
+        sum_sq += (at(features, v, u) - at(features, nv, nu)).squaredNorm();
+        ++pairs;
+      }
+  return sum_sq > 0.0 ? 0.5 * static_cast<double>(pairs) / sum_sq : 0.0;
+}
+
+/// Labels the free pixels (`vertex` >= 0, `vertices` of them) of a region by
+/// a minimum cut: t-links from the two colour models, n-links of GrabCut's
+/// contrast weight; a fixed neighbour's n-link joins the free pixel's t-link
+/// to that neighbour's side (the same minimum cut). Writes 1 (object side)
+/// or 0 into `result` at the free pixels.
+void cut_free_pixels(const cv::Mat& features, const cv::Mat& object, const cv::Mat& vertex, int vertices,
+                     const ColourModel& object_model, const ColourModel& other_model, cv::Mat& result) {
+  const double diagonal = 1.0 / std::sqrt(2.0);
+  const double beta = contrast_beta(features);
+  cv::detail::GCGraph<double> graph(static_cast<unsigned>(vertices), static_cast<unsigned>(8 * vertices));
+  // Per vertex, the n-link weights to its neighbours 4-7 (after it in
+  // row-major order): a later vertex's link to it is the same weight.
+  std::vector<std::array<double, 4>> later_links(static_cast<size_t>(vertices));
+  for (int v = 0; v < vertex.rows; ++v)
+    for (int u = 0; u < vertex.cols; ++u) {
+      const int self = vertex.at<int>(v, u);
+      if (self < 0) continue;
+      graph.addVtx();
+      const Colour c = at(features, v, u);
+      double to_object = other_model.cost(c), to_other = object_model.cost(c);
+      for (int k = 0; k < 8; ++k) {
+        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
+        if (nv < 0 || nu < 0 || nv >= vertex.rows || nu >= vertex.cols) continue;
+        const int other = vertex.at<int>(nv, nu);
+        // Neighbour k + 4 of neighbour k (k < 4) is this pixel.
+        const double w = k < 4 && other >= 0 ? later_links[static_cast<size_t>(other)][static_cast<size_t>(k)]
+                                             : (k % 2 == 1 ? diagonal : 1.0) * kGamma *
+                                                   std::exp(-beta * (c - at(features, nv, nu)).squaredNorm());
+        if (k >= 4) later_links[static_cast<size_t>(self)][static_cast<size_t>(k - 4)] = w;
+        if (other >= 0) {
+          if (other < self) graph.addEdges(self, other, w, w);
+        } else if (object.at<uchar>(nv, nu)) {
+          to_object += w;
+        } else {
+          to_other += w;
+        }
+      }
+      graph.addTermWeights(self, to_object, to_other);
+    }
+  graph.maxFlow();
+  for (int v = 0; v < vertex.rows; ++v)
+    for (int u = 0; u < vertex.cols; ++u)
+      if (vertex.at<int>(v, u) >= 0) result.at<uchar>(v, u) = graph.inSourceSegment(vertex.at<int>(v, u)) ? 1 : 0;
+}
+
 /// The graph cut for object `id` in `roi` of the label image: per pixel of
 /// the region 1 if it ends on the object's side, else 0.
 cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int id, int band, int ring) {
@@ -199,22 +260,8 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
     return object / 255;
   const ColourModel object_model(object_samples), other_model(other_samples);
 
-  // GrabCut's n-link contrast scale over the region's neighbour pairs.
-  const double diagonal = 1.0 / std::sqrt(2.0);
-  double sum_sq = 0.0;
-  long pairs = 0;
-  for (int v = 0; v < roi.height; ++v)
-    for (int u = 0; u < roi.width; ++u)
-      for (int k = 0; k < 4; ++k) {
-        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
-        if (nv < 0 || nu < 0 || nu >= roi.width) continue;
-        sum_sq += (at(features, v, u) - at(features, nv, nu)).squaredNorm();
-        ++pairs;
-      }
-  const double beta = sum_sq > 0.0 ? 0.5 * static_cast<double>(pairs) / sum_sq : 0.0;
-
-  // Only the free pixels are vertices: a fixed neighbour's n-link joins the
-  // free pixel's t-link to that neighbour's side (the same minimum cut).
+  // Only the free pixels are vertices: the object's within the band of its
+  // edge, and the unlabelled ones within the band outside it.
   cv::Mat vertex(roi.size(), CV_32S, cv::Scalar(-1));
   int vertices = 0;
   for (int v = 0; v < roi.height; ++v)
@@ -226,40 +273,7 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
     }
   cv::Mat result = object / 255;
   if (vertices == 0) return result;
-  cv::detail::GCGraph<double> graph(static_cast<unsigned>(vertices), static_cast<unsigned>(8 * vertices));
-  // Per vertex, the n-link weights to its neighbours 4-7 (after it in
-  // row-major order): a later vertex's link to it is the same weight.
-  std::vector<std::array<double, 4>> later_links(static_cast<size_t>(vertices));
-  for (int v = 0; v < roi.height; ++v)
-    for (int u = 0; u < roi.width; ++u) {
-      const int self = vertex.at<int>(v, u);
-      if (self < 0) continue;
-      graph.addVtx();
-      const Colour c = at(features, v, u);
-      double to_object = other_model.cost(c), to_other = object_model.cost(c);
-      for (int k = 0; k < 8; ++k) {
-        const int nv = v + kNeighbourRow[k], nu = u + kNeighbourCol[k];
-        if (nv < 0 || nu < 0 || nv >= roi.height || nu >= roi.width) continue;
-        const int other = vertex.at<int>(nv, nu);
-        // Neighbour k + 4 of neighbour k (k < 4) is this pixel.
-        const double w = k < 4 && other >= 0 ? later_links[static_cast<size_t>(other)][static_cast<size_t>(k)]
-                                             : (k % 2 == 1 ? diagonal : 1.0) * kGamma *
-                                                   std::exp(-beta * (c - at(features, nv, nu)).squaredNorm());
-        if (k >= 4) later_links[static_cast<size_t>(self)][static_cast<size_t>(k - 4)] = w;
-        if (other >= 0) {
-          if (other < self) graph.addEdges(self, other, w, w);
-        } else if (object.at<uchar>(nv, nu)) {
-          to_object += w;
-        } else {
-          to_other += w;
-        }
-      }
-      graph.addTermWeights(self, to_object, to_other);
-    }
-  graph.maxFlow();
-  for (int v = 0; v < roi.height; ++v)
-    for (int u = 0; u < roi.width; ++u)
-      if (vertex.at<int>(v, u) >= 0) result.at<uchar>(v, u) = graph.inSourceSegment(vertex.at<int>(v, u)) ? 1 : 0;
+  cut_free_pixels(features, object, vertex, vertices, object_model, other_model, result);
   return result;
 }
 

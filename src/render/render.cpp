@@ -502,7 +502,272 @@ struct Renderer::Impl {
     glFinish();
     check_gl("draw");
   }
+
+  /// Creates the OSMesa core 3.3 context and makes it current; throws if
+  /// the GL cannot hold width x height renderbuffers.
+  void create_context(int width, int height) {
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                           OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    ctx.reset(OSMesaCreateContextAttribs(attribs, nullptr));
+    if (!ctx) throw std::runtime_error("OSMesaCreateContextAttribs failed to create a core 3.3 context");
+    make_current();
+    GLint max_rb = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+    if (width > max_rb || height > max_rb) {
+      throw std::invalid_argument("Renderer size " + std::to_string(width) + "x" + std::to_string(height) +
+                                  " exceeds GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_rb));
+    }
+  }
+
+  /// The main FBO of width x height: colour, linear depth (m), instance id and z.
+  void create_framebuffer(int width, int height) {
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    auto attach = [&](GLuint& rb, GLenum format, GLenum attachment) {
+      glGenRenderbuffers(1, &rb);
+      glBindRenderbuffer(GL_RENDERBUFFER, rb);
+      glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+    };
+    attach(rb_colour, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    attach(rb_depth_linear, GL_R32F, GL_COLOR_ATTACHMENT1);
+    attach(rb_id, GL_R16UI, GL_COLOR_ATTACHMENT2);
+    attach(rb_z, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("OSMesa framebuffer incomplete");
+    }
+  }
+
+  /// The shading programs (without and with the projector) and the shadow program.
+  void create_programs() {
+    plain = std::make_unique<ShadingProgram>(false);
+    lit = std::make_unique<ShadingProgram>(true);
+    shadow_program = link_program(kShadowVertexShader, kShadowFragmentShader);
+    s_P = glGetUniformLocation(shadow_program, "u_P");
+    s_X_CO = glGetUniformLocation(shadow_program, "u_X_CO");
+  }
+
+  /// The projector's shadow-map FBO of width x height; leaves the main FBO bound.
+  void create_shadow_map(int width, int height) {
+    glGenTextures(1, &shadow_texture);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glGenFramebuffers(1, &shadow_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, shadow_texture, 0);
+    glGenRenderbuffers(1, &shadow_z);
+    glBindRenderbuffer(GL_RENDERBUFFER, shadow_z);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, shadow_z);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("OSMesa projector shadow framebuffer incomplete");
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  }
+
+  /// The vertex array with its vertex and index buffers (positions and normals).
+  void create_vertex_array() {
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glGenBuffers(1, &vbo);
+    glGenBuffers(1, &ibo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, p)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, n)));
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+  }
+
+  /// The fixed GL state every draw relies on.
+  static void set_fixed_state() {
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    // The projection keeps OpenCV's rows as window rows, a mirror: a face wound
+    // counter-clockwise seen from outside is clockwise in the window.
+    glFrontFace(GL_CW);
+    glCullFace(GL_BACK);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_DITHER);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  }
+
+  /// Binds the shadow map (drawn already) and sets the lit program's
+  /// projector uniforms: the rig's intrinsics, dot pattern and power.
+  void set_projector(const Projector& p, const CameraRig& rig) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture);
+    glUseProgram(lit->id);
+    glUniform4f(lit->u_projector_K, static_cast<float>(rig.fx), static_cast<float>(rig.fy),
+                static_cast<float>(rig.cx), static_cast<float>(rig.cy));
+    glUniform2i(lit->u_projector_size, rig.width, rig.height);
+    glUniform1f(lit->u_inv_pitch, static_cast<float>(1.0 / p.dot_pitch));
+    glUniform1ui(lit->u_dot_salt, salts(p.seed)[0]);
+    glUniform1ui(lit->u_dot_threshold, static_cast<GLuint>(std::lround(p.density * 16777216.0)));
+    glUniform1f(lit->u_projector_power, static_cast<float>(p.power));
+  }
+
+  /// Reads the drawn view's colour into `image` (CV_8UC3, allocated); with
+  /// `ground_truth` also its linear depth (m) and instance ids into `depth`
+  /// and `mask`. The projection maps OpenCV pixel row v to GL window row v,
+  /// so the bottom-up read-back already comes out in OpenCV's top-down order.
+  static void read_view(const CameraRig& rig, cv::Mat& image, cv::Mat* depth, cv::Mat* mask) {
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, image.data);
+    if (depth != nullptr && mask != nullptr) {
+      depth->create(rig.height, rig.width, CV_32F);
+      mask->create(rig.height, rig.width, CV_16U);
+      glReadBuffer(GL_COLOR_ATTACHMENT1);
+      glReadPixels(0, 0, rig.width, rig.height, GL_RED, GL_FLOAT, depth->data);
+      glReadBuffer(GL_COLOR_ATTACHMENT2);
+      glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, mask->data);
+    }
+  }
 };
+
+namespace {
+
+/// Throws unless the scene can be rendered at its rig's size by a renderer
+/// of at most max_width x max_height pixels.
+void validate_render_input(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects, int max_width,
+                           int max_height) {
+  const CameraRig& rig = scene.rig;
+  if (X_WO_objects.size() != scene.objects.size()) {
+    throw std::invalid_argument("render: " + std::to_string(X_WO_objects.size()) + " poses for " +
+                                std::to_string(scene.objects.size()) + " objects");
+  }
+  if (rig.width <= 0 || rig.height <= 0 || rig.width > max_width || rig.height > max_height) {
+    throw std::invalid_argument("render: image " + std::to_string(rig.width) + "x" + std::to_string(rig.height) +
+                                " outside the renderer's 1.." + std::to_string(max_width) + "x" +
+                                std::to_string(max_height));
+  }
+  if (!(rig.near > 0.0 && rig.far > rig.near)) {
+    throw std::invalid_argument("render: need 0 < near < far, got near " + std::to_string(rig.near) + ", far " +
+                                std::to_string(rig.far));
+  }
+  if (InstanceId::first_obstacle + scene.obstacles.size() > std::numeric_limits<std::uint16_t>::max()) {
+    throw std::invalid_argument("render: too many obstacles for 16-bit instance ids");
+  }
+  if (scene.objects.size() > static_cast<std::size_t>(InstanceId::first_obstacle - InstanceId::first_object)) {
+    throw std::invalid_argument("render: " + std::to_string(scene.objects.size()) +
+                                " objects overflow the object id range below first_obstacle");
+  }
+}
+
+void check_texture(const TextureSpec& texture) {
+  if (!(texture.feature_size > 0.0)) {
+    throw std::invalid_argument("render: texture feature_size must be > 0, got " +
+                                std::to_string(texture.feature_size));
+  }
+}
+
+/// Appends `shape` to `geometry` and gives its item at X_WO.
+DrawItem shape_item(const ShapeSpec& shape, const Eigen::Isometry3d& X_WO, const TextureSpec& texture, int id,
+                    render_detail::Geometry& geometry) {
+  check_texture(texture);
+  DrawItem item;
+  item.first = geometry.indices.size();
+  render_detail::append_shape(shape, kCylinderSegments, geometry);
+  item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
+  item.X_WO = X_WO;
+  item.texture = &texture;
+  item.id = id;
+  // A compound's render mesh is its pieces' hulls (pieces_mesh); a mesh
+  // file's winding is not known.
+  item.cull_back = shape.kind != ShapeKind::Mesh;
+  return item;
+}
+
+/// Appends the platform (its own frame is W: its texture is fixed in the
+/// world) to the empty `geometry` and gives its item.
+DrawItem platform_item(const Platform& p, render_detail::Geometry& geometry) {
+  DrawItem item;
+  item.first = 0;
+  check_texture(p.texture);
+  render_detail::append_box(Eigen::Vector3d(p.size.x(), p.size.y(), p.thickness),
+                            Eigen::Vector3d(0.0, 0.0, -0.5 * p.thickness), geometry);
+  item.count = static_cast<GLsizei>(geometry.indices.size());
+  item.texture = &p.texture;
+  item.id = InstanceId::platform;
+  item.cull_back = true;
+  return item;
+}
+
+/// Appends bagged object `ob`'s shell to `geometry` and gives its item at
+/// X_WO, drawn with `film` (which the item points to) and the film's look.
+DrawItem bag_item(const ObjectSpec& ob, const Eigen::Isometry3d& X_WO, const TextureSpec& film, int id,
+                  render_detail::Geometry& geometry) {
+  DrawItem item;
+  item.first = geometry.indices.size();
+  render_detail::append_smooth_mesh(ob.bag->shell, geometry);
+  item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
+  item.X_WO = X_WO;
+  item.texture = &film;
+  item.id = id;
+  item.ambient = FilmLook::ambient;
+  item.diffuse = FilmLook::diffuse;
+  item.specular = FilmLook::specular;
+  item.shininess = FilmLook::shininess;
+  return item;
+}
+
+/// Fills the empty `geometry` with the scene's platform, objects (at
+/// X_WO_objects) and obstacles and gives their items, the platform last: the
+/// depth test then drops its fragments behind objects before they are
+/// shaded. A bagged object is drawn as its bag: the camera, the depth and
+/// the mask see the film (the item inside is hidden by it); `films`, sized
+/// one per object, holds the film textures the items point to.
+std::vector<DrawItem> draw_items(const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO_objects,
+                                 render_detail::Geometry& geometry, std::vector<TextureSpec>& films) {
+  std::vector<DrawItem> items;
+  items.push_back(platform_item(scene.platform, geometry));
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectSpec& ob = scene.objects[i];
+    const int id = InstanceId::first_object + static_cast<int>(i);
+    if (!ob.bag) {
+      items.push_back(shape_item(ob.shape, X_WO_objects[i], ob.texture, id, geometry));
+      continue;
+    }
+    check_texture(ob.texture);
+    films[i] = film_texture(ob.texture, ob.bag->seed);
+    items.push_back(bag_item(ob, X_WO_objects[i], films[i], id, geometry));
+  }
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
+    items.push_back(shape_item(scene.obstacles[j].shape, scene.obstacles[j].X_WO, scene.obstacles[j].texture,
+                               InstanceId::first_obstacle + static_cast<int>(j), geometry));
+  }
+  std::rotate(items.begin(), items.begin() + 1, items.end());
+  return items;
+}
+
+/// Sets the depth of background pixels (instance id background) to +inf.
+void mark_background_depth(StereoFrame& frame) {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int r = 0; r < frame.mask.rows; ++r) {
+    const std::uint16_t* id = frame.mask.ptr<std::uint16_t>(r);
+    float* z = frame.depth.ptr<float>(r);
+    for (int c = 0; c < frame.mask.cols; ++c) {
+      if (id[c] == InstanceId::background) z[c] = inf;
+    }
+  }
+}
+
+/// The scene's sensor noise on both images, each from its own generator,
+/// the two side by side.
+void add_frame_noise(StereoFrame& frame, const Scene& scene) {
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      if (i == 0) add_sensor_noise(frame.left, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x4c454654ULL));
+      else add_sensor_noise(frame.right, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x52494748ULL));
+    }
+  });
+}
+
+}  // namespace
 
 Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
   if (width <= 0 || height <= 0) {
@@ -512,80 +777,12 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.max_width = width;
   m.max_height = height;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  m.ctx.reset(OSMesaCreateContextAttribs(attribs, nullptr));
-  if (!m.ctx) throw std::runtime_error("OSMesaCreateContextAttribs failed to create a core 3.3 context");
-  m.make_current();
-
-  GLint max_rb = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
-  if (width > max_rb || height > max_rb) {
-    throw std::invalid_argument("Renderer size " + std::to_string(width) + "x" + std::to_string(height) +
-                                " exceeds GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_rb));
-  }
-
-  glGenFramebuffers(1, &m.fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  auto attach = [&](GLuint& rb, GLenum format, GLenum attachment) {
-    glGenRenderbuffers(1, &rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
-  };
-  attach(m.rb_colour, GL_RGBA8, GL_COLOR_ATTACHMENT0);
-  attach(m.rb_depth_linear, GL_R32F, GL_COLOR_ATTACHMENT1);
-  attach(m.rb_id, GL_R16UI, GL_COLOR_ATTACHMENT2);
-  attach(m.rb_z, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("OSMesa framebuffer incomplete");
-  }
-
-  m.plain = std::make_unique<ShadingProgram>(false);
-  m.lit = std::make_unique<ShadingProgram>(true);
-  m.shadow_program = link_program(kShadowVertexShader, kShadowFragmentShader);
-  m.s_P = glGetUniformLocation(m.shadow_program, "u_P");
-  m.s_X_CO = glGetUniformLocation(m.shadow_program, "u_X_CO");
-
-  glGenTextures(1, &m.shadow_texture);
-  glBindTexture(GL_TEXTURE_2D, m.shadow_texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glGenFramebuffers(1, &m.shadow_fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.shadow_texture, 0);
-  glGenRenderbuffers(1, &m.shadow_z);
-  glBindRenderbuffer(GL_RENDERBUFFER, m.shadow_z);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.shadow_z);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("OSMesa projector shadow framebuffer incomplete");
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-
-  glGenVertexArrays(1, &m.vao);
-  glBindVertexArray(m.vao);
-  glGenBuffers(1, &m.vbo);
-  glGenBuffers(1, &m.ibo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, p)));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, n)));
-  glEnableVertexAttribArray(0);
-  glEnableVertexAttribArray(1);
-
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  // The projection keeps OpenCV's rows as window rows, a mirror: a face wound
-  // counter-clockwise seen from outside is clockwise in the window.
-  glFrontFace(GL_CW);
-  glCullFace(GL_BACK);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDisable(GL_DITHER);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  m.create_context(width, height);
+  m.create_framebuffer(width, height);
+  m.create_programs();
+  m.create_shadow_map(width, height);
+  m.create_vertex_array();
+  Impl::set_fixed_state();
   check_gl("Renderer setup");
 }
 
@@ -610,99 +807,14 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
                              bool ground_truth) {
   const CameraRig& rig = scene.rig;
   Impl& m = *impl_;
-  if (X_WO_objects.size() != scene.objects.size()) {
-    throw std::invalid_argument("render: " + std::to_string(X_WO_objects.size()) + " poses for " +
-                                std::to_string(scene.objects.size()) + " objects");
-  }
-  if (rig.width <= 0 || rig.height <= 0 || rig.width > m.max_width || rig.height > m.max_height) {
-    throw std::invalid_argument("render: image " + std::to_string(rig.width) + "x" + std::to_string(rig.height) +
-                                " outside the renderer's 1.." + std::to_string(m.max_width) + "x" +
-                                std::to_string(m.max_height));
-  }
-  if (!(rig.near > 0.0 && rig.far > rig.near)) {
-    throw std::invalid_argument("render: need 0 < near < far, got near " + std::to_string(rig.near) + ", far " +
-                                std::to_string(rig.far));
-  }
-  if (InstanceId::first_obstacle + scene.obstacles.size() > std::numeric_limits<std::uint16_t>::max()) {
-    throw std::invalid_argument("render: too many obstacles for 16-bit instance ids");
-  }
-  if (scene.objects.size() > static_cast<std::size_t>(InstanceId::first_obstacle - InstanceId::first_object)) {
-    throw std::invalid_argument("render: " + std::to_string(scene.objects.size()) +
-                                " objects overflow the object id range below first_obstacle");
-  }
+  validate_render_input(scene, X_WO_objects, m.max_width, m.max_height);
   m.make_current();
 
-  render_detail::Geometry& geometry = m.geometry;
-  geometry.clear();
-  std::vector<DrawItem> items;
-  auto check_texture = [](const TextureSpec& texture) {
-    if (!(texture.feature_size > 0.0)) {
-      throw std::invalid_argument("render: texture feature_size must be > 0, got " +
-                                  std::to_string(texture.feature_size));
-    }
-  };
-  auto add = [&](const ShapeSpec& shape, const Eigen::Isometry3d& X_WO, const TextureSpec& texture, int id) {
-    check_texture(texture);
-    DrawItem item;
-    item.first = geometry.indices.size();
-    render_detail::append_shape(shape, kCylinderSegments, geometry);
-    item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
-    item.X_WO = X_WO;
-    item.texture = &texture;
-    item.id = id;
-    // A compound's render mesh is its pieces' hulls (pieces_mesh); a mesh
-    // file's winding is not known.
-    item.cull_back = shape.kind != ShapeKind::Mesh;
-    items.push_back(item);
-  };
-  {
-    // The platform's own frame is W: its texture is fixed in the world.
-    DrawItem item;
-    item.first = 0;
-    const Platform& p = scene.platform;
-    check_texture(p.texture);
-    render_detail::append_box(Eigen::Vector3d(p.size.x(), p.size.y(), p.thickness),
-                              Eigen::Vector3d(0.0, 0.0, -0.5 * p.thickness), geometry);
-    item.count = static_cast<GLsizei>(geometry.indices.size());
-    item.texture = &p.texture;
-    item.id = InstanceId::platform;
-    item.cull_back = true;
-    items.push_back(item);
-  }
-  // A bagged object is drawn as its bag: the camera, the depth and the mask
-  // see the film (the item inside is hidden by it).
+  m.geometry.clear();
   std::vector<TextureSpec> films(scene.objects.size());  // sized once: items point into it
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const ObjectSpec& ob = scene.objects[i];
-    const int id = InstanceId::first_object + static_cast<int>(i);
-    if (!ob.bag) {
-      add(ob.shape, X_WO_objects[i], ob.texture, id);
-      continue;
-    }
-    check_texture(ob.texture);
-    films[i] = film_texture(ob.texture, ob.bag->seed);
-    DrawItem item;
-    item.first = geometry.indices.size();
-    render_detail::append_smooth_mesh(ob.bag->shell, geometry);
-    item.count = static_cast<GLsizei>(geometry.indices.size() - item.first);
-    item.X_WO = X_WO_objects[i];
-    item.texture = &films[i];
-    item.id = id;
-    item.ambient = FilmLook::ambient;
-    item.diffuse = FilmLook::diffuse;
-    item.specular = FilmLook::specular;
-    item.shininess = FilmLook::shininess;
-    items.push_back(item);
-  }
-  for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
-    add(scene.obstacles[j].shape, scene.obstacles[j].X_WO, scene.obstacles[j].texture,
-        InstanceId::first_obstacle + static_cast<int>(j));
-  }
-  // The platform last: the depth test drops its fragments behind objects
-  // before they are shaded.
-  std::rotate(items.begin(), items.begin() + 1, items.end());
-  upload(GL_ARRAY_BUFFER, m.vbo, geometry.vertices, m.vbo_capacity);
-  upload(GL_ELEMENT_ARRAY_BUFFER, m.ibo, geometry.indices, m.ibo_capacity);
+  const std::vector<DrawItem> items = draw_items(scene, X_WO_objects, m.geometry, films);
+  upload(GL_ARRAY_BUFFER, m.vbo, m.geometry.vertices, m.vbo_capacity);
+  upload(GL_ELEMENT_ARRAY_BUFFER, m.ibo, m.geometry.indices, m.ibo_capacity);
   check_gl("vertex upload");
 
   StereoFrame frame;
@@ -712,58 +824,21 @@ StereoFrame Renderer::render(const Scene& scene, const std::vector<Eigen::Isomet
   Eigen::Isometry3d X_WP = rig.X_WL;
   const Eigen::Isometry3d* projector_pose = nullptr;
   if (scene.projector) {
-    const Projector& p = *scene.projector;
-    X_WP.translate(p.offset_in(rig));
+    X_WP.translate(scene.projector->offset_in(rig));
     projector_pose = &X_WP;
     m.draw_shadow(items, rig, X_WP);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, m.shadow_texture);
-    const ShadingProgram& lit = *m.lit;
-    glUseProgram(lit.id);
-    glUniform4f(lit.u_projector_K, static_cast<float>(rig.fx), static_cast<float>(rig.fy), static_cast<float>(rig.cx),
-                static_cast<float>(rig.cy));
-    glUniform2i(lit.u_projector_size, rig.width, rig.height);
-    glUniform1f(lit.u_inv_pitch, static_cast<float>(1.0 / p.dot_pitch));
-    glUniform1ui(lit.u_dot_salt, salts(p.seed)[0]);
-    glUniform1ui(lit.u_dot_threshold, static_cast<GLuint>(std::lround(p.density * 16777216.0)));
-    glUniform1f(lit.u_projector_power, static_cast<float>(p.power));
+    m.set_projector(*scene.projector, rig);
   }
 
-  // The projection maps OpenCV pixel row v to GL window row v, so the
-  // bottom-up read-back already comes out in OpenCV's top-down row order.
   m.draw_view(items, rig, rig.X_WL, ground_truth, projector_pose);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.left.data);
-  if (ground_truth) {
-    frame.depth.create(rig.height, rig.width, CV_32F);
-    frame.mask.create(rig.height, rig.width, CV_16U);
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(0, 0, rig.width, rig.height, GL_RED, GL_FLOAT, frame.depth.data);
-    glReadBuffer(GL_COLOR_ATTACHMENT2);
-    glReadPixels(0, 0, rig.width, rig.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
-  }
+  Impl::read_view(rig, frame.left, ground_truth ? &frame.depth : nullptr, ground_truth ? &frame.mask : nullptr);
   check_gl("left read-back");
   m.draw_view(items, rig, rig.X_WR(), false, projector_pose);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, rig.width, rig.height, GL_BGR, GL_UNSIGNED_BYTE, frame.right.data);
+  Impl::read_view(rig, frame.right, nullptr, nullptr);
   check_gl("right read-back");
 
-  const float inf = std::numeric_limits<float>::infinity();
-  for (int r = 0; r < frame.mask.rows; ++r) {
-    const std::uint16_t* id = frame.mask.ptr<std::uint16_t>(r);
-    float* z = frame.depth.ptr<float>(r);
-    for (int c = 0; c < rig.width; ++c) {
-      if (id[c] == InstanceId::background) z[c] = inf;
-    }
-  }
-
-  // Each image from its own generator: the two side by side.
-  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) {
-      if (i == 0) add_sensor_noise(frame.left, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x4c454654ULL));
-      else add_sensor_noise(frame.right, scene.sensor.noise_stddev, splitmix64(scene.seed ^ 0x52494748ULL));
-    }
-  });
+  mark_background_depth(frame);
+  add_frame_noise(frame, scene);
   return frame;
 }
 

@@ -237,22 +237,25 @@ std::vector<std::vector<std::size_t>> side_by_side(const std::vector<WorkspaceWi
   return shares;
 }
 
-}  // namespace
+/// Step 1 of the coarse-to-fine match: the whole window at half resolution.
+struct CoarseMatch {
+  cv::Mat left;            ///< the left image at half resolution (grey)
+  WorkspaceWindow window;  ///< the window at half resolution
+  cv::Mat disparity;       ///< CV_32F half-resolution disparities (px of the half image)
+};
 
-cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene) {
-  const SensorParams& sensor = scene.sensor;
-  const WorkspaceWindow window = workspace_window(scene.rig, scene.platform, sensor, scene.model.workspace_margin);
-  if (!(sensor.detail_height > 0.0)) return compute_disparity(left, right, sensor, window);
-  check_inputs(left, right, sensor);
-  // 1. The whole window at half resolution (a quarter of the pixels, half
-  //    the disparities), with a half-size sub-pixel window and no trim.
-  cv::Mat small_left, small_right;
-  cv::resize(left, small_left, cv::Size(left.cols / 2, left.rows / 2), 0, 0, cv::INTER_AREA);
-  cv::resize(right, small_right, small_left.size(), 0, 0, cv::INTER_AREA);
+/// Matches the whole window at half resolution (a quarter of the pixels,
+/// half the disparities), with a half-size sub-pixel window and no trim.
+CoarseMatch coarse_match(const cv::Mat& left, const cv::Mat& right, const SensorParams& sensor,
+                         const WorkspaceWindow& window) {
+  CoarseMatch m;
+  cv::Mat small_right;
+  cv::resize(left, m.left, cv::Size(left.cols / 2, left.rows / 2), 0, 0, cv::INTER_AREA);
+  cv::resize(right, small_right, m.left.size(), 0, 0, cv::INTER_AREA);
   // On grey levels: a third less SGBM work per pixel, and over 100 scenes
   // per set the same object and platform figures (docs/sensing.md).
-  if (small_left.channels() == 3) {
-    cv::cvtColor(small_left, small_left, cv::COLOR_BGR2GRAY);
+  if (m.left.channels() == 3) {
+    cv::cvtColor(m.left, m.left, cv::COLOR_BGR2GRAY);
     cv::cvtColor(small_right, small_right, cv::COLOR_BGR2GRAY);
   }
   SensorParams coarse = sensor;
@@ -260,31 +263,22 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
   coarse.edge_trim = 0;
   coarse.max_hole_fill = sensor.max_hole_fill / 2;
   coarse.speckle_window = sensor.speckle_window / 4;
-  WorkspaceWindow small;
-  small.roi = cv::Rect(cv::Point(window.roi.x / 2, window.roi.y / 2),
-                       cv::Point((window.roi.x + window.roi.width + 1) / 2, (window.roi.y + window.roi.height + 1) / 2)) &
-              cv::Rect(0, 0, small_left.cols, small_left.rows);
+  m.window.roi = cv::Rect(cv::Point(window.roi.x / 2, window.roi.y / 2),
+                          cv::Point((window.roi.x + window.roi.width + 1) / 2,
+                                    (window.roi.y + window.roi.height + 1) / 2)) &
+                 cv::Rect(0, 0, m.left.cols, m.left.rows);
   // The window's band, halved (its pixel of slack at each end is not needed
   // to tell what rises).
-  small.min_disparity = window.min_disparity / 2;
-  small.num_disparities = (window.num_disparities / 2 + 15) / 16 * 16;
-  const cv::Mat coarse_disparity = compute_disparity(small_left, small_right, coarse, small);
-  // 2. The platform as matched, and the rectangles around what rises above it.
-  const DisparityPlane plane = refit_plane(coarse_disparity, small.roi, platform_plane(scene.rig, 0.5),
-                                           {1.0, 0.5, 0.25});
-  const std::vector<cv::Rect> regions =
-      detail_regions(coarse_disparity, small_left, small.roi, plane, 0.5 * scene.rig.fx * scene.rig.baseline,
-                     sensor.detail_height, sensor.detail_margin, window.roi, window.num_disparities);
-  double detail_cost = 0.0;
-  for (const cv::Rect& r : regions) detail_cost += match_cost(r, window.num_disparities);
-  if (detail_cost > kMaxDetailShare * match_cost(window.roi, window.num_disparities))
-    return compute_disparity(left, right, sensor, window);
-  // 3. Full resolution inside the regions, the coarse disparities (doubled)
-  //    elsewhere in the window. Where regions overlap, a pixel takes the
-  //    match of the one it lies deepest in (farthest from its sides, where
-  //    SGBM's paths start).
-  cv::Mat disparity(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-  cv::Mat depth_in(left.size(), CV_32S, cv::Scalar(-1));  // px, inside the region a pixel's match came from
+  m.window.min_disparity = window.min_disparity / 2;
+  m.window.num_disparities = (window.num_disparities / 2 + 15) / 16 * 16;
+  m.disparity = compute_disparity(m.left, small_right, coarse, m.window);
+  return m;
+}
+
+/// A full-resolution disparity image of `size`: the coarse disparities,
+/// doubled, inside the window's roi; +inf elsewhere.
+cv::Mat upsampled(const cv::Mat& coarse_disparity, const WorkspaceWindow& window, cv::Size size) {
+  cv::Mat disparity(size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   for_stripes(window.roi.height, [&](int begin, int end) {
     for (int v = window.roi.y + begin; v < window.roi.y + end; ++v) {
       const float* c = coarse_disparity.ptr<float>(std::min(v / 2, coarse_disparity.rows - 1));
@@ -293,9 +287,14 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
         d[u] = 2.0f * c[std::min(u / 2, coarse_disparity.cols - 1)];
     }
   });
-  std::vector<cv::Mat> fine(regions.size());  // each region's match, its own pixels
-  std::vector<WorkspaceWindow> detail(regions.size());
-  for (std::size_t i = 0; i < regions.size(); ++i) detail[i] = detail_window(coarse_disparity, regions[i], window);
+  return disparity;
+}
+
+/// Each region's full-resolution match in its window `detail[i]`, its own
+/// pixels only; regions share the threads side by side when they balance.
+std::vector<cv::Mat> match_regions(const cv::Mat& left, const cv::Mat& right, const SensorParams& sensor,
+                                   const std::vector<cv::Rect>& regions, const std::vector<WorkspaceWindow>& detail) {
+  std::vector<cv::Mat> fine(regions.size());
   const auto match_region = [&](std::size_t i) {
     fine[i] = compute_disparity(left, right, sensor, detail[i])(regions[i]).clone();
   };
@@ -310,6 +309,14 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
         for (const std::size_t i : shares[static_cast<std::size_t>(t)]) match_region(i);
     }, static_cast<double>(shares.size()));
   }
+  return fine;
+}
+
+/// Writes each region's match into `disparity`; where regions overlap, a
+/// pixel takes the match of the one it lies deepest in (farthest from its
+/// sides, where SGBM's paths start).
+void paste_regions(const std::vector<cv::Rect>& regions, const std::vector<cv::Mat>& fine, cv::Mat& disparity) {
+  cv::Mat depth_in(disparity.size(), CV_32S, cv::Scalar(-1));  // px, inside the region a pixel's match came from
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const cv::Rect& r = regions[i];
     for_stripes(r.height, [&](int begin, int end) {
@@ -328,6 +335,33 @@ cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const
       }
     });
   }
+}
+
+}  // namespace
+
+cv::Mat compute_scene_disparity(const cv::Mat& left, const cv::Mat& right, const Scene& scene) {
+  const SensorParams& sensor = scene.sensor;
+  const WorkspaceWindow window = workspace_window(scene.rig, scene.platform, sensor, scene.model.workspace_margin);
+  if (!(sensor.detail_height > 0.0)) return compute_disparity(left, right, sensor, window);
+  check_inputs(left, right, sensor);
+  // 1. The whole window at half resolution.
+  const CoarseMatch coarse = coarse_match(left, right, sensor, window);
+  // 2. The platform as matched, and the rectangles around what rises above it.
+  const DisparityPlane plane = refit_plane(coarse.disparity, coarse.window.roi, platform_plane(scene.rig, 0.5),
+                                           {1.0, 0.5, 0.25});
+  const std::vector<cv::Rect> regions =
+      detail_regions(coarse.disparity, coarse.left, coarse.window.roi, plane, 0.5 * scene.rig.fx * scene.rig.baseline,
+                     sensor.detail_height, sensor.detail_margin, window.roi, window.num_disparities);
+  double detail_cost = 0.0;
+  for (const cv::Rect& r : regions) detail_cost += match_cost(r, window.num_disparities);
+  if (detail_cost > kMaxDetailShare * match_cost(window.roi, window.num_disparities))
+    return compute_disparity(left, right, sensor, window);
+  // 3. Full resolution inside the regions, the coarse disparities (doubled)
+  //    elsewhere in the window.
+  cv::Mat disparity = upsampled(coarse.disparity, window, left.size());
+  std::vector<WorkspaceWindow> detail(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i) detail[i] = detail_window(coarse.disparity, regions[i], window);
+  paste_regions(regions, match_regions(left, right, sensor, regions, detail), disparity);
   return disparity;
 }
 

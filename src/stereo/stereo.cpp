@@ -127,6 +127,88 @@ cv::Vec2f sample_row(const float* row, int width, float x, const LanczosTable& t
   return {value, slope};
 }
 
+// Limits of the sub-pixel re-fit (refine_subpixel).
+// px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
+// locking); larger steps come from windows whose residuals disagree.
+constexpr float kMaxStep = 0.3f;
+constexpr float kMaxSpread = 2.0f;  // px, standard deviation of SGBM's disparities around a pixel
+constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
+constexpr float kMaxBaseOffset = 0.1f;  // px, |d - m| up to which the box's mean is the base
+// (grey levels / px)^2 summed over the small box: from here on its own
+// texture is enough (1000 / 2500 / 5000 / 20000 measured, docs/sensing.md).
+constexpr float kSmallWindowEnergy = 2500.0f;
+// (grey levels / px)^2 per pixel of the large box, where the small one is
+// short of kSmallWindowEnergy: below, the window has no texture.
+constexpr float kMinMeanSquaredGradient = 1.0f;
+// (grey levels / px)^2: a pixel's weight G^2 in the box's sums stops
+// growing here. A silhouette's intensity step (G^2 up to 1e4-1e5) would
+// otherwise outweigh the texture of the whole box (about 150 per pixel),
+// and its mismatched pixels set the step of every box that reaches it
+// (300 / 400 / 600 measured, docs/sensing.md, "Gradient cap").
+constexpr float kMaxSquaredGradient = 300.0f;
+
+/// Per-pixel terms of the re-fit over `roi`, zero where the disparity is not
+/// finite or warps off the right image: `sums` (CV_32FC4) G e, G^2, G^2 d,
+/// 0, each scaled down past kMaxSquaredGradient; `spread` (CV_32FC3) d, d^2, 1.
+void refit_terms(const RefineImages& images, const cv::Rect& roi, const cv::Mat& disparity, cv::Mat& sums,
+                 cv::Mat& spread) {
+  static const LanczosTable table;
+  const cv::Mat d_roi = disparity(roi);
+  sums.create(roi.size(), CV_32FC4);
+  spread.create(roi.size(), CV_32FC3);
+  for_stripes(roi.height, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      const float* d = d_roi.ptr<float>(v);
+      const float* l = images.grey_left.ptr<float>(v);
+      const float* right_row = images.grey_right.ptr<float>(roi.y + v - images.right_row0);
+      cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
+      cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < roi.width; ++u) {
+        const float x = static_cast<float>(roi.x + u) - d[u];
+        if (!(std::isfinite(d[u]) && x >= 1.0f)) {
+          out[u] = cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
+          moments[u] = cv::Vec3f(0.0f, 0.0f, 0.0f);
+          continue;
+        }
+        const cv::Vec2f w = sample_row(right_row, images.grey_right.cols, x, table);
+        const float g = w[1];
+        const float weight = g * g > kMaxSquaredGradient ? kMaxSquaredGradient / (g * g) : 1.0f;
+        out[u] = cv::Vec4f(weight * g * (l[u] - w[0]), weight * g * g, weight * g * g * d[u], 0.0f);
+        moments[u] = cv::Vec3f(d[u], d[u] * d[u], 1.0f);
+      }
+    }
+  });
+}
+
+/// Applies the Gauss-Newton step of each ROI pixel from its box sums: the
+/// small box's where it has the texture, else the large one's; `moments`
+/// are the spread window's sums of d, d^2 and 1.
+void apply_steps(const cv::Mat& small_sums, const cv::Mat& large_sums, const cv::Mat& moment_sums,
+                 float min_large_energy, const cv::Rect& roi, cv::Mat& disparity) {
+  for_stripes(roi.height, [&](int begin, int end) {
+    for (int v = begin; v < end; ++v) {
+      float* d = disparity.ptr<float>(roi.y + v) + roi.x;
+      const cv::Vec4f* large_sum = large_sums.ptr<cv::Vec4f>(v);
+      const cv::Vec4f* small_sum = small_sums.ptr<cv::Vec4f>(v);
+      const cv::Vec3f* moments = moment_sums.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < roi.width; ++u) {
+        const bool small = small_sum[u][1] >= kSmallWindowEnergy;
+        const cv::Vec4f& sum = small ? small_sum[u] : large_sum[u];
+        if (!std::isfinite(d[u]) || (!small && sum[1] < min_large_energy) || moments[u][2] < 1.0f) continue;
+        // Broken neighbourhoods (an occlusion edge): the window's residuals
+        // disagree there, so the SGBM value is kept.
+        const float mean = moments[u][0] / moments[u][2];
+        if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
+        // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
+        const float step = -sum[0] / sum[1];
+        if (std::abs(step) > kMaxStep) continue;
+        const float base = sum[2] / sum[1];
+        d[u] = (std::abs(d[u] - base) <= kMaxBaseOffset ? base : d[u]) + step;
+      }
+    }
+  });
+}
+
 /// One Gauss-Newton step of the grey-level match L(u, v) = R(u - d - delta, v)
 /// per pixel, summed over a box: the (window / 2) | 1 box where its texture
 /// (sum of G^2) reaches kSmallWindowEnergy, else the window x window one
@@ -147,53 +229,9 @@ cv::Vec2f sample_row(const float* row, int width, float x, const LanczosTable& t
 /// outside it, so zero-padded box filters over the ROI alone give the same
 /// sums as over the whole image.
 void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi, cv::Mat& disparity) {
-  // px: where SGBM matched, its sub-pixel error is under ~0.25 px (pixel
-  // locking); larger steps come from windows whose residuals disagree.
-  constexpr float kMaxStep = 0.3f;
-  constexpr float kMaxSpread = 2.0f;  // px, standard deviation of SGBM's disparities around a pixel
-  constexpr int kSpreadWindow = 5;    // px, the neighbourhood of that deviation
-  constexpr float kMaxBaseOffset = 0.1f;  // px, |d - m| up to which the box's mean is the base
-  // (grey levels / px)^2 summed over the small box: from here on its own
-  // texture is enough (1000 / 2500 / 5000 / 20000 measured, docs/sensing.md).
-  constexpr float kSmallWindowEnergy = 2500.0f;
-  // (grey levels / px)^2 per pixel of the large box, where the small one is
-  // short of kSmallWindowEnergy: below, the window has no texture.
-  constexpr float kMinMeanSquaredGradient = 1.0f;
-  // (grey levels / px)^2: a pixel's weight G^2 in the box's sums stops
-  // growing here. A silhouette's intensity step (G^2 up to 1e4-1e5) would
-  // otherwise outweigh the texture of the whole box (about 150 per pixel),
-  // and its mismatched pixels set the step of every box that reaches it
-  // (300 / 400 / 600 measured, docs/sensing.md, "Gradient cap").
-  constexpr float kMaxSquaredGradient = 300.0f;
   const float min_large_energy = kMinMeanSquaredGradient * static_cast<float>(window * window);
-  const cv::Mat& grey_left = images.grey_left;
-  // Per ROI pixel: G e, G^2, G^2 d, and (for the window's disparity spread)
-  // the disparity, its square and 1.
-  static const LanczosTable table;
-  const cv::Mat d_roi = disparity(roi);
-  cv::Mat sums(roi.size(), CV_32FC4), spread(roi.size(), CV_32FC3);
-  for_stripes(roi.height, [&](int begin, int end) {
-    for (int v = begin; v < end; ++v) {
-      const float* d = d_roi.ptr<float>(v);
-      const float* l = grey_left.ptr<float>(v);
-      const float* right_row = images.grey_right.ptr<float>(roi.y + v - images.right_row0);
-      cv::Vec4f* out = sums.ptr<cv::Vec4f>(v);
-      cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
-      for (int u = 0; u < roi.width; ++u) {
-        const float x = static_cast<float>(roi.x + u) - d[u];
-        if (!(std::isfinite(d[u]) && x >= 1.0f)) {
-          out[u] = cv::Vec4f(0.0f, 0.0f, 0.0f, 0.0f);
-          moments[u] = cv::Vec3f(0.0f, 0.0f, 0.0f);
-          continue;
-        }
-        const cv::Vec2f w = sample_row(right_row, images.grey_right.cols, x, table);
-        const float g = w[1];
-        const float weight = g * g > kMaxSquaredGradient ? kMaxSquaredGradient / (g * g) : 1.0f;
-        out[u] = cv::Vec4f(weight * g * (l[u] - w[0]), weight * g * g, weight * g * g * d[u], 0.0f);
-        moments[u] = cv::Vec3f(d[u], d[u] * d[u], 1.0f);
-      }
-    }
-  });
+  cv::Mat sums, spread;
+  refit_terms(images, roi, disparity, sums, spread);
   // The three box filters side by side (each one a single call: their
   // running sums are as over the whole image).
   const int small_window = (window / 2) | 1;
@@ -206,28 +244,7 @@ void refine_subpixel(const RefineImages& images, int window, const cv::Rect& roi
       cv::boxFilter(in, out, -1, cv::Size(size, size), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
     }
   });
-  for_stripes(roi.height, [&](int begin, int end) {
-    for (int v = begin; v < end; ++v) {
-      float* d = disparity.ptr<float>(roi.y + v) + roi.x;
-      const cv::Vec4f* large_sum = large_sums.ptr<cv::Vec4f>(v);
-      const cv::Vec4f* small_sum = small_sums.ptr<cv::Vec4f>(v);
-      const cv::Vec3f* moments = spread.ptr<cv::Vec3f>(v);
-      for (int u = 0; u < roi.width; ++u) {
-        const bool small = small_sum[u][1] >= kSmallWindowEnergy;
-        const cv::Vec4f& sum = small ? small_sum[u] : large_sum[u];
-        if (!std::isfinite(d[u]) || (!small && sum[1] < min_large_energy) || moments[u][2] < 1.0f) continue;
-        // Broken neighbourhoods (an occlusion edge): the window's residuals
-        // disagree there, so the SGBM value is kept.
-        const float mean = moments[u][0] / moments[u][2];
-        if (moments[u][1] / moments[u][2] - mean * mean > kMaxSpread * kMaxSpread) continue;
-        // L - R(u - d) = e and R(u - d - delta) ~ R(u - d) - G delta.
-        const float step = -sum[0] / sum[1];
-        if (std::abs(step) > kMaxStep) continue;
-        const float base = sum[2] / sum[1];
-        d[u] = (std::abs(d[u] - base) <= kMaxBaseOffset ? base : d[u]) + step;
-      }
-    }
-  });
+  apply_steps(small_sums, large_sums, spread, min_large_energy, roi, disparity);
 }
 
 /// 5x5 median of the valid disparities, kept where it is within half a pixel
