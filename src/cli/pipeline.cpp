@@ -236,7 +236,7 @@ class RunWriter : public LoopObserver {
   void write_trial(const LoopResult& r) {
     LiftOutcome outcome;
     if (r.trials.empty())
-      outcome.failure = "no grasp";
+      outcome.failure = LiftFailure::NoGrasp;
     else
       outcome = r.trials.front().outcome;
     json trial = outcome_to_json(outcome);
@@ -249,7 +249,7 @@ class RunWriter : public LoopObserver {
       return;
     }
     out_ << (outcome.success ? "lifted" : "not lifted");
-    if (outcome.failure) out_ << ": " << *outcome.failure;
+    if (outcome.failure) out_ << ": " << name(*outcome.failure);
     out_ << std::fixed << std::setprecision(2) << " (rose " << outcome.lift_height * 1000 << " mm, slip "
          << outcome.slip_mm << " mm, tilt " << outcome.tilt_deg << " deg)\n";
   }
