@@ -30,8 +30,9 @@ find_package(Threads REQUIRED)
 
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
-# Source-tree paths of the shipped default files (grippers, weights, protocol).
-set(GRASPCELL_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+# The shipped data (grippers/, scenes/) is found at run time (src/core/data_dir.hpp):
+# this marker tells the binaries of this build tree that it is the source folder.
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/graspcell-data-dir CONTENT "${PROJECT_SOURCE_DIR}\n")
 
 # Warnings per target, never in CMAKE_CXX_FLAGS.
 function(graspcell_warnings target)

@@ -18,11 +18,11 @@ add_library(graspcell_cli
 target_include_directories(graspcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(graspcell_cli PUBLIC graspcell_serialize graspcell_io graspcell_render graspcell_stereo graspcell_model
                       graspcell_plan graspcell_physics graspcell_calibrate graspcell_report graspcell_experiment graspcell_evaluate nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-target_compile_definitions(graspcell_cli PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
+target_link_libraries(graspcell_cli PRIVATE graspcell_core)
 graspcell_warnings(graspcell_cli)
 
 add_executable(graspcell main.cpp)
 target_link_libraries(graspcell PRIVATE graspcell_cli CLI11::CLI11)
-target_compile_definitions(graspcell PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
+target_link_libraries(graspcell PRIVATE graspcell_core)
 graspcell_warnings(graspcell)
 set_target_properties(graspcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "calibrate/calibrate.hpp"
+#include "core/data_dir.hpp"
 #include "io/io.hpp"
 #include "scene/load.hpp"
 
@@ -63,7 +64,7 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
 
 void add_calibrate_command(CLI::App& app, std::function<void()>& run_command) {
   auto request = std::make_shared<CalibrateRequest>();
-  request->weights = std::string(GRASPCELL_DATA_DIR) + "/scenes/config/weights.yaml";
+  request->weights = data_dir() / "scenes/config/weights.yaml";
   CLI::App* sub = app.add_subcommand(
       "calibrate",
       "Fit the criteria weights to lift trials for top-1 success, cross-validated by scene: the weights YAML "

@@ -1,6 +1,7 @@
 /// graspcell: the workcell loop's command line (docs/cli.md).
 #include <malloc.h>
 
+#include <filesystem>
 #include <functional>
 #include <iostream>
 
@@ -13,6 +14,7 @@
 #include "cli/pipeline.hpp"
 #include "cli/report_command.hpp"
 #include "cli/stereo_command.hpp"
+#include "core/data_dir.hpp"
 #include "scene/load.hpp"
 
 namespace {
@@ -45,8 +47,15 @@ int main(int argc, char** argv) {
       "Bullet executes the best one. Exit status: 0 done, 1 internal failure, 2 bad input."};
   app.require_subcommand(1);
   graspcell::RunRequest request;
-  request.weights = std::string(GRASPCELL_DATA_DIR) + "/scenes/config/weights.yaml";
-  request.protocol = std::string(GRASPCELL_DATA_DIR) + "/scenes/config/lift_protocol.yaml";
+  // The defaults below (and the commands') live in the data folder: without one, no command runs.
+  try {
+    const std::filesystem::path data = graspcell::data_dir();
+    request.weights = data / "scenes/config/weights.yaml";
+    request.protocol = data / "scenes/config/lift_protocol.yaml";
+  } catch (const std::runtime_error& e) {
+    std::cerr << "graspcell: error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
 
   struct Command {
     const char* name;

@@ -9,6 +9,7 @@
 
 #include "cli/execute_grasps.hpp"
 #include "cli/serialize.hpp"
+#include "core/data_dir.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
@@ -38,7 +39,7 @@ Inputs load_inputs(const RunRequest& request) {
   Inputs in;
   in.scene = load_scene(request.scene);
   std::vector<fs::path> gripper_files = request.grippers.empty() ? in.scene.grippers : request.grippers;
-  if (gripper_files.empty()) gripper_files.push_back(fs::path(GRASPCELL_DATA_DIR) / "grippers/two_one_flat.yaml");
+  if (gripper_files.empty()) gripper_files.push_back(data_dir() / "grippers/two_one_flat.yaml");
   for (const fs::path& file : gripper_files) {
     in.grippers.push_back(load_gripper(file));
     for (size_t i = 0; i + 1 < in.grippers.size(); ++i)

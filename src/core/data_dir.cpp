@@ -1,7 +1,59 @@
 #include "core/data_dir.hpp"
 
-namespace graspcell {
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 
-std::filesystem::path data_dir() { return GRASPCELL_DATA_DIR; }
+namespace graspcell {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_data_dir(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir / "grippers", ec) && fs::is_directory(dir / "scenes", ec);
+}
+
+fs::path running_executable() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the graspcell data folder: /proc/self/exe: " + ec.message());
+  return exe;
+}
+
+/// The build-tree marker file at or nearest above `dir`; empty when there is none.
+fs::path find_marker(fs::path dir) {
+  for (;; dir = dir.parent_path()) {
+    std::error_code ec;
+    if (fs::is_regular_file(dir / kBuildTreeMarker, ec)) return dir / kBuildTreeMarker;
+    if (dir == dir.root_path() || dir.empty()) return {};
+  }
+}
+
+}  // namespace
+
+fs::path data_dir() {
+  const char* env = std::getenv("GRASPCELL_DATA_DIR");
+  if (env && *env) {
+    if (is_data_dir(env)) return fs::absolute(env);
+    throw std::runtime_error(std::string("GRASPCELL_DATA_DIR=") + env +
+                             " is not a graspcell data folder (one holding grippers/ and scenes/)");
+  }
+  const fs::path exe = running_executable();
+  const fs::path installed = exe.parent_path().parent_path() / "share" / "graspcell";
+  if (is_data_dir(installed)) return installed;
+  const fs::path marker = find_marker(exe.parent_path());
+  std::string built;
+  if (!marker.empty() && std::getline(std::ifstream(marker), built) && is_data_dir(built)) return built;
+
+  const std::string build_tree =
+      marker.empty() ? "no " + std::string(kBuildTreeMarker) + " file in " + exe.parent_path().string() + " or above"
+                     : marker.string() + " names '" + built + "', which is not one";
+  throw std::runtime_error("no graspcell data folder (one holding grippers/ and scenes/) for " + exe.string() +
+                           "; looked in: GRASPCELL_DATA_DIR (not set); " + installed.string() +
+                           " (install layout, not one); build tree (" + build_tree +
+                           "); set GRASPCELL_DATA_DIR to the folder");
+}
 
 }  // namespace graspcell

@@ -5,5 +5,5 @@ target_link_libraries(graspcell_experiment
   PUBLIC graspcell_plan nlohmann_json::nlohmann_json
   PRIVATE graspcell_serialize graspcell_evaluate graspcell_scene graspcell_io graspcell_render graspcell_stereo graspcell_model graspcell_physics
           Threads::Threads)
-target_compile_definitions(graspcell_experiment PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
+target_link_libraries(graspcell_experiment PRIVATE graspcell_core)
 graspcell_warnings(graspcell_experiment)

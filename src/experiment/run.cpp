@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/data_dir.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
 #include "cli/serialize.hpp"
@@ -61,7 +62,7 @@ std::uint64_t fnv1a(const std::string& s) {
 std::vector<GripperSpec> scene_grippers(const RunInputs& in, const Scene& scene) {
   if (!in.grippers.empty()) return in.grippers;
   std::vector<fs::path> files = scene.grippers;
-  if (files.empty()) files.push_back(fs::path(GRASPCELL_DATA_DIR) / "grippers/two_one_flat.yaml");
+  if (files.empty()) files.push_back(data_dir() / "grippers/two_one_flat.yaml");
   std::vector<GripperSpec> grippers;
   for (const fs::path& f : files) grippers.push_back(load_gripper(f));
   return grippers;

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "core/data_dir.hpp"
 #include "experiment/experiment.hpp"
 #include "scene/generate.hpp"
 #include "scene/load.hpp"
@@ -202,7 +203,7 @@ ExperimentSpec load_experiment(const fs::path& file, const ExperimentOverrides& 
       spec.grippers.push_back(g);
     }
   }
-  const fs::path data(GRASPCELL_DATA_DIR);
+  const fs::path data = data_dir();
   spec.weights = root.has("weights") ? existing_file(root.at("weights")) : data / "scenes/config/weights.yaml";
   if (overrides.protocol)
     spec.protocol = fs::absolute(*overrides.protocol).lexically_normal();

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "core/data_dir.hpp"
 #include "scene/generators.hpp"
 #include "scene/load.hpp"
 #include "scene/params.hpp"
@@ -364,7 +365,7 @@ std::string generate_scene_yaml(const GenerateOptions& options) {
   std::vector<fs::path> grippers = options.grippers;
   if (grippers.empty()) {
     for (const char* g : {"two_one_flat.yaml", "two_one_grooved.yaml", "two_one_padded.yaml"})
-      grippers.push_back(fs::path(GRASPCELL_DATA_DIR) / "grippers" / g);
+      grippers.push_back(data_dir() / "grippers" / g);
   }
 
   Rng rng(options.seed);
