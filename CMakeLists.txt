@@ -49,6 +49,11 @@ endif()
 
 add_subdirectory(src)
 
+# `cmake --install build --prefix P`: P/bin/graspcell and P/share/graspcell/{grippers,scenes},
+# the layout data_dir() looks for beside the executable, so P can be moved as a whole.
+install(TARGETS graspcell RUNTIME DESTINATION bin)
+install(DIRECTORY grippers scenes DESTINATION share/graspcell)
+
 if(GRASPCELL_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -15,3 +15,8 @@ foreach(stage core geometry io scene render stereo model plan physics evaluate e
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+# The installed graspcell, its prefix moved elsewhere, finds its data without
+# the source tree (docs/cli.md, "Data folder").
+add_test(NAME install_relocated COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(install_relocated PROPERTIES TIMEOUT 600)
