@@ -4,5 +4,4 @@ target_include_directories(graspcell_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(graspcell_experiment
   PUBLIC graspcell_loop nlohmann_json::nlohmann_json
   PRIVATE graspcell_core graspcell_serialize graspcell_scene graspcell_io)
-target_compile_definitions(graspcell_experiment PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
 graspcell_warnings(graspcell_experiment)
