@@ -202,15 +202,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
       const Candidate& c = result.candidates[static_cast<std::size_t>(id)];
       const GripperSpec& gripper = grippers[static_cast<std::size_t>(c.gripper)];
       // The ground-truth object whose settled origin is nearest the grasp centre.
-      int nearest = -1;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        const double d = (settled.X_WO[i].translation() - c.grasp.X_WG.translation()).norm();
-        if (d < best_d) {
-          best_d = d;
-          nearest = static_cast<int>(i);
-        }
-      }
+      const int nearest = nearest_origin(settled.X_WO, c.grasp.X_WG.translation());
       const ObjectSpec* gt = nearest >= 0 ? &scene.objects[static_cast<std::size_t>(nearest)] : nullptr;
       const auto r = rank.find(id);
       json row = {{"key", job.id + "/" + gripper.name + "/" + std::to_string(id)},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace graspcell {
 
@@ -57,6 +58,19 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
   double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
   return (a + t * ab - p).norm();
+}
+
+int nearest_origin(const std::vector<Eigen::Isometry3d>& X_WO, const Eigen::Vector3d& p_W) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < X_WO.size(); ++i) {
+    const double d = (X_WO[i].translation() - p_W).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
 }
 
 Eigen::Isometry3d make_pose(const Eigen::Vector3d& position, const Eigen::Vector4d& q) {

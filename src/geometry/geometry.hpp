@@ -52,6 +52,10 @@ struct PointCloud {
   std::vector<std::int32_t> pixel;                  ///< left-image index (row * width + col) per point, or empty
 };
 
+/// Index of the pose whose origin is nearest the point p_W (both in the same
+/// frame, m; the first on ties), -1 if there is none.
+int nearest_origin(const std::vector<Eigen::Isometry3d>& X_WO, const Eigen::Vector3d& p_W);
+
 /// Pose from a position (m) and a unit quaternion given as [x, y, z, w].
 Eigen::Isometry3d make_pose(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_xyzw);
 

@@ -515,16 +515,9 @@ class LiftTrial {
 
   /// The object whose centre is nearest the grasp point, -1 if none.
   int nearest_object() const {
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n_; ++i) {
-      const double d = (objects_[i].X_WO().translation() - X_WG_grasp_.translation()).norm();
-      if (d < best_d) {
-        best_d = d;
-        best = static_cast<int>(i);
-      }
-    }
-    return best;
+    std::vector<Eigen::Isometry3d> X_WO;
+    for (std::size_t i = 0; i < n_; ++i) X_WO.push_back(objects_[i].X_WO());
+    return nearest_origin(X_WO, X_WG_grasp_.translation());
   }
 
   /// The object touched by both finger sides with the most contact points in

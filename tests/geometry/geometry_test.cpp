@@ -118,5 +118,21 @@ TEST(Rpy, OrderIsYawAfterRoll) {
   EXPECT_NEAR((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
 }
 
+TEST(NearestOrigin, HandComputedDistancesFirstOnTiesNoneWhenEmpty) {
+  const auto at = [](double x, double y, double z) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(x, y, z);
+    X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // rotation plays no part
+    return X;
+  };
+  const std::vector<Eigen::Isometry3d> X_WO{at(1, 0, 0), at(0, 0.5, 0), at(0, -0.5, 0)};
+  // Distances from the origin: 1, 0.5, 0.5: the first of the tied two.
+  EXPECT_EQ(nearest_origin(X_WO, Eigen::Vector3d::Zero()), 1);
+  // From (0.9, 0, 0.1): 0.141 to the first, sqrt(0.81 + 0.25 + 0.01) = 1.03 to the others.
+  EXPECT_EQ(nearest_origin(X_WO, Eigen::Vector3d(0.9, 0, 0.1)), 0);
+  EXPECT_EQ(nearest_origin(X_WO, Eigen::Vector3d(0, -0.4, 0)), 2);
+  EXPECT_EQ(nearest_origin({}, Eigen::Vector3d::Zero()), -1);
+}
+
 }  // namespace
 }  // namespace graspcell
