@@ -25,8 +25,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/params.hpp"
 #include "io/io.hpp"
-#include "scene/params.hpp"
 #include "stereo/refine.hpp"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <set>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace graspcell {
 using nlohmann::json;

@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/params.hpp"
+#include "core/params.hpp"
 
 namespace graspcell {
 

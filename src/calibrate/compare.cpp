@@ -5,7 +5,7 @@
 #include <unordered_map>
 
 #include "calibrate/calibrate.hpp"
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace graspcell {
 namespace {

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "calibrate/calibrate.hpp"
+#include "core/seeds.hpp"
 #include "plan/plan.hpp"
 
 namespace graspcell {
@@ -123,13 +124,6 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 /// FNV-1a of the id, mixed with the seed.
 std::uint64_t scene_hash(const std::string& id, std::uint64_t seed) {

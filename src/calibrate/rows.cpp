@@ -6,8 +6,8 @@
 #include <tuple>
 
 #include "calibrate/calibrate.hpp"
+#include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

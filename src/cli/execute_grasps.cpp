@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "cli/serialize.hpp"
+#include "core/errors.hpp"
 #include "io/grasp_file.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

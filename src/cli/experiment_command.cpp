@@ -5,7 +5,6 @@
 #include <string>
 
 #include "experiment/experiment.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -5,9 +5,9 @@
 #include <sstream>
 #include <string>
 
+#include "core/errors.hpp"
 #include "io/io.hpp"
 #include "scene/generate.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 

@@ -13,7 +13,7 @@
 #include "cli/pipeline.hpp"
 #include "cli/report_command.hpp"
 #include "cli/stereo_command.hpp"
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "calibrate/calibrate.hpp"
+#include "core/errors.hpp"
 #include "io/io.hpp"
 #include "report/report.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

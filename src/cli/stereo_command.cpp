@@ -4,8 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 #include "stereo/refine.hpp"
 #include "stereo/stereo.hpp"
 

@@ -1,6 +1,8 @@
-# The core every layer may use: worker pool, clock, data paths (docs/architecture.md).
-add_library(graspcell_core worker_pool.cpp data_dir.cpp)
+# The core every layer may use: errors and limits, seeds, parameter structs,
+# the Grasp type, worker pool, clock, data paths (docs/architecture.md).
+add_library(graspcell_core errors.cpp worker_pool.cpp data_dir.cpp)
 target_include_directories(graspcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(graspcell_core PUBLIC Threads::Threads)
+# Eigen: grasp.hpp's pose (header only).
+target_link_libraries(graspcell_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(graspcell_core PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
 graspcell_warnings(graspcell_core)

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/seeds.hpp"
 #include "plan/plan.hpp"
 
 namespace graspcell {
@@ -111,9 +112,6 @@ std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const std::f
 /// `seed`. Pure and deterministic.
 std::vector<std::pair<int, std::string>> select_candidates(const PlanResult& plan, const ExecuteSelection& selection,
                                                            std::uint64_t seed);
-
-/// splitmix64 mix of (a, b): the experiment's seed derivation.
-std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b);
 
 /// What `graspcell experiment EXP --out DIR` was asked to do.
 struct ExperimentRequest {

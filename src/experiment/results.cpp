@@ -4,9 +4,9 @@
 #include <map>
 #include <set>
 
+#include "core/errors.hpp"
 #include "experiment/experiment.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

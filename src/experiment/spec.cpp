@@ -15,17 +15,6 @@ using yaml::Range;
 using yaml::Reader;
 using nlohmann::json;
 
-std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b) {
-  // splitmix64 of a, xored with b, mixed again: distinct (a, b) give unrelated streams.
-  auto mix = [](std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31);
-  };
-  return mix(mix(a) ^ b);
-}
-
 namespace {
 
 /// Expands ${VAR} and ${VAR:-DEFAULT} from the environment (DEFAULT when VAR

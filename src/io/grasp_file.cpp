@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

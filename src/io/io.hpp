@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "scene/params.hpp"
-#include "scene/scene.hpp"
+#include "core/params.hpp"
 #include "geometry/geometry.hpp"
+#include "scene/scene.hpp"
 
 namespace graspcell {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

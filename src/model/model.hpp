@@ -6,8 +6,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/params.hpp"
 #include "geometry/geometry.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {

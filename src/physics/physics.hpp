@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "plan/plan.hpp"
+#include "core/grasp.hpp"
+#include "core/params.hpp"
 #include "scene/gripper.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {

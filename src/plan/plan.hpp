@@ -8,9 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "core/grasp.hpp"
+#include "core/params.hpp"
 #include "model/model.hpp"
 #include "scene/gripper.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {
@@ -18,14 +19,6 @@ namespace graspcell {
 /// Grasp 1 approaches from the top, finger faces parallel to the segment;
 /// Grasp 2 approaches from the side, a finger on the segment.
 enum class GraspKind { Top, Side };
-
-/// A grasp to execute: gripper pose X_WG (frame G of scene/gripper.hpp) and
-/// the opening (m) before closing.
-struct Grasp {
-  std::string gripper;
-  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
-  double opening = 0.0;
-};
 
 /// Raw values of the seven criteria and the two extra ones (units as documented
 /// per field), at the gripper's widest opening. Every fully evaluated candidate

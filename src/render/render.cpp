@@ -17,6 +17,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "core/seeds.hpp"
 #include "render/tessellate.hpp"
 
 namespace graspcell {
@@ -230,13 +231,6 @@ std::array<std::uint32_t, 3> salts(std::uint64_t seed) {
   const std::uint32_t lo = static_cast<std::uint32_t>(seed & 0xffffffffu), hi = static_cast<std::uint32_t>(seed >> 32);
   const std::uint32_t s = mix_bits(lo ^ mix_bits(hi ^ 0x9e3779b9u));
   return {mix_bits(s ^ 1u), mix_bits(s ^ 2u), mix_bits(s ^ 3u)};
-}
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
 }
 
 struct ContextDeleter {

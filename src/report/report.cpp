@@ -8,8 +8,8 @@
 #include <numeric>
 #include <set>
 
+#include "core/errors.hpp"
 #include "report/svg.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -13,17 +13,12 @@
 #include <string>
 #include <utility>
 
+#include "core/seeds.hpp"
+
 namespace graspcell {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 /// Seeded lattice value in [-1, 1].
 double lattice(std::int64_t x, std::int64_t y, std::int64_t z, std::uint64_t salt) {

@@ -10,9 +10,9 @@
 #include <set>
 #include <string>
 
+#include "core/params.hpp"
 #include "scene/generators.hpp"
 #include "scene/load.hpp"
-#include "scene/params.hpp"
 
 namespace graspcell {
 

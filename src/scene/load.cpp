@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/seeds.hpp"
 #include "scene/bag.hpp"
 #include "scene/convex.hpp"
 #include "scene/generators.hpp"
@@ -19,23 +20,6 @@ namespace {
 using detail::fmt;
 using yaml::Range;
 using yaml::Reader;
-
-std::string format_what(const std::filesystem::path& file, int line, const std::string& key,
-                        const std::string& message) {
-  std::string what = file.string();
-  if (line > 0) what += ":" + std::to_string(line);
-  if (!what.empty()) what += ": ";
-  if (!key.empty()) what += key + ": ";
-  return what + message;
-}
-
-/// splitmix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 /// Default texture seed of body `stream` (platform 0, object i 1 + i,
 /// obstacle j 1 + Limits::max_objects + j) of a scene with seed `scene_seed`.
@@ -559,13 +543,6 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
 }
 
 }  // namespace
-
-InputError::InputError(std::filesystem::path file, int line, std::string key, std::string message)
-    : std::runtime_error(format_what(file, line, key, message)),
-      file_(std::move(file)),
-      line_(line),
-      key_(std::move(key)),
-      message_(std::move(message)) {}
 
 Scene load_scene(const std::filesystem::path& file) {
   const Reader root = Reader::open(file);

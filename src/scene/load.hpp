@@ -3,41 +3,14 @@
 /// protocol). Bad input throws InputError naming file, line and key; nothing
 /// else in graspcell parses YAML.
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 
+#include "core/errors.hpp"
+#include "core/params.hpp"
 #include "scene/gripper.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {
-
-/// Bad user input. what() reads "FILE:LINE: KEY: MESSAGE" (LINE is 1-based;
-/// 0 and omitted when unknown, e.g. a missing file). The CLI exits 2 on it.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::filesystem::path file, int line, std::string key, std::string message);
-  const std::filesystem::path& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& key() const { return key_; }
-  const std::string& message() const { return message_; }
-
- private:
-  std::filesystem::path file_;
-  int line_;
-  std::string key_;
-  std::string message_;
-};
-
-/// Documented resource limits (docs/formats.md).
-struct Limits {
-  static constexpr int max_objects = 200;
-  static constexpr int max_obstacles = 100;
-  static constexpr long max_mesh_triangles = 500000;
-  static constexpr int max_image_pixels = 4096 * 4096;
-  static constexpr double max_extent = 10.0;  ///< m: largest extent of any body or mesh after scaling
-  static constexpr long max_candidates = 200000;  ///< grasp candidates per plan (segments x 2 x grippers)
-};
 
 /// Load a scene file; mesh paths and gripper paths resolve relative to it.
 /// Meshes are loaded (assimp) and scaled. Throws InputError.

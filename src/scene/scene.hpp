@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/params.hpp"
 #include "geometry/geometry.hpp"
-#include "scene/params.hpp"
 
 namespace graspcell {
 

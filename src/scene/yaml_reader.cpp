@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace graspcell {
 namespace detail {

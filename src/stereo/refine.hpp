@@ -32,7 +32,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "scene/params.hpp"
+#include "core/params.hpp"
 
 namespace graspcell {
 

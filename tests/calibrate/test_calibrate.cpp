@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "calibrate/calibrate.hpp"
+#include "core/errors.hpp"
 #include "rows.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

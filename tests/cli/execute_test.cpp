@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "core/errors.hpp"
 #include "io/grasp_file.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

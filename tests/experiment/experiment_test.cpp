@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/errors.hpp"
 #include "experiment/experiment.hpp"
 #include "scene/generate.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace graspcell {
 namespace {

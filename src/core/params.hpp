@@ -1,6 +1,6 @@
 #pragma once
 /// Parameters of every stage: plain structs with documented defaults and
-/// units, loaded and validated in one place (scene/load.hpp).
+/// units, loaded and validated in one place (parsing/load.hpp).
 #include <string>
 
 namespace graspcell {
