@@ -9,10 +9,14 @@ foreach(stage render stereo model plan physics)
 endforeach()
 
 # BM_Sense (render + stereo + model) beside the raw SGBM call in one process.
-target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_scene)
+target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_parsing graspcell_scenegen)
 
 # bench_plan builds its real five-object model through render + stereo + model.
-target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model graspcell_core)
+target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model graspcell_core graspcell_parsing)
+
+# Scenes and meshes loaded from their files.
+target_link_libraries(bench_physics PRIVATE graspcell_parsing graspcell_shapes)
+target_link_libraries(bench_render PRIVATE graspcell_parsing)
 
 # Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
 add_executable(bench_middlebury bench_middlebury.cpp)

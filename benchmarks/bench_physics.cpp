@@ -16,9 +16,10 @@
 #include <thread>
 #include <vector>
 
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
-#include "scene/convex.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
+#include "parsing/load.hpp"
 #include "render/render.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

@@ -17,7 +17,8 @@ add_library(graspcell_cli
 )
 target_include_directories(graspcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(graspcell_cli PUBLIC graspcell_serialize graspcell_io graspcell_render graspcell_stereo graspcell_model
-                      graspcell_plan graspcell_physics graspcell_calibrate graspcell_report graspcell_experiment graspcell_evaluate nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+                      graspcell_plan graspcell_physics graspcell_calibrate graspcell_report graspcell_experiment graspcell_evaluate nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+                      PRIVATE graspcell_parsing graspcell_scenegen)
 target_compile_definitions(graspcell_cli PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
 graspcell_warnings(graspcell_cli)
 

@@ -6,7 +6,7 @@
 
 #include "calibrate/calibrate.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 
 #include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/generate.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell {
 

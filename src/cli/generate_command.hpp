@@ -1,7 +1,7 @@
 #pragma once
 /// `graspcell generate --seed S --objects N [--pile] [--bagged F] [--kinds ...]
 /// [--mesh-dir DIR] --out scene.yaml`: a seeded random scene file
-/// (scene/generate.hpp, docs/cli.md).
+/// (scenegen/generate.hpp, docs/cli.md).
 #include <functional>
 
 #include <CLI/CLI.hpp>

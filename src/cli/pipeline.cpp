@@ -9,13 +9,14 @@
 
 #include "cli/execute_grasps.hpp"
 #include "cli/serialize.hpp"
+#include "core/errors.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
 #include "plan/plan.hpp"
 #include "render/render.hpp"
-#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell {

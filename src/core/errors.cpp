@@ -1,5 +1,6 @@
 #include "core/errors.hpp"
 
+#include <sstream>
 #include <utility>
 
 namespace graspcell {
@@ -16,6 +17,17 @@ std::string format_what(const std::filesystem::path& file, int line, const std::
 }
 
 }  // namespace
+
+namespace detail {
+
+std::string fmt(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+}  // namespace detail
 
 InputError::InputError(std::filesystem::path file, int line, std::string key, std::string message)
     : std::runtime_error(format_what(file, line, key, message)),

@@ -25,6 +25,14 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+/// Message helpers of the loaders.
+namespace detail {
+
+/// Formats a number for an InputError message (12 significant digits, e.g. 0.1, 1e+20).
+std::string fmt(double v);
+
+}  // namespace detail
+
 /// Documented resource limits (docs/formats.md).
 struct Limits {
   static constexpr int max_objects = 200;

@@ -18,16 +18,17 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/serialize.hpp"
+#include "core/errors.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
-#include "cli/serialize.hpp"
-#include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
 #include "render/render.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
+#include "scenegen/generate.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell {

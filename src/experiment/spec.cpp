@@ -4,10 +4,11 @@
 #include <map>
 #include <set>
 
+#include "core/errors.hpp"
 #include "experiment/experiment.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
-#include "scene/yaml_reader.hpp"
+#include "parsing/load.hpp"
+#include "parsing/yaml_reader.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

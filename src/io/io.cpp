@@ -14,7 +14,8 @@
 #include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
+#include "parsing/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

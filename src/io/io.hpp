@@ -31,7 +31,7 @@ void write_text(const std::filesystem::path& target, const std::string& text);
 /// Writes JSON (2-space indented, trailing newline) atomically.
 void write_json(const std::filesystem::path& target, const nlohmann::json& value);
 
-/// Writes a criteria weights file (weights_yaml, scene/load.hpp) atomically;
+/// Writes a criteria weights file (weights_yaml, parsing/load.hpp) atomically;
 /// load_weights and load_plan_params read back exactly `weights` and `plan`.
 void save_weights(const std::filesystem::path& target, const CriteriaWeights& weights, const PlanParams& plan,
                   const std::string& header = "");

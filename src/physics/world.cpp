@@ -8,8 +8,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "physics/mass_properties.hpp"
-#include "scene/convex.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell::physics {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/cli_harness.hpp"
+#include "parsing/load.hpp"
 #include "rows.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

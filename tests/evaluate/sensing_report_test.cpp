@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "evaluate/sensing_report.hpp"
+#include "parsing/load.hpp"
 #include "render/render.hpp"
-#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell {

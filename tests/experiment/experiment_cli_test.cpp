@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell::testing {
 namespace {

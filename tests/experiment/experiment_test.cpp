@@ -8,7 +8,7 @@
 
 #include "core/errors.hpp"
 #include "experiment/experiment.hpp"
-#include "scene/generate.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell {
 namespace {

@@ -2,9 +2,11 @@
 // GRASPCELL_FUZZ_KIND: every loader must accept any bytes, failing only with
 // InputError. Anything else (a crash, a sanitizer report, another exception)
 // is a finding.
+#include "core/errors.hpp"
 #include "fuzz_input.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
+#include "shapes/mesh.hpp"
 
 namespace {
 

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <iostream>
 
+#include "grasps.hpp"
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
 #include "physics/world.hpp"
-#include "scene/bag.hpp"
-#include "grasps.hpp"
+#include "shapes/bag.hpp"
 
 namespace graspcell {
 namespace {

@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "grasps.hpp"
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
 #include "physics/world.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

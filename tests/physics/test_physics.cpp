@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "grasps.hpp"
+#include "parsing/load.hpp"
 #include "physics/mass_properties.hpp"
 #include "physics/physics.hpp"
-#include "scene/generators.hpp"
-#include "scene/load.hpp"
+#include "shapes/generators.hpp"
 
 namespace graspcell {
 namespace {

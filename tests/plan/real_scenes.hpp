@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "parsing/load.hpp"
 #include "render/render.hpp"
-#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell::test {

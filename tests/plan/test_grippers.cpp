@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fixtures.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 
 namespace graspcell {
 namespace {

@@ -5,10 +5,11 @@
 #include <fstream>
 #include <string>
 
+#include "core/errors.hpp"
 #include "expect_same_bests.hpp"
 #include "fixtures.hpp"
+#include "parsing/load.hpp"
 #include "real_scenes.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace {

@@ -1,2 +1,2 @@
-graspcell_test(test_render SOURCES test_render.cpp LIBS graspcell_render opencv_imgproc)
-graspcell_test(test_bag_render SOURCES bag_render_test.cpp LIBS graspcell_render opencv_imgproc)
+graspcell_test(test_render SOURCES test_render.cpp LIBS graspcell_render graspcell_parsing graspcell_shapes opencv_imgproc)
+graspcell_test(test_bag_render SOURCES bag_render_test.cpp LIBS graspcell_render graspcell_parsing graspcell_shapes opencv_imgproc)

@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render/render.hpp"
-#include "scene/bag.hpp"
+#include "shapes/bag.hpp"
 
 /// LeakSanitizer hook (sanitizer builds only): OSMesa leaks ~200 bytes per context.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }

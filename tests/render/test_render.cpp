@@ -10,7 +10,7 @@
 
 #include "render/render.hpp"
 #include "render/tessellate.hpp"
-#include "scene/generators.hpp"
+#include "shapes/generators.hpp"
 
 /// LeakSanitizer hook (read only in sanitizer builds): Mesa 22's OSMesa never
 /// frees the osmesa_buffer that OSMesaMakeCurrent attaches to a context, so

@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
+#include "parsing/load.hpp"
+#include "shapes/mesh.hpp"
 #include "test_files.hpp"
 
 namespace graspcell {

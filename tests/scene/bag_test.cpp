@@ -1,4 +1,4 @@
-// Plastic-bag geometry (scene/bag.hpp) and the `bag:` key of scene files.
+// Plastic-bag geometry (shapes/bag.hpp) and the `bag:` key of scene files.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,8 +6,10 @@
 #include <limits>
 #include <random>
 
-#include "scene/bag.hpp"
-#include "scene/load.hpp"
+#include "core/errors.hpp"
+#include "parsing/load.hpp"
+#include "shapes/bag.hpp"
+#include "shapes/mesh.hpp"
 #include "test_files.hpp"
 
 namespace graspcell {

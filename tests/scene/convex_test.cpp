@@ -1,4 +1,4 @@
-// Hull distance and hull simplification (scene/convex.hpp): hand-computed
+// Hull distance and hull simplification (shapes/convex.hpp): hand-computed
 // distances to a cube, a finely tessellated sphere simplified within a
 // tolerance or a vertex budget, and the budget on decompose_mesh's pieces.
 #include <algorithm>
@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "scene/convex.hpp"
-#include "scene/generators.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/generators.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {

@@ -1,4 +1,4 @@
-// Scene generation (scene/generate.hpp): deterministic bytes, loadable
+// Scene generation (scenegen/generate.hpp): deterministic bytes, loadable
 // scenes, objects apart that stay apart after settling, piles that touch.
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
@@ -13,9 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include "core/errors.hpp"
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
+#include "scenegen/generate.hpp"
 #include "test_files.hpp"
 
 namespace graspcell {

@@ -1,5 +1,5 @@
-// The procedural generators (scene/generators.hpp), hulls and convex
-// decomposition (scene/convex.hpp): one conformance suite over every
+// The procedural generators (shapes/generators.hpp), hulls and convex
+// decomposition (shapes/convex.hpp): one conformance suite over every
 // generator and several seeds, plus hand-computed mass properties.
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "physics/mass_properties.hpp"
-#include "scene/convex.hpp"
-#include "scene/generators.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/generators.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <iterator>
 
+#include "core/errors.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 #include "test_files.hpp"
 
 namespace graspcell {

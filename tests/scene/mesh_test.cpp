@@ -4,7 +4,8 @@
 
 #include <cmath>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
+#include "shapes/mesh.hpp"
 #include "test_files.hpp"
 
 namespace graspcell {

@@ -15,9 +15,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "parsing/load.hpp"
 #include "physics/mass_properties.hpp"
-#include "scene/convex.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {

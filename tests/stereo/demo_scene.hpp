@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 #include "scene/scene.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell::testing {
 

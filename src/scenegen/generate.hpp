@@ -59,7 +59,7 @@ std::optional<RigProblem> generated_rig_problem(double focal_length, double base
 const std::vector<std::string>& generator_kinds();
 
 /// The scene file text (YAML, docs/formats.md) for `options`; deterministic.
-/// Throws InputError (scene/load.hpp) naming the option on bad options or an
+/// Throws InputError (core/errors.hpp) naming the option on bad options or an
 /// unreadable mesh directory.
 std::string generate_scene_yaml(const GenerateOptions& options);
 

@@ -1,4 +1,4 @@
-#include "scene/convex.hpp"
+#include "shapes/convex.hpp"
 
 #include <LinearMath/btConvexHullComputer.h>
 
@@ -12,7 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "scene/load.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 
@@ -493,6 +493,40 @@ ConvexPiece simplified_piece(const std::vector<Eigen::Vector3d>& points, const D
   return ConvexPiece{simplified_hull(points, params.max_hull_vertices, params.max_hull_error).hull.vertices};
 }
 
+/// The best of `cut_positions` cuts over the middle half of each principal
+/// axis of `part`'s solid cells: the two valid halves of least total hull
+/// volume, in `best_below` and `best_above`. False if no cut gives two.
+bool best_cut(const Part& part, int cut_positions, Part& best_below, Part& best_above) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : part.solid) mean += p;
+  mean /= static_cast<double>(part.solid.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : part.solid) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int axis = 2; axis >= 0; --axis) {
+    const Eigen::Vector3d n = eig.eigenvectors().col(axis);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& p : part.solid) {
+      lo = std::min(lo, n.dot(p));
+      hi = std::max(hi, n.dot(p));
+    }
+    for (int k = 0; k < cut_positions; ++k) {
+      const double f = 0.25 + 0.5 * (k + 0.5) / cut_positions;
+      Part below, above;
+      split(part, n, lo + f * (hi - lo), below, above);
+      if (!below.valid || !above.valid) continue;
+      const double score = below.hull_volume + above.hull_volume;
+      if (score < best_score) {
+        best_score = score;
+        best_below = std::move(below);
+        best_above = std::move(above);
+      }
+    }
+  }
+  return std::isfinite(best_score);
+}
+
 }  // namespace
 
 std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const DecompositionParams& params) {
@@ -528,36 +562,8 @@ std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const Decompos
     if (worst < 0 || excess(parts[static_cast<size_t>(worst)]) <= params.max_excess * volume) break;
     const Part& part = parts[static_cast<size_t>(worst)];
 
-    // Principal axes of the part's solid cells; cuts over the middle half.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : part.solid) mean += p;
-    mean /= static_cast<double>(part.solid.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : part.solid) cov += (p - mean) * (p - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    double best_score = std::numeric_limits<double>::infinity();
     Part best_below, best_above;
-    for (int axis = 2; axis >= 0; --axis) {
-      const Eigen::Vector3d n = eig.eigenvectors().col(axis);
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const auto& p : part.solid) {
-        lo = std::min(lo, n.dot(p));
-        hi = std::max(hi, n.dot(p));
-      }
-      for (int k = 0; k < params.cut_positions; ++k) {
-        const double f = 0.25 + 0.5 * (k + 0.5) / params.cut_positions;
-        Part below, above;
-        split(part, n, lo + f * (hi - lo), below, above);
-        if (!below.valid || !above.valid) continue;
-        const double score = below.hull_volume + above.hull_volume;
-        if (score < best_score) {
-          best_score = score;
-          best_below = std::move(below);
-          best_above = std::move(above);
-        }
-      }
-    }
-    if (!std::isfinite(best_score)) {
+    if (!best_cut(part, params.cut_positions, best_below, best_above)) {
       unsplittable[static_cast<size_t>(worst)] = 1;
       continue;
     }

@@ -13,9 +13,9 @@
 #include <string>
 #include <utility>
 
-#include "scene/convex.hpp"
-#include "scene/load.hpp"
-#include "scene/yaml_reader.hpp"
+#include "core/errors.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {
@@ -70,50 +70,32 @@ void check_declared_counts(const std::filesystem::path& file) {
                                       detail::fmt(file_size) + " bytes can hold");
 }
 
-}  // namespace
-
-TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
-  using detail::fmt;
-  if (!std::isfinite(scale) || scale <= 0.0) {
-    throw InputError(file, 0, "", "mesh scale " + fmt(scale) + " is out of range: must be > 0");
-  }
-  std::error_code ec;
-  const auto status = std::filesystem::status(file, ec);
-  if (!std::filesystem::exists(status)) throw InputError(file, 0, "", "file not found");
-  if (!std::filesystem::is_regular_file(status)) throw InputError(file, 0, "", "not a regular file");
-
-  check_declared_counts(file);
-  Assimp::Importer importer;
-  // Coordinates are taken as written, in frame O (z up), for every format:
-  // assimp would otherwise rotate a Z_UP COLLADA file to y up.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // ValidateDataStructure runs first and rejects out-of-range face indices,
-  // which the other steps would otherwise trip over (assimp aborts: found by
-  // fuzz_mesh_off, regression case in tests/scene/mesh_test.cpp).
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                                              aiProcess_JoinIdenticalVertices |
-                                                              aiProcess_PreTransformVertices);
-  if (scene == nullptr) {
-    const std::string error = importer.GetErrorString();
-    // Post-processing rejects a file of bare vertices; read it again, only
-    // validated, to say so (a fresh importer: fuzz_mesh_off crashed assimp
-    // re-reading a bad file with the first one).
-    Assimp::Importer raw_importer;
-    raw_importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-    const aiScene* raw = raw_importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
-    bool has_faces = false;
-    for (unsigned m = 0; raw != nullptr && m < raw->mNumMeshes; ++m) {
-      for (unsigned f = 0; f < raw->mMeshes[m]->mNumFaces; ++f) {
-        has_faces = has_faces || raw->mMeshes[m]->mFaces[f].mNumIndices >= 3;
-      }
+/// Throws why assimp could not read `file` (`error`: its message): no
+/// triangles, or assimp's own reason.
+[[noreturn]] void throw_unreadable(const std::filesystem::path& file, const std::string& error) {
+  // Post-processing rejects a file of bare vertices; read it again, only
+  // validated, to say so (a fresh importer: fuzz_mesh_off crashed assimp
+  // re-reading a bad file with the first one).
+  Assimp::Importer raw_importer;
+  raw_importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* raw = raw_importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  bool has_faces = false;
+  for (unsigned m = 0; raw != nullptr && m < raw->mNumMeshes; ++m) {
+    for (unsigned f = 0; f < raw->mMeshes[m]->mNumFaces; ++f) {
+      has_faces = has_faces || raw->mMeshes[m]->mFaces[f].mNumIndices >= 3;
     }
-    const bool validated_without_faces =
-        raw == nullptr && std::string(raw_importer.GetErrorString()).find("contains no faces") != std::string::npos;
-    if ((raw != nullptr && !has_faces) || validated_without_faces)
-      throw InputError(file, 0, "", "mesh has no triangles (faces)");
-    throw InputError(file, 0, "", "assimp cannot read the mesh: " + error);
   }
+  const bool validated_without_faces =
+      raw == nullptr && std::string(raw_importer.GetErrorString()).find("contains no faces") != std::string::npos;
+  if ((raw != nullptr && !has_faces) || validated_without_faces)
+    throw InputError(file, 0, "", "mesh has no triangles (faces)");
+  throw InputError(file, 0, "", "assimp cannot read the mesh: " + error);
+}
 
+/// Every triangle of `scene`'s meshes, vertices multiplied by `scale` and
+/// welded by exact position. Throws InputError (no triangles, too many,
+/// non-finite vertex, face index out of range).
+TriangleMesh welded_mesh(const aiScene* scene, const std::filesystem::path& file, double scale) {
   // Weld by exact position: formats with per-face normals (STL) duplicate
   // vertices, which would make a closed mesh look open.
   TriangleMesh mesh;
@@ -155,7 +137,12 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
     }
   }
   if (mesh.triangles.empty()) throw InputError(file, 0, "", "mesh has no triangles (faces) of non-zero size");
+  return mesh;
+}
 
+/// Throws InputError if `mesh` extends over Limits::max_extent along an axis.
+void check_extent(const TriangleMesh& mesh, const std::filesystem::path& file, double scale) {
+  using detail::fmt;
   Eigen::Vector3d lo = mesh.vertices.front();
   Eigen::Vector3d hi = lo;
   for (const auto& v : mesh.vertices) {
@@ -171,6 +158,34 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
                            " m; check the scale and units");
     }
   }
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
+  using detail::fmt;
+  if (!std::isfinite(scale) || scale <= 0.0) {
+    throw InputError(file, 0, "", "mesh scale " + fmt(scale) + " is out of range: must be > 0");
+  }
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) throw InputError(file, 0, "", "file not found");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(file, 0, "", "not a regular file");
+
+  check_declared_counts(file);
+  Assimp::Importer importer;
+  // Coordinates are taken as written, in frame O (z up), for every format:
+  // assimp would otherwise rotate a Z_UP COLLADA file to y up.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // ValidateDataStructure runs first and rejects out-of-range face indices,
+  // which the other steps would otherwise trip over (assimp aborts: found by
+  // fuzz_mesh_off, regression case in tests/scene/mesh_test.cpp).
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                                              aiProcess_JoinIdenticalVertices |
+                                                              aiProcess_PreTransformVertices);
+  if (scene == nullptr) throw_unreadable(file, importer.GetErrorString());
+  TriangleMesh mesh = welded_mesh(scene, file, scale);
+  check_extent(mesh, file, scale);
   return mesh;
 }
 

@@ -1,4 +1,4 @@
-#include "scene/generators.hpp"
+#include "shapes/generators.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "scene/convex.hpp"
+#include "shapes/convex.hpp"
 
 namespace graspcell {
 

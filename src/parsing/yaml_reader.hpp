@@ -1,11 +1,11 @@
 #pragma once
-/// Public part of graspcell_scene: the YAML reader every graspcell input file
-/// is read with (scene, gripper, weights and protocol files in scene/load.hpp;
+/// Public part of graspcell_parsing: the YAML reader every graspcell input file
+/// is read with (scene, gripper, weights and protocol files in parsing/load.hpp;
 /// experiment files in graspcell_experiment), so that all of them report bad
 /// input alike. A Reader is a YAML node together with its file, 1-based line
 /// and dotted key path; a loader is a short declarative list of reads, and
 /// every bad value throws InputError(file, line, key, message)
-/// (scene/load.hpp). yaml-cpp stays an implementation detail: nothing here
+/// (core/errors.hpp). yaml-cpp stays an implementation detail: nothing here
 /// needs its headers.
 #include <cstdint>
 #include <filesystem>
@@ -24,11 +24,8 @@ class Node;
 
 namespace graspcell {
 
-/// Message helpers of graspcell_scene's loaders, not part of the reader.
+/// Message helpers of graspcell_parsing's loaders, not part of the reader.
 namespace detail {
-
-/// Formats a number for a message (shortest round-trip-ish, e.g. 0.1, 1e+20).
-std::string fmt(double v);
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int edit_distance(const std::string& a, const std::string& b);

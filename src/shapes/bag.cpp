@@ -1,4 +1,4 @@
-#include "scene/bag.hpp"
+#include "shapes/bag.hpp"
 
 #include <LinearMath/btConvexHullComputer.h>
 
@@ -266,16 +266,11 @@ std::vector<Eigen::Vector3d> dop_vertices(const PlaneHull& hull, std::vector<Eig
   return out;
 }
 
-}  // namespace
-
-void build_bag(const ShapeSpec& item, BagSpec& bag) {
-  const double c = bag.clearance;
-  const double w = bag.wrinkle;
-  if (!(c >= 0.0 && w >= 0.0)) throw std::invalid_argument("bag clearance and wrinkle must be >= 0");
-  // The item's hull (a many-vertex hull, e.g. a scanned mesh, replaced by the
-  // polytope bounding it in 48 directions, to bound the cost), inflated by
-  // the clearance: its vertices swept by a polyhedral sphere that contains
-  // the ball of radius c (rounded edges).
+/// The item's hull (a many-vertex hull, e.g. a scanned mesh, replaced by the
+/// polytope bounding it in 48 directions, to bound the cost), inflated by the
+/// clearance `c` (m): its vertices swept by a polyhedral sphere that contains
+/// the ball of radius c (rounded edges).
+HullFaces inflated_hull(const ShapeSpec& item, double c) {
   PlaneHull item_hull = plane_hull(shape_surface_points(item));
   if (item_hull.vertices.size() > BagGeometry::max_item_vertices) {
     item_hull = plane_hull(dop_vertices(item_hull, sphere_directions().first));
@@ -301,25 +296,20 @@ void build_bag(const ShapeSpec& item, BagSpec& bag) {
     radius *= (c / margin) * (1.0 + 1e-4);
     inflated = sweep(radius);
   }
-  const PlaneHull& H = inflated.hull;
+  return inflated;
+}
 
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  Eigen::Vector3d lo = H.vertices[0], hi = H.vertices[0];
-  for (const Eigen::Vector3d& v : H.vertices) {
-    o += v;
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  o /= static_cast<double>(H.vertices.size());
-  const Eigen::Vector3d half = (hi - lo) / 2;
-
-  // Shell: an icosphere mapped onto the inflated hull along rays from o
-  // (directions stretched by the hull's extents so triangles are roughly
-  // even), each vertex then moved along its ray by the folds and the neck.
+/// Shell: an icosphere mapped onto the inflated hull `H` along rays from its
+/// vertex centroid `o` (directions stretched by the hull's half extents
+/// `half` so triangles are roughly even), each vertex then moved along its ray
+/// by the folds and the neck (top face at z_top; m, frame O).
+TriangleMesh folded_shell(const PlaneHull& H, const Eigen::Vector3d& o, const Eigen::Vector3d& half, double z_top,
+                          const BagSpec& bag) {
+  const double c = bag.clearance;
+  const double w = bag.wrinkle;
   const double level_f = std::ceil(std::log2(1.0515 * half.maxCoeff() / BagGeometry::target_edge));
   const int level = static_cast<int>(std::clamp(level_f, 3.0, 5.0));  // at most 20 480 triangles
   TriangleMesh shell = icosphere(level);
-  const double z_top = hi.z();
   const std::uint64_t seed = bag.seed;
   const double twist = 2.0 * kPi * static_cast<double>(splitmix64(seed ^ 3) >> 11) / 9007199254740992.0;
   for (Eigen::Vector3d& v : shell.vertices) {
@@ -343,12 +333,16 @@ void build_bag(const ShapeSpec& item, BagSpec& bag) {
     disp = std::max(disp, -w);
     v = p0 + (disp + lift / std::max(d.z(), 0.3)) * d;
   }
+  return shell;
+}
 
-  bag.pieces.clear();
-  bag.pieces.push_back(ConvexPiece{H.vertices});
-
-  // Loose film: one or two flat flaps (a bag's sealed corners) sticking out
-  // low at the sides.
+/// Loose film: one or two flat flaps (a bag's sealed corners) sticking out
+/// low at the sides of hull `H` (vertex centroid `o`, lowest z `lo_z`),
+/// added to `shell` and, each a convex piece, to `bag.pieces`.
+void add_flaps(const PlaneHull& H, const Eigen::Vector3d& o, double lo_z, TriangleMesh& shell, BagSpec& bag) {
+  const double c = bag.clearance;
+  const double w = bag.wrinkle;
+  const std::uint64_t seed = bag.seed;
   std::mt19937_64 rng(splitmix64(seed ^ 4));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int n_flaps = 1 + static_cast<int>(rng() % 2);
@@ -373,8 +367,8 @@ void build_bag(const ShapeSpec& item, BagSpec& bag) {
     const double t_mid = 0.5 * (t_lo + t_hi);
     // Root at the item's bottom level, tip drooping half the clearance: clear
     // of the platform the bag rests on, so the camera sees it.
-    const double z_root = lo.z() + c;
-    const double z_tip = lo.z() + 0.5 * c;
+    const double z_root = lo_z + c;
+    const double z_tip = lo_z + 0.5 * c;
     std::vector<Eigen::Vector3d> slab;
     for (const double a : {-1.0, 1.0}) {
       for (const double dz : {0.0, t}) {
@@ -387,6 +381,31 @@ void build_bag(const ShapeSpec& item, BagSpec& bag) {
     append_hull_mesh(flap, shell);
     bag.pieces.push_back(ConvexPiece{flap.hull.vertices});
   }
+}
+
+}  // namespace
+
+void build_bag(const ShapeSpec& item, BagSpec& bag) {
+  const double c = bag.clearance;
+  const double w = bag.wrinkle;
+  if (!(c >= 0.0 && w >= 0.0)) throw std::invalid_argument("bag clearance and wrinkle must be >= 0");
+  const HullFaces inflated = inflated_hull(item, c);
+  const PlaneHull& H = inflated.hull;
+
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo = H.vertices[0], hi = H.vertices[0];
+  for (const Eigen::Vector3d& v : H.vertices) {
+    o += v;
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  o /= static_cast<double>(H.vertices.size());
+  const Eigen::Vector3d half = (hi - lo) / 2;
+
+  TriangleMesh shell = folded_shell(H, o, half, hi.z(), bag);
+  bag.pieces.clear();
+  bag.pieces.push_back(ConvexPiece{H.vertices});
+  add_flaps(H, o, lo.z(), shell, bag);
   bag.shell = std::move(shell);
 }
 

@@ -1,4 +1,6 @@
-#include "scene/load.hpp"
+#include "core/errors.hpp"
+#include "parsing/load.hpp"
+#include "shapes/mesh.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -8,10 +10,10 @@
 #include <utility>
 
 #include "core/seeds.hpp"
-#include "scene/bag.hpp"
-#include "scene/convex.hpp"
-#include "scene/generators.hpp"
-#include "scene/yaml_reader.hpp"
+#include "parsing/yaml_reader.hpp"
+#include "shapes/bag.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/generators.hpp"
 
 namespace graspcell {
 
@@ -87,6 +89,91 @@ ShapeSpec generated(const Reader& r, const Make& make) {
   return {};
 }
 
+/// `type: mesh`: the mesh file (assimp) and its convex pieces, from the
+/// `collision` file's parts or by decomposition.
+ShapeSpec read_mesh_shape(const Reader& r) {
+  r.keys({"type", "file", "scale", "collision"});
+  ShapeSpec s;
+  s.kind = ShapeKind::Mesh;
+  const Reader file_node = r.at("file");
+  s.mesh_path = resolve(r.file(), file_node.as_string());
+  s.mesh_scale = r.number("scale", 1.0, Range::positive());
+  try {
+    s.mesh = load_mesh(s.mesh_path, s.mesh_scale);
+  } catch (const InputError& e) {
+    file_node.fail("mesh " + s.mesh_path.string() + ": " + e.message());
+  }
+  if (const auto collision = r.find("collision")) {
+    const std::filesystem::path path = resolve(r.file(), collision->as_string());
+    try {
+      s.pieces = pieces_from_components(load_mesh(path, s.mesh_scale));
+    } catch (const InputError& e) {
+      collision->fail("mesh " + path.string() + ": " + e.message());
+    }
+    if (s.pieces.empty()) collision->fail("mesh " + path.string() + " has no part that spans a volume");
+  } else {
+    try {
+      s.pieces = decompose_mesh(s.mesh);
+    } catch (const std::invalid_argument&) {
+      s.pieces.clear();  // a flat mesh: physics reports it if it is used
+    }
+  }
+  return s;
+}
+
+/// One of the procedural generators' `type`s and its parameters, or none if
+/// `type` names no generator.
+std::optional<ShapeSpec> read_generated_shape(const Reader& r, const std::string& type) {
+  if (type == "shattered_cylinder") {
+    r.keys({"type", "radius", "height", "wall", "wedges", "break_depth", "seed"});
+    ShatteredCylinderParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.wall = r.number("wall", p.wall, Range::non_negative(0.5));
+    p.wedges = r.integer("wedges", p.wedges, 3, 64);
+    p.break_depth = r.number("break_depth", p.break_depth, Range::closed(0.0, 0.9));
+    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
+    return generated(r, [&] { return make_shattered_cylinder(p); });
+  }
+  if (type == "blob") {
+    r.keys({"type", "size", "roughness", "points", "seed"});
+    BlobParams p;
+    p.size = vec3(r, "size", Range::positive(1.0));
+    p.roughness = r.number("roughness", p.roughness, Range::closed(0.0, 0.5));
+    p.points = r.integer("points", p.points, 8, 2000);
+    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
+    return generated(r, [&] { return make_blob(p); });
+  }
+  if (type == "l_bracket") {
+    r.keys({"type", "size", "thickness"});
+    LBracketParams p;
+    p.size = vec3(r, "size", Range::positive(1.0));
+    p.thickness = r.number("thickness", p.thickness, Range::positive(1.0));
+    return generated(r, [&] { return make_l_bracket(p); });
+  }
+  if (type == "tube") {
+    r.keys({"type", "radius", "height", "wall", "segments"});
+    TubeParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.wall = r.number("wall", p.wall, Range::positive(0.5));
+    p.segments = r.integer("segments", p.segments, 3, 256);
+    return generated(r, [&] { return make_tube(p); });
+  }
+  if (type == "bottle") {
+    r.keys({"type", "radius", "height", "neck_radius", "neck_height", "shoulder_height", "segments"});
+    BottleParams p;
+    p.radius = r.number("radius", Range::positive(0.5));
+    p.height = r.number("height", Range::positive(1.0));
+    p.neck_radius = r.number("neck_radius", 0.4 * p.radius, Range::positive(0.5));
+    p.neck_height = r.number("neck_height", 0.2 * p.height, Range::positive(1.0));
+    p.shoulder_height = r.number("shoulder_height", 0.2 * p.height, Range::positive(1.0));
+    p.segments = r.integer("segments", p.segments, 3, 256);
+    return generated(r, [&] { return make_bottle(p); });
+  }
+  return std::nullopt;
+}
+
 /// `type: box | cylinder | mesh | <generator>` and its dimensions; mesh and
 /// collision paths resolve relative to the file being read. Objects only
 /// (`allow_mesh`) may be meshes or generated shapes.
@@ -96,86 +183,20 @@ ShapeSpec read_shape(const Reader& r, bool allow_mesh) {
           "shoulder_height"});  // typos first, then per type
   const Reader type_node = r.at("type");
   const std::string type = type_node.as_string();
-  const Range extent = Range::positive(Limits::max_extent);
-  const Range radius = Range::positive(Limits::max_extent / 2);
   ShapeSpec s;
   if (type == "box") {
     r.keys({"type", "size"});
     s.kind = ShapeKind::Box;
-    s.size = vec3(r, "size", extent);
+    s.size = vec3(r, "size", Range::positive(Limits::max_extent));
   } else if (type == "cylinder") {
     r.keys({"type", "radius", "height"});
     s.kind = ShapeKind::Cylinder;
-    s.radius = r.number("radius", radius);
-    s.height = r.number("height", extent);
+    s.radius = r.number("radius", Range::positive(Limits::max_extent / 2));
+    s.height = r.number("height", Range::positive(Limits::max_extent));
   } else if (type == "mesh" && allow_mesh) {
-    r.keys({"type", "file", "scale", "collision"});
-    s.kind = ShapeKind::Mesh;
-    const Reader file_node = r.at("file");
-    s.mesh_path = resolve(r.file(), file_node.as_string());
-    s.mesh_scale = r.number("scale", 1.0, Range::positive());
-    try {
-      s.mesh = load_mesh(s.mesh_path, s.mesh_scale);
-    } catch (const InputError& e) {
-      file_node.fail("mesh " + s.mesh_path.string() + ": " + e.message());
-    }
-    if (const auto collision = r.find("collision")) {
-      const std::filesystem::path path = resolve(r.file(), collision->as_string());
-      try {
-        s.pieces = pieces_from_components(load_mesh(path, s.mesh_scale));
-      } catch (const InputError& e) {
-        collision->fail("mesh " + path.string() + ": " + e.message());
-      }
-      if (s.pieces.empty()) collision->fail("mesh " + path.string() + " has no part that spans a volume");
-    } else {
-      try {
-        s.pieces = decompose_mesh(s.mesh);
-      } catch (const std::invalid_argument&) {
-        s.pieces.clear();  // a flat mesh: physics reports it if it is used
-      }
-    }
-  } else if (type == "shattered_cylinder" && allow_mesh) {
-    r.keys({"type", "radius", "height", "wall", "wedges", "break_depth", "seed"});
-    ShatteredCylinderParams p;
-    p.radius = r.number("radius", Range::positive(0.5));
-    p.height = r.number("height", Range::positive(1.0));
-    p.wall = r.number("wall", p.wall, Range::non_negative(0.5));
-    p.wedges = r.integer("wedges", p.wedges, 3, 64);
-    p.break_depth = r.number("break_depth", p.break_depth, Range::closed(0.0, 0.9));
-    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
-    s = generated(r, [&] { return make_shattered_cylinder(p); });
-  } else if (type == "blob" && allow_mesh) {
-    r.keys({"type", "size", "roughness", "points", "seed"});
-    BlobParams p;
-    p.size = vec3(r, "size", Range::positive(1.0));
-    p.roughness = r.number("roughness", p.roughness, Range::closed(0.0, 0.5));
-    p.points = r.integer("points", p.points, 8, 2000);
-    if (const auto seed = r.find("seed")) p.seed = seed->as_uint64();
-    s = generated(r, [&] { return make_blob(p); });
-  } else if (type == "l_bracket" && allow_mesh) {
-    r.keys({"type", "size", "thickness"});
-    LBracketParams p;
-    p.size = vec3(r, "size", Range::positive(1.0));
-    p.thickness = r.number("thickness", p.thickness, Range::positive(1.0));
-    s = generated(r, [&] { return make_l_bracket(p); });
-  } else if (type == "tube" && allow_mesh) {
-    r.keys({"type", "radius", "height", "wall", "segments"});
-    TubeParams p;
-    p.radius = r.number("radius", Range::positive(0.5));
-    p.height = r.number("height", Range::positive(1.0));
-    p.wall = r.number("wall", p.wall, Range::positive(0.5));
-    p.segments = r.integer("segments", p.segments, 3, 256);
-    s = generated(r, [&] { return make_tube(p); });
-  } else if (type == "bottle" && allow_mesh) {
-    r.keys({"type", "radius", "height", "neck_radius", "neck_height", "shoulder_height", "segments"});
-    BottleParams p;
-    p.radius = r.number("radius", Range::positive(0.5));
-    p.height = r.number("height", Range::positive(1.0));
-    p.neck_radius = r.number("neck_radius", 0.4 * p.radius, Range::positive(0.5));
-    p.neck_height = r.number("neck_height", 0.2 * p.height, Range::positive(1.0));
-    p.shoulder_height = r.number("shoulder_height", 0.2 * p.height, Range::positive(1.0));
-    p.segments = r.integer("segments", p.segments, 3, 256);
-    s = generated(r, [&] { return make_bottle(p); });
+    s = read_mesh_shape(r);
+  } else if (auto generated_shape = allow_mesh ? read_generated_shape(r, type) : std::nullopt) {
+    s = std::move(*generated_shape);
   } else {
     type_node.fail("unknown shape type '" + type + "' (allowed: " +
                    (allow_mesh ? "box, cylinder, mesh, shattered_cylinder, blob, l_bracket, tube, bottle"

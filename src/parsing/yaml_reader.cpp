@@ -1,4 +1,4 @@
-#include "scene/yaml_reader.hpp"
+#include "parsing/yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,13 +13,6 @@
 
 namespace graspcell {
 namespace detail {
-
-std::string fmt(double v) {
-  std::ostringstream out;
-  out.precision(12);
-  out << v;
-  return out.str();
-}
 
 int edit_distance(const std::string& a, const std::string& b) {
   std::vector<int> row(b.size() + 1);

@@ -1,0 +1,9 @@
+# Scene generation: seeded scene files (`graspcell generate`) and the checks
+# of a generated scene's rig.
+add_library(graspcell_scenegen generate.cpp)
+target_include_directories(graspcell_scenegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# assimp: only which mesh file extensions it reads (list_meshes).
+target_link_libraries(graspcell_scenegen PUBLIC graspcell_core PRIVATE graspcell_shapes yaml-cpp assimp::assimp)
+graspcell_warnings(graspcell_scenegen)
+# The default gripper set written into generated scenes.
+target_compile_definitions(graspcell_scenegen PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
