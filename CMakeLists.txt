@@ -48,6 +48,9 @@ endif()
 
 add_subdirectory(src)
 
+if(GRASPCELL_TESTS OR GRASPCELL_BENCHMARKS)
+  add_subdirectory(tests/support)
+endif()
 if(GRASPCELL_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -20,6 +20,6 @@ target_link_libraries(bench_render PRIVATE graspcell_parsing)
 
 # Default SGBM vs the refined matcher on the Middlebury pairs (GRASPCELL_REAL_DATA).
 add_executable(bench_middlebury bench_middlebury.cpp)
-target_link_libraries(bench_middlebury PRIVATE graspcell_stereo graspcell_io opencv_imgproc benchmark::benchmark)
+target_link_libraries(bench_middlebury PRIVATE graspcell_stereo graspcell_middlebury graspcell_io opencv_imgproc benchmark::benchmark)
 target_compile_definitions(bench_middlebury PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspcell_warnings(bench_middlebury)

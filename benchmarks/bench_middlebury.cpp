@@ -1,5 +1,5 @@
 /// Default OpenCV StereoSGBM (MODE_SGBM_3WAY) vs graspcell's refined matcher
-/// (stereo/refine.hpp) on the Middlebury pairs with ground truth.
+/// (stereo/refine.hpp) on the Middlebury pairs (tests/support/middlebury.hpp) with ground truth.
 ///
 /// Data: $GRASPCELL_REAL_DATA (default GRASPCELL_SOURCE_DIR/../shared/data);
 /// every folder of its stereo/ subfolder (or of the folder itself) holding
@@ -28,6 +28,7 @@
 #include "core/params.hpp"
 #include "io/io.hpp"
 #include "stereo/refine.hpp"
+#include "support/middlebury.hpp"
 
 namespace {
 

@@ -26,10 +26,6 @@
 ///     recover the density. Left-border pixels whose match lies outside the
 ///     right image (x < d) stay invalid: extrapolating them was measured to
 ///     double bad-2 over matched pixels on two of the four pairs.
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 
 #include "core/params.hpp"
@@ -71,21 +67,6 @@ struct DisparityScores {
 /// Scores `disparity` against `ground_truth` (both CV_32F, px, same size;
 /// non-finite = none / unknown). Throws std::invalid_argument otherwise.
 DisparityScores score_disparity(const cv::Mat& disparity, const cv::Mat& ground_truth);
-
-/// A rectified pair with ground truth, laid out as Middlebury's: a folder
-/// holding left.png, right.png and disp_left.pfm.
-struct MiddleburyPair {
-  std::string name;          ///< the folder's name
-  cv::Mat left;              ///< CV_8UC1, reference image
-  cv::Mat right;             ///< CV_8UC1
-  cv::Mat ground_truth;      ///< CV_32FC1, left disparity (px), +inf unknown
-  int num_disparities = 0;   ///< px: smallest multiple of 16 above the largest known disparity
-};
-
-/// Every pair in the folders of `root/stereo` (or of `root` itself when it has
-/// no stereo/ folder), sorted by name; empty when there is none. Throws
-/// InputError (scene/load.hpp) on an unreadable image or PFM.
-std::vector<MiddleburyPair> load_middlebury_pairs(const std::filesystem::path& root);
 
 /// The reference matcher: a raw cv::StereoSGBM MODE_SGBM_3WAY call with
 /// block 5, P1 = 200, P2 = 800 (8 and 32 times 25: grey images), uniqueness

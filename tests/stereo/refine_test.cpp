@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "io/io.hpp"
+#include "support/middlebury.hpp"
 
 namespace graspcell {
 namespace {
