@@ -41,25 +41,32 @@ class CheckLayersTest(unittest.TestCase):
     def tearDown(self):
         self.dir.cleanup()
 
+    def expect_violation(self, *fragments):
+        """The checker fails on the tree, its output holding every fragment."""
+        code, out = run(self.root)
+        self.assertEqual(code, 1, out)
+        for fragment in fragments:
+            self.assertIn(fragment, out)
+
     def test_includes_pointing_down_pass(self):
         code, out = run(self.root)
         self.assertEqual(code, 0, out)
 
     def test_upward_include_fails_naming_file_line_and_layers(self):
         write(self.root, "src/scene/scene.hpp", '#pragma once\n#include "core/errors.hpp"\n#include "plan/plan.hpp"\n')
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn(os.path.join("src", "scene", "scene.hpp") + ":3:", out)
-        self.assertIn("scene (scene types, layer 1)", out)
-        self.assertIn("plan (stages, layer 5)", out)
-        self.assertIn("upward", out)
+        self.expect_violation(
+            os.path.join("src", "scene", "scene.hpp") + ":3:",
+            "scene (scene types, layer 1)",
+            "plan (stages, layer 5)",
+            "upward",
+        )
 
     def test_sideways_include_between_stages_fails(self):
         write(self.root, "src/physics/physics.hpp", '#pragma once\n#include "plan/plan.hpp"\n')
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn(os.path.join("src", "physics", "physics.hpp") + ":2:", out)
-        self.assertIn("sideways", out)
+        self.expect_violation(
+            os.path.join("src", "physics", "physics.hpp") + ":2:",
+            "sideways",
+        )
 
     def test_allowed_sideways_include_passes(self):
         code, out = run(self.root)  # plan/plan.hpp includes model/model.hpp
@@ -67,34 +74,34 @@ class CheckLayersTest(unittest.TestCase):
 
     def test_stage_including_parsing_fails(self):
         write(self.root, "src/render/render.cpp", '#include "parsing/load.hpp"\n')
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn(os.path.join("src", "render", "render.cpp") + ":1:", out)
-        self.assertIn("parsing (parsing, layer 3)", out)
+        self.expect_violation(
+            os.path.join("src", "render", "render.cpp") + ":1:",
+            "parsing (parsing, layer 3)",
+        )
 
     def test_folder_in_no_layer_fails(self):
         write(self.root, "src/gui/window.cpp", '#include "core/errors.hpp"\n')
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn("gui", out)
+        self.expect_violation(
+            "gui",
+        )
 
     def test_stage_linking_yaml_cpp_fails(self):
         write(self.root, "src/plan/CMakeLists.txt", "target_link_libraries(graspcell_plan PRIVATE yaml-cpp)\n")
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn("plan links yaml-cpp", out)
+        self.expect_violation(
+            "plan links yaml-cpp",
+        )
 
     def test_scene_types_linking_bullet_fails(self):
         write(self.root, "src/scene/CMakeLists.txt", "target_link_libraries(graspcell_scene PRIVATE PkgConfig::BULLET)\n")
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn("scene links PkgConfig::BULLET", out)
+        self.expect_violation(
+            "scene links PkgConfig::BULLET",
+        )
 
     def test_stage_including_assimp_fails(self):
         write(self.root, "src/render/render.cpp", "#include <assimp/Importer.hpp>\n")
-        code, out = run(self.root)
-        self.assertEqual(code, 1, out)
-        self.assertIn("<assimp/Importer.hpp>", out)
+        self.expect_violation(
+            "<assimp/Importer.hpp>",
+        )
 
 
 if __name__ == "__main__":
