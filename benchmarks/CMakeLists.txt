@@ -11,6 +11,9 @@ endforeach()
 # BM_Sense (render + stereo + model) beside the raw SGBM call in one process.
 target_link_libraries(bench_stereo PRIVATE graspcell_render graspcell_model graspcell_parsing graspcell_scenegen)
 
+# bench_model's synthetic clouds (tests/model/synthetic_cloud.hpp) use the stereo types.
+target_link_libraries(bench_model PRIVATE graspcell_stereo)
+
 # bench_plan builds its real five-object model through render + stereo + model.
 target_link_libraries(bench_plan PRIVATE graspcell_render graspcell_stereo graspcell_model graspcell_core graspcell_parsing)
 
