@@ -49,6 +49,10 @@ endif()
 
 add_subdirectory(src)
 
+if(GRASPCELL_TESTS OR GRASPCELL_BENCHMARKS)
+  add_subdirectory(tests/support)
+endif()
+
 # `cmake --install build --prefix P`: P/bin/graspcell and P/share/graspcell/{grippers,scenes},
 # the layout data_dir() looks for beside the executable, so P can be moved as a whole.
 install(TARGETS graspcell RUNTIME DESTINATION bin)

@@ -15,9 +15,10 @@
 #include <vector>
 
 #include "loop/loop.hpp"
+#include "parsing/load.hpp"
 #include "physics/physics.hpp"
-#include "scene/convex.hpp"
-#include "scene/load.hpp"
+#include "shapes/convex.hpp"
+#include "shapes/mesh.hpp"
 
 namespace graspcell {
 namespace {

@@ -19,9 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/params.hpp"
 #include "physics/lift_failure.hpp"
 #include "plan/elimination.hpp"
-#include "scene/params.hpp"
 
 namespace graspcell {
 

@@ -7,7 +7,7 @@
 #include "calibrate/calibrate.hpp"
 #include "core/data_dir.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -10,7 +10,6 @@
 #include <string>
 
 #include "experiment/experiment.hpp"
-#include "scene/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

@@ -15,7 +15,7 @@
 #include "cli/report_command.hpp"
 #include "cli/stereo_command.hpp"
 #include "core/data_dir.hpp"
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 
 namespace {
 

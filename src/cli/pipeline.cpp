@@ -7,9 +7,10 @@
 
 #include "cli/execute_grasps.hpp"
 #include "cli/serialize.hpp"
+#include "core/errors.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

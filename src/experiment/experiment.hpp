@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/seeds.hpp"
 #include "loop/loop.hpp"
 
 namespace graspcell {
@@ -94,8 +95,6 @@ struct SceneJob {
 /// seed (filled in when run). Generated files go to `out_dir`/scenes/.
 std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const std::filesystem::path& out_dir);
 
-/// splitmix64 mix of (a, b): the experiment's seed derivation.
-std::uint64_t derive_seed(std::uint64_t a, std::uint64_t b);
 
 /// What `graspcell experiment EXP --out DIR` was asked to do.
 struct ExperimentRequest {

@@ -16,14 +16,17 @@
 #include <set>
 #include <sstream>
 
+#include "cli/serialize.hpp"
+#include "core/errors.hpp"
+#include "evaluate/sensing_report.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
 #include "cli/serialize.hpp"
 #include "core/clock.hpp"
 #include "core/worker_pool.hpp"
 #include "io/io.hpp"
-#include "scene/generate.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
+#include "scenegen/generate.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;

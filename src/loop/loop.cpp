@@ -9,7 +9,7 @@
 #include "core/data_dir.hpp"
 #include "core/worker_pool.hpp"
 #include "evaluate/sensing_report.hpp"
-#include "scene/load.hpp"
+#include "parsing/load.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell {

@@ -14,12 +14,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/params.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
 #include "plan/plan.hpp"
 #include "render/render.hpp"
 #include "scene/gripper.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "core/grasp.hpp"
+#include "core/params.hpp"
 #include "physics/lift_failure.hpp"
-#include "plan/plan.hpp"
 #include "scene/gripper.hpp"
-#include "scene/params.hpp"
 #include "scene/scene.hpp"
 
 namespace graspcell {

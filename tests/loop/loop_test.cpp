@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "scene/load.hpp"
+#include "core/errors.hpp"
 #include "loop/loop.hpp"
 
 namespace graspcell {

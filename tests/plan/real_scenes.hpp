@@ -17,8 +17,8 @@
 
 #include "loop/loop.hpp"
 #include "model/model.hpp"
+#include "parsing/load.hpp"
 #include "render/render.hpp"
-#include "scene/load.hpp"
 #include "stereo/stereo.hpp"
 
 namespace graspcell::test {
