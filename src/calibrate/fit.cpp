@@ -138,7 +138,11 @@ CriterionVector pattern_search(const std::vector<Problem>& problems, CriterionVe
 CriterionVector quantised(const CriterionVector& w, double quantum) {
   const double m = *std::max_element(w.begin(), w.end());
   CriterionVector q{};
-  for (std::size_t k = 0; k < q.size(); ++k) q[k] = std::round(w[k] / m / quantum) * quantum;
+  // Dividing by the steps per unit, not multiplying by the step, gives the
+  // double nearest the decimal (236 / 1000 is 0.236; 236 * 0.001 is
+  // 0.23600000000000002), so a weights file shows the rounded value.
+  const double steps_per_unit = 1.0 / quantum;
+  for (std::size_t k = 0; k < q.size(); ++k) q[k] = std::round(w[k] / m / quantum) / steps_per_unit;
   return q;
 }
 

@@ -1,12 +1,12 @@
 #include "scene/load.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "core/numbers.hpp"
 #include "scene/bag.hpp"
 #include "scene/convex.hpp"
 #include "scene/generators.hpp"
@@ -722,9 +722,7 @@ namespace {
 
 /// Shortest text that reads back as the same double, with a ".0" on integers.
 std::string num(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
+  std::string s = format_shortest(v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }

@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -50,6 +52,23 @@ CalibrationOptions quick() {
   CalibrationOptions o;
   o.bootstrap = 200;
   return o;
+}
+
+// Fitted weights are rounded to FitOptions::quantum (0.001): each is the
+// double a weights file's 3-decimal text reads back as, so the file shows
+// 0.236, not 0.23600000000000002.
+TEST(Calibrate, FittedWeightsAreTheDoublesOfTheirRoundedDecimals) {
+  const Calibration c = calibrate(parse(testing::height_decides(60, 6, 7)), CriterionWeights{}, quick());
+  ASSERT_NE(c.final_fit.method, FitMethod::Hand);
+  std::vector<CriterionWeights> all = c.fold_weights;
+  all.push_back(c.calibrated);
+  for (const CriterionWeights& w : all) {
+    for (const double v : to_vector(w)) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.3f", v);
+      EXPECT_EQ(std::strtod(text, nullptr), v) << text;
+    }
+  }
 }
 
 TEST(Calibrate, HeightDecidesSuccessAndTheHandWeightsDoNot) {

@@ -1,1 +1,2 @@
 graspcell_test(test_core SOURCES worker_pool_test.cpp LIBS graspcell_core)
+graspcell_test(test_numbers SOURCES numbers_test.cpp LIBS graspcell_core)
