@@ -8,6 +8,7 @@ add_subdirectory(model)
 add_subdirectory(plan)
 add_subdirectory(physics)
 add_subdirectory(evaluate)
+add_subdirectory(records)
 # Stages added by later work; each folder is its own library target.
 foreach(stage experiment calibrate report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)

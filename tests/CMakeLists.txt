@@ -10,7 +10,7 @@ function(graspcell_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(stage core geometry io scene render stereo model plan physics evaluate experiment calibrate report cli)
+foreach(stage core geometry io scene render stereo model plan physics evaluate records experiment calibrate report cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

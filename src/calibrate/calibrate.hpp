@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "records/results.hpp"
 #include "scene/params.hpp"
 
 namespace graspcell {
@@ -33,16 +34,8 @@ using CriterionVector = std::array<double, kCriterionCount>;
 CriterionVector to_vector(const CriterionWeights& weights);
 CriterionWeights to_weights(const CriterionVector& values);
 
-/// The lift outcome of an executed candidate (a row's "lift").
-struct LiftRecord {
-  bool success = false;
-  std::optional<std::string> failure;  ///< null on success, else the reason
-  double score = 0.0;                  ///< lift stability, [0, 1]
-  double slip_mm = 0.0, tilt_deg = 0.0, disturbance_mm = 0.0;
-  int min_contacts = 0;
-};
-
-/// One candidate row ("type": "trial") of results.jsonl (docs/calibration.md).
+/// One candidate row ("type": "trial") of results.jsonl (docs/calibration.md):
+/// what calibration reads of its TrialRecord (records/results.hpp).
 struct TrialRow {
   std::string key;            ///< "<scene>/<gripper>/<candidate>", unique
   std::string scene;          ///< scene id
@@ -57,12 +50,12 @@ struct TrialRow {
   CriterionVector criteria{};  ///< normalised scores in [0, 1] (null read as 0)
   double score = 0.0;          ///< weighted score under the experiment's weights
   std::optional<int> rank;     ///< 1-based among the scene's accepted candidates
-  std::optional<LiftRecord> lift;  ///< absent or null: not executed
+  std::optional<LiftRecord> lift;  ///< absent or null: not executed (records/results.hpp)
   std::string origin;          ///< "FILE:LINE" of the row, for messages
 };
 
-/// A scene row ("type": "scene"): what the report's gallery needs.
-struct SceneRecord {
+/// A scene row ("type": "scene", a SceneRecord): what the report's gallery needs.
+struct SceneRow {
   std::string scene;
   std::optional<std::filesystem::path> overlay;  ///< overlay image, resolved against the results file's folder
 };
@@ -71,7 +64,7 @@ struct SceneRecord {
 /// trials sorted by (scene, candidate, gripper).
 struct ResultRows {
   std::vector<TrialRow> trials;
-  std::map<std::string, SceneRecord> scenes;
+  std::map<std::string, SceneRow> scenes;
   int duplicates = 0;  ///< rows dropped because their key was already read
 };
 

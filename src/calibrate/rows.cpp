@@ -1,6 +1,5 @@
 // Reading results.jsonl rows (docs/calibration.md, Input).
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <set>
 #include <tuple>
@@ -37,110 +36,26 @@ CriterionWeights to_weights(const CriterionVector& v) {
 
 namespace {
 
-/// Field access on one row with FILE:LINE: KEY messages.
-class Fields {
- public:
-  Fields(const json& row, const fs::path& file, int line) : row_(row), file_(file), line_(line) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw InputError(file_, line_, key, message);
-  }
-  const json* find(const json& object, const std::string& key) const {
-    const auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  }
-  const json& get(const json& object, const std::string& key, const std::string& path) const {
-    const json* v = find(object, key);
-    if (v == nullptr) fail(path, "missing field");
-    return *v;
-  }
-  std::string string(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = get(object, key, path);
-    if (!v.is_string()) fail(path, "expected a string, got " + v.dump());
-    return v.get<std::string>();
-  }
-  /// A string or an integer id, as text.
-  std::string id(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = get(object, key, path);
-    if (v.is_string()) return v.get<std::string>();
-    if (v.is_number_integer()) return std::to_string(v.get<long long>());
-    fail(path, "expected a string or an integer, got " + v.dump());
-  }
-  bool boolean(const json& object, const std::string& key, const std::string& path, std::optional<bool> dflt) const {
-    const json* v = find(object, key);
-    if (v == nullptr && dflt) return *dflt;
-    if (v == nullptr) fail(path, "missing field");
-    if (!v->is_boolean()) fail(path, "expected true or false, got " + v->dump());
-    return v->get<bool>();
-  }
-  /// A number; null (a non-finite value) reads as `null_value`.
-  double number(const json& object, const std::string& key, const std::string& path, std::optional<double> dflt,
-                double null_value = 0.0) const {
-    const json* v = find(object, key);
-    if (v == nullptr && dflt) return *dflt;
-    if (v == nullptr) fail(path, "missing field");
-    if (v->is_null()) return null_value;
-    if (!v->is_number()) fail(path, "expected a number, got " + v->dump());
-    return v->get<double>();
-  }
-  const json& row() const { return row_; }
-
- private:
-  const json& row_;
-  const fs::path& file_;
-  int line_;
-};
-
-TrialRow parse_trial(const Fields& f, const std::string& origin) {
-  const json& r = f.row();
+TrialRow trial_row(const TrialRecord& r, const std::string& origin) {
   TrialRow t;
+  t.key = r.key;
+  t.scene = r.scene;
+  t.gripper = r.gripper;
+  t.candidate = r.candidate;
+  t.candidate_kind = r.candidate_kind;
+  t.selection = r.selection;
+  t.object = r.object >= 0 ? std::to_string(r.object) : "";
+  t.object_kind = r.object_kind.value_or("unknown");
+  t.pile = r.pile;
+  t.bagged = r.bagged;
+  t.eliminated = r.eliminated;
+  const CriteriaScores& s = r.criteria;
+  t.criteria = {s.clearance,           s.centroid_distance, s.height,             s.angle_stddev,
+                s.clearance_deviation, s.surface_contact,   s.friction_alignment, s.gravity_torque};
+  t.score = r.score;
+  t.rank = r.rank;
+  t.lift = r.lift;
   t.origin = origin;
-  t.key = f.string(r, "key", "key");
-  t.scene = f.id(r, "scene", "scene");
-  t.gripper = f.string(r, "gripper", "gripper");
-  const json& cand = f.get(r, "candidate", "candidate");
-  if (!cand.is_number_integer()) f.fail("candidate", "expected an integer id, got " + cand.dump());
-  t.candidate = cand.get<int>();
-  if (const json* k = f.find(r, "candidate_kind"); k != nullptr && k->is_string()) t.candidate_kind = k->get<std::string>();
-  if (const json* s = f.find(r, "selection"); s != nullptr && s->is_string()) t.selection = s->get<std::string>();
-  t.object = f.find(r, "object") != nullptr && !r["object"].is_null() ? f.id(r, "object", "object") : "";
-  // null when the experiment could not match the grasp to a scene object.
-  const json& kind = f.get(r, "object_kind", "object_kind");
-  if (!kind.is_null() && !kind.is_string()) f.fail("object_kind", "expected a string or null, got " + kind.dump());
-  t.object_kind = kind.is_string() ? kind.get<std::string>() : "unknown";
-  t.pile = f.boolean(r, "pile", "pile", false);
-  t.bagged = f.boolean(r, "bagged", "bagged", false);
-  const json& elim = f.get(r, "eliminated", "eliminated");
-  if (elim.is_string())
-    t.eliminated = elim.get<std::string>();
-  else if (!elim.is_null())
-    f.fail("eliminated", "expected null or a reason, got " + elim.dump());
-  const json& crit = f.get(r, "criteria", "criteria");
-  if (!crit.is_object()) f.fail("criteria", "expected an object of normalised scores, got " + crit.dump());
-  for (int i = 0; i < kCriterionCount; ++i) {
-    const std::string name = kCriterionNames[static_cast<std::size_t>(i)];
-    const double v = f.number(crit, name, "criteria." + name, std::nullopt);
-    if (!(v >= 0.0 && v <= 1.0)) f.fail("criteria." + name, "normalised score " + std::to_string(v) + " is not in [0, 1]");
-    t.criteria[static_cast<std::size_t>(i)] = v;
-  }
-  t.score = f.number(r, "score", "score", std::nullopt);
-  if (const json* rank = f.find(r, "rank"); rank != nullptr && !rank->is_null()) {
-    if (!rank->is_number_integer()) f.fail("rank", "expected null or an integer, got " + rank->dump());
-    t.rank = rank->get<int>();
-  }
-  if (const json* lift = f.find(r, "lift"); lift != nullptr && !lift->is_null()) {
-    if (!lift->is_object()) f.fail("lift", "expected null or an object, got " + lift->dump());
-    LiftRecord l;
-    l.success = f.boolean(*lift, "success", "lift.success", std::nullopt);
-    if (const json* fail = f.find(*lift, "failure"); fail != nullptr && fail->is_string()) l.failure = fail->get<std::string>();
-    l.score = f.number(*lift, "score", "lift.score", std::nullopt);
-    if (!(l.score >= 0.0 && l.score <= 1.0)) f.fail("lift.score", "lift score " + std::to_string(l.score) + " is not in [0, 1]");
-    l.slip_mm = f.number(*lift, "slip_mm", "lift.slip_mm", 0.0, NAN);
-    l.tilt_deg = f.number(*lift, "tilt_deg", "lift.tilt_deg", 0.0, NAN);
-    l.disturbance_mm = f.number(*lift, "disturbance_mm", "lift.disturbance_mm", 0.0, NAN);
-    l.min_contacts = static_cast<int>(f.number(*lift, "min_contacts", "lift.min_contacts", 0.0));
-    t.lift = l;
-  }
   return t;
 }
 
@@ -150,23 +65,22 @@ void append_results(std::istream& in, const fs::path& name, ResultRows& rows, st
   std::set<std::string> keys;
   for (const TrialRow& t : rows.trials) keys.insert(t.key);
   for (const JsonLine& item : read_json_lines(in, name, warn)) {
-    const json& row = item.value;
-    const int line = item.line;
-    const Fields f(row, name, line);
-    const std::string type = f.string(row, "type", "type");
+    const RecordSource source{name, item.line};
+    const std::string type = row_type(item.value, source);
     if (type == "trial") {
-      TrialRow t = parse_trial(f, name.string() + ":" + std::to_string(line));
+      TrialRow t = trial_row(trial_record_from_json(item.value, source), name.string() + ":" + std::to_string(item.line));
       if (!keys.insert(t.key).second) {
         ++rows.duplicates;
         continue;
       }
       rows.trials.push_back(std::move(t));
     } else if (type == "scene") {
-      SceneRecord s;
-      s.scene = f.id(row, "scene", "scene");
+      const SceneRecord record = scene_record_from_json(item.value, source);
+      SceneRow s;
+      s.scene = record.scene;
       if (rows.scenes.count(s.scene) != 0) continue;
-      if (const json* o = f.find(row, "overlay"); o != nullptr && o->is_string()) {
-        const fs::path p = o->get<std::string>();
+      if (record.overlay) {
+        const fs::path p = *record.overlay;
         s.overlay = p.is_absolute() ? p : name.parent_path() / p;
       }
       rows.scenes.emplace(s.scene, std::move(s));

@@ -1,10 +1,3 @@
-# JSON forms of the stages' structs, shared by the loop and the experiments.
-add_library(graspcell_serialize serialize.cpp)
-target_include_directories(graspcell_serialize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(graspcell_serialize PUBLIC graspcell_io graspcell_model graspcell_plan graspcell_physics
-                      nlohmann_json::nlohmann_json)
-graspcell_warnings(graspcell_serialize)
-
 add_library(graspcell_cli
   pipeline.cpp
   stereo_command.cpp
@@ -16,7 +9,7 @@ add_library(graspcell_cli
   experiment_command.cpp
 )
 target_include_directories(graspcell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(graspcell_cli PUBLIC graspcell_serialize graspcell_io graspcell_render graspcell_stereo graspcell_model
+target_link_libraries(graspcell_cli PUBLIC graspcell_records graspcell_io graspcell_render graspcell_stereo graspcell_model
                       graspcell_plan graspcell_physics graspcell_calibrate graspcell_report graspcell_experiment graspcell_evaluate nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(graspcell_cli PRIVATE GRASPCELL_DATA_DIR="${GRASPCELL_DATA_DIR}")
 graspcell_warnings(graspcell_cli)

@@ -8,9 +8,9 @@
 #include <string>
 #include <thread>
 
-#include "cli/serialize.hpp"
 #include "io/grasp_file.hpp"
 #include "io/io.hpp"
+#include "records/json.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -47,12 +47,15 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
   return outcomes;
 }
 
-json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing) {
-  json row = outcome_to_json(outcome, timing);
-  row["index"] = index;
-  row["gripper"] = grasp.gripper;
-  row["pose"] = pose_to_json(grasp.X_WG);
-  row["width"] = grasp.opening;
+GraspTrialRecord trial_row(int index, const Grasp& grasp, std::optional<int> candidate, const LiftOutcome& outcome,
+                           bool timing) {
+  GraspTrialRecord row;
+  row.index = index;
+  row.gripper = grasp.gripper;
+  row.X_WG = grasp.X_WG;
+  row.width = grasp.opening;
+  row.candidate = candidate;
+  row.lift = lift_record(outcome, timing);
   return row;
 }
 
@@ -104,27 +107,25 @@ void execute_grasp_file(const RunRequest& request, const Scene& scene, const std
   std::string rows;
   int lifted = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    json row = trial_row(static_cast<int>(i), grasps[i], outcomes[i], request.timing);
-    if (entries[i].id) row["candidate"] = *entries[i].id;
-    rows += row.dump() + "\n";
+    rows += to_json(trial_row(static_cast<int>(i), grasps[i], entries[i].id, outcomes[i], request.timing)).dump() + "\n";
     lifted += outcomes[i].success ? 1 : 0;
   }
   // All rows go to a temporary file that is fsynced and renamed: a killed run
   // leaves the old trials.jsonl or the complete new one, never a part.
   write_text(request.out / "trials.jsonl", rows);
 
-  json summary = {{"scene", scene.name},
-                  {"scene_file", fs::absolute(request.scene).string()},
-                  {"grasps_file", fs::absolute(file).string()},
-                  {"settled", reused ? "reused" : "settled"},
-                  {"trials", outcomes.size()},
-                  {"lifted", lifted}};
+  ExecuteSummaryRecord summary;
+  summary.scene = scene.name;
+  summary.scene_file = fs::absolute(request.scene).string();
+  summary.grasps_file = fs::absolute(file).string();
+  summary.settled_reused = reused;
+  summary.trials = outcomes.size();
+  summary.lifted = lifted;
   if (request.timing) {
-    summary["timing_ms"] = {
-        {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()}};
-    summary["jobs"] = request.jobs;
+    summary.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    summary.jobs = request.jobs;
   }
-  write_json(request.out / "summary.json", summary);
+  write_json(request.out / "summary.json", to_json(summary));
   log << "execute: " << outcomes.size() << " grasps from " << file.string() << (reused ? " (settled scene reused)" : "")
       << "\n";
   out << "executed " << outcomes.size() << " grasps: " << lifted << " lifted\n";

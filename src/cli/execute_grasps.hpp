@@ -3,12 +3,12 @@
 /// Bullet world per grasp, from one settled scene, written to trials.jsonl
 /// (docs/outputs.md, docs/physics.md "Batch execution").
 #include <ostream>
+#include <optional>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cli/pipeline.hpp"
 #include "physics/physics.hpp"
+#include "records/run_files.hpp"
 
 namespace graspcell {
 
@@ -22,9 +22,10 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
                                     const LiftProtocol& protocol, int jobs);
 
-/// One trials.jsonl row: {index, gripper, pose, width, every LiftOutcome
-/// field}; `wall_ms` only if `timing`.
-nlohmann::json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing);
+/// The trials.jsonl row of grasp `index` of the grasps file (`candidate`: its
+/// id in a grasps.json); `wall_ms` only if `timing`.
+GraspTrialRecord trial_row(int index, const Grasp& grasp, std::optional<int> candidate, const LiftOutcome& outcome,
+                           bool timing);
 
 /// The --grasps path of `graspcell execute`: reads request.grasps (InputError
 /// before anything is written), settles the scene (or reuses

@@ -5,15 +5,17 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "cli/execute_grasps.hpp"
-#include "cli/serialize.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
 #include "plan/plan.hpp"
+#include "records/json.hpp"
+#include "records/run_files.hpp"
 #include "render/render.hpp"
 #include "scene/load.hpp"
 #include "stereo/stereo.hpp"
@@ -147,8 +149,9 @@ void check_candidate_limit(const SurfaceModel& model, size_t grippers, const fs:
 }
 
 /// Records the plan's best candidate in summary.json and prints it.
-void report_best(const std::optional<StoredGrasp>& best, json& summary, std::ostream& out) {
-  summary["best"] = best ? json(best->id) : json(nullptr);
+void report_best(const std::optional<StoredGrasp>& best, RunSummaryRecord& summary, std::ostream& out) {
+  summary.planned = true;
+  if (best) summary.best = best->id;
   if (!best) {
     out << "no grasp: no candidate passed the criteria\n";
   } else {
@@ -169,18 +172,19 @@ void plan_on_cloud(const RunRequest& request, const Inputs& in, std::ostream& ou
   const Scene& scene = in.scene;
   fs::create_directories(request.out);
   remove_stale_temporaries(request.out);
-  json timing = json::object();
-  json summary = {{"scene", scene.name},
-                  {"scene_file", fs::absolute(request.scene).string()},
-                  {"cloud_file", fs::absolute(file).string()},
-                  {"seed", scene.seed}};
+  std::map<std::string, double> timing;
+  RunSummaryRecord summary;
+  summary.scene = scene.name;
+  summary.scene_file = fs::absolute(request.scene).string();
+  summary.cloud_file = fs::absolute(file).string();
+  summary.seed = scene.seed;
   auto stage_start = std::chrono::steady_clock::now();
   const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed);
   timing["model"] = ms_since(stage_start);
   write_json(request.out / "model.json", model_to_json(model));
   std::vector<int> surfaces;
   for (const ModelObject& o : model.objects) surfaces.push_back(surface_count(o));
-  summary["model"] = {{"points", cloud.points_W.size()}, {"objects", model.objects.size()}, {"surfaces", surfaces}};
+  summary.model = ModelSummaryRecord{cloud.points_W.size(), model.objects.size(), std::nullopt, surfaces};
   log << "model: " << cloud.points_W.size() << " points, " << model.objects.size() << " objects\n";
   check_candidate_limit(model, in.grippers.size(), request.scene);
   stage_start = std::chrono::steady_clock::now();
@@ -190,8 +194,8 @@ void plan_on_cloud(const RunRequest& request, const Inputs& in, std::ostream& ou
   write_json(request.out / "grasps.json", grasps);
   const std::optional<StoredGrasp> best = best_grasp_from_json(grasps, request.out / "grasps.json");
   report_best(best, summary, out);
-  summary["timing_ms"] = timing;
-  write_json(request.out / "summary.json", summary);
+  summary.timing_ms = timing;
+  write_json(request.out / "summary.json", to_json(summary));
 }
 
 }  // namespace
@@ -215,8 +219,11 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
 
   fs::create_directories(request.out);
   remove_stale_temporaries(request.out);
-  json timing = json::object();
-  json summary = {{"scene", scene.name}, {"scene_file", fs::absolute(request.scene).string()}, {"seed", scene.seed}};
+  std::map<std::string, double> timing;
+  RunSummaryRecord summary;
+  summary.scene = scene.name;
+  summary.scene_file = fs::absolute(request.scene).string();
+  summary.seed = scene.seed;
 
   auto stage_start = std::chrono::steady_clock::now();
   SettledScene settled;
@@ -260,7 +267,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       json report = depth_error_report(depth_from_disparity(disparity, scene.rig), depth_gt, mask_gt,
                                        scene.rig.fx * scene.rig.baseline);
       write_json(request.out / "depth_error.json", report);
-      summary["depth_error"] = report;
+      summary.depth_error = report;
     }
     stage_start = std::chrono::steady_clock::now();
     model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed, left);
@@ -271,11 +278,11 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       for (const ObjectSpec& o : scene.objects) names.push_back(o.name);
       json segmentation = segmentation_report(*model, cloud, scene.rig, mask_gt, names);
       write_json(request.out / "segmentation.json", segmentation);
-      summary["segmentation"] = {{"mean_iou", segmentation["mean_iou"]},
-                                 {"mean_model_iou", segmentation["mean_model_iou"]},
-                                 {"ground_truth_objects", segmentation["ground_truth_objects"]},
-                                 {"model_objects", segmentation["model_objects"]},
-                                 {"merged_model_objects", segmentation["merged_model_objects"]}};
+      summary.segmentation = json{{"mean_iou", segmentation["mean_iou"]},
+                                  {"mean_model_iou", segmentation["mean_model_iou"]},
+                                  {"ground_truth_objects", segmentation["ground_truth_objects"]},
+                                  {"model_objects", segmentation["model_objects"]},
+                                  {"merged_model_objects", segmentation["merged_model_objects"]}};
     }
     log << "sense: " << cloud.points_W.size() << " points, " << model->objects.size() << " objects\n";
   }
@@ -287,7 +294,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       extrusions += o.extrusions.size();
       surfaces.push_back(surface_count(o));
     }
-    summary["model"] = {{"objects", model->objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}};
+    summary.model = ModelSummaryRecord{std::nullopt, model->objects.size(), extrusions, surfaces};
   }
 
   std::optional<json> grasps = reused.grasps;
@@ -301,7 +308,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       write_image(request.out / "overlay.png", draw_overlay(left, scene.rig, *model, result, in.grippers, 5));
     size_t accepted = 0;
     for (const Candidate& c : result.candidates) accepted += c.eliminated ? 0 : 1;
-    summary["plan"] = {{"candidates", result.candidates.size()}, {"accepted", accepted}};
+    summary.plan = PlanSummaryRecord{result.candidates.size(), accepted};
     log << "plan: " << result.candidates.size() << " candidates, " << accepted << " accepted\n";
   }
   if (grasps) write_json(request.out / "grasps.json", *grasps);
@@ -319,11 +326,9 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
         outcome.failure = "no grasp";
       }
       timing["execute"] = ms_since(stage_start);
-      json trial = outcome_to_json(outcome);
-      trial["grasp"] = best ? json(best->id) : json(nullptr);
-      write_json(request.out / "trial.json", trial);
-      summary["success"] = outcome.success;
-      summary["failure"] = trial["failure"];
+      const RunTrialRecord trial{lift_record(outcome, true), best ? std::optional<int>(best->id) : std::nullopt};
+      write_json(request.out / "trial.json", to_json(trial));
+      summary.execution = ExecutionSummaryRecord{outcome.success, trial.lift.failure};
       if (!best) {
         out << "not executed: no grasp\n";
       } else {
@@ -334,8 +339,8 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
       }
     }
   }
-  summary["timing_ms"] = timing;
-  write_json(request.out / "summary.json", summary);
+  summary.timing_ms = timing;
+  write_json(request.out / "summary.json", to_json(summary));
 }
 
 }  // namespace graspcell

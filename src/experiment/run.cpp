@@ -20,11 +20,12 @@
 
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
-#include "cli/serialize.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
+#include "records/json.hpp"
+#include "records/results.hpp"
 #include "render/render.hpp"
 #include "scene/generate.hpp"
 #include "scene/load.hpp"
@@ -121,10 +122,15 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
   // Generated scenes are named relative to the output directory, so that rows
   // do not depend on where a run (or a shard) wrote them.
   const std::string scene_file = job.generated ? "scenes/" + job.file.filename().string() : job.file.string();
-  json summary = {{"key", job.id + "/scene"},    {"type", "scene"},          {"scene", job.id},
-                  {"index", job.index},          {"generated", job.generated}, {"scene_file", scene_file},
-                  {"pile", job.pile},            {"seed", job.seed},          {"error", nullptr}};
-  json timing = json::object();
+  SceneRecord summary;
+  summary.key = job.id + "/scene";
+  summary.scene = job.id;
+  summary.index = job.index;
+  summary.generated = job.generated;
+  summary.scene_file = scene_file;
+  summary.pile = job.pile;
+  summary.seed = job.seed;
+  std::map<std::string, double> timing;
   SceneBlock block;
   std::string rows;
   try {
@@ -143,30 +149,30 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
       options.baseline = in.spec.generated->baseline;
       options.grippers = in.spec.grippers;
       write_text(job.file, generate_scene_yaml(options));
-      summary["generation_index"] = job.generation_index;
-      if (!job.mesh_dir.empty()) summary["mesh_dir"] = job.mesh_dir.string();
+      summary.generation_index = job.generation_index;
+      if (!job.mesh_dir.empty()) summary.mesh_dir = job.mesh_dir.string();
     }
     const Scene scene = load_scene(job.file);
     timing["load"] = ms_since(t);  // generation, scene file, meshes
-    summary["seed"] = scene.seed;
-    summary["objects"] = scene.objects.size();
-    json kinds = json::array();
+    summary.seed = scene.seed;
+    summary.objects = scene.objects.size();
+    std::vector<std::string> kinds;
     int bagged = 0;
     for (const ObjectSpec& o : scene.objects) {
       kinds.push_back(o.shape.generator);
       bagged += o.bag ? 1 : 0;
     }
-    summary["object_kinds"] = kinds;
-    summary["bagged_objects"] = bagged;
+    summary.object_kinds = kinds;
+    summary.bagged_objects = bagged;
     const std::vector<GripperSpec> grippers = scene_grippers(in, scene);
-    json gripper_names = json::array();
+    std::vector<std::string> gripper_names;
     for (const GripperSpec& g : grippers) gripper_names.push_back(g.name);
-    summary["grippers"] = gripper_names;
+    summary.grippers = gripper_names;
 
     t = std::chrono::steady_clock::now();
     const SettledScene settled = settle(scene, in.settle);
     timing["settle"] = ms_since(t);
-    summary["at_rest"] = settled.at_rest;
+    summary.at_rest = settled.at_rest;
 
     t = std::chrono::steady_clock::now();
     // Ground truth only with sensing_truth: an experiment scores lifts.
@@ -185,8 +191,8 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     const SurfaceModel model = build_model(cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
                                            scene.model.colour_refit || truth ? frame.left : cv::Mat());
     timing["model"] = ms_since(t);
-    summary["model_objects"] = model.objects.size();
-    if (truth) summary["sensing"] = sensing_against_truth(scene, frame, disparity, cloud, model);
+    summary.model_objects = model.objects.size();
+    if (truth) summary.sensing = sensing_against_truth(scene, frame, disparity, cloud, model);
 
     // The same limit as the single-scene pipeline (cli/pipeline.cpp).
     long count = 0;
@@ -214,9 +220,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
     });
     std::map<int, int> rank;
     for (std::size_t i = 0; i < accepted.size(); ++i) rank[accepted[i]] = static_cast<int>(i) + 1;
-    summary["candidates"] = result.candidates.size();
-    summary["accepted"] = accepted.size();
-    summary["best"] = result.best ? json(*result.best) : json(nullptr);
+    summary.plan = ScenePlanRecord{result.candidates.size(), accepted.size(), result.best};
 
     const auto chosen = select_candidates(result, in.spec.execute, derive_seed(in.spec.seed, fnv1a(job.id)));
     t = std::chrono::steady_clock::now();
@@ -237,47 +241,47 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, RendererSlot& slo
       }
       const ObjectSpec* gt = nearest >= 0 ? &scene.objects[static_cast<std::size_t>(nearest)] : nullptr;
       const auto r = rank.find(id);
-      json row = {{"key", job.id + "/" + gripper.name + "/" + std::to_string(id)},
-                  {"type", "trial"},
-                  {"scene", job.id},
-                  {"seed", scene.seed},
-                  {"scene_file", scene_file},
-                  {"pile", job.pile},
-                  {"objects", scene.objects.size()},
-                  {"object", c.object},
-                  {"gt_object", gt ? json(gt->name) : json(nullptr)},
-                  {"object_kind", gt ? json(gt->shape.generator) : json(nullptr)},
-                  {"bagged", gt ? gt->bag.has_value() : false},
-                  {"gripper", gripper.name},
-                  {"candidate", id},
-                  {"candidate_kind", c.kind == GraspKind::Top ? "top" : "side"},
-                  {"selection", selection},
-                  {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)},
-                  {"criteria_raw", criteria_to_json(c.values, c.bound)},
-                  {"criteria", scores_to_json(c.scores)},
-                  {"score", c.score},
-                  {"rank", r != rank.end() ? json(r->second) : json(nullptr)},
-                  {"opening", c.grasp.opening},
-                  {"lift", outcome_to_json(outcome, in.timing)}};
-      rows += row.dump() + "\n";
+      TrialRecord row;
+      row.key = job.id + "/" + gripper.name + "/" + std::to_string(id);
+      row.scene = job.id;
+      row.seed = scene.seed;
+      row.scene_file = scene_file;
+      row.pile = job.pile;
+      row.objects = scene.objects.size();
+      row.object = c.object;
+      if (gt) {
+        row.gt_object = gt->name;
+        row.object_kind = gt->shape.generator;
+        row.bagged = gt->bag.has_value();
+      }
+      row.gripper = gripper.name;
+      row.candidate = id;
+      row.candidate_kind = kind_name(c.kind);
+      row.selection = selection;
+      row.eliminated = c.eliminated;
+      row.criteria_raw = criteria_record(c.values, c.bound);
+      row.criteria = c.scores;
+      row.score = c.score;
+      if (r != rank.end()) row.rank = r->second;
+      row.opening = c.grasp.opening;
+      row.lift = lift_record(outcome, in.timing);
+      rows += to_json(row).dump() + "\n";
       ++block.trials;
       block.lifted += outcome.success ? 1 : 0;
       if (result.best && id == *result.best) best_lifted = outcome.success;
     }
     timing["execute"] = ms_since(t);
-    summary["executed"] = block.trials;
-    summary["lifted"] = block.lifted;
-    summary["best_lifted"] = best_lifted ? json(*best_lifted) : json(nullptr);
+    summary.execution = SceneExecutionRecord{block.trials, block.lifted, best_lifted};
   } catch (const std::exception& e) {
     // A failed scene is a result: its rows so far are dropped, the error kept.
     rows.clear();
     block.trials = block.lifted = 0;
     block.failed = true;
-    summary["error"] = e.what();
+    summary.error = e.what();
   }
   timing["total"] = ms_since(scene_start);
-  if (in.timing) summary["timing_ms"] = timing;
-  block.text = rows + summary.dump() + "\n";
+  if (in.timing) summary.timing_ms = timing;
+  block.text = rows + to_json(summary).dump() + "\n";
   return block;
 }
 

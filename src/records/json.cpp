@@ -1,7 +1,8 @@
-#include "cli/serialize.hpp"
+#include "records/json.hpp"
 
 #include <cmath>
 
+#include "records/results.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -127,32 +128,6 @@ SurfaceModel model_from_json(const json& j, const fs::path& file) {
   return model;
 }
 
-json criteria_to_json(const CriteriaValues& v, bool bound) {
-  // A candidate pruning did not fully evaluate has only its pose-only
-  // values (and a collision that eliminated it); the rest are null.
-  const auto computed = [bound](const json& value) { return bound ? json(nullptr) : value; };
-  return {{"collision", bound && !v.collision ? json(nullptr) : json(v.collision)},
-          {"clearance", computed(v.clearance)},
-          {"centroid_distance", v.centroid_distance},
-          {"height", v.height},
-          {"angle_stddev", computed(v.angle_stddev)},
-          {"clearance_deviation", computed(v.clearance_deviation)},
-          {"surface_contact", computed(v.surface_contact)},
-          {"friction_alignment", computed(v.friction_alignment)},
-          {"gravity_torque", v.gravity_torque}};
-}
-
-json scores_to_json(const CriteriaScores& s) {
-  return {{"clearance", s.clearance},
-          {"centroid_distance", s.centroid_distance},
-          {"height", s.height},
-          {"angle_stddev", s.angle_stddev},
-          {"clearance_deviation", s.clearance_deviation},
-          {"surface_contact", s.surface_contact},
-          {"friction_alignment", s.friction_alignment},
-          {"gravity_torque", s.gravity_torque}};
-}
-
 json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers) {
   json candidates = json::array();
   for (const Candidate& c : result.candidates) {
@@ -165,8 +140,8 @@ json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grip
          {"segment", c.segment},
          {"pose", pose_to_json(c.grasp.X_WG)},
          {"opening", c.grasp.opening},
-         {"criteria", criteria_to_json(c.values, c.bound)},
-         {"normalised", scores_to_json(c.scores)},
+         {"criteria", to_json(criteria_record(c.values, c.bound))},
+         {"normalised", to_json(c.scores)},
          {"score", c.score},
          {"bound", c.bound},
          {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)}});
@@ -215,21 +190,6 @@ std::optional<StoredGrasp> best_grasp_from_json(const json& j, const fs::path& f
     return stored;
   }
   throw InputError(file, 0, "best", "no candidate has id " + std::to_string(best.get<int>()));
-}
-
-json outcome_to_json(const LiftOutcome& o, bool timing) {
-  json j = {{"success", o.success},
-            {"failure", o.failure ? json(*o.failure) : json(nullptr)},
-            {"object", o.object},
-            {"lift_height", o.lift_height},
-            {"slip_mm", o.slip_mm},
-            {"tilt_deg", o.tilt_deg},
-            {"min_contacts", o.min_contacts},
-            {"disturbance_mm", o.disturbance_mm},
-            {"score", o.score},
-            {"sim_s", o.sim_s}};
-  if (timing) j["wall_ms"] = o.wall_ms;
-  return j;
 }
 
 }  // namespace graspcell

@@ -1,5 +1,6 @@
 #pragma once
-/// JSON forms of the data that flows between stages (docs/outputs.md).
+/// JSON forms of the stages' outputs that runs write and read back
+/// (docs/outputs.md): settled.json, model.json, grasps.json, poses.
 /// Readers throw InputError naming the file and the field.
 #include <filesystem>
 #include <string>
@@ -25,12 +26,9 @@ SettledScene settled_from_json(const nlohmann::json& j, const Scene& scene, cons
 nlohmann::json model_to_json(const SurfaceModel& model);
 SurfaceModel model_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-/// A candidate's raw criteria (units as CriteriaValues; +inf becomes null).
-/// With `bound` (pruning never evaluated it fully) the criteria it lacks are null.
-nlohmann::json criteria_to_json(const CriteriaValues& values, bool bound);
-/// Normalised criterion scores, each in [0, 1].
-nlohmann::json scores_to_json(const CriteriaScores& scores);
-
+/// grasps.json: every candidate of `result` (criteria as CriteriaRecord,
+/// records/results.hpp), the bests and the plan's work; `grippers` are the
+/// ones given to plan().
 nlohmann::json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers);
 
 /// One candidate of a grasps.json, as needed to execute it.
@@ -42,9 +40,7 @@ struct StoredGrasp {
 /// The candidate `best` of a grasps.json (nullopt when `best` is null).
 std::optional<StoredGrasp> best_grasp_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-/// Every LiftOutcome field; `wall_ms` (the only timing field) only if `timing`.
-nlohmann::json outcome_to_json(const LiftOutcome& outcome, bool timing = true);
-
+/// "top" or "side", as grasps.json and results.jsonl name a GraspKind.
 const char* kind_name(GraspKind kind);
 
 }  // namespace graspcell

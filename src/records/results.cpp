@@ -1,0 +1,296 @@
+// results.jsonl rows: their JSON form, written and read in one place.
+#include "records/results.hpp"
+
+#include <cmath>
+
+#include "records/fields.hpp"
+
+namespace graspcell {
+using nlohmann::json;
+using records::Fields;
+using records::or_null;
+
+namespace {
+
+/// A finite value, or nullopt (written as null) for an infinite or NaN one.
+std::optional<double> finite(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
+
+std::optional<std::vector<std::string>> optional_strings(const Fields& f, const json& object, const std::string& key) {
+  const json* v = f.find(object, key);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_array()) f.fail(key, "expected a list of strings, got " + v->dump());
+  std::vector<std::string> names;
+  for (const json& s : *v) {
+    if (!s.is_string()) f.fail(key, "expected a list of strings, got " + v->dump());
+    names.push_back(s.get<std::string>());
+  }
+  return names;
+}
+
+CriteriaRecord criteria_record_from_json(const json& j, const Fields& f, const std::string& key) {
+  if (!j.is_object()) f.fail(key, "expected an object of raw criteria, got " + j.dump());
+  const auto number = [&](const char* name) { return f.optional_number(j, name, key + "." + name); };
+  CriteriaRecord c;
+  if (const json* v = f.find(j, "collision"); v != nullptr && !v->is_null())
+    c.collision = f.boolean(j, "collision", key + ".collision", std::nullopt);
+  c.clearance = number("clearance");
+  c.centroid_distance = number("centroid_distance");
+  c.height = number("height");
+  c.angle_stddev = number("angle_stddev");
+  c.clearance_deviation = number("clearance_deviation");
+  if (const auto n = f.optional_integer(j, "surface_contact", key + ".surface_contact")) c.surface_contact = static_cast<int>(*n);
+  c.friction_alignment = number("friction_alignment");
+  c.gravity_torque = number("gravity_torque");
+  return c;
+}
+
+/// The eight normalised scores, each required, null read as 0, in [0, 1].
+CriteriaScores scores_from_json(const json& j, const Fields& f) {
+  if (!j.is_object()) f.fail("criteria", "expected an object of normalised scores, got " + j.dump());
+  const auto score = [&](const char* name) {
+    const std::string path = std::string("criteria.") + name;
+    const double v = f.number(j, name, path, std::nullopt);
+    if (!(v >= 0.0 && v <= 1.0)) f.fail(path, "normalised score " + std::to_string(v) + " is not in [0, 1]");
+    return v;
+  };
+  CriteriaScores s;
+  s.clearance = score("clearance");
+  s.centroid_distance = score("centroid_distance");
+  s.height = score("height");
+  s.angle_stddev = score("angle_stddev");
+  s.clearance_deviation = score("clearance_deviation");
+  s.surface_contact = score("surface_contact");
+  s.friction_alignment = score("friction_alignment");
+  s.gravity_torque = score("gravity_torque");
+  return s;
+}
+
+}  // namespace
+
+std::string row_type(const json& row, const RecordSource& source) {
+  return Fields(source).string(row, "type", "type");
+}
+
+LiftRecord lift_record(const LiftOutcome& o, bool timing) {
+  LiftRecord r;
+  r.success = o.success;
+  r.failure = o.failure;
+  r.object = o.object;
+  r.lift_height = o.lift_height;
+  r.slip_mm = o.slip_mm;
+  r.tilt_deg = o.tilt_deg;
+  r.min_contacts = o.min_contacts;
+  r.disturbance_mm = o.disturbance_mm;
+  r.score = o.score;
+  r.sim_s = o.sim_s;
+  if (timing) r.wall_ms = o.wall_ms;
+  return r;
+}
+
+json to_json(const LiftRecord& r) {
+  json j = {{"success", r.success},
+            {"failure", or_null(r.failure)},
+            {"object", r.object},
+            {"lift_height", r.lift_height},
+            {"slip_mm", r.slip_mm},
+            {"tilt_deg", r.tilt_deg},
+            {"min_contacts", r.min_contacts},
+            {"disturbance_mm", r.disturbance_mm},
+            {"score", r.score},
+            {"sim_s", r.sim_s}};
+  if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
+  return j;
+}
+
+LiftRecord lift_record_from_json(const json& j, const RecordSource& source, const std::string& key) {
+  const Fields f(source);
+  if (!j.is_object()) f.fail(key, "expected null or an object, got " + j.dump());
+  const std::string p = key.empty() ? "" : key + ".";
+  LiftRecord l;
+  l.success = f.boolean(j, "success", p + "success", std::nullopt);
+  if (const json* fail = f.find(j, "failure"); fail != nullptr && fail->is_string()) l.failure = fail->get<std::string>();
+  l.score = f.number(j, "score", p + "score", std::nullopt);
+  if (!(l.score >= 0.0 && l.score <= 1.0)) f.fail(p + "score", "lift score " + std::to_string(l.score) + " is not in [0, 1]");
+  l.object = static_cast<int>(f.integer(j, "object", p + "object", -1));
+  l.lift_height = f.number(j, "lift_height", p + "lift_height", 0.0, NAN);
+  l.slip_mm = f.number(j, "slip_mm", p + "slip_mm", 0.0, NAN);
+  l.tilt_deg = f.number(j, "tilt_deg", p + "tilt_deg", 0.0, NAN);
+  l.disturbance_mm = f.number(j, "disturbance_mm", p + "disturbance_mm", 0.0, NAN);
+  l.min_contacts = static_cast<int>(f.number(j, "min_contacts", p + "min_contacts", 0.0));
+  l.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
+  l.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
+  return l;
+}
+
+CriteriaRecord criteria_record(const CriteriaValues& v, bool bound) {
+  // A candidate pruning did not fully evaluate has only its pose-only
+  // values (and a collision that eliminated it); the rest are null.
+  const auto computed = [bound](double value) { return bound ? std::nullopt : finite(value); };
+  CriteriaRecord c;
+  if (!bound || v.collision) c.collision = v.collision;
+  c.clearance = computed(v.clearance);
+  c.centroid_distance = finite(v.centroid_distance);
+  c.height = finite(v.height);
+  c.angle_stddev = computed(v.angle_stddev);
+  c.clearance_deviation = computed(v.clearance_deviation);
+  if (!bound) c.surface_contact = v.surface_contact;
+  c.friction_alignment = computed(v.friction_alignment);
+  c.gravity_torque = finite(v.gravity_torque);
+  return c;
+}
+
+json to_json(const CriteriaRecord& c) {
+  return {{"collision", or_null(c.collision)},
+          {"clearance", or_null(c.clearance)},
+          {"centroid_distance", or_null(c.centroid_distance)},
+          {"height", or_null(c.height)},
+          {"angle_stddev", or_null(c.angle_stddev)},
+          {"clearance_deviation", or_null(c.clearance_deviation)},
+          {"surface_contact", or_null(c.surface_contact)},
+          {"friction_alignment", or_null(c.friction_alignment)},
+          {"gravity_torque", or_null(c.gravity_torque)}};
+}
+
+json to_json(const CriteriaScores& s) {
+  return {{"clearance", s.clearance},
+          {"centroid_distance", s.centroid_distance},
+          {"height", s.height},
+          {"angle_stddev", s.angle_stddev},
+          {"clearance_deviation", s.clearance_deviation},
+          {"surface_contact", s.surface_contact},
+          {"friction_alignment", s.friction_alignment},
+          {"gravity_torque", s.gravity_torque}};
+}
+
+json to_json(const TrialRecord& t) {
+  return {{"key", t.key},
+          {"type", "trial"},
+          {"scene", t.scene},
+          {"seed", t.seed},
+          {"scene_file", t.scene_file},
+          {"pile", t.pile},
+          {"objects", t.objects},
+          {"object", t.object},
+          {"gt_object", or_null(t.gt_object)},
+          {"object_kind", or_null(t.object_kind)},
+          {"bagged", t.bagged},
+          {"gripper", t.gripper},
+          {"candidate", t.candidate},
+          {"candidate_kind", t.candidate_kind},
+          {"selection", t.selection},
+          {"eliminated", or_null(t.eliminated)},
+          {"criteria_raw", to_json(t.criteria_raw)},
+          {"criteria", to_json(t.criteria)},
+          {"score", t.score},
+          {"rank", or_null(t.rank)},
+          {"opening", t.opening},
+          {"lift", t.lift ? to_json(*t.lift) : json(nullptr)}};
+}
+
+TrialRecord trial_record_from_json(const json& r, const RecordSource& source) {
+  const Fields f(source);
+  TrialRecord t;
+  t.key = f.string(r, "key", "key");
+  t.scene = f.id(r, "scene", "scene");
+  t.gripper = f.string(r, "gripper", "gripper");
+  const json& cand = f.get(r, "candidate", "candidate");
+  if (!cand.is_number_integer()) f.fail("candidate", "expected an integer id, got " + cand.dump());
+  t.candidate = cand.get<int>();
+  // Shown only: a kind or selection of another type is ignored.
+  if (const json* k = f.find(r, "candidate_kind"); k != nullptr && k->is_string()) t.candidate_kind = k->get<std::string>();
+  if (const json* s = f.find(r, "selection"); s != nullptr && s->is_string()) t.selection = s->get<std::string>();
+  if (const auto object = f.optional_integer(r, "object", "object")) t.object = static_cast<int>(*object);
+  f.get(r, "object_kind", "object_kind");  // required, null when no scene object matched the grasp
+  t.object_kind = f.optional_string(r, "object_kind", "object_kind");
+  t.gt_object = f.optional_string(r, "gt_object", "gt_object");
+  t.pile = f.boolean(r, "pile", "pile", false);
+  t.bagged = f.boolean(r, "bagged", "bagged", false);
+  const json& elim = f.get(r, "eliminated", "eliminated");
+  if (!elim.is_null() && !elim.is_string()) f.fail("eliminated", "expected null or a reason, got " + elim.dump());
+  t.eliminated = f.optional_string(r, "eliminated", "eliminated");
+  t.criteria = scores_from_json(f.get(r, "criteria", "criteria"), f);
+  if (const json* raw = f.find(r, "criteria_raw")) t.criteria_raw = criteria_record_from_json(*raw, f, "criteria_raw");
+  t.score = f.number(r, "score", "score", std::nullopt);
+  if (const json* rank = f.find(r, "rank"); rank != nullptr && !rank->is_null()) {
+    if (!rank->is_number_integer()) f.fail("rank", "expected null or an integer, got " + rank->dump());
+    t.rank = rank->get<int>();
+  }
+  t.seed = static_cast<std::uint64_t>(f.integer(r, "seed", "seed", 0));
+  if (f.find(r, "scene_file") != nullptr) t.scene_file = f.string(r, "scene_file", "scene_file");
+  t.objects = static_cast<std::size_t>(f.integer(r, "objects", "objects", 0));
+  t.opening = f.number(r, "opening", "opening", 0.0);
+  if (const json* lift = f.find(r, "lift"); lift != nullptr && !lift->is_null())
+    t.lift = lift_record_from_json(*lift, source, "lift");
+  return t;
+}
+
+json to_json(const SceneRecord& s) {
+  json j = {{"key", s.key},     {"type", "scene"},    {"scene", s.scene},
+            {"index", s.index}, {"generated", s.generated}, {"scene_file", s.scene_file},
+            {"pile", s.pile},   {"seed", s.seed},     {"error", or_null(s.error)}};
+  if (s.generation_index) j["generation_index"] = *s.generation_index;
+  if (s.mesh_dir) j["mesh_dir"] = *s.mesh_dir;
+  if (s.objects) j["objects"] = *s.objects;
+  if (s.object_kinds) j["object_kinds"] = *s.object_kinds;
+  if (s.bagged_objects) j["bagged_objects"] = *s.bagged_objects;
+  if (s.grippers) j["grippers"] = *s.grippers;
+  if (s.at_rest) j["at_rest"] = *s.at_rest;
+  if (s.model_objects) j["model_objects"] = *s.model_objects;
+  if (s.sensing) j["sensing"] = *s.sensing;
+  if (s.plan) {
+    j["candidates"] = s.plan->candidates;
+    j["accepted"] = s.plan->accepted;
+    j["best"] = or_null(s.plan->best);
+  }
+  if (s.execution) {
+    j["executed"] = s.execution->executed;
+    j["lifted"] = s.execution->lifted;
+    j["best_lifted"] = or_null(s.execution->best_lifted);
+  }
+  if (s.timing_ms) j["timing_ms"] = *s.timing_ms;
+  if (s.overlay) j["overlay"] = *s.overlay;
+  return j;
+}
+
+SceneRecord scene_record_from_json(const json& r, const RecordSource& source) {
+  const Fields f(source);
+  SceneRecord s;
+  s.scene = f.id(r, "scene", "scene");
+  if (f.find(r, "key") != nullptr) s.key = f.string(r, "key", "key");
+  s.index = static_cast<int>(f.integer(r, "index", "index", 0));
+  s.generated = f.boolean(r, "generated", "generated", false);
+  if (f.find(r, "scene_file") != nullptr) s.scene_file = f.string(r, "scene_file", "scene_file");
+  s.pile = f.boolean(r, "pile", "pile", false);
+  s.seed = static_cast<std::uint64_t>(f.integer(r, "seed", "seed", 0));
+  s.error = f.optional_string(r, "error", "error");
+  if (const auto g = f.optional_integer(r, "generation_index", "generation_index"))
+    s.generation_index = static_cast<std::uint64_t>(*g);
+  s.mesh_dir = f.optional_string(r, "mesh_dir", "mesh_dir");
+  if (const auto n = f.optional_integer(r, "objects", "objects")) s.objects = static_cast<std::size_t>(*n);
+  s.object_kinds = optional_strings(f, r, "object_kinds");
+  if (const auto n = f.optional_integer(r, "bagged_objects", "bagged_objects")) s.bagged_objects = static_cast<int>(*n);
+  s.grippers = optional_strings(f, r, "grippers");
+  if (f.find(r, "at_rest") != nullptr) s.at_rest = f.boolean(r, "at_rest", "at_rest", std::nullopt);
+  if (const auto n = f.optional_integer(r, "model_objects", "model_objects")) s.model_objects = static_cast<std::size_t>(*n);
+  if (const json* sensing = f.find(r, "sensing")) s.sensing = *sensing;
+  if (f.find(r, "candidates") != nullptr) {
+    ScenePlanRecord p;
+    p.candidates = static_cast<std::size_t>(f.integer(r, "candidates", "candidates", std::nullopt));
+    p.accepted = static_cast<std::size_t>(f.integer(r, "accepted", "accepted", std::nullopt));
+    if (const auto best = f.optional_integer(r, "best", "best")) p.best = static_cast<int>(*best);
+    s.plan = p;
+  }
+  if (f.find(r, "executed") != nullptr) {
+    SceneExecutionRecord e;
+    e.executed = static_cast<int>(f.integer(r, "executed", "executed", std::nullopt));
+    e.lifted = static_cast<int>(f.integer(r, "lifted", "lifted", std::nullopt));
+    if (const json* b = f.find(r, "best_lifted"); b != nullptr && !b->is_null())
+      e.best_lifted = f.boolean(r, "best_lifted", "best_lifted", std::nullopt);
+    s.execution = e;
+  }
+  if (const json* timing = f.find(r, "timing_ms")) s.timing_ms = f.numbers(*timing, "timing_ms");
+  if (const json* o = f.find(r, "overlay"); o != nullptr && o->is_string()) s.overlay = o->get<std::string>();
+  return s;
+}
+
+}  // namespace graspcell

@@ -1,0 +1,1 @@
+graspcell_test(test_records SOURCES records_test.cpp LIBS graspcell_records)

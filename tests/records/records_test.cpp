@@ -1,0 +1,303 @@
+/// The records' JSON forms: record -> JSON text -> record gives the same
+/// record, and a malformed row is an InputError naming file, line and field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+#include "records/json.hpp"
+#include "records/results.hpp"
+#include "records/run_files.hpp"
+#include "scene/load.hpp"
+
+namespace graspcell {
+namespace {
+using nlohmann::json;
+
+const RecordSource kSource{"dir/results.jsonl", 7};
+
+/// The record as a row reads it back from its written text.
+template <typename Record, typename Read>
+Record through_text(const Record& record, Read read) {
+  return read(json::parse(to_json(record).dump()), kSource);
+}
+
+LiftRecord lifted() {
+  LiftOutcome o;
+  o.success = true;
+  o.object = 2;
+  o.lift_height = 0.05;
+  o.slip_mm = 0.236;
+  o.tilt_deg = 1.5;
+  o.min_contacts = 3;
+  o.disturbance_mm = 0.1 + 0.2;
+  o.score = 1.0 / 3.0;
+  o.sim_s = 3.0;
+  o.wall_ms = 12.5;
+  return lift_record(o, true);
+}
+
+TrialRecord trial() {
+  TrialRecord t;
+  t.key = "gen-000001/parallel/4";
+  t.scene = "gen-000001";
+  t.seed = 18446744073709551557ULL;  // above 2^63: written unsigned
+  t.scene_file = "scenes/gen-000001.yaml";
+  t.pile = true;
+  t.objects = 3;
+  t.object = 1;
+  t.gt_object = "box_1";
+  t.object_kind = "box";
+  t.bagged = true;
+  t.gripper = "parallel";
+  t.candidate = 4;
+  t.candidate_kind = "side";
+  t.selection = "top";
+  CriteriaValues v;
+  v.clearance = std::numeric_limits<double>::infinity();  // no pad ray met the object: null
+  v.centroid_distance = 0.01;
+  v.height = 0.02;
+  v.surface_contact = 2;
+  v.gravity_torque = 1e-300;
+  t.criteria_raw = criteria_record(v, false);
+  t.criteria.clearance = 0.5;
+  t.criteria.height = 5e-324;
+  t.criteria.gravity_torque = 1.0;
+  t.score = 0.236;
+  t.rank = 2;
+  t.opening = 0.08;
+  t.lift = lifted();
+  return t;
+}
+
+void expect_same(const TrialRecord& a, const TrialRecord& b) {
+  EXPECT_EQ(to_json(a), to_json(b));
+  EXPECT_EQ(a.key, b.key);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.object, b.object);
+  EXPECT_EQ(a.gt_object, b.gt_object);
+  EXPECT_EQ(a.object_kind, b.object_kind);
+  EXPECT_EQ(a.eliminated, b.eliminated);
+  EXPECT_EQ(a.criteria_raw.clearance, b.criteria_raw.clearance);
+  EXPECT_EQ(a.criteria_raw.surface_contact, b.criteria_raw.surface_contact);
+  EXPECT_EQ(a.criteria.height, b.criteria.height);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(a.rank, b.rank);
+  ASSERT_EQ(a.lift.has_value(), b.lift.has_value());
+  if (a.lift) {
+    EXPECT_EQ(a.lift->disturbance_mm, b.lift->disturbance_mm);
+    EXPECT_EQ(a.lift->wall_ms, b.lift->wall_ms);
+  }
+}
+
+TEST(TrialRecord, RoundTripsThroughItsText) {
+  const TrialRecord t = trial();
+  expect_same(through_text(t, trial_record_from_json), t);
+  EXPECT_FALSE(t.criteria_raw.clearance.has_value());
+
+  TrialRecord eliminated = t;  // not executed, no object matched, no rank, untimed
+  eliminated.eliminated = "clearance";
+  eliminated.gt_object.reset();
+  eliminated.object_kind.reset();
+  eliminated.rank.reset();
+  eliminated.lift.reset();
+  expect_same(through_text(eliminated, trial_record_from_json), eliminated);
+  EXPECT_TRUE(to_json(eliminated)["lift"].is_null());
+}
+
+TEST(TrialRecord, BoundCandidatesHaveOnlyPoseOnlyCriteria) {
+  CriteriaValues v;
+  v.collision = false;
+  v.height = 0.03;
+  const json j = to_json(criteria_record(v, true));
+  EXPECT_TRUE(j["collision"].is_null());
+  EXPECT_TRUE(j["clearance"].is_null());
+  EXPECT_TRUE(j["surface_contact"].is_null());
+  EXPECT_EQ(j["height"], 0.03);
+  v.collision = true;  // the collision that eliminated it is kept
+  EXPECT_EQ(to_json(criteria_record(v, true))["collision"], true);
+}
+
+TEST(TrialRecord, UntimedLiftHasNoWallTime) {
+  LiftOutcome o;
+  o.wall_ms = 3.0;
+  EXPECT_FALSE(to_json(lift_record(o, false)).contains("wall_ms"));
+  EXPECT_EQ(to_json(lift_record(o, true))["wall_ms"], 3.0);
+}
+
+/// The InputError of reading `row` as a trial row from kSource.
+InputError trial_error(const json& row) {
+  try {
+    trial_record_from_json(row, kSource);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for " << row.dump();
+  return InputError("", 0, "", "");
+}
+
+TEST(TrialRecord, MalformedRowsNameFileLineAndField) {
+  json missing = to_json(trial());
+  missing["criteria"].erase("height");
+  InputError e = trial_error(missing);
+  EXPECT_EQ(e.file(), kSource.file);
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_EQ(e.key(), "criteria.height");
+
+  json wrong = to_json(trial());
+  wrong["lift"]["success"] = "yes";
+  e = trial_error(wrong);
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_EQ(e.key(), "lift.success");
+
+  json out_of_range = to_json(trial());
+  out_of_range["criteria"]["clearance"] = 1.5;
+  EXPECT_EQ(trial_error(out_of_range).key(), "criteria.clearance");
+
+  json raw = to_json(trial());
+  raw["criteria_raw"]["surface_contact"] = "two";
+  EXPECT_EQ(trial_error(raw).key(), "criteria_raw.surface_contact");
+
+  json no_key = to_json(trial());
+  no_key.erase("key");
+  EXPECT_EQ(trial_error(no_key).key(), "key");
+}
+
+SceneRecord scene() {
+  SceneRecord s;
+  s.key = "gen-000001/scene";
+  s.scene = "gen-000001";
+  s.index = 1;
+  s.generated = true;
+  s.scene_file = "scenes/gen-000001.yaml";
+  s.seed = 42;
+  s.generation_index = 1;
+  s.mesh_dir = "meshes/ycb";
+  s.objects = 3;
+  s.object_kinds = std::vector<std::string>{"box", "mesh", "cylinder"};
+  s.bagged_objects = 1;
+  s.grippers = std::vector<std::string>{"parallel"};
+  s.at_rest = true;
+  s.model_objects = 2;
+  s.sensing = json{{"mean_iou", 0.9}, {"objects", {{"median_abs_mm", nullptr}}}};
+  s.plan = ScenePlanRecord{120, 40, 7};
+  s.execution = SceneExecutionRecord{5, 3, false};
+  s.timing_ms = std::map<std::string, double>{{"load", 1.5}, {"total", 9.25}};
+  return s;
+}
+
+TEST(SceneRecord, RoundTripsThroughItsText) {
+  const SceneRecord s = scene();
+  const SceneRecord back = through_text(s, scene_record_from_json);
+  EXPECT_EQ(to_json(back), to_json(s));
+  EXPECT_EQ(back.plan->best, 7);
+  EXPECT_EQ(back.execution->best_lifted, false);
+  EXPECT_EQ(back.timing_ms, s.timing_ms);
+
+  SceneRecord failed;  // failed while loading: only the fields every scene row has
+  failed.key = "a/scene";
+  failed.scene = "a";
+  failed.scene_file = "scenes/a.yaml";
+  failed.error = "scenes/a.yaml:3: objects: missing field";
+  const json j = to_json(failed);
+  EXPECT_FALSE(j.contains("candidates"));
+  EXPECT_FALSE(j.contains("best"));
+  EXPECT_FALSE(j.contains("timing_ms"));
+  EXPECT_EQ(to_json(through_text(failed, scene_record_from_json)), j);
+}
+
+TEST(SceneRecord, MalformedRowsNameFileLineAndField) {
+  json bad = to_json(scene());
+  bad["executed"] = "five";
+  try {
+    scene_record_from_json(bad, kSource);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), kSource.file);
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_EQ(e.key(), "executed");
+  }
+}
+
+TEST(RunTrialRecord, RoundTripsThroughItsText) {
+  RunTrialRecord t{lifted(), 12};
+  EXPECT_EQ(to_json(through_text(t, run_trial_record_from_json)), to_json(t));
+  RunTrialRecord none;
+  none.lift.failure = "no grasp";
+  const RunTrialRecord back = through_text(none, run_trial_record_from_json);
+  EXPECT_EQ(to_json(back), to_json(none));
+  EXPECT_FALSE(back.grasp.has_value());
+}
+
+TEST(GraspTrialRecord, RoundTripsThroughItsText) {
+  GraspTrialRecord r;
+  r.index = 3;
+  r.gripper = "parallel";
+  r.X_WG.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
+  r.width = 0.07;
+  r.candidate = 9;
+  r.lift = lifted();
+  const GraspTrialRecord back = through_text(r, grasp_trial_record_from_json);
+  EXPECT_EQ(to_json(back), to_json(r));
+  EXPECT_TRUE(back.X_WG.isApprox(r.X_WG));
+
+  json bad = to_json(r);
+  bad["pose"]["orientation"] = {0, 0, 0, 0};
+  try {
+    grasp_trial_record_from_json(bad, kSource);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_EQ(e.key(), "pose.orientation");
+  }
+}
+
+TEST(RunSummaryRecord, RoundTripsThroughItsText) {
+  RunSummaryRecord s;
+  s.scene = "demo";
+  s.scene_file = "/work/scenes/demo.yaml";
+  s.seed = 7;
+  s.model = ModelSummaryRecord{std::nullopt, 2, 5, {3, 4}};
+  s.plan = PlanSummaryRecord{100, 30};
+  s.planned = true;
+  s.best = 4;
+  s.execution = ExecutionSummaryRecord{false, std::string("missed")};
+  s.timing_ms = {{"plan", 0.236}};
+  EXPECT_EQ(to_json(through_text(s, run_summary_record_from_json)), to_json(s));
+
+  RunSummaryRecord render;  // `graspcell render`: no model, no plan, no best
+  render.scene = "demo";
+  render.scene_file = "/work/scenes/demo.yaml";
+  const json j = to_json(render);
+  EXPECT_FALSE(j.contains("best"));
+  EXPECT_EQ(j["timing_ms"], json::object());
+  EXPECT_EQ(to_json(through_text(render, run_summary_record_from_json)), j);
+}
+
+TEST(ExecuteSummaryRecord, RoundTripsThroughItsText) {
+  ExecuteSummaryRecord s{"demo", "/s/demo.yaml", "/g/grasps.json", true, 5, 2, 812.5, 2};
+  EXPECT_EQ(to_json(through_text(s, execute_summary_record_from_json)), to_json(s));
+  s.total_ms.reset();
+  s.jobs.reset();
+  const json j = to_json(s);
+  EXPECT_FALSE(j.contains("timing_ms"));
+  EXPECT_EQ(j["settled"], "reused");
+  EXPECT_EQ(to_json(through_text(s, execute_summary_record_from_json)), j);
+}
+
+// The records' numbers go through nlohmann::json's dump, which writes a text
+// that reads back as exactly the same double (Grisu2: the shortest in almost
+// every case, one or two digits longer in rare ones).
+TEST(RecordNumbers, JsonTextReadsBackExactly) {
+  for (const double v : {0.236, 0.1 + 0.2, 1e-300, 5e-324, 1.0 / 3.0, 0.05, 12.5}) {
+    const std::string text = json(v).dump();
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+  }
+  EXPECT_EQ(json(0.236).dump(), "0.236");
+  EXPECT_EQ(json(0.1 + 0.2).dump(), "0.30000000000000004");
+}
+
+}  // namespace
+}  // namespace graspcell
