@@ -27,18 +27,25 @@ std::optional<std::vector<std::string>> optional_strings(const Fields& f, const 
   return names;
 }
 
-CriteriaRecord criteria_record_from_json(const json& j, const Fields& f, const std::string& key) {
-  if (!j.is_object()) f.fail(key, "expected an object of raw criteria, got " + j.dump());
-  const auto number = [&](const char* name) { return f.optional_number(j, name, key + "." + name); };
+/// Shown only, like candidate_kind: a value of another type (hand-made rows
+/// may hold anything here) reads as null.
+CriteriaRecord criteria_record_from_json(const json& j) {
+  const auto value = [&j](const char* name) -> const json& {
+    static const json null;
+    return j.is_object() && j.contains(name) ? j[name] : null;
+  };
+  const auto number = [&](const char* name) {
+    const json& v = value(name);
+    return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+  };
   CriteriaRecord c;
-  if (const json* v = f.find(j, "collision"); v != nullptr && !v->is_null())
-    c.collision = f.boolean(j, "collision", key + ".collision", std::nullopt);
+  if (value("collision").is_boolean()) c.collision = value("collision").get<bool>();
   c.clearance = number("clearance");
   c.centroid_distance = number("centroid_distance");
   c.height = number("height");
   c.angle_stddev = number("angle_stddev");
   c.clearance_deviation = number("clearance_deviation");
-  if (const auto n = f.optional_integer(j, "surface_contact", key + ".surface_contact")) c.surface_contact = static_cast<int>(*n);
+  if (value("surface_contact").is_number_integer()) c.surface_contact = value("surface_contact").get<int>();
   c.friction_alignment = number("friction_alignment");
   c.gravity_torque = number("gravity_torque");
   return c;
@@ -209,7 +216,7 @@ TrialRecord trial_record_from_json(const json& r, const RecordSource& source) {
   if (!elim.is_null() && !elim.is_string()) f.fail("eliminated", "expected null or a reason, got " + elim.dump());
   t.eliminated = f.optional_string(r, "eliminated", "eliminated");
   t.criteria = scores_from_json(f.get(r, "criteria", "criteria"), f);
-  if (const json* raw = f.find(r, "criteria_raw")) t.criteria_raw = criteria_record_from_json(*raw, f, "criteria_raw");
+  if (const json* raw = f.find(r, "criteria_raw")) t.criteria_raw = criteria_record_from_json(*raw);
   t.score = f.number(r, "score", "score", std::nullopt);
   if (const json* rank = f.find(r, "rank"); rank != nullptr && !rank->is_null()) {
     if (!rank->is_number_integer()) f.fail("rank", "expected null or an integer, got " + rank->dump());

@@ -99,7 +99,9 @@ nlohmann::json to_json(const TrialRecord& trial);
 /// Reads a trial row. Required: key, scene (a string or an integer id),
 /// gripper, candidate, object_kind (null allowed), eliminated, criteria (the
 /// eight scores, null read as 0), score; the other fields default as in
-/// TrialRecord{} when absent, `lift` also when null.
+/// TrialRecord{} when absent, `lift` also when null. Fields that are only
+/// shown (candidate_kind, selection, criteria_raw's values) of another type
+/// are ignored, as docs/calibration.md says.
 TrialRecord trial_record_from_json(const nlohmann::json& j, const RecordSource& source);
 
 /// A scene's plan in its scene row.

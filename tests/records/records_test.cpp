@@ -156,9 +156,6 @@ TEST(TrialRecord, MalformedRowsNameFileLineAndField) {
   out_of_range["criteria"]["clearance"] = 1.5;
   EXPECT_EQ(trial_error(out_of_range).key(), "criteria.clearance");
 
-  json raw = to_json(trial());
-  raw["criteria_raw"]["surface_contact"] = "two";
-  EXPECT_EQ(trial_error(raw).key(), "criteria_raw.surface_contact");
 
   json no_key = to_json(trial());
   no_key.erase("key");
