@@ -14,6 +14,7 @@
 #include "model/model.hpp"
 #include "physics/physics.hpp"
 #include "plan/plan.hpp"
+#include "records/grasps.hpp"
 #include "records/json.hpp"
 #include "records/run_files.hpp"
 #include "render/render.hpp"
@@ -190,7 +191,7 @@ void plan_on_cloud(const RunRequest& request, const Inputs& in, std::ostream& ou
   stage_start = std::chrono::steady_clock::now();
   const PlanResult result = plan(model, in.grippers, scene.obstacles, in.weights, in.plan_params);
   timing["plan"] = ms_since(stage_start);
-  const json grasps = plan_to_json(result, in.grippers);
+  const json grasps = to_json(grasps_record(result, in.grippers));
   write_json(request.out / "grasps.json", grasps);
   const std::optional<StoredGrasp> best = best_grasp_from_json(grasps, request.out / "grasps.json");
   report_best(best, summary, out);
@@ -303,7 +304,7 @@ void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& lo
     stage_start = std::chrono::steady_clock::now();
     const PlanResult result = plan(*model, in.grippers, scene.obstacles, in.weights, in.plan_params);
     timing["plan"] = ms_since(stage_start);
-    grasps = plan_to_json(result, in.grippers);
+    grasps = to_json(grasps_record(result, in.grippers));
     if (!left.empty())
       write_image(request.out / "overlay.png", draw_overlay(left, scene.rig, *model, result, in.grippers, 5));
     size_t accepted = 0;

@@ -76,6 +76,17 @@ std::optional<long long> Fields::optional_integer(const json& object, const std:
   return integer(object, key, path, std::nullopt);
 }
 
+std::vector<std::string> Fields::strings(const json& object, const std::string& key, const std::string& path) const {
+  const json& v = get(object, key, path);
+  if (!v.is_array()) fail(path, "expected a list of strings, got " + v.dump());
+  std::vector<std::string> items;
+  for (const json& s : v) {
+    if (!s.is_string()) fail(path, "expected a list of strings, got " + v.dump());
+    items.push_back(s.get<std::string>());
+  }
+  return items;
+}
+
 std::map<std::string, double> Fields::numbers(const json& object, const std::string& path) const {
   if (!object.is_object()) fail(path, "expected an object of numbers, got " + object.dump());
   std::map<std::string, double> values;

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +46,8 @@ class Fields {
   /// An integer, or nullopt when null or absent.
   std::optional<long long> optional_integer(const nlohmann::json& object, const std::string& key,
                                             const std::string& path) const;
+  /// A list of strings; required.
+  std::vector<std::string> strings(const nlohmann::json& object, const std::string& key, const std::string& path) const;
   /// An object of numbers (e.g. stage -> ms), `path` naming it.
   std::map<std::string, double> numbers(const nlohmann::json& object, const std::string& path) const;
   /// A string, or nullopt when null or absent.

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "records/results.hpp"
 #include "scene/load.hpp"
 
 namespace graspcell {
@@ -126,48 +125,6 @@ SurfaceModel model_from_json(const json& j, const fs::path& file) {
     model.objects.push_back(std::move(o));
   }
   return model;
-}
-
-json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers) {
-  json candidates = json::array();
-  for (const Candidate& c : result.candidates) {
-    candidates.push_back(
-        {{"id", c.id},
-         {"gripper", grippers.at(static_cast<size_t>(c.gripper)).name},
-         {"kind", kind_name(c.kind)},
-         {"object", c.object},
-         {"extrusion", c.extrusion},
-         {"segment", c.segment},
-         {"pose", pose_to_json(c.grasp.X_WG)},
-         {"opening", c.grasp.opening},
-         {"criteria", to_json(criteria_record(c.values, c.bound))},
-         {"normalised", to_json(c.scores)},
-         {"score", c.score},
-         {"bound", c.bound},
-         {"eliminated", c.eliminated ? json(*c.eliminated) : json(nullptr)}});
-  }
-  json names = json::array();
-  for (const GripperSpec& g : grippers) names.push_back(g.name);
-  const auto id_or_null = [](const std::optional<int>& id) { return id ? json(*id) : json(nullptr); };
-  json per_gripper = json::object();
-  for (size_t g = 0; g < grippers.size() && g < result.best_per_gripper.size(); ++g)
-    per_gripper[grippers[g].name] = id_or_null(result.best_per_gripper[g]);
-  json per_object = json::object();
-  for (const auto& [object, id] : result.best_per_object) per_object[std::to_string(object)] = id_or_null(id);
-  json per_object_exact = json::object();
-  for (const auto& [object, exact] : result.best_per_object_exact) per_object_exact[std::to_string(object)] = exact;
-  return {{"frame", "world"},
-          {"grippers", names},
-          {"candidates", candidates},
-          {"best", id_or_null(result.best)},
-          {"best_per_gripper", per_gripper},
-          {"best_per_object", per_object},
-          {"best_per_object_exact", per_object_exact},
-          {"timing",
-           {{"candidates_evaluated", result.timing.candidates_evaluated},
-            {"candidates_coarse", result.timing.candidates_coarse},
-            {"candidates_pruned", result.timing.candidates_pruned},
-            {"ms", result.timing.ms}}}};
 }
 
 std::optional<StoredGrasp> best_grasp_from_json(const json& j, const fs::path& file) {

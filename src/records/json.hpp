@@ -1,6 +1,7 @@
 #pragma once
 /// JSON forms of the stages' outputs that runs write and read back
-/// (docs/outputs.md): settled.json, model.json, grasps.json, poses.
+/// (docs/outputs.md): settled.json, model.json, poses (grasps.json:
+/// records/grasps.hpp).
 /// Readers throw InputError naming the file and the field.
 #include <filesystem>
 #include <string>
@@ -26,18 +27,15 @@ SettledScene settled_from_json(const nlohmann::json& j, const Scene& scene, cons
 nlohmann::json model_to_json(const SurfaceModel& model);
 SurfaceModel model_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-/// grasps.json: every candidate of `result` (criteria as CriteriaRecord,
-/// records/results.hpp), the bests and the plan's work; `grippers` are the
-/// ones given to plan().
-nlohmann::json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers);
-
 /// One candidate of a grasps.json, as needed to execute it.
 struct StoredGrasp {
   int id = 0;
   Grasp grasp;
 };
 
-/// The candidate `best` of a grasps.json (nullopt when `best` is null).
+/// The candidate `best` of a grasps.json (GraspsRecord, records/grasps.hpp;
+/// nullopt when `best` is null). Reads only `best` and that candidate's
+/// gripper, pose and opening, so that a trimmed or hand-edited file executes.
 std::optional<StoredGrasp> best_grasp_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
 /// "top" or "side", as grasps.json and results.jsonl name a GraspKind.

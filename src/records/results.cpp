@@ -16,60 +16,8 @@ namespace {
 std::optional<double> finite(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
 
 std::optional<std::vector<std::string>> optional_strings(const Fields& f, const json& object, const std::string& key) {
-  const json* v = f.find(object, key);
-  if (v == nullptr) return std::nullopt;
-  if (!v->is_array()) f.fail(key, "expected a list of strings, got " + v->dump());
-  std::vector<std::string> names;
-  for (const json& s : *v) {
-    if (!s.is_string()) f.fail(key, "expected a list of strings, got " + v->dump());
-    names.push_back(s.get<std::string>());
-  }
-  return names;
-}
-
-/// Shown only, like candidate_kind: a value of another type (hand-made rows
-/// may hold anything here) reads as null.
-CriteriaRecord criteria_record_from_json(const json& j) {
-  const auto value = [&j](const char* name) -> const json& {
-    static const json null;
-    return j.is_object() && j.contains(name) ? j[name] : null;
-  };
-  const auto number = [&](const char* name) {
-    const json& v = value(name);
-    return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
-  };
-  CriteriaRecord c;
-  if (value("collision").is_boolean()) c.collision = value("collision").get<bool>();
-  c.clearance = number("clearance");
-  c.centroid_distance = number("centroid_distance");
-  c.height = number("height");
-  c.angle_stddev = number("angle_stddev");
-  c.clearance_deviation = number("clearance_deviation");
-  if (value("surface_contact").is_number_integer()) c.surface_contact = value("surface_contact").get<int>();
-  c.friction_alignment = number("friction_alignment");
-  c.gravity_torque = number("gravity_torque");
-  return c;
-}
-
-/// The eight normalised scores, each required, null read as 0, in [0, 1].
-CriteriaScores scores_from_json(const json& j, const Fields& f) {
-  if (!j.is_object()) f.fail("criteria", "expected an object of normalised scores, got " + j.dump());
-  const auto score = [&](const char* name) {
-    const std::string path = std::string("criteria.") + name;
-    const double v = f.number(j, name, path, std::nullopt);
-    if (!(v >= 0.0 && v <= 1.0)) f.fail(path, "normalised score " + std::to_string(v) + " is not in [0, 1]");
-    return v;
-  };
-  CriteriaScores s;
-  s.clearance = score("clearance");
-  s.centroid_distance = score("centroid_distance");
-  s.height = score("height");
-  s.angle_stddev = score("angle_stddev");
-  s.clearance_deviation = score("clearance_deviation");
-  s.surface_contact = score("surface_contact");
-  s.friction_alignment = score("friction_alignment");
-  s.gravity_torque = score("gravity_torque");
-  return s;
+  if (f.find(object, key) == nullptr) return std::nullopt;
+  return f.strings(object, key, key);
 }
 
 }  // namespace
@@ -146,6 +94,28 @@ CriteriaRecord criteria_record(const CriteriaValues& v, bool bound) {
   return c;
 }
 
+CriteriaRecord criteria_record_from_json(const json& j) {
+  const auto value = [&j](const char* name) -> const json& {
+    static const json null;
+    return j.is_object() && j.contains(name) ? j[name] : null;
+  };
+  const auto number = [&](const char* name) {
+    const json& v = value(name);
+    return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+  };
+  CriteriaRecord c;
+  if (value("collision").is_boolean()) c.collision = value("collision").get<bool>();
+  c.clearance = number("clearance");
+  c.centroid_distance = number("centroid_distance");
+  c.height = number("height");
+  c.angle_stddev = number("angle_stddev");
+  c.clearance_deviation = number("clearance_deviation");
+  if (value("surface_contact").is_number_integer()) c.surface_contact = value("surface_contact").get<int>();
+  c.friction_alignment = number("friction_alignment");
+  c.gravity_torque = number("gravity_torque");
+  return c;
+}
+
 json to_json(const CriteriaRecord& c) {
   return {{"collision", or_null(c.collision)},
           {"clearance", or_null(c.clearance)},
@@ -194,6 +164,27 @@ json to_json(const TrialRecord& t) {
           {"lift", t.lift ? to_json(*t.lift) : json(nullptr)}};
 }
 
+CriteriaScores scores_from_json(const json& j, const RecordSource& source, const std::string& key) {
+  const Fields f(source);
+  if (!j.is_object()) f.fail(key, "expected an object of normalised scores, got " + j.dump());
+  const auto score = [&](const char* name) {
+    const std::string path = key + "." + name;
+    const double v = f.number(j, name, path, std::nullopt);
+    if (!(v >= 0.0 && v <= 1.0)) f.fail(path, "normalised score " + std::to_string(v) + " is not in [0, 1]");
+    return v;
+  };
+  CriteriaScores s;
+  s.clearance = score("clearance");
+  s.centroid_distance = score("centroid_distance");
+  s.height = score("height");
+  s.angle_stddev = score("angle_stddev");
+  s.clearance_deviation = score("clearance_deviation");
+  s.surface_contact = score("surface_contact");
+  s.friction_alignment = score("friction_alignment");
+  s.gravity_torque = score("gravity_torque");
+  return s;
+}
+
 TrialRecord trial_record_from_json(const json& r, const RecordSource& source) {
   const Fields f(source);
   TrialRecord t;
@@ -215,7 +206,7 @@ TrialRecord trial_record_from_json(const json& r, const RecordSource& source) {
   const json& elim = f.get(r, "eliminated", "eliminated");
   if (!elim.is_null() && !elim.is_string()) f.fail("eliminated", "expected null or a reason, got " + elim.dump());
   t.eliminated = f.optional_string(r, "eliminated", "eliminated");
-  t.criteria = scores_from_json(f.get(r, "criteria", "criteria"), f);
+  t.criteria = scores_from_json(f.get(r, "criteria", "criteria"), source, "criteria");
   if (const json* raw = f.find(r, "criteria_raw")) t.criteria_raw = criteria_record_from_json(*raw);
   t.score = f.number(r, "score", "score", std::nullopt);
   if (const json* rank = f.find(r, "rank"); rank != nullptr && !rank->is_null()) {

@@ -66,8 +66,13 @@ struct CriteriaRecord {
 /// it fully) the criteria it lacks are null, and collision unless it eliminated it.
 CriteriaRecord criteria_record(const CriteriaValues& values, bool bound);
 nlohmann::json to_json(const CriteriaRecord& criteria);
+/// Reads raw criteria as shown-only values: one of another type (hand-made
+/// rows may hold anything here) reads as null.
+CriteriaRecord criteria_record_from_json(const nlohmann::json& j);
 /// Normalised criterion scores, each in [0, 1].
 nlohmann::json to_json(const CriteriaScores& scores);
+/// Reads the eight scores of object `key`: each required, null read as 0, in [0, 1].
+CriteriaScores scores_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
 
 /// One executed candidate of an experiment: a results.jsonl row with
 /// "type": "trial" (docs/calibration.md, Input).

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "records/grasps.hpp"
 #include "records/json.hpp"
 #include "records/results.hpp"
 #include "records/run_files.hpp"
@@ -282,6 +283,45 @@ TEST(ExecuteSummaryRecord, RoundTripsThroughItsText) {
   EXPECT_FALSE(j.contains("timing_ms"));
   EXPECT_EQ(j["settled"], "reused");
   EXPECT_EQ(to_json(through_text(s, execute_summary_record_from_json)), j);
+}
+
+TEST(GraspsRecord, RoundTripsThroughItsText) {
+  GraspsRecord g;
+  g.grippers = {"parallel", "wide"};
+  CandidateRecord c;
+  c.id = 0;
+  c.gripper = "wide";
+  c.kind = "top";
+  c.object = 1;
+  c.X_WG.translation() = Eigen::Vector3d(0.1, 0.0, 0.05);
+  c.opening = 0.08;
+  CriteriaValues v;
+  v.height = 0.05;
+  c.criteria = criteria_record(v, true);
+  c.normalised.height = 0.25;
+  c.score = 0.236;
+  c.bound = true;
+  c.eliminated = "pruned";
+  g.candidates = {c};
+  g.best_per_gripper = {{"parallel", std::nullopt}, {"wide", 0}};
+  g.best_per_object = {{1, 0}, {10, std::nullopt}};  // keys as text: "1" < "10"
+  g.best_per_object_exact = {{1, true}, {10, false}};
+  g.timing = PlanTiming{1, 2, 1, 0.5};
+  const GraspsRecord back = through_text(g, grasps_record_from_json);
+  EXPECT_EQ(to_json(back), to_json(g));
+  EXPECT_EQ(back.best_per_object, g.best_per_object);
+  EXPECT_EQ(back.candidates.at(0).eliminated, "pruned");
+  EXPECT_TRUE(back.candidates.at(0).X_WG.isApprox(c.X_WG));
+
+  json bad = to_json(g);
+  bad["candidates"][0]["opening"] = "wide";
+  try {
+    grasps_record_from_json(bad, {"out/grasps.json", 0});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "out/grasps.json");
+    EXPECT_EQ(e.key(), "candidates[0].opening");
+  }
 }
 
 // The records' numbers go through nlohmann::json's dump, which writes a text
