@@ -11,6 +11,7 @@ add_subdirectory(model)
 add_subdirectory(plan)
 add_subdirectory(physics)
 add_subdirectory(evaluate)
+add_subdirectory(records)
 add_subdirectory(loop)
 # Stages added by later work; each folder is its own library target.
 foreach(stage experiment calibrate report)

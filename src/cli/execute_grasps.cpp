@@ -5,22 +5,25 @@
 #include <stdexcept>
 #include <string>
 
-#include "cli/serialize.hpp"
 #include "core/clock.hpp"
 #include "core/errors.hpp"
 #include "io/grasp_file.hpp"
 #include "io/io.hpp"
+#include "records/json.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing) {
-  json row = outcome_to_json(outcome, timing);
-  row["index"] = index;
-  row["gripper"] = grasp.gripper;
-  row["pose"] = pose_to_json(grasp.X_WG);
-  row["width"] = grasp.opening;
+GraspTrialRecord trial_row(int index, const Grasp& grasp, std::optional<int> candidate, const LiftOutcome& outcome,
+                           bool timing) {
+  GraspTrialRecord row;
+  row.index = index;
+  row.gripper = grasp.gripper;
+  row.X_WG = grasp.X_WG;
+  row.width = grasp.opening;
+  row.candidate = candidate;
+  row.lift = lift_record(outcome, timing);
   return row;
 }
 
@@ -93,26 +96,25 @@ void execute_grasp_file(const RunRequest& request, const LoopInputs& in, std::os
   int lifted = 0;
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const TrialResult& t = result.trials[i];
-    json row = trial_row(static_cast<int>(i), t.request.grasp, t.outcome, request.timing);
-    if (t.request.candidate) row["candidate"] = *t.request.candidate;
-    rows += row.dump() + "\n";
+    rows += to_json(trial_row(static_cast<int>(i), t.request.grasp, t.request.candidate, t.outcome, request.timing)).dump() + "\n";
     lifted += t.outcome.success ? 1 : 0;
   }
   // All rows go to a temporary file that is fsynced and renamed: a killed run
   // leaves the old trials.jsonl or the complete new one, never a part.
   write_text(request.out / "trials.jsonl", rows);
 
-  json summary = {{"scene", in.scene.name},
-                  {"scene_file", fs::absolute(request.scene).string()},
-                  {"grasps_file", fs::absolute(file).string()},
-                  {"settled", reused ? "reused" : "settled"},
-                  {"trials", result.trials.size()},
-                  {"lifted", lifted}};
+  ExecuteSummaryRecord summary;
+  summary.scene = in.scene.name;
+  summary.scene_file = fs::absolute(request.scene).string();
+  summary.grasps_file = fs::absolute(file).string();
+  summary.settled_reused = reused;
+  summary.trials = result.trials.size();
+  summary.lifted = lifted;
   if (request.timing) {
-    summary["timing_ms"] = {{"total", ms_since(start)}};
-    summary["jobs"] = request.jobs;
+    summary.total_ms = ms_since(start);
+    summary.jobs = request.jobs;
   }
-  write_json(request.out / "summary.json", summary);
+  write_json(request.out / "summary.json", to_json(summary));
   log << "execute: " << result.trials.size() << " grasps from " << file.string()
       << (reused ? " (settled scene reused)" : "") << "\n";
   out << "executed " << result.trials.size() << " grasps: " << lifted << " lifted\n";

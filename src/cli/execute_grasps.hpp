@@ -4,17 +4,18 @@
 /// (docs/outputs.md, docs/physics.md "Batch execution"). The trials run in
 /// the loop (loop/loop.hpp) as given grasps.
 #include <ostream>
-
-#include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/pipeline.hpp"
 #include "loop/loop.hpp"
+#include "records/run_files.hpp"
 
 namespace graspcell {
 
-/// One trials.jsonl row: {index, gripper, pose, width, every LiftOutcome
-/// field}; `wall_ms` only if `timing`.
-nlohmann::json trial_row(int index, const Grasp& grasp, const LiftOutcome& outcome, bool timing);
+/// The trials.jsonl row of grasp `index` of the grasps file (`candidate`: its
+/// id in a grasps.json); `wall_ms` only if `timing`.
+GraspTrialRecord trial_row(int index, const Grasp& grasp, std::optional<int> candidate, const LiftOutcome& outcome,
+                           bool timing);
 
 /// The --grasps path of `graspcell execute`: reads request.grasps (InputError
 /// before anything is written), settles the scene (or reuses

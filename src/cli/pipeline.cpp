@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <cctype>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "cli/execute_grasps.hpp"
-#include "cli/serialize.hpp"
 #include "core/errors.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "io/io.hpp"
 #include "parsing/load.hpp"
+#include "records/grasps.hpp"
+#include "records/json.hpp"
+#include "records/run_files.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
@@ -117,8 +120,10 @@ class RunWriter : public LoopObserver {
   RunWriter(const RunRequest& request, const LoopInputs& in, std::optional<json> grasps_json, std::ostream& out,
             std::ostream& log)
       : request_(request), in_(in), grasps_json_(std::move(grasps_json)), out_(out), log_(log) {
-    summary_ = {{"scene", in.scene.name}, {"scene_file", fs::absolute(request.scene).string()}, {"seed", in.scene.seed}};
-    if (request.cloud) summary_["cloud_file"] = fs::absolute(*request.cloud).string();
+    summary_.scene = in.scene.name;
+    summary_.scene_file = fs::absolute(request.scene).string();
+    summary_.seed = in.scene.seed;
+    if (request.cloud) summary_.cloud_file = fs::absolute(*request.cloud).string();
   }
 
   void stage_done(Stage stage, bool computed, const LoopResult& r) override {
@@ -136,11 +141,9 @@ class RunWriter : public LoopObserver {
   void finish(const LoopResult& r) {
     if (request_.last >= Stage::Plan && !reported_) report_best(r);
     if (request_.last == Stage::Execute) write_trial(r);
-    json timing = json::object();
     for (int s = 0; s <= static_cast<int>(Stage::Execute); ++s)
-      if (r.timing_ms.ms[s] >= 0) timing[stage_name(static_cast<Stage>(s))] = r.timing_ms.ms[s];
-    summary_["timing_ms"] = timing;
-    write_json(dir() / "summary.json", summary_);
+      if (r.timing_ms.ms[s] >= 0) summary_.timing_ms[stage_name(static_cast<Stage>(s))] = r.timing_ms.ms[s];
+    write_json(dir() / "summary.json", to_json(summary_));
   }
 
  private:
@@ -176,10 +179,13 @@ class RunWriter : public LoopObserver {
       extrusions += o.extrusions.size();
       surfaces.push_back(surface_count(o));
     }
-    summary_["model"] = {{"objects", model.objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}};
+    // An external cloud's summary gives its points instead of the extrusions.
+    if (request_.cloud)
+      summary_.model = ModelSummaryRecord{r.cloud->points_W.size(), model.objects.size(), std::nullopt, surfaces};
+    else
+      summary_.model = ModelSummaryRecord{std::nullopt, model.objects.size(), extrusions, surfaces};
     if (!computed) return;
     if (request_.cloud) {
-      summary_["model"]["points"] = r.cloud->points_W.size();
       log_ << "model: " << r.cloud->points_W.size() << " points, " << model.objects.size() << " objects\n";
       return;
     }
@@ -189,24 +195,24 @@ class RunWriter : public LoopObserver {
 
   void write_sensing(const SensingEvaluation& sensing) {
     write_json(dir() / "depth_error.json", sensing.depth_error);
-    summary_["depth_error"] = sensing.depth_error;
+    summary_.depth_error = sensing.depth_error;
     const json& s = sensing.segmentation;
     write_json(dir() / "segmentation.json", s);
-    summary_["segmentation"] = {{"mean_iou", s["mean_iou"]},
-                                {"mean_model_iou", s["mean_model_iou"]},
-                                {"ground_truth_objects", s["ground_truth_objects"]},
-                                {"model_objects", s["model_objects"]},
-                                {"merged_model_objects", s["merged_model_objects"]}};
+    summary_.segmentation = json{{"mean_iou", s["mean_iou"]},
+                                 {"mean_model_iou", s["mean_model_iou"]},
+                                 {"ground_truth_objects", s["ground_truth_objects"]},
+                                 {"model_objects", s["model_objects"]},
+                                 {"merged_model_objects", s["merged_model_objects"]}};
   }
 
   void planned(const LoopResult& r) {
     const PlanResult& result = *r.plan;
-    grasps_json_ = plan_to_json(result, in_.grippers);
+    grasps_json_ = to_json(grasps_record(result, in_.grippers));
     if (r.frame && !r.frame->left.empty())
       write_image(dir() / "overlay.png", draw_overlay(r.frame->left, in_.scene.rig, *r.model, result, in_.grippers, 5));
     std::size_t accepted = 0;
     for (const Candidate& c : result.candidates) accepted += c.eliminated ? 0 : 1;
-    summary_["plan"] = {{"candidates", result.candidates.size()}, {"accepted", accepted}};
+    summary_.plan = PlanSummaryRecord{result.candidates.size(), accepted};
     log_ << "plan: " << result.candidates.size() << " candidates, " << accepted << " accepted\n";
     report_best(r);
   }
@@ -216,7 +222,8 @@ class RunWriter : public LoopObserver {
     reported_ = true;
     write_json(dir() / "grasps.json", *grasps_json_);
     const std::optional<int> best = r.plan ? r.plan->best : best_id();
-    summary_["best"] = best ? json(*best) : json(nullptr);
+    summary_.planned = true;
+    summary_.best = best;
     if (!best) {
       out_ << "no grasp: no candidate passed the criteria\n";
       return;
@@ -240,11 +247,10 @@ class RunWriter : public LoopObserver {
       outcome.failure = LiftFailure::NoGrasp;
     else
       outcome = r.trials.front().outcome;
-    json trial = outcome_to_json(outcome);
-    trial["grasp"] = r.trials.empty() ? json(nullptr) : json(*r.trials.front().request.candidate);
-    write_json(dir() / "trial.json", trial);
-    summary_["success"] = outcome.success;
-    summary_["failure"] = trial["failure"];
+    const RunTrialRecord trial{lift_record(outcome, true),
+                               r.trials.empty() ? std::nullopt : r.trials.front().request.candidate};
+    write_json(dir() / "trial.json", to_json(trial));
+    summary_.execution = ExecutionSummaryRecord{outcome.success, trial.lift.failure};
     if (r.trials.empty()) {
       out_ << "not executed: no grasp\n";
       return;
@@ -260,7 +266,7 @@ class RunWriter : public LoopObserver {
   std::optional<json> grasps_json_;
   std::ostream& out_;
   std::ostream& log_;
-  json summary_;
+  RunSummaryRecord summary_;
   bool reported_ = false;  ///< the chosen grasp is printed and grasps.json written
 };
 

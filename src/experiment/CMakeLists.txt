@@ -3,5 +3,5 @@ target_include_directories(graspcell_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 # The experiment file is read with graspcell_parsing's public YAML reader (parsing/yaml_reader.hpp).
 target_link_libraries(graspcell_experiment
   PUBLIC graspcell_loop nlohmann_json::nlohmann_json
-  PRIVATE graspcell_core graspcell_serialize graspcell_scene graspcell_parsing graspcell_scenegen graspcell_io)
+  PRIVATE graspcell_core graspcell_records graspcell_scene graspcell_parsing graspcell_scenegen graspcell_io)
 graspcell_warnings(graspcell_experiment)

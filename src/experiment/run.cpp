@@ -16,16 +16,16 @@
 #include <set>
 #include <sstream>
 
-#include "cli/serialize.hpp"
 #include "core/errors.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/progress.hpp"
-#include "cli/serialize.hpp"
 #include "core/clock.hpp"
 #include "core/worker_pool.hpp"
 #include "io/io.hpp"
 #include "parsing/load.hpp"
+#include "records/json.hpp"
+#include "records/results.hpp"
 #include "scenegen/generate.hpp"
 
 namespace graspcell {
@@ -86,24 +86,24 @@ json sensing_against_truth(const SensingEvaluation& sensing) {
 /// that throws leaves the fields of the stages before it.
 class SceneRowObserver : public LoopObserver {
  public:
-  SceneRowObserver(json& summary, json& timing) : summary_(summary), timing_(timing) {}
+  SceneRowObserver(SceneRecord& summary, std::map<std::string, double>& timing) : summary_(summary), timing_(timing) {}
   void stage_done(Stage stage, bool, const LoopResult& result) override {
     timing_[stage_name(stage)] = result.timing_ms[stage];
-    if (stage == Stage::Settle) summary_["at_rest"] = result.settled->at_rest;
+    if (stage == Stage::Settle) summary_.at_rest = result.settled->at_rest;
     if (stage == Stage::Model) {
-      summary_["model_objects"] = result.model->objects.size();
-      if (result.sensing) summary_["sensing"] = sensing_against_truth(*result.sensing);
+      summary_.model_objects = result.model->objects.size();
+      if (result.sensing) summary_.sensing = sensing_against_truth(*result.sensing);
     }
   }
 
  private:
-  json& summary_;
-  json& timing_;
+  SceneRecord& summary_;
+  std::map<std::string, double>& timing_;
 };
 
 /// Writes a generated scene's file (job.file) and records its origin in the scene row.
 void write_generated_scene(const SceneJob& job, const GeneratedScenes& generated,
-                           const std::vector<fs::path>& grippers, json& summary) {
+                           const std::vector<fs::path>& grippers, SceneRecord& summary) {
   GenerateOptions options;
   options.seed = job.seed;
   options.objects = job.objects;
@@ -117,8 +117,8 @@ void write_generated_scene(const SceneJob& job, const GeneratedScenes& generated
   options.baseline = generated.baseline;
   options.grippers = grippers;
   write_text(job.file, generate_scene_yaml(options));
-  summary["generation_index"] = job.generation_index;
-  if (!job.mesh_dir.empty()) summary["mesh_dir"] = job.mesh_dir.string();
+  summary.generation_index = job.generation_index;
+  if (!job.mesh_dir.empty()) summary.mesh_dir = job.mesh_dir.string();
 }
 
 /// The loop's inputs for one scene: the experiment's parameters, its grippers
@@ -137,20 +137,20 @@ LoopInputs scene_inputs(const SceneJob& job, const RunInputs& in) {
 }
 
 /// The scene row's description of the loaded scene.
-void describe_scene(const Scene& scene, const std::vector<GripperSpec>& grippers, json& summary) {
-  summary["seed"] = scene.seed;
-  summary["objects"] = scene.objects.size();
-  json kinds = json::array();
+void describe_scene(const Scene& scene, const std::vector<GripperSpec>& grippers, SceneRecord& summary) {
+  summary.seed = scene.seed;
+  summary.objects = scene.objects.size();
+  std::vector<std::string> kinds;
   int bagged = 0;
   for (const ObjectSpec& o : scene.objects) {
     kinds.push_back(o.shape.generator);
     bagged += o.bag ? 1 : 0;
   }
-  summary["object_kinds"] = kinds;
-  summary["bagged_objects"] = bagged;
-  json gripper_names = json::array();
+  summary.object_kinds = kinds;
+  summary.bagged_objects = bagged;
+  std::vector<std::string> gripper_names;
   for (const GripperSpec& g : grippers) gripper_names.push_back(g.name);
-  summary["grippers"] = gripper_names;
+  summary.grippers = gripper_names;
 }
 
 SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
@@ -158,10 +158,15 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
   // Generated scenes are named relative to the output directory, so that rows
   // do not depend on where a run (or a shard) wrote them.
   const std::string scene_file = job.generated ? "scenes/" + job.file.filename().string() : job.file.string();
-  json summary = {{"key", job.id + "/scene"},    {"type", "scene"},          {"scene", job.id},
-                  {"index", job.index},          {"generated", job.generated}, {"scene_file", scene_file},
-                  {"pile", job.pile},            {"seed", job.seed},          {"error", nullptr}};
-  json timing = json::object();
+  SceneRecord summary;
+  summary.key = job.id + "/scene";
+  summary.scene = job.id;
+  summary.index = job.index;
+  summary.generated = job.generated;
+  summary.scene_file = scene_file;
+  summary.pile = job.pile;
+  summary.seed = job.seed;
+  std::map<std::string, double> timing;
   SceneBlock block;
   std::string rows;
   try {
@@ -192,9 +197,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
     });
     std::map<int, int> rank;
     for (std::size_t i = 0; i < accepted.size(); ++i) rank[accepted[i]] = static_cast<int>(i) + 1;
-    summary["candidates"] = result.candidates.size();
-    summary["accepted"] = accepted.size();
-    summary["best"] = result.best ? json(*result.best) : json(nullptr);
+    summary.plan = ScenePlanRecord{result.candidates.size(), accepted.size(), result.best};
 
     const SettledScene& settled = *loop_result.settled;
     std::optional<bool> best_lifted;
@@ -208,46 +211,46 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
       const int nearest = nearest_origin(settled.X_WO, c.grasp.X_WG.translation());
       const ObjectSpec* gt = nearest >= 0 ? &scene.objects[static_cast<std::size_t>(nearest)] : nullptr;
       const auto r = rank.find(id);
-      json row = {{"key", job.id + "/" + gripper.name + "/" + std::to_string(id)},
-                  {"type", "trial"},
-                  {"scene", job.id},
-                  {"seed", scene.seed},
-                  {"scene_file", scene_file},
-                  {"pile", job.pile},
-                  {"objects", scene.objects.size()},
-                  {"object", c.object},
-                  {"gt_object", gt ? json(gt->name) : json(nullptr)},
-                  {"object_kind", gt ? json(gt->shape.generator) : json(nullptr)},
-                  {"bagged", gt ? gt->bag.has_value() : false},
-                  {"gripper", gripper.name},
-                  {"candidate", id},
-                  {"candidate_kind", c.kind == GraspKind::Top ? "top" : "side"},
-                  {"selection", selection},
-                  {"eliminated", c.eliminated ? json(name(*c.eliminated)) : json(nullptr)},
-                  {"criteria_raw", criteria_to_json(c.values, c.bound)},
-                  {"criteria", scores_to_json(c.scores)},
-                  {"score", c.score},
-                  {"rank", r != rank.end() ? json(r->second) : json(nullptr)},
-                  {"opening", c.grasp.opening},
-                  {"lift", outcome_to_json(outcome, in.timing)}};
-      rows += row.dump() + "\n";
+      TrialRecord row;
+      row.key = job.id + "/" + gripper.name + "/" + std::to_string(id);
+      row.scene = job.id;
+      row.seed = scene.seed;
+      row.scene_file = scene_file;
+      row.pile = job.pile;
+      row.objects = scene.objects.size();
+      row.object = c.object;
+      if (gt) {
+        row.gt_object = gt->name;
+        row.object_kind = gt->shape.generator;
+        row.bagged = gt->bag.has_value();
+      }
+      row.gripper = gripper.name;
+      row.candidate = id;
+      row.candidate_kind = kind_name(c.kind);
+      row.selection = selection;
+      row.eliminated = c.eliminated;
+      row.criteria_raw = criteria_record(c.values, c.bound);
+      row.criteria = c.scores;
+      row.score = c.score;
+      if (r != rank.end()) row.rank = r->second;
+      row.opening = c.grasp.opening;
+      row.lift = lift_record(outcome, in.timing);
+      rows += to_json(row).dump() + "\n";
       ++block.trials;
       block.lifted += outcome.success ? 1 : 0;
       if (result.best && id == *result.best) best_lifted = outcome.success;
     }
-    summary["executed"] = block.trials;
-    summary["lifted"] = block.lifted;
-    summary["best_lifted"] = best_lifted ? json(*best_lifted) : json(nullptr);
+    summary.execution = SceneExecutionRecord{block.trials, block.lifted, best_lifted};
   } catch (const std::exception& e) {
     // A failed scene is a result: its rows so far are dropped, the error kept.
     rows.clear();
     block.trials = block.lifted = 0;
     block.failed = true;
-    summary["error"] = e.what();
+    summary.error = e.what();
   }
   timing["total"] = ms_since(scene_start);
-  if (in.timing) summary["timing_ms"] = timing;
-  block.text = rows + summary.dump() + "\n";
+  if (in.timing) summary.timing_ms = timing;
+  block.text = rows + to_json(summary).dump() + "\n";
   return block;
 }
 

@@ -2,13 +2,13 @@
 #include "parsing/load.hpp"
 #include "shapes/mesh.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "core/numbers.hpp"
 #include "core/seeds.hpp"
 #include "parsing/yaml_reader.hpp"
 #include "shapes/bag.hpp"
@@ -720,9 +720,7 @@ namespace {
 
 /// Shortest text that reads back as the same double, with a ".0" on integers.
 std::string num(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
+  std::string s = format_shortest(v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }

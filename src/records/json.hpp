@@ -1,5 +1,7 @@
 #pragma once
-/// JSON forms of the data that flows between stages (docs/outputs.md).
+/// JSON forms of the stages' outputs that runs write and read back
+/// (docs/outputs.md): settled.json, model.json, poses (grasps.json:
+/// records/grasps.hpp).
 /// Readers throw InputError naming the file and the field.
 #include <filesystem>
 #include <string>
@@ -25,26 +27,18 @@ SettledScene settled_from_json(const nlohmann::json& j, const Scene& scene, cons
 nlohmann::json model_to_json(const SurfaceModel& model);
 SurfaceModel model_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-/// A candidate's raw criteria (units as CriteriaValues; +inf becomes null).
-/// With `bound` (pruning never evaluated it fully) the criteria it lacks are null.
-nlohmann::json criteria_to_json(const CriteriaValues& values, bool bound);
-/// Normalised criterion scores, each in [0, 1].
-nlohmann::json scores_to_json(const CriteriaScores& scores);
-
-nlohmann::json plan_to_json(const PlanResult& result, const std::vector<GripperSpec>& grippers);
-
 /// One candidate of a grasps.json, as needed to execute it.
 struct StoredGrasp {
   int id = 0;
   Grasp grasp;
 };
 
-/// The candidate `best` of a grasps.json (nullopt when `best` is null).
+/// The candidate `best` of a grasps.json (GraspsRecord, records/grasps.hpp;
+/// nullopt when `best` is null). Reads only `best` and that candidate's
+/// gripper, pose and opening, so that a trimmed or hand-edited file executes.
 std::optional<StoredGrasp> best_grasp_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
-/// Every LiftOutcome field; `wall_ms` (the only timing field) only if `timing`.
-nlohmann::json outcome_to_json(const LiftOutcome& outcome, bool timing = true);
-
+/// "top" or "side", as grasps.json and results.jsonl name a GraspKind.
 const char* kind_name(GraspKind kind);
 
 }  // namespace graspcell
