@@ -153,6 +153,60 @@ void describe_scene(const Scene& scene, const std::vector<GripperSpec>& grippers
   summary.grippers = gripper_names;
 }
 
+/// Candidate id -> 1-based rank among the accepted candidates (score
+/// descending, ties to the lower id).
+std::map<int, int> accepted_ranks(const PlanResult& result) {
+  std::vector<int> accepted;
+  for (const Candidate& c : result.candidates)
+    if (!c.eliminated) accepted.push_back(c.id);
+  std::sort(accepted.begin(), accepted.end(), [&](int a, int b) {
+    const double sa = result.candidates[static_cast<std::size_t>(a)].score;
+    const double sb = result.candidates[static_cast<std::size_t>(b)].score;
+    return sa > sb || (sa == sb && a < b);
+  });
+  std::map<int, int> rank;
+  for (std::size_t i = 0; i < accepted.size(); ++i) rank[accepted[i]] = static_cast<int>(i) + 1;
+  return rank;
+}
+
+/// The results.jsonl row of one executed candidate: the candidate, the
+/// ground-truth object nearest its grasp centre, and the lift.
+TrialRecord trial_record(const SceneJob& job, const std::string& scene_file, const LoopInputs& inputs,
+                         const SettledScene& settled, const PlanResult& result, const std::map<int, int>& rank,
+                         const TrialResult& trial, bool timing) {
+  const Scene& scene = inputs.scene;
+  const int id = *trial.request.candidate;
+  const Candidate& c = result.candidates[static_cast<std::size_t>(id)];
+  const GripperSpec& gripper = inputs.grippers[static_cast<std::size_t>(c.gripper)];
+  const int nearest = nearest_origin(settled.X_WO, c.grasp.X_WG.translation());
+  const ObjectSpec* gt = nearest >= 0 ? &scene.objects[static_cast<std::size_t>(nearest)] : nullptr;
+  TrialRecord row;
+  row.key = job.id + "/" + gripper.name + "/" + std::to_string(id);
+  row.scene = job.id;
+  row.seed = scene.seed;
+  row.scene_file = scene_file;
+  row.pile = job.pile;
+  row.objects = scene.objects.size();
+  row.object = c.object;
+  if (gt) {
+    row.gt_object = gt->name;
+    row.object_kind = gt->shape.generator;
+    row.bagged = gt->bag.has_value();
+  }
+  row.gripper = gripper.name;
+  row.candidate = id;
+  row.candidate_kind = kind_name(c.kind);
+  row.selection = trial.request.selection;
+  row.eliminated = c.eliminated;
+  row.criteria_raw = criteria_record(c.values, c.bound);
+  row.criteria = c.scores;
+  row.score = c.score;
+  if (const auto r = rank.find(id); r != rank.end()) row.rank = r->second;
+  row.opening = c.grasp.opening;
+  row.lift = lift_record(trial.outcome, timing);
+  return row;
+}
+
 SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
   const auto scene_start = std::chrono::steady_clock::now();
   // Generated scenes are named relative to the output directory, so that rows
@@ -187,58 +241,15 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
     const LoopResult loop_result = loop.run(inputs, request, {}, &observer);
     const PlanResult& result = *loop_result.plan;
 
-    std::vector<int> accepted;
-    for (const Candidate& c : result.candidates)
-      if (!c.eliminated) accepted.push_back(c.id);
-    std::sort(accepted.begin(), accepted.end(), [&](int a, int b) {
-      const double sa = result.candidates[static_cast<std::size_t>(a)].score;
-      const double sb = result.candidates[static_cast<std::size_t>(b)].score;
-      return sa > sb || (sa == sb && a < b);
-    });
-    std::map<int, int> rank;
-    for (std::size_t i = 0; i < accepted.size(); ++i) rank[accepted[i]] = static_cast<int>(i) + 1;
-    summary.plan = ScenePlanRecord{result.candidates.size(), accepted.size(), result.best};
-
-    const SettledScene& settled = *loop_result.settled;
+    const std::map<int, int> rank = accepted_ranks(result);
+    summary.plan = ScenePlanRecord{result.candidates.size(), rank.size(), result.best};
     std::optional<bool> best_lifted;
     for (const TrialResult& trial : loop_result.trials) {
-      const int id = *trial.request.candidate;
-      const std::string& selection = trial.request.selection;
-      const LiftOutcome& outcome = trial.outcome;
-      const Candidate& c = result.candidates[static_cast<std::size_t>(id)];
-      const GripperSpec& gripper = grippers[static_cast<std::size_t>(c.gripper)];
-      // The ground-truth object whose settled origin is nearest the grasp centre.
-      const int nearest = nearest_origin(settled.X_WO, c.grasp.X_WG.translation());
-      const ObjectSpec* gt = nearest >= 0 ? &scene.objects[static_cast<std::size_t>(nearest)] : nullptr;
-      const auto r = rank.find(id);
-      TrialRecord row;
-      row.key = job.id + "/" + gripper.name + "/" + std::to_string(id);
-      row.scene = job.id;
-      row.seed = scene.seed;
-      row.scene_file = scene_file;
-      row.pile = job.pile;
-      row.objects = scene.objects.size();
-      row.object = c.object;
-      if (gt) {
-        row.gt_object = gt->name;
-        row.object_kind = gt->shape.generator;
-        row.bagged = gt->bag.has_value();
-      }
-      row.gripper = gripper.name;
-      row.candidate = id;
-      row.candidate_kind = kind_name(c.kind);
-      row.selection = selection;
-      row.eliminated = c.eliminated;
-      row.criteria_raw = criteria_record(c.values, c.bound);
-      row.criteria = c.scores;
-      row.score = c.score;
-      if (r != rank.end()) row.rank = r->second;
-      row.opening = c.grasp.opening;
-      row.lift = lift_record(outcome, in.timing);
+      const TrialRecord row = trial_record(job, scene_file, inputs, *loop_result.settled, result, rank, trial, in.timing);
       rows += to_json(row).dump() + "\n";
       ++block.trials;
-      block.lifted += outcome.success ? 1 : 0;
-      if (result.best && id == *result.best) best_lifted = outcome.success;
+      block.lifted += trial.outcome.success ? 1 : 0;
+      if (result.best && row.candidate == *result.best) best_lifted = trial.outcome.success;
     }
     summary.execution = SceneExecutionRecord{block.trials, block.lifted, best_lifted};
   } catch (const std::exception& e) {
