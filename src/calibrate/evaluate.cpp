@@ -127,9 +127,7 @@ namespace {
 
 /// FNV-1a of the id, mixed with the seed.
 std::uint64_t scene_hash(const std::string& id, std::uint64_t seed) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : id) h = (h ^ c) * 0x100000001b3ULL;
-  return splitmix64(h ^ splitmix64(seed));
+  return splitmix64(fnv1a64(id) ^ splitmix64(seed));
 }
 
 }  // namespace

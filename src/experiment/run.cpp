@@ -45,13 +45,6 @@ struct RunInputs {
   bool timing = true;
 };
 
-/// 64-bit FNV-1a of a scene id: the scene's sampling stream, stable across runs.
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
 /// A finished scene: its rows as one block of lines, the scene row last.
 struct SceneBlock {
   std::string text;
@@ -236,7 +229,7 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
     // Ground truth only with sensing_truth: an experiment scores lifts.
     request.ground_truth = request.label_by_colour = request.evaluate_sensing = in.spec.sensing_truth;
     request.selection = in.spec.execute;
-    request.selection_seed = derive_seed(in.spec.seed, fnv1a(job.id));
+    request.selection_seed = derive_seed(in.spec.seed, fnv1a64(job.id));
     SceneRowObserver observer(summary, timing);
     const LoopResult loop_result = loop.run(inputs, request, {}, &observer);
     const PlanResult& result = *loop_result.plan;

@@ -216,6 +216,7 @@ class Run {
 }  // namespace
 
 Loop::Loop() = default;
+Loop::Loop(int width, int height) { renderer(width, height); }
 Loop::~Loop() = default;
 
 Renderer& Loop::renderer(int width, int height) {

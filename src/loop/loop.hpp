@@ -159,6 +159,10 @@ void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, cons
 class Loop {
  public:
   Loop();
+  /// With its OSMesa context for images up to width x height made now (a
+  /// static Loop must be made so, after OSMesa's own statics: destroyed
+  /// after their exit-time teardown, its context would crash).
+  Loop(int width, int height);
   ~Loop();
   Loop(const Loop&) = delete;
   Loop& operator=(const Loop&) = delete;

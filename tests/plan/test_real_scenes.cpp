@@ -21,7 +21,7 @@ namespace {
 
 /// One loop (one OSMesa context) for the whole suite (creating one costs tens of ms).
 Loop& loop() {
-  static Loop l;
+  static Loop l(640, 480);
   return l;
 }
 
