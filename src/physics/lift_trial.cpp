@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/clock.hpp"
 #include "physics/physics.hpp"
 #include "physics/world.hpp"
 
@@ -458,7 +459,7 @@ class LiftTrial {
       out_.score = 1.0 - 0.5 * std::min(out_.slip_mm / 1000.0 / p_.score_slip_scale, 1.0) -
                    0.5 * std::min(out_.tilt_deg / p_.score_tilt_scale, 1.0);
     }
-    out_.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+    out_.wall_ms = ms_since(wall_start);
     return out_;
   }
 

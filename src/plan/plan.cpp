@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "plan/criteria.hpp"
+#include "core/clock.hpp"
 #include "core/worker_pool.hpp"
 
 namespace graspcell {
@@ -290,7 +291,7 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
     }
   }
   choose_bests(model, grippers.size(), weights, result);
-  result.timing.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.timing.ms = ms_since(start);
   return result;
 }
 
