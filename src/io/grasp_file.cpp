@@ -38,94 +38,113 @@ std::vector<std::string> split_commas(const std::string& line) {
 const std::array<const char*, 15> kColumns = {"gripper", "px", "py", "pz", "qx", "qy", "qz", "qw",
                                               "ax",      "ay", "az", "bx", "by", "bz", "width"};
 
+/// The header line's columns and which orientation form they give.
+struct CsvHeader {
+  std::map<std::string, std::size_t> column;  ///< name -> field index
+  std::size_t n_fields = 0;
+  bool quaternion = false;  ///< qx,qy,qz,qw; else ax,ay,az,bx,by,bz
+};
+
+/// Reads the header line's column names (line `line_no`) and checks they describe a grasp.
+CsvHeader parse_csv_header(const fs::path& file, int line_no, const std::vector<std::string>& fields) {
+  CsvHeader header;
+  std::map<std::string, std::size_t>& column = header.column;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& name = fields[i];
+    if (std::find(kColumns.begin(), kColumns.end(), name) == kColumns.end()) {
+      throw InputError(file, line_no, name,
+                       "unknown column (known: gripper, px, py, pz, qx, qy, qz, qw, ax, ay, az, bx, by, bz, "
+                       "width)");
+    }
+    if (!column.emplace(name, i).second) throw InputError(file, line_no, name, "column named twice");
+  }
+  auto has_all = [&](std::initializer_list<const char*> names) {
+    return std::all_of(names.begin(), names.end(), [&](const char* n) { return column.count(n) > 0; });
+  };
+  auto has_any = [&](std::initializer_list<const char*> names) {
+    return std::any_of(names.begin(), names.end(), [&](const char* n) { return column.count(n) > 0; });
+  };
+  for (const char* name : {"px", "py", "pz", "width"}) {
+    if (column.count(name) == 0) throw InputError(file, line_no, name, "required column missing from the header");
+  }
+  const bool q_any = has_any({"qx", "qy", "qz", "qw"});
+  const bool axes_any = has_any({"ax", "ay", "az", "bx", "by", "bz"});
+  if (q_any == axes_any) {
+    throw InputError(file, line_no, q_any ? "ax" : "qx",
+                     "give the orientation either as qx,qy,qz,qw or as ax,ay,az,bx,by,bz, not both or neither");
+  }
+  header.quaternion = q_any;
+  if (header.quaternion && !has_all({"qx", "qy", "qz", "qw"}))
+    throw InputError(file, line_no, "qx", "the quaternion needs all of qx, qy, qz, qw");
+  if (!header.quaternion && !has_all({"ax", "ay", "az", "bx", "by", "bz"}))
+    throw InputError(file, line_no, "ax", "the axes need all of ax, ay, az, bx, by, bz");
+  header.n_fields = fields.size();
+  return header;
+}
+
+/// Reads one grasp row (line `line_no`) under `header`.
+GraspEntry parse_csv_row(const fs::path& file, int line_no, const std::vector<std::string>& fields,
+                         const CsvHeader& header, const std::string& default_gripper) {
+  const std::map<std::string, std::size_t>& column = header.column;
+  if (fields.size() != header.n_fields) {
+    throw InputError(file, line_no, "",
+                     std::to_string(fields.size()) + " fields, the header has " + std::to_string(header.n_fields));
+  }
+  auto number = [&](const char* name) {
+    const std::string& text = fields[column.at(name)];
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) {
+      throw InputError(file, line_no, name, "expected a finite number, got '" + text + "'");
+    }
+    return v;
+  };
+  auto vec3 = [&](const char* x, const char* y, const char* z) {
+    return Eigen::Vector3d(number(x), number(y), number(z));
+  };
+  GraspEntry e;
+  e.line = line_no;
+  const auto g = column.find("gripper");
+  e.gripper = g == column.end() || fields[g->second].empty() ? default_gripper : fields[g->second];
+  const Eigen::Vector3d p = vec3("px", "py", "pz");
+  if (header.quaternion) {
+    const Eigen::Vector4d q(number("qx"), number("qy"), number("qz"), number("qw"));
+    if (q.norm() < 1e-9) throw InputError(file, line_no, "qx", "zero quaternion");
+    e.X_WG.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+    e.X_WG.translation() = p;
+  } else {
+    const Eigen::Vector3d a = vec3("ax", "ay", "az");
+    const Eigen::Vector3d b = vec3("bx", "by", "bz");
+    const std::optional<Eigen::Isometry3d> X = pose_from_axes(p, a, b);
+    if (!X) {
+      throw InputError(file, line_no, a.norm() < 1e-9 ? "ax" : "bx",
+                       "degenerate axes: the approach must be non-zero and the closing direction not parallel to it");
+    }
+    e.X_WG = *X;
+  }
+  e.width = number("width");
+  if (e.width < 0.0) throw InputError(file, line_no, "width", "must be >= 0 (m)");
+  return e;
+}
+
 std::vector<GraspEntry> read_csv(const fs::path& file, const std::string& default_gripper, std::optional<int> top) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, 0, "", "cannot open file");
   std::string raw;
   int line_no = 0;
-  std::map<std::string, std::size_t> column;  // name -> field index
-  std::size_t n_fields = 0;
-  bool quaternion = false;
+  std::optional<CsvHeader> header;
   std::vector<GraspEntry> entries;
   while (std::getline(in, raw)) {
     ++line_no;
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> fields = split_commas(line);
-    if (n_fields == 0) {
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        const std::string& name = fields[i];
-        if (std::find(kColumns.begin(), kColumns.end(), name) == kColumns.end()) {
-          throw InputError(file, line_no, name,
-                           "unknown column (known: gripper, px, py, pz, qx, qy, qz, qw, ax, ay, az, bx, by, bz, "
-                           "width)");
-        }
-        if (!column.emplace(name, i).second) throw InputError(file, line_no, name, "column named twice");
-      }
-      auto has_all = [&](std::initializer_list<const char*> names) {
-        return std::all_of(names.begin(), names.end(), [&](const char* n) { return column.count(n) > 0; });
-      };
-      auto has_any = [&](std::initializer_list<const char*> names) {
-        return std::any_of(names.begin(), names.end(), [&](const char* n) { return column.count(n) > 0; });
-      };
-      for (const char* name : {"px", "py", "pz", "width"}) {
-        if (column.count(name) == 0) throw InputError(file, line_no, name, "required column missing from the header");
-      }
-      const bool q_any = has_any({"qx", "qy", "qz", "qw"});
-      const bool axes_any = has_any({"ax", "ay", "az", "bx", "by", "bz"});
-      if (q_any == axes_any) {
-        throw InputError(file, line_no, q_any ? "ax" : "qx",
-                         "give the orientation either as qx,qy,qz,qw or as ax,ay,az,bx,by,bz, not both or neither");
-      }
-      quaternion = q_any;
-      if (quaternion && !has_all({"qx", "qy", "qz", "qw"}))
-        throw InputError(file, line_no, "qx", "the quaternion needs all of qx, qy, qz, qw");
-      if (!quaternion && !has_all({"ax", "ay", "az", "bx", "by", "bz"}))
-        throw InputError(file, line_no, "ax", "the axes need all of ax, ay, az, bx, by, bz");
-      n_fields = fields.size();
-      continue;
-    }
-    if (fields.size() != n_fields) {
-      throw InputError(file, line_no, "",
-                       std::to_string(fields.size()) + " fields, the header has " + std::to_string(n_fields));
-    }
-    auto number = [&](const char* name) {
-      const std::string& text = fields[column.at(name)];
-      double v = 0.0;
-      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-      if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) {
-        throw InputError(file, line_no, name, "expected a finite number, got '" + text + "'");
-      }
-      return v;
-    };
-    auto vec3 = [&](const char* x, const char* y, const char* z) {
-      return Eigen::Vector3d(number(x), number(y), number(z));
-    };
-    GraspEntry e;
-    e.line = line_no;
-    const auto g = column.find("gripper");
-    e.gripper = g == column.end() || fields[g->second].empty() ? default_gripper : fields[g->second];
-    const Eigen::Vector3d p = vec3("px", "py", "pz");
-    if (quaternion) {
-      const Eigen::Vector4d q(number("qx"), number("qy"), number("qz"), number("qw"));
-      if (q.norm() < 1e-9) throw InputError(file, line_no, "qx", "zero quaternion");
-      e.X_WG.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-      e.X_WG.translation() = p;
-    } else {
-      const Eigen::Vector3d a = vec3("ax", "ay", "az");
-      const Eigen::Vector3d b = vec3("bx", "by", "bz");
-      const std::optional<Eigen::Isometry3d> X = pose_from_axes(p, a, b);
-      if (!X) {
-        throw InputError(file, line_no, a.norm() < 1e-9 ? "ax" : "bx",
-                         "degenerate axes: the approach must be non-zero and the closing direction not parallel to it");
-      }
-      e.X_WG = *X;
-    }
-    e.width = number("width");
-    if (e.width < 0.0) throw InputError(file, line_no, "width", "must be >= 0 (m)");
-    entries.push_back(std::move(e));
+    if (!header)
+      header = parse_csv_header(file, line_no, fields);
+    else
+      entries.push_back(parse_csv_row(file, line_no, fields, *header, default_gripper));
   }
-  if (n_fields == 0) throw InputError(file, line_no, "", "no header line (column names)");
+  if (!header) throw InputError(file, line_no, "", "no header line (column names)");
   // Every row is checked, then the first `top` kept.
   if (top && static_cast<int>(entries.size()) > *top) entries.resize(static_cast<std::size_t>(*top));
   return entries;

@@ -38,17 +38,21 @@ double value_at(const char* p, const PcdField& f) {
   return 0.0;  // not an x/y/z field type we read
 }
 
-}  // namespace
-
-PointCloud read_pcd(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, 0, "", "cannot open file");
+/// What the header declares; `line_no` is the DATA line's.
+struct PcdHeader {
   std::vector<PcdField> fields;
   long long points = -1;
   std::string data;
-  std::string line;
   int line_no = 0;
-  while (data.empty()) {
+};
+
+/// Reads the header lines up to and including DATA.
+PcdHeader parse_pcd_header(const fs::path& file, std::ifstream& in) {
+  PcdHeader header;
+  std::vector<PcdField>& fields = header.fields;
+  int& line_no = header.line_no;
+  std::string line;
+  while (header.data.empty()) {
     if (!std::getline(in, line)) throw InputError(file, line_no, "", "truncated header (no DATA line)");
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -69,58 +73,82 @@ PointCloud read_pcd(const fs::path& file) {
         if (f.size <= 0 || f.size > 8 || f.count <= 0) throw InputError(file, line_no, key, "bad entry '" + v + "'");
       }
     } else if (key == "POINTS") {
-      words >> points;
+      words >> header.points;
     } else if (key == "DATA") {
-      words >> data;
-      if (data != "ascii" && data != "binary")
-        throw InputError(file, line_no, "DATA", "unsupported PCD data '" + data + "' (ascii or binary)");
+      words >> header.data;
+      if (header.data != "ascii" && header.data != "binary")
+        throw InputError(file, line_no, "DATA", "unsupported PCD data '" + header.data + "' (ascii or binary)");
     } else if (key != "VERSION" && key != "WIDTH" && key != "HEIGHT" && key != "VIEWPOINT") {
       throw InputError(file, line_no, key, "unknown header line '" + line + "'");
     }
   }
+  return header;
+}
+
+/// Indices of the x, y and z fields in the header's FIELDS.
+struct PcdXyz {
   int ix = -1, iy = -1, iz = -1;
+};
+
+/// Finds x, y and z and rejects a header whose coordinates or point count cannot be read.
+PcdXyz check_pcd_header(const fs::path& file, const PcdHeader& header) {
+  const std::vector<PcdField>& fields = header.fields;
+  const int line_no = header.line_no;
+  PcdXyz xyz;
   for (size_t i = 0; i < fields.size(); ++i) {
-    if (fields[i].name == "x") ix = static_cast<int>(i);
-    if (fields[i].name == "y") iy = static_cast<int>(i);
-    if (fields[i].name == "z") iz = static_cast<int>(i);
+    if (fields[i].name == "x") xyz.ix = static_cast<int>(i);
+    if (fields[i].name == "y") xyz.iy = static_cast<int>(i);
+    if (fields[i].name == "z") xyz.iz = static_cast<int>(i);
   }
-  if (ix < 0 || iy < 0 || iz < 0) throw InputError(file, line_no, "FIELDS", "needs fields x, y and z");
-  for (int i : {ix, iy, iz})
+  if (xyz.ix < 0 || xyz.iy < 0 || xyz.iz < 0) throw InputError(file, line_no, "FIELDS", "needs fields x, y and z");
+  for (int i : {xyz.ix, xyz.iy, xyz.iz})
     if (fields[i].type != 'F' || (fields[i].size != 4 && fields[i].size != 8) || fields[i].count != 1)
       throw InputError(file, line_no, "TYPE", "x, y, z must be F (float) of size 4 or 8, count 1");
-  if (points < 0) throw InputError(file, line_no, "POINTS", "missing or negative point count");
-  if (points > static_cast<long long>(Limits::max_image_pixels))
-    throw InputError(file, line_no, "POINTS", "too many points (" + std::to_string(points) + ")");
+  if (header.points < 0) throw InputError(file, line_no, "POINTS", "missing or negative point count");
+  if (header.points > static_cast<long long>(Limits::max_image_pixels))
+    throw InputError(file, line_no, "POINTS", "too many points (" + std::to_string(header.points) + ")");
+  return xyz;
+}
 
-  PointCloud cloud;
-  cloud.points_W.reserve(static_cast<size_t>(points));
-  const auto keep = [&](double x, double y, double z) {
-    // PCL marks missing points of organised clouds with NaN.
-    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z))
-      cloud.points_W.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-  };
-  if (data == "ascii") {
-    // Each field contributes `count` numbers per line; x, y, z have count 1.
-    std::vector<size_t> column(fields.size());
-    size_t columns = 0;
-    for (size_t i = 0; i < fields.size(); ++i) {
-      column[i] = columns;
-      columns += static_cast<size_t>(fields[i].count);
-    }
-    std::vector<double> values(columns);
-    for (long long p = 0; p < points; ++p) {
-      if (!std::getline(in, line)) throw InputError(file, line_no, "", "truncated data: " + std::to_string(p) + " of " + std::to_string(points) + " points");
-      ++line_no;
-      std::istringstream words(line);
-      for (size_t c = 0; c < columns; ++c) {
-        std::string w;
-        if (!(words >> w)) throw InputError(file, line_no, "", "a point has fewer values than FIELDS/COUNT say");
-        values[c] = std::strtod(w.c_str(), nullptr);  // "nan" parses as NaN
-      }
-      keep(values[column[ix]], values[column[iy]], values[column[iz]]);
-    }
-    return cloud;
+/// Adds the point unless a coordinate is missing: PCL marks missing points of organised clouds with NaN.
+void keep_finite(PointCloud& cloud, double x, double y, double z) {
+  if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z))
+    cloud.points_W.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+}
+
+/// Reads DATA ascii: one point a line.
+void read_pcd_ascii(const fs::path& file, std::ifstream& in, const PcdHeader& header, const PcdXyz& xyz,
+                    PointCloud& cloud) {
+  const std::vector<PcdField>& fields = header.fields;
+  const long long points = header.points;
+  int line_no = header.line_no;
+  // Each field contributes `count` numbers per line; x, y, z have count 1.
+  std::vector<size_t> column(fields.size());
+  size_t columns = 0;
+  for (size_t i = 0; i < fields.size(); ++i) {
+    column[i] = columns;
+    columns += static_cast<size_t>(fields[i].count);
   }
+  std::vector<double> values(columns);
+  std::string line;
+  for (long long p = 0; p < points; ++p) {
+    if (!std::getline(in, line)) throw InputError(file, line_no, "", "truncated data: " + std::to_string(p) + " of " + std::to_string(points) + " points");
+    ++line_no;
+    std::istringstream words(line);
+    for (size_t c = 0; c < columns; ++c) {
+      std::string w;
+      if (!(words >> w)) throw InputError(file, line_no, "", "a point has fewer values than FIELDS/COUNT say");
+      values[c] = std::strtod(w.c_str(), nullptr);  // "nan" parses as NaN
+    }
+    keep_finite(cloud, values[column[xyz.ix]], values[column[xyz.iy]], values[column[xyz.iz]]);
+  }
+}
+
+/// Reads DATA binary: one packed record a point.
+void read_pcd_binary(const fs::path& file, std::ifstream& in, const PcdHeader& header, const PcdXyz& xyz,
+                     PointCloud& cloud) {
+  const std::vector<PcdField>& fields = header.fields;
+  const long long points = header.points;
   std::vector<size_t> offset(fields.size());
   size_t stride = 0;
   for (size_t i = 0; i < fields.size(); ++i) {
@@ -130,10 +158,26 @@ PointCloud read_pcd(const fs::path& file) {
   std::vector<char> record(stride);
   for (long long p = 0; p < points; ++p) {
     if (!in.read(record.data(), static_cast<std::streamsize>(stride)))
-      throw InputError(file, line_no, "", "truncated binary data: " + std::to_string(p) + " of " + std::to_string(points) + " points");
-    keep(value_at(record.data() + offset[ix], fields[ix]), value_at(record.data() + offset[iy], fields[iy]),
-         value_at(record.data() + offset[iz], fields[iz]));
+      throw InputError(file, header.line_no, "", "truncated binary data: " + std::to_string(p) + " of " + std::to_string(points) + " points");
+    keep_finite(cloud, value_at(record.data() + offset[xyz.ix], fields[xyz.ix]),
+                value_at(record.data() + offset[xyz.iy], fields[xyz.iy]),
+                value_at(record.data() + offset[xyz.iz], fields[xyz.iz]));
   }
+}
+
+}  // namespace
+
+PointCloud read_pcd(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, 0, "", "cannot open file");
+  const PcdHeader header = parse_pcd_header(file, in);
+  const PcdXyz xyz = check_pcd_header(file, header);
+  PointCloud cloud;
+  cloud.points_W.reserve(static_cast<size_t>(header.points));
+  if (header.data == "ascii")
+    read_pcd_ascii(file, in, header, xyz, cloud);
+  else
+    read_pcd_binary(file, in, header, xyz, cloud);
   return cloud;
 }
 
