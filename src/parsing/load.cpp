@@ -39,6 +39,14 @@ Eigen::Vector3d vec3(const Reader& r, const std::string& key, const Range& range
   return r.at(key).as_vector(3, range);
 }
 
+/// Rejects `r` unless exactly one of the keys `a` and `b` is given.
+void require_one_of(const Reader& r, const std::string& a, const std::string& b) {
+  const bool has_a = r.find(a).has_value();
+  const bool has_b = r.find(b).has_value();
+  if (has_a && has_b) r.fail_at(b, "give exactly one of " + a + " or " + b + ", not both");
+  if (!has_a && !has_b) r.fail("missing " + a + " or " + b + " (give exactly one)");
+}
+
 std::filesystem::path resolve(const std::filesystem::path& base_file, const std::string& relative) {
   return std::filesystem::absolute(base_file.parent_path() / relative).lexically_normal();
 }
@@ -239,10 +247,9 @@ ObjectSpec read_object(const Reader& r, int index, std::uint64_t scene_seed) {
   o.name = r.string("name", "object" + std::to_string(index));
   o.shape = read_shape(r.at("shape"), true);
   o.X_WO = read_pose(r.mapping("pose"));
+  require_one_of(r, "mass", "density");
   const auto mass = r.find("mass");
   const auto density = r.find("density");
-  if (mass && density) r.fail_at("density", "give exactly one of mass or density, not both");
-  if (!mass && !density) r.fail("missing mass or density (give exactly one)");
   if (mass) {
     o.mass = mass->as_number(Range::positive());
   } else {
@@ -330,10 +337,9 @@ CameraRig read_camera(const Reader& r, const Platform& platform) {
                             std::to_string(pixels) + " px exceeds the limit of " +
                             std::to_string(Limits::max_image_pixels) + " px");
   }
+  require_one_of(r, "focal_length", "fov_deg");
   const auto focal = r.find("focal_length");
   const auto fov = r.find("fov_deg");
-  if (focal && fov) r.fail_at("fov_deg", "give exactly one of focal_length or fov_deg, not both");
-  if (!focal && !fov) r.fail("missing focal_length or fov_deg (give exactly one)");
   if (focal) {
     c.fx = focal->as_number(Range::positive());
   } else {
