@@ -334,22 +334,20 @@ figure{margin:.6em 0}figcaption{font-size:.85em;color:#57606a;max-width:800px}sv
 dl{display:grid;grid-template-columns:auto 1fr;gap:0 .8em;margin:.3em 0}dt{color:#57606a}dd{margin:0}
 )";
 
-}  // namespace
-
-std::string report_html(const ResultRows& rows, const std::optional<json>& calibration, const ReportOptions& options) {
-  const std::vector<TrialRow>& trials = rows.trials;
-  std::vector<double> scores(trials.size());
-  for (std::size_t i = 0; i < trials.size(); ++i) scores[i] = trials[i].score;
-  const Dataset data = make_dataset(trials);
-
+/// The document's head and the title with its table of contents.
+std::string html_head(const ReportOptions& options) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" "
                   "content=\"width=device-width,initial-scale=1\"><title>" +
                   escape_html(options.title) + "</title><style>" + kStyle + "</style></head><body>\n";
   h += "<h1>" + escape_html(options.title) + "</h1><nav>";
   for (const char* id : kReportSections) h += std::string("<a href=\"#") + id + "\">" + id + "</a>";
   h += "</nav>\n";
+  return h;
+}
 
-  // Summary.
+/// Counts, the experiment's top-1 success and, with a calibration, its held-out figures.
+std::string summary_section(const std::vector<TrialRow>& trials, const std::vector<double>& scores,
+                            const Dataset& data, const std::optional<json>& calibration) {
   std::set<std::string> scenes;
   int executed = 0, lifted = 0;
   for (const TrialRow& t : trials) {
@@ -360,7 +358,7 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
     }
   }
   const GroupStats all = group_stats("all", trials, scores, [](const TrialRow&) { return true; });
-  h += "<section id=\"summary\"><h2>Summary</h2><table><tbody>";
+  std::string h = "<section id=\"summary\"><h2>Summary</h2><table><tbody>";
   h += "<tr><th>scenes</th><td>" + std::to_string(scenes.size()) + "</td></tr>";
   h += "<tr><th>scenes with a choosable (executed, accepted) candidate</th><td>" + std::to_string(data.groups.size()) +
        "</td></tr>";
@@ -378,7 +376,11 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
          interval_text((*calibration)["spearman_rho"], false) + "</td></tr>";
   }
   h += "</tbody></table></section>\n";
+  return h;
+}
 
+/// The success tables by object kind and by gripper, each followed by a newline.
+std::string success_sections(const std::vector<TrialRow>& trials, const std::vector<double>& scores) {
   std::set<std::string> kinds, grippers;
   for (const TrialRow& t : trials) {
     kinds.insert(t.object_kind);
@@ -389,11 +391,13 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
     by_kind.push_back(group_stats(k, trials, scores, [&](const TrialRow& t) { return t.object_kind == k; }));
   for (const std::string& g : grippers)
     by_gripper.push_back(group_stats(g, trials, scores, [&](const TrialRow& t) { return t.gripper == g; }));
-  h += success_section("success-by-object-kind", "Success by object kind", by_kind) + "\n";
-  h += success_section("success-by-gripper", "Success by gripper", by_gripper) + "\n";
-  h += calibration_section(calibration) + "\n";
+  return success_section("success-by-object-kind", "Success by object kind", by_kind) + "\n" +
+         success_section("success-by-gripper", "Success by gripper", by_gripper) + "\n";
+}
 
-  // Rank score vs lift score.
+/// Rank score vs lift score of every executed, accepted candidate (at most about scatter_points drawn).
+std::string rank_vs_lift_section(const std::vector<TrialRow>& trials, const Dataset& data,
+                                 const ReportOptions& options) {
   std::vector<double> xs, ys;
   std::vector<svg::Point> points;
   std::vector<int> members;
@@ -408,14 +412,28 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
     ys.push_back(t.lift->score);
     if (i % stride == 0) points.push_back({t.score, t.lift->score, t.lift->success});
   }
-  h += "<section id=\"rank-vs-lift\"><h2>Rank score vs lift score</h2><figure>" +
-       svg::scatter("Rank score (experiment's weights) vs lift stability score", "rank score", "lift score", points,
-                    "lifted", "failed") +
-       "<figcaption>Every executed, accepted candidate" +
-       (stride > 1 ? " (every " + std::to_string(stride) + "th of " + std::to_string(members.size()) + ")" : "") +
-       ". Spearman &#961; (pooled over rows): " + svg::fixed(spearman(xs, ys), 3) +
-       ". The paper's reality check: a good ranking puts stable grasps on the right.</figcaption></figure></section>\n";
+  return "<section id=\"rank-vs-lift\"><h2>Rank score vs lift score</h2><figure>" +
+         svg::scatter("Rank score (experiment's weights) vs lift stability score", "rank score", "lift score", points,
+                      "lifted", "failed") +
+         "<figcaption>Every executed, accepted candidate" +
+         (stride > 1 ? " (every " + std::to_string(stride) + "th of " + std::to_string(members.size()) + ")" : "") +
+         ". Spearman &#961; (pooled over rows): " + svg::fixed(spearman(xs, ys), 3) +
+         ". The paper's reality check: a good ranking puts stable grasps on the right.</figcaption></figure></section>\n";
+}
 
+}  // namespace
+
+std::string report_html(const ResultRows& rows, const std::optional<json>& calibration, const ReportOptions& options) {
+  const std::vector<TrialRow>& trials = rows.trials;
+  std::vector<double> scores(trials.size());
+  for (std::size_t i = 0; i < trials.size(); ++i) scores[i] = trials[i].score;
+  const Dataset data = make_dataset(trials);
+
+  std::string h = html_head(options);
+  h += summary_section(trials, scores, data, calibration);
+  h += success_sections(trials, scores);
+  h += calibration_section(calibration) + "\n";
+  h += rank_vs_lift_section(trials, data, options);
   h += weights_section(calibration) + "\n";
   h += gallery_section(rows, data, scores, options) + "\n";
   h += "</body></html>\n";
