@@ -34,6 +34,101 @@ void add_run_options(CLI::App& sub, graspcell::RunRequest& request, bool allow_f
   sub.add_option("--protocol", request.protocol, "Lift protocol file")->capture_default_str();
 }
 
+/// One loop verb: runs the loop up to `stage`.
+struct LoopVerb {
+  const char* name;
+  const char* help;
+  graspcell::Stage stage;
+  bool allow_from;
+};
+
+const LoopVerb kLoopVerbs[] = {
+    {"run", "The whole loop: settle, render, sense, plan, execute the best grasp", graspcell::Stage::Execute, false},
+    {"render", "Settle and render: left.png, right.png, camera.yaml, depth_gt.pfm, mask_gt.png",
+     graspcell::Stage::Render, true},
+    {"sense", "... and stereo + surface model: disparity.pfm, cloud.ply, depth_error.json, model.json",
+     graspcell::Stage::Model, true},
+    {"plan", "... and plan: grasps.json (every candidate, seven criteria), overlay.png", graspcell::Stage::Plan, true},
+    {"execute", "... and execute the best grasp in Bullet: trial.json", graspcell::Stage::Execute, true},
+};
+
+/// plan --cloud: plan on a point cloud from elsewhere (docs/cli.md).
+void add_plan_cloud_option(CLI::App& plan_cmd, graspcell::RunRequest& request) {
+  plan_cmd
+      .add_option("--cloud", request.cloud,
+                  "Plan on this point cloud (.ply or .pcd, world frame, z up, platform top at z = 0) instead of "
+                  "settling, rendering and stereo; the scene file gives platform, obstacles, model settings and "
+                  "grippers")
+      ->check(CLI::ExistingFile)
+      ->excludes("--from");
+}
+
+/// execute --grasps: a batch of lift trials instead of the plan's best (docs/physics.md).
+void add_execute_batch_options(CLI::App& execute_cmd, graspcell::RunRequest& request) {
+  CLI::Option* grasps_opt = execute_cmd.add_option(
+      "--grasps", request.grasps,
+      "Execute these grasps (grasps.json or CSV, docs/physics.md) instead of planning: OUT/trials.jsonl");
+  execute_cmd.add_option("--top", request.top, "With --grasps: only the first K (grasps.json: the K best)")
+      ->check(CLI::PositiveNumber)
+      ->needs(grasps_opt);
+  execute_cmd.add_option("--jobs", request.jobs, "With --grasps: trial threads (rows do not depend on it)")
+      ->check(CLI::PositiveNumber)
+      ->needs(grasps_opt)
+      ->capture_default_str();
+  execute_cmd.add_flag_callback("--no-timing", [&request] { request.timing = false; },
+                                "With --grasps: omit wall_ms, so rows are byte-identical between runs")
+      ->needs(grasps_opt);
+}
+
+/// The loop verbs (kLoopVerbs) and their options; the parsed one sets request.last.
+void add_loop_commands(CLI::App& app, graspcell::RunRequest& request) {
+  for (const LoopVerb& c : kLoopVerbs) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    add_run_options(*sub, request, c.allow_from);
+    if (c.stage >= graspcell::Stage::Plan)
+      sub->add_flag("--exhaustive", request.exhaustive,
+                    "Evaluate every grasp candidate fully instead of pruning those that cannot be a best");
+    const graspcell::Stage stage = c.stage;
+    sub->callback([&request, stage] { request.last = stage; });
+  }
+  add_plan_cloud_option(*app.get_subcommand("plan"), request);
+  add_execute_batch_options(*app.get_subcommand("execute"), request);
+}
+
+/// stereo: the disparity of an external rectified pair.
+CLI::App* add_stereo_command(CLI::App& app, graspcell::StereoRequest& stereo) {
+  CLI::App* stereo_cmd = app.add_subcommand(
+      "stereo", "Disparity of an external rectified pair: disparity.pfm, and cloud.ply with --camera");
+  stereo_cmd->add_option("--left", stereo.left, "Left image (reference)")->required();
+  stereo_cmd->add_option("--right", stereo.right, "Right image")->required();
+  stereo_cmd->add_option("--num-disparities", stereo.num_disparities, "Search range, px, multiple of 16")
+      ->required();
+  stereo_cmd->add_option("--min-disparity", stereo.min_disparity, "Smallest disparity, px")->capture_default_str();
+  stereo_cmd->add_option("--camera", stereo.camera, "OpenCV FileStorage camera file (as camera.yaml)");
+  stereo_cmd->add_option("--out", stereo.out, "Output directory")->required();
+  return stereo_cmd;
+}
+
+/// Runs the parsed command: 0 when it ran through, else the exit status its exception maps to.
+int run_parsed_command(const std::function<void()>& run_command, const CLI::App& stereo_cmd,
+                       const graspcell::StereoRequest& stereo, const graspcell::RunRequest& request) {
+  try {
+    if (run_command)
+      run_command();
+    else if (stereo_cmd.parsed())
+      graspcell::run_stereo(stereo, std::cerr);
+    else
+      graspcell::run_pipeline(request, std::cout, std::cerr);
+  } catch (const graspcell::InputError& e) {
+    std::cerr << "graspcell: error: " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "graspcell: internal failure: " << e.what() << "\n";
+    return exit_failure;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,67 +151,9 @@ int main(int argc, char** argv) {
     std::cerr << "graspcell: error: " << e.what() << "\n";
     return exit_bad_input;
   }
-
-  struct Command {
-    const char* name;
-    const char* help;
-    graspcell::Stage stage;
-    bool allow_from;
-  };
-  const Command commands[] = {
-      {"run", "The whole loop: settle, render, sense, plan, execute the best grasp", graspcell::Stage::Execute,
-       false},
-      {"render", "Settle and render: left.png, right.png, camera.yaml, depth_gt.pfm, mask_gt.png",
-       graspcell::Stage::Render, true},
-      {"sense", "... and stereo + surface model: disparity.pfm, cloud.ply, depth_error.json, model.json",
-       graspcell::Stage::Model, true},
-      {"plan", "... and plan: grasps.json (every candidate, seven criteria), overlay.png", graspcell::Stage::Plan,
-       true},
-      {"execute", "... and execute the best grasp in Bullet: trial.json", graspcell::Stage::Execute, true},
-  };
-  for (const Command& c : commands) {
-    CLI::App* sub = app.add_subcommand(c.name, c.help);
-    add_run_options(*sub, request, c.allow_from);
-    if (c.stage >= graspcell::Stage::Plan)
-      sub->add_flag("--exhaustive", request.exhaustive,
-                    "Evaluate every grasp candidate fully instead of pruning those that cannot be a best");
-    const graspcell::Stage stage = c.stage;
-    sub->callback([&request, stage] { request.last = stage; });
-  }
-  // plan --cloud: plan on a point cloud from elsewhere (docs/cli.md).
-  app.get_subcommand("plan")
-      ->add_option("--cloud", request.cloud,
-                   "Plan on this point cloud (.ply or .pcd, world frame, z up, platform top at z = 0) instead of "
-                   "settling, rendering and stereo; the scene file gives platform, obstacles, model settings and "
-                   "grippers")
-      ->check(CLI::ExistingFile)
-      ->excludes("--from");
-  // execute --grasps: a batch of lift trials instead of the plan's best (docs/physics.md).
-  CLI::App* execute_cmd = app.get_subcommand("execute");
-  CLI::Option* grasps_opt = execute_cmd->add_option(
-      "--grasps", request.grasps,
-      "Execute these grasps (grasps.json or CSV, docs/physics.md) instead of planning: OUT/trials.jsonl");
-  execute_cmd->add_option("--top", request.top, "With --grasps: only the first K (grasps.json: the K best)")
-      ->check(CLI::PositiveNumber)
-      ->needs(grasps_opt);
-  execute_cmd->add_option("--jobs", request.jobs, "With --grasps: trial threads (rows do not depend on it)")
-      ->check(CLI::PositiveNumber)
-      ->needs(grasps_opt)
-      ->capture_default_str();
-  execute_cmd->add_flag_callback("--no-timing", [&request] { request.timing = false; },
-                                 "With --grasps: omit wall_ms, so rows are byte-identical between runs")
-      ->needs(grasps_opt);
-
+  add_loop_commands(app, request);
   graspcell::StereoRequest stereo;
-  CLI::App* stereo_cmd = app.add_subcommand(
-      "stereo", "Disparity of an external rectified pair: disparity.pfm, and cloud.ply with --camera");
-  stereo_cmd->add_option("--left", stereo.left, "Left image (reference)")->required();
-  stereo_cmd->add_option("--right", stereo.right, "Right image")->required();
-  stereo_cmd->add_option("--num-disparities", stereo.num_disparities, "Search range, px, multiple of 16")
-      ->required();
-  stereo_cmd->add_option("--min-disparity", stereo.min_disparity, "Smallest disparity, px")->capture_default_str();
-  stereo_cmd->add_option("--camera", stereo.camera, "OpenCV FileStorage camera file (as camera.yaml)");
-  stereo_cmd->add_option("--out", stereo.out, "Output directory")->required();
+  const CLI::App* stereo_cmd = add_stereo_command(app, stereo);
 
   // Commands defined in their own files (src/cli/*_command.hpp) register here:
   // each adds its subcommand to `app` and, when parsed, sets `run_command`.
@@ -138,20 +175,6 @@ int main(int argc, char** argv) {
     app.exit(e);
     return exit_bad_input;
   }
-
-  try {
-    if (run_command)
-      run_command();
-    else if (stereo_cmd->parsed())
-      graspcell::run_stereo(stereo, std::cerr);
-    else
-      graspcell::run_pipeline(request, std::cout, std::cerr);
-  } catch (const graspcell::InputError& e) {
-    std::cerr << "graspcell: error: " << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "graspcell: internal failure: " << e.what() << "\n";
-    return exit_failure;
-  }
-  return command_status;
+  const int failure = run_parsed_command(run_command, *stereo_cmd, stereo, request);
+  return failure != 0 ? failure : command_status;
 }
