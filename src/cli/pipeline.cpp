@@ -47,13 +47,6 @@ StereoFrame read_frame(const fs::path& dir, const Scene& scene, bool need_right)
   return frame;
 }
 
-/// The gripper a stored grasp names. Throws InputError if the run has none of that name.
-void require_gripper(const std::vector<GripperSpec>& grippers, const std::string& name, const fs::path& file) {
-  const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == name; });
-  if (g == grippers.end())
-    throw InputError(file, 0, "gripper", "the grasp uses gripper '" + name + "', which this run does not load");
-}
-
 /// What `--from DIR` gives the loop, read and checked before anything is
 /// written; `grasps_json` is the earlier grasps.json (execute), copied as is.
 LoopGiven read_reused(const RunRequest& request, const LoopInputs& in, std::optional<json>& grasps_json) {
@@ -76,7 +69,7 @@ LoopGiven read_reused(const RunRequest& request, const LoopInputs& in, std::opti
     grasps_json = read_json(file);
     given.grasps.emplace();
     if (const std::optional<StoredGrasp> best = best_grasp_from_json(*grasps_json, file)) {
-      require_gripper(in.grippers, best->grasp.gripper, file);
+      gripper_named(in.grippers, best->grasp.gripper, file);
       given.grasps->push_back({best->grasp, best->id, "best"});
     }
   }

@@ -44,6 +44,14 @@ std::vector<GripperSpec> load_grippers(const std::vector<fs::path>& files) {
   return grippers;
 }
 
+const GripperSpec& gripper_named(const std::vector<GripperSpec>& grippers, const std::string& name,
+                                 const fs::path& file) {
+  const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == name; });
+  if (g == grippers.end())
+    throw InputError(file, 0, "gripper", "the grasp uses gripper '" + name + "', which this run does not load");
+  return *g;
+}
+
 LoopInputs load_loop_inputs(const fs::path& scene_file, const std::vector<fs::path>& gripper_overrides,
                             const fs::path& weights_file, const fs::path& protocol_file) {
   LoopInputs in;
@@ -124,14 +132,6 @@ std::vector<TrialRequest> trials_to_run(const LoopRequest& request, const LoopGi
     from_plan(*plan->best, "best");
   }
   return trials;
-}
-
-const GripperSpec& gripper_named(const std::vector<GripperSpec>& grippers, const std::string& name,
-                                 const fs::path& scene_file) {
-  const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == name; });
-  if (g == grippers.end())
-    throw InputError(scene_file, 0, "gripper", "the grasp uses gripper '" + name + "', which this run does not load");
-  return *g;
 }
 
 /// One run of the stages: the inputs, the result so far and the observer.

@@ -50,6 +50,11 @@ std::vector<std::filesystem::path> gripper_files(const Scene& scene,
 /// two grippers share a name (a plan names its gripper by name).
 std::vector<GripperSpec> load_grippers(const std::vector<std::filesystem::path>& files);
 
+/// The gripper of that name. Throws InputError(file, 0, "gripper", ...) if
+/// `grippers` has none (a grasp names a gripper this run does not load).
+const GripperSpec& gripper_named(const std::vector<GripperSpec>& grippers, const std::string& name,
+                                 const std::filesystem::path& file);
+
 /// Loads the scene, its grippers (gripper_files(scene, gripper_overrides)),
 /// the weights and plan parameters from `weights_file`, and the lift protocol
 /// and settle parameters from `protocol_file`. Throws InputError.
