@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/stats.hpp"
+
 #include "core/params.hpp"
 #include "records/results.hpp"
 
@@ -200,10 +202,6 @@ Calibration calibrate(const ResultRows& rows, const CriterionWeights& hand, cons
 
 /// calibration.json (docs/calibration.md, Outputs).
 nlohmann::json calibration_to_json(const Calibration& calibration);
-
-/// Wilson score interval at 95 % of `k` successes in `n` trials: {lo, hi},
-/// NaN when n <= 0.
-std::pair<double, double> wilson_interval(double k, double n);
 
 /// Trials of one class in compare_runs: executed in both runs, planned alike.
 struct AgreementCounts {

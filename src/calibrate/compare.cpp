@@ -37,14 +37,6 @@ json counts_json(const AgreementCounts& c) {
 
 }  // namespace
 
-std::pair<double, double> wilson_interval(double k, double n) {
-  if (!(n > 0)) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  const double z = 1.959963984540054, p = k / n, z2 = z * z;
-  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
 Agreement compare_runs(const ResultRows& a, const ResultRows& b) {
   std::unordered_map<std::string, const TrialRow*> in_b;
   for (const TrialRow& row : b.trials) {

@@ -241,7 +241,7 @@ class RunWriter : public LoopObserver {
     else
       outcome = r.trials.front().outcome;
     const RunTrialRecord trial{lift_record(outcome, true),
-                               r.trials.empty() ? std::nullopt : r.trials.front().request.candidate};
+                               r.trials.empty() ? std::nullopt : r.trials.front().request.candidate, std::nullopt};
     write_json(dir() / "trial.json", to_json(trial));
     summary_.execution = ExecutionSummaryRecord{outcome.success, trial.lift.failure};
     if (r.trials.empty()) {

@@ -1,4 +1,4 @@
-add_library(graspcell_physics world.cpp mass_properties.cpp settle.cpp lift_trial.cpp lift_failure.cpp)
+add_library(graspcell_physics world.cpp mass_properties.cpp settle.cpp lift_trial.cpp lift_failure.cpp verdict.cpp)
 target_include_directories(graspcell_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Imported targets' include paths are SYSTEM, so Bullet's headers do not warn.
 target_link_libraries(graspcell_physics PUBLIC graspcell_core graspcell_scene PkgConfig::BULLET)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "core/stats.hpp"
 #include "records/fields.hpp"
 
 namespace graspcell {
@@ -75,6 +76,57 @@ LiftRecord lift_record_from_json(const json& j, const RecordSource& source, cons
   l.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
   l.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
   return l;
+}
+
+VerdictRecord verdict_record(const LiftVerdict& v, bool timing) {
+  VerdictRecord r;
+  r.p_success = v.p_success;
+  r.lo = v.lo;
+  r.hi = v.hi;
+  r.trials = v.trials;
+  r.successes = v.successes;
+  for (const auto& [failure, count] : v.failures) r.failures[name(failure)] = count;
+  r.sim_s = v.sim_s;
+  if (timing) r.wall_ms = v.wall_ms;
+  return r;
+}
+
+json to_json(const VerdictRecord& r) {
+  json j = {{"p_success", r.p_success}, {"lo", r.lo},         {"hi", r.hi},
+            {"trials", r.trials},       {"successes", r.successes}, {"failures", r.failures},
+            {"sim_s", r.sim_s}};
+  if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
+  return j;
+}
+
+VerdictRecord verdict_record_from_json(const json& j, const RecordSource& source, const std::string& key) {
+  const Fields f(source);
+  if (!j.is_object()) f.fail(key, "expected null or an object, got " + j.dump());
+  const std::string p = key.empty() ? "" : key + ".";
+  VerdictRecord v;
+  v.p_success = f.number(j, "p_success", p + "p_success", std::nullopt);
+  if (!(v.p_success >= 0.0 && v.p_success <= 1.0)) {
+    f.fail(p + "p_success", "p_success " + std::to_string(v.p_success) + " is not in [0, 1]");
+  }
+  v.trials = static_cast<int>(f.integer(j, "trials", p + "trials", std::nullopt));
+  if (v.trials < 1) f.fail(p + "trials", "a verdict needs at least one trial, got " + std::to_string(v.trials));
+  v.successes = static_cast<int>(f.integer(j, "successes", p + "successes", std::nullopt));
+  if (v.successes < 0 || v.successes > v.trials) {
+    f.fail(p + "successes", std::to_string(v.successes) + " successes in " + std::to_string(v.trials) + " trials");
+  }
+  const auto [lo, hi] = wilson_interval(v.successes, v.trials);
+  v.lo = f.number(j, "lo", p + "lo", lo);
+  v.hi = f.number(j, "hi", p + "hi", hi);
+  if (const json* failures = f.find(j, "failures"); failures != nullptr && !failures->is_null()) {
+    if (!failures->is_object()) f.fail(p + "failures", "expected an object of counts, got " + failures->dump());
+    for (const auto& [reason, count] : failures->items()) {
+      if (!lift_failure_from_name(reason)) f.fail(p + "failures." + reason, "unknown failure reason \"" + reason + "\"");
+      v.failures[reason] = static_cast<int>(f.integer(*failures, reason, p + "failures." + reason, std::nullopt));
+    }
+  }
+  v.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
+  v.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
+  return v;
 }
 
 CriteriaRecord criteria_record(const CriteriaValues& v, bool bound) {
@@ -161,7 +213,8 @@ json to_json(const TrialRecord& t) {
           {"score", t.score},
           {"rank", or_null(t.rank)},
           {"opening", t.opening},
-          {"lift", t.lift ? to_json(*t.lift) : json(nullptr)}};
+          {"lift", t.lift ? to_json(*t.lift) : json(nullptr)},
+          {"verdict", t.verdict ? to_json(*t.verdict) : json(nullptr)}};
 }
 
 CriteriaScores scores_from_json(const json& j, const RecordSource& source, const std::string& key) {
@@ -219,6 +272,8 @@ TrialRecord trial_record_from_json(const json& r, const RecordSource& source) {
   t.opening = f.number(r, "opening", "opening", 0.0);
   if (const json* lift = f.find(r, "lift"); lift != nullptr && !lift->is_null())
     t.lift = lift_record_from_json(*lift, source, "lift");
+  if (const json* verdict = f.find(r, "verdict"); verdict != nullptr && !verdict->is_null())
+    t.verdict = verdict_record_from_json(*verdict, source, "verdict");
   return t;
 }
 

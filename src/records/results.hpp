@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "physics/physics.hpp"
+#include "physics/verdict.hpp"
 #include "plan/plan.hpp"
 
 namespace graspcell {
@@ -52,6 +53,25 @@ nlohmann::json to_json(const LiftRecord& lift);
 /// Reads a lift object: `success` and `score` (in [0, 1]) are required; the
 /// other fields default as in LiftRecord{} when absent (`key` prefixes field names).
 LiftRecord lift_record_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
+
+/// A grasp's robust verdict as rows and trial files write it ("verdict"):
+/// LiftVerdict's fields, failures by name; `wall_ms` only with timing.
+struct VerdictRecord {
+  double p_success = 0.0;         ///< success rate of the perturbed trials, [0, 1]
+  double lo = 0.0, hi = 1.0;      ///< its Wilson interval
+  int trials = 0;                 ///< perturbed trials run, >= 1
+  int successes = 0;
+  std::map<std::string, int> failures;  ///< failure name -> trials
+  double sim_s = 0.0;             ///< simulated s over the trials
+  std::optional<double> wall_ms;  ///< ms over the trials; absent with --no-timing
+};
+
+VerdictRecord verdict_record(const LiftVerdict& verdict, bool timing);
+nlohmann::json to_json(const VerdictRecord& verdict);
+/// Reads a verdict object: p_success (in [0, 1]), trials (>= 1) and successes
+/// (in [0, trials]) are required; lo, hi default to the 95 % Wilson interval;
+/// failure names must be known (`key` prefixes field names).
+VerdictRecord verdict_record_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
 
 /// A candidate's raw criteria as written (units as CriteriaValues): null
 /// (nullopt) where the value was not computed (Candidate::bound) or is infinite.
@@ -98,6 +118,7 @@ struct TrialRecord {
   std::optional<int> rank;             ///< 1-based among the scene's accepted candidates
   double opening = 0.0;                ///< m, the grasp's opening before closing
   std::optional<LiftRecord> lift;      ///< null: not executed
+  std::optional<VerdictRecord> verdict;  ///< the robust verdict; null: not executed, or single trials only
 };
 
 nlohmann::json to_json(const TrialRecord& trial);

@@ -39,6 +39,7 @@ ModelSummaryRecord model_summary_from_json(const json& j, const Fields& f) {
 json to_json(const RunTrialRecord& t) {
   json j = to_json(t.lift);
   j["grasp"] = or_null(t.grasp);
+  if (t.verdict) j["verdict"] = to_json(*t.verdict);
   return j;
 }
 
@@ -48,6 +49,7 @@ RunTrialRecord run_trial_record_from_json(const json& j, const RecordSource& sou
   t.lift = lift_record_from_json(j, source, "");
   f.get(j, "grasp", "grasp");
   if (const auto id = f.optional_integer(j, "grasp", "grasp")) t.grasp = static_cast<int>(*id);
+  if (const json* v = f.find(j, "verdict"); v != nullptr && !v->is_null()) t.verdict = verdict_record_from_json(*v, source, "verdict");
   return t;
 }
 
@@ -102,6 +104,7 @@ json to_json(const GraspTrialRecord& r) {
   j["pose"] = pose_to_json(r.X_WG);
   j["width"] = r.width;
   if (r.candidate) j["candidate"] = *r.candidate;
+  if (r.verdict) j["verdict"] = to_json(*r.verdict);
   return j;
 }
 
@@ -118,6 +121,7 @@ GraspTrialRecord grasp_trial_record_from_json(const json& j, const RecordSource&
   }
   r.width = f.number(j, "width", "width", std::nullopt);
   if (const auto id = f.optional_integer(j, "candidate", "candidate")) r.candidate = static_cast<int>(*id);
+  if (const json* v = f.find(j, "verdict"); v != nullptr && !v->is_null()) r.verdict = verdict_record_from_json(*v, source, "verdict");
   return r;
 }
 

@@ -22,6 +22,7 @@ namespace graspcell {
 struct RunTrialRecord {
   LiftRecord lift;          ///< written flat, beside `grasp`
   std::optional<int> grasp; ///< the executed candidate id (null: no grasp, not executed)
+  std::optional<VerdictRecord> verdict;  ///< the grasp's robust verdict (absent: single trial only)
 };
 
 nlohmann::json to_json(const RunTrialRecord& trial);
@@ -76,6 +77,7 @@ struct GraspTrialRecord {
   double width = 0.0;             ///< m, opening before closing
   std::optional<int> candidate;   ///< candidate id (grasps.json input only; absent for a CSV)
   LiftRecord lift;                ///< written flat, beside the grasp's fields
+  std::optional<VerdictRecord> verdict;  ///< the grasp's robust verdict (absent: single trial only)
 };
 
 nlohmann::json to_json(const GraspTrialRecord& row);

@@ -220,7 +220,9 @@ TEST(SceneRecord, MalformedRowsNameFileLineAndField) {
 }
 
 TEST(RunTrialRecord, RoundTripsThroughItsText) {
-  RunTrialRecord t{lifted(), 12};
+  RunTrialRecord t{lifted(), 12, std::nullopt};
+  EXPECT_EQ(to_json(through_text(t, run_trial_record_from_json)), to_json(t));
+  t.verdict = VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0};
   EXPECT_EQ(to_json(through_text(t, run_trial_record_from_json)), to_json(t));
   RunTrialRecord none;
   none.lift.failure = LiftFailure::NoGrasp;
