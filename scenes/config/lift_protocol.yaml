@@ -35,6 +35,19 @@ groove_depth: 0.003             # m a grooved pad's V (full pad width) is cut in
 pad_stiffness: 20000.0          # N/m, contact stiffness of padded fingers (interface: padded)
 pad_damping: 100.0              # N s/m, contact damping of padded fingers
 pad_friction_scale: 1.5         # padded pads' friction = gripper friction x this
+gripper_sat: true               # SAT narrow phase for pairs with a palm or finger (docs/physics.md, Narrow phase)
+gripper_margin: 0.001           # m, collision margin of palm and fingers, inside their envelope
+verdict:                        # a grasp's robust verdict: seeded perturbed trials (docs/physics.md, Robust verdict)
+  min_trials: 4                 # perturbed trials before the first stop test
+  max_trials: 16                # at most (0: no verdict, the nominal trial only)
+  batch: 2                      # trials added between stop tests
+  threshold: 0.5                # the Wilson interval wholly above or below this stops the ensemble
+  z: 1.96                       # the interval's normal quantile (95 %)
+  position_sigma: 0.002         # m, gripper position error along each axis of G (standard deviation)
+  angle_sigma_deg: 1.0          # deg, gripper rotation error about each axis of G (standard deviation)
+  friction_spread: 0.2          # each object's friction x uniform [1 - s, 1 + s]
+  mass_spread: 0.2              # each object's mass x uniform [1 - s, 1 + s]
+  seed: 0                       # perturbation seed (mixed with the scene's seed and the grasp)
 settle:                         # dropping the objects before rendering
   time_step: 0.004166666666666667 # s (1/240)
   max_time: 4.0                 # s

@@ -15,15 +15,16 @@ namespace graspcell {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-GraspTrialRecord trial_row(int index, const Grasp& grasp, std::optional<int> candidate, const LiftOutcome& outcome,
-                           bool timing) {
+GraspTrialRecord trial_row(int index, const TrialResult& trial, bool timing) {
+  const Grasp& grasp = trial.request.grasp;
   GraspTrialRecord row;
   row.index = index;
   row.gripper = grasp.gripper;
   row.X_WG = grasp.X_WG;
   row.width = grasp.opening;
-  row.candidate = candidate;
-  row.lift = lift_record(outcome, timing);
+  row.candidate = trial.request.candidate;
+  row.lift = lift_record(trial.outcome, timing);
+  if (trial.verdict) row.verdict = verdict_record(*trial.verdict, timing);
   return row;
 }
 
@@ -96,7 +97,7 @@ void execute_grasp_file(const RunRequest& request, const LoopInputs& in, std::os
   int lifted = 0;
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const TrialResult& t = result.trials[i];
-    rows += to_json(trial_row(static_cast<int>(i), t.request.grasp, t.request.candidate, t.outcome, request.timing)).dump() + "\n";
+    rows += to_json(trial_row(static_cast<int>(i), t, request.timing)).dump() + "\n";
     lifted += t.outcome.success ? 1 : 0;
   }
   // All rows go to a temporary file that is fsynced and renamed: a killed run

@@ -240,8 +240,9 @@ class RunWriter : public LoopObserver {
       outcome.failure = LiftFailure::NoGrasp;
     else
       outcome = r.trials.front().outcome;
-    const RunTrialRecord trial{lift_record(outcome, true),
-                               r.trials.empty() ? std::nullopt : r.trials.front().request.candidate, std::nullopt};
+    RunTrialRecord trial{lift_record(outcome, true),
+                         r.trials.empty() ? std::nullopt : r.trials.front().request.candidate, std::nullopt};
+    if (!r.trials.empty() && r.trials.front().verdict) trial.verdict = verdict_record(*r.trials.front().verdict, true);
     write_json(dir() / "trial.json", to_json(trial));
     summary_.execution = ExecutionSummaryRecord{outcome.success, trial.lift.failure};
     if (r.trials.empty()) {
@@ -252,6 +253,10 @@ class RunWriter : public LoopObserver {
     if (outcome.failure) out_ << ": " << name(*outcome.failure);
     out_ << std::fixed << std::setprecision(2) << " (rose " << outcome.lift_height * 1000 << " mm, slip "
          << outcome.slip_mm << " mm, tilt " << outcome.tilt_deg << " deg)\n";
+    if (const auto& v = r.trials.front().verdict) {
+      out_ << "robust verdict: p_success " << v->p_success << " [" << v->lo << ", " << v->hi << "] over "
+           << v->trials << " perturbed trials\n";
+    }
   }
 
   const RunRequest& request_;

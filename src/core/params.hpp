@@ -82,6 +82,22 @@ struct CriteriaWeights {
   double padded_clearance_deviation_factor = 2.0; ///< > 0 (> 1 forgives): clearance_deviation_scale multiplier for padded fingers (a pad conforms to uneven faces)
 };
 
+/// A grasp's robust verdict (docs/physics.md, "Robust verdict"): seeded
+/// trials of the grasp under the errors a real cell has, the success rate and
+/// its Wilson interval, stopped early once the interval clears `threshold`.
+struct VerdictParams {
+  int min_trials = 4;             ///< perturbed trials before the first stop test, >= 1
+  int max_trials = 16;            ///< perturbed trials at most, >= min_trials; 0: no verdict, the single nominal trial only
+  int batch = 2;                  ///< trials added between stop tests after min_trials, >= 1 (fixed: outcomes never depend on threads)
+  double threshold = 0.5;         ///< success rate the interval is tested against, in (0, 1)
+  double z = 1.96;                ///< Wilson interval's normal quantile (1.96: 95 %), > 0
+  double position_sigma = 0.002;  ///< m, standard deviation of the gripper's position error along each axis of G, >= 0
+  double angle_sigma_deg = 1.0;   ///< deg, standard deviation of its rotation error about each axis of G, >= 0
+  double friction_spread = 0.2;   ///< each object's friction scaled by a uniform factor in [1 - s, 1 + s], in [0, 1)
+  double mass_spread = 0.2;       ///< each object's mass scaled by a uniform factor in [1 - s, 1 + s], in [0, 1)
+  std::uint64_t seed = 0;         ///< perturbation seed, mixed with the scene's seed and the grasp's key
+};
+
 /// The lift trial (a protocol YAML file; see docs/physics.md).
 struct LiftProtocol {
   double time_step = 1.0 / 240.0;  ///< s, fixed physics step
@@ -128,22 +144,14 @@ struct LiftProtocol {
   double pad_stiffness = 20000.0;  ///< N/m, contact stiffness of a padded finger (interface: padded)
   double pad_damping = 100.0;      ///< N s/m, contact damping of a padded finger
   double pad_friction_scale = 1.5; ///< padded pads' friction = gripper friction × this (rubber), > 0
-};
-
-/// A grasp's robust verdict (docs/physics.md, "Robust verdict"): seeded
-/// trials of the grasp under the errors a real cell has, the success rate and
-/// its Wilson interval, stopped early once the interval clears `threshold`.
-struct VerdictParams {
-  int min_trials = 4;             ///< perturbed trials before the first stop test, >= 1
-  int max_trials = 16;            ///< perturbed trials at most, >= min_trials
-  int batch = 2;                  ///< trials added between stop tests after min_trials, >= 1 (fixed: outcomes never depend on threads)
-  double threshold = 0.5;         ///< success rate the interval is tested against, in (0, 1)
-  double z = 1.96;                ///< Wilson interval's normal quantile (1.96: 95 %), > 0
-  double position_sigma = 0.002;  ///< m, standard deviation of the gripper's position error along each axis of G, >= 0
-  double angle_sigma_deg = 1.0;   ///< deg, standard deviation of its rotation error about each axis of G, >= 0
-  double friction_spread = 0.2;   ///< each object's friction scaled by a uniform factor in [1 - s, 1 + s], in [0, 1)
-  double mass_spread = 0.2;       ///< each object's mass scaled by a uniform factor in [1 - s, 1 + s], in [0, 1)
-  std::uint64_t seed = 0;         ///< perturbation seed, mixed with the scene's seed and the grasp's key
+  /// Pairs with a palm or finger body go through Bullet's SAT polyhedral
+  /// narrow phase (false: GJK/EPA, whose contacts come late and deep;
+  /// docs/physics.md, "Narrow phase").
+  bool gripper_sat = true;
+  /// m, > 0: collision margin of the palm and finger shapes, inside their
+  /// envelope (at most 80 % of a box's smallest half extent).
+  double gripper_margin = 0.001;
+  VerdictParams verdict;           ///< the robust verdict's ensemble (`verdict:` in the protocol file)
 };
 
 /// Settling of the scene before rendering (Bullet).

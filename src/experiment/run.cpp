@@ -197,6 +197,7 @@ TrialRecord trial_record(const SceneJob& job, const std::string& scene_file, con
   if (const auto r = rank.find(id); r != rank.end()) row.rank = r->second;
   row.opening = c.grasp.opening;
   row.lift = lift_record(trial.outcome, timing);
+  if (trial.verdict) row.verdict = verdict_record(*trial.verdict, timing);
   return row;
 }
 

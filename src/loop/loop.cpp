@@ -7,6 +7,7 @@
 
 #include "core/clock.hpp"
 #include "core/data_dir.hpp"
+#include "core/seeds.hpp"
 #include "core/worker_pool.hpp"
 #include "evaluate/sensing_report.hpp"
 #include "parsing/load.hpp"
@@ -77,9 +78,12 @@ void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, cons
 
 std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
-                                    const LiftProtocol& protocol, int jobs) {
+                                    const LiftProtocol& protocol, int jobs,
+                                    const std::vector<TrialPerturbation>& perturbations) {
   if (jobs < 1) throw std::invalid_argument("run_trials: jobs must be >= 1, got " + std::to_string(jobs));
-  if (grippers.size() != grasps.size()) throw std::invalid_argument("run_trials: one gripper per grasp expected");
+  if (grippers.size() != grasps.size() || (!perturbations.empty() && perturbations.size() != grasps.size())) {
+    throw std::invalid_argument("run_trials: one gripper (and perturbation, if any) per grasp expected");
+  }
   const std::size_t n = grasps.size();
   std::vector<LiftOutcome> outcomes(n);
   std::vector<std::exception_ptr> errors(n);
@@ -88,7 +92,8 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
   WorkerPool pool(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(n, 1)));
   pool.run(n, [&](std::size_t i) {
     try {
-      outcomes[i] = run_lift_trial(scene, settled, *grippers[i], grasps[i], protocol);
+      outcomes[i] = run_lift_trial(scene, settled, *grippers[i], grasps[i], protocol,
+                                   perturbations.empty() ? nullptr : &perturbations[i]);
     } catch (...) {
       errors[i] = std::current_exception();
     }
@@ -96,6 +101,58 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   return outcomes;
+}
+
+std::uint64_t verdict_seed(const Scene& scene, const VerdictParams& params, const TrialRequest& request,
+                           std::size_t position) {
+  const std::string key = request.grasp.gripper + "/" +
+                          (request.candidate ? std::to_string(*request.candidate) : "given-" + std::to_string(position));
+  return derive_seed(derive_seed(scene.seed, params.seed), fnv1a64(key));
+}
+
+std::vector<Judgement> judge_grasps(const Scene& scene, const SettledScene& settled,
+                                    const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
+                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs) {
+  if (seeds.size() != grasps.size()) throw std::invalid_argument("judge_grasps: one seed per grasp expected");
+  const VerdictParams& vp = protocol.verdict;
+  const std::size_t n = grasps.size();
+  std::vector<Judgement> judged(n);
+  std::vector<std::vector<LiftOutcome>> ensembles(n);
+  // A round's trials: grasp i's nominal (trial -1) or its perturbed trial j.
+  std::vector<std::pair<std::size_t, int>> round;
+  for (std::size_t i = 0; i < n; ++i) round.emplace_back(i, -1);
+  while (true) {
+    for (std::size_t i = 0; i < n && vp.max_trials > 0; ++i) {
+      const int have = static_cast<int>(ensembles[i].size());
+      const int ok = static_cast<int>(std::count_if(ensembles[i].begin(), ensembles[i].end(),
+                                                    [](const LiftOutcome& o) { return o.success; }));
+      for (int j = 0; j < next_batch(vp, ok, have); ++j) round.emplace_back(i, have + j);
+    }
+    if (round.empty()) break;
+    std::vector<const GripperSpec*> round_grippers;
+    std::vector<Grasp> round_grasps;
+    std::vector<TrialPerturbation> round_errors;
+    for (const auto& [i, j] : round) {
+      round_grippers.push_back(grippers[i]);
+      round_grasps.push_back(grasps[i]);
+      round_errors.push_back(j < 0 ? TrialPerturbation{}
+                                   : sample_perturbation(vp, seeds[i], j, scene.objects.size()));
+    }
+    const std::vector<LiftOutcome> outcomes =
+        run_trials(scene, settled, round_grippers, round_grasps, protocol, jobs, round_errors);
+    for (std::size_t k = 0; k < round.size(); ++k) {
+      const auto [i, j] = round[k];
+      if (j < 0) {
+        judged[i].nominal = outcomes[k];
+      } else {
+        ensembles[i].push_back(outcomes[k]);
+      }
+    }
+    round.clear();
+  }
+  if (vp.max_trials > 0)
+    for (std::size_t i = 0; i < n; ++i) judged[i].verdict = summarize_verdict(vp, ensembles[i]);
+  return judged;
 }
 
 namespace {
@@ -185,13 +242,16 @@ class Run {
   void execute(const std::vector<TrialRequest>& trials) {
     std::vector<const GripperSpec*> grippers;
     std::vector<Grasp> grasps;
+    std::vector<std::uint64_t> seeds;
     for (const TrialRequest& t : trials) {
       grippers.push_back(&gripper_named(in_.grippers, t.grasp.gripper, in_.scene.source));
       grasps.push_back(t.grasp);
+      seeds.push_back(verdict_seed(in_.scene, in_.protocol.verdict, t, seeds.size()));
     }
-    const std::vector<LiftOutcome> outcomes =
-        run_trials(in_.scene, *result_.settled, grippers, grasps, in_.protocol, request_.trial_jobs);
-    for (std::size_t i = 0; i < trials.size(); ++i) result_.trials.push_back({trials[i], outcomes[i]});
+    const std::vector<Judgement> judged =
+        judge_grasps(in_.scene, *result_.settled, grippers, grasps, seeds, in_.protocol, request_.trial_jobs);
+    for (std::size_t i = 0; i < trials.size(); ++i)
+      result_.trials.push_back({trials[i], judged[i].nominal, judged[i].verdict});
   }
 
  private:

@@ -17,6 +17,7 @@
 #include "core/params.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
+#include "physics/verdict.hpp"
 #include "plan/plan.hpp"
 #include "render/render.hpp"
 #include "scene/gripper.hpp"
@@ -92,7 +93,8 @@ struct TrialRequest {
 /// A grasp that was run and what happened.
 struct TrialResult {
   TrialRequest request;
-  LiftOutcome outcome;
+  LiftOutcome outcome;                 ///< the nominal trial: the grasp exactly as planned
+  std::optional<LiftVerdict> verdict;  ///< the robust verdict (protocol.verdict.max_trials > 0)
 };
 
 /// What to run.
@@ -193,6 +195,29 @@ class Loop {
 /// or the sizes differ.
 std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
-                                    const LiftProtocol& protocol, int jobs);
+                                    const LiftProtocol& protocol, int jobs,
+                                    const std::vector<TrialPerturbation>& perturbations = {});
+
+/// A grasp's nominal trial and its robust verdict.
+struct Judgement {
+  LiftOutcome nominal;                 ///< the grasp exactly as planned
+  std::optional<LiftVerdict> verdict;  ///< absent when protocol.verdict.max_trials is 0
+};
+
+/// The seed of a grasp's perturbation ensemble: from the scene's seed, the
+/// verdict seed and the grasp's key (its gripper and candidate id, or its
+/// position among given grasps), so it does not depend on which other grasps run.
+std::uint64_t verdict_seed(const Scene& scene, const VerdictParams& params, const TrialRequest& request,
+                           std::size_t position);
+
+/// Judges every grasp: its nominal trial, and perturbed trial j of grasp i
+/// with sample_perturbation(protocol.verdict, seeds[i], j, objects) until
+/// verdict_settled. Trials run in rounds (every grasp's nominal and first
+/// min_trials, then next_batch more for each unsettled grasp), each round on
+/// `jobs` threads; outcomes do not depend on jobs (wall times aside).
+/// Rethrows as run_trials does.
+std::vector<Judgement> judge_grasps(const Scene& scene, const SettledScene& settled,
+                                    const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
+                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs);
 
 }  // namespace graspcell

@@ -489,6 +489,28 @@ std::vector<Reader> read_list(const Reader& root, const std::string& key, int li
   return items;
 }
 
+/// The `verdict:` section of a protocol file (VerdictParams).
+VerdictParams read_verdict(const Reader& r) {
+  r.keys({"min_trials", "max_trials", "batch", "threshold", "z", "position_sigma", "angle_sigma_deg",
+          "friction_spread", "mass_spread", "seed"});
+  VerdictParams v;
+  v.max_trials = r.integer("max_trials", v.max_trials, 0, 1000);
+  v.min_trials = r.integer("min_trials", std::min(v.min_trials, std::max(v.max_trials, 1)), 1, 1000);
+  if (v.max_trials > 0 && v.min_trials > v.max_trials) {
+    r.fail_at("min_trials", "min_trials (" + std::to_string(v.min_trials) + ") must be <= max_trials (" +
+                                std::to_string(v.max_trials) + ")");
+  }
+  v.batch = r.integer("batch", v.batch, 1, 1000);
+  v.threshold = r.number("threshold", v.threshold, Range::open(0.0, 1.0));
+  v.z = r.number("z", v.z, Range::positive(10.0));
+  v.position_sigma = r.number("position_sigma", v.position_sigma, Range::non_negative(0.1));
+  v.angle_sigma_deg = r.number("angle_sigma_deg", v.angle_sigma_deg, Range::non_negative(45.0));
+  v.friction_spread = r.number("friction_spread", v.friction_spread, Range::non_negative(0.99));
+  v.mass_spread = r.number("mass_spread", v.mass_spread, Range::non_negative(0.99));
+  if (const auto seed = r.find("seed")) v.seed = seed->as_uint64();
+  return v;
+}
+
 std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::path& file) {
   const Reader r = Reader::open(file);
   r.keys({"time_step", "solver_iterations", "pregrasp_offset", "approach_speed", "close_speed", "close_timeout",
@@ -497,7 +519,7 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
           "pad_rolling_friction", "freeze_until_reached", "wake_distance", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
           "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
-          "pad_stiffness", "pad_damping", "pad_friction_scale", "settle"});
+          "pad_stiffness", "pad_damping", "pad_friction_scale", "gripper_sat", "gripper_margin", "verdict", "settle"});
   LiftProtocol p;
   p.time_step = r.number("time_step", p.time_step, Range::positive(0.1));
   p.solver_iterations = r.integer("solver_iterations", p.solver_iterations, 1, 10000);
@@ -545,6 +567,9 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   p.pad_stiffness = r.number("pad_stiffness", p.pad_stiffness, Range::positive());
   p.pad_damping = r.number("pad_damping", p.pad_damping, Range::non_negative());
   p.pad_friction_scale = r.number("pad_friction_scale", p.pad_friction_scale, Range::positive(10.0));
+  p.gripper_sat = r.boolean("gripper_sat", p.gripper_sat);
+  p.gripper_margin = r.number("gripper_margin", p.gripper_margin, Range::positive(0.05));
+  if (const auto v = r.find("verdict")) p.verdict = read_verdict(*v);
   SettleParams s;
   if (const auto st = r.find("settle")) {
     st->keys({"time_step", "max_time", "rest_speed", "rest_angular_speed", "rest_duration", "solver_iterations",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -81,14 +82,25 @@ struct GripperBodies {
 /// `groove_depth` across the full pad width, the groove running along z_G.
 /// `pad_y` (+1 or -1) is the side of the pad face along y_B. The compound
 /// keeps the box's envelope, so the planner's box geometry still bounds it.
+/// The collision margin of a gripper box of half extents `half` (m): the
+/// world's gripper_margin, at most 80 % of the smallest half extent.
+double gripper_margin(const physics::World& world, const Eigen::Vector3d& half) {
+  return std::min(world.settings().gripper_margin, 0.8 * half.minCoeff());
+}
+
+/// A palm or flat finger box of half extents `half` (m), with polyhedral
+/// features when the world runs SAT for gripper pairs.
+btCollisionShape* gripper_box(physics::World& world, const Eigen::Vector3d& half) {
+  auto box = std::make_unique<btBoxShape>(physics::to_bt(half));
+  box->setMargin(btScalar(gripper_margin(world, half)));
+  if (world.settings().gripper_sat) box->initializePolyhedralFeatures();
+  return world.own_shape(std::move(box));
+}
+
 btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& half, double pad_y,
                                FingerInterface interface, const LiftProtocol& p) {
   const double margin = world.settings().margin;
-  if (interface != FingerInterface::Grooved) {
-    auto box = std::make_unique<btBoxShape>(physics::to_bt(half));
-    box->setMargin(btScalar(margin));
-    return world.own_shape(std::move(box));
-  }
+  if (interface != FingerInterface::Grooved) return gripper_box(world, half);
   // A hull's surface lies one margin outside its points: inset them by it.
   const double w2 = half.x() - margin;
   const double t2 = half.y() - margin;
@@ -115,7 +127,6 @@ btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& hal
 GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const Eigen::Isometry3d& X_WG,
                             double opening, const LiftProtocol& p) {
   GripperBodies gb;
-  const double margin = world.settings().margin;
   const Eigen::Isometry3d slide_R(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));  // x -> +y_G
   int next_pair = 1;  // the single finger is index 0, the pair 1 and 2
   std::vector<GripperBox> boxes = gripper_boxes(g, opening);
@@ -127,9 +138,7 @@ GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const E
     const bool single_side = b.part == GripperPart::SingleFinger;
     btCollisionShape* s = nullptr;
     if (b.part == GripperPart::Palm) {
-      auto shape = std::make_unique<btBoxShape>(physics::to_bt(b.box.half_extents));
-      shape->setMargin(btScalar(margin));
-      s = world.own_shape(std::move(shape));
+      s = gripper_box(world, b.box.half_extents);
     } else {
       // The single finger's pad faces +y_G, the pair's -y_G.
       const double pad_y = (X_GB.linear().transpose() * Eigen::Vector3d::UnitY()).y() * (single_side ? 1.0 : -1.0);
@@ -191,18 +200,21 @@ struct Contacts {
   std::vector<int> pair;    ///< per object: touching points with the paired fingers
   std::vector<char> touched;  ///< per object: touched by any gripper body (palm or finger)
   bool gripper_static = false;  ///< a gripper body penetrates the platform or an obstacle
-  double deepest = 0.0;     ///< most negative contact distance anywhere (m)
+  double deepest = 0.0;     ///< most negative contact distance of a pair with a body taking part (m)
+  const btCollisionObject* deepest_a = nullptr;  ///< that pair's bodies
+  const btCollisionObject* deepest_b = nullptr;
   double gripper_object_depth = 0.0;  ///< deepest gripper-object penetration (m, >= 0)
 };
 
-bool is_gripper(BodyKind k) {
-  return k == BodyKind::Palm || k == BodyKind::SingleFinger || k == BodyKind::PairFinger;
-}
+using physics::is_gripper;
 
 /// An object or its bag shell: a touch on object i's bag is a touch on object i.
 bool is_object(BodyKind k) { return k == BodyKind::Object || k == BodyKind::Bag; }
 
-Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double touch_distance) {
+/// The contacts of the last step. `taking_part[i]` (per object) is set once
+/// object i touches the gripper or an object taking part.
+Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double touch_distance,
+                  std::vector<char>& taking_part) {
   Contacts c;
   c.single.assign(n_objects, 0);
   c.pair.assign(n_objects, 0);
@@ -227,7 +239,17 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
       touching += dist < touch_distance ? 1 : 0;
       penetrating += dist < 0.0 ? 1 : 0;
     }
-    c.deepest = std::min(c.deepest, pair_deepest);
+    auto part = [&](BodyKind k, const btCollisionObject* o) {
+      return is_gripper(k) || (is_object(k) && taking_part[static_cast<std::size_t>(o->getUserIndex())] != 0);
+    };
+    const bool part_a = part(ka, a), part_b = part(kb, b);
+    if (touching > 0 && part_b && is_object(ka)) taking_part[static_cast<std::size_t>(a->getUserIndex())] = 1;
+    if (touching > 0 && part_a && is_object(kb)) taking_part[static_cast<std::size_t>(b->getUserIndex())] = 1;
+    if ((part_a || part_b) && pair_deepest < c.deepest) {
+      c.deepest = pair_deepest;
+      c.deepest_a = a;
+      c.deepest_b = b;
+    }
     if (is_object(ka) && is_gripper(kb)) {
       c.gripper_object_depth = std::max(c.gripper_object_depth, -pair_deepest);
       if (touching > 0) c.touched[static_cast<std::size_t>(a->getUserIndex())] = 1;
@@ -283,6 +305,15 @@ void gripper_bounds(const GripperBodies& gb, btVector3& lo, btVector3& hi) {
   }
 }
 
+/// `v` with `digits` decimals.
+std::string fixed(double v, int digits) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(digits);
+  out << v;
+  return out.str();
+}
+
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / kPi; }
 
 
@@ -295,6 +326,8 @@ physics::WorldSettings world_settings(const LiftProtocol& p) {
   ws.rolling_friction = p.rolling_friction;
   ws.spinning_friction = p.spinning_friction;
   ws.gripper_rolling_friction = p.pad_rolling_friction;
+  ws.gripper_sat = p.gripper_sat;
+  ws.gripper_margin = p.gripper_margin;
   return ws;
 }
 
@@ -312,22 +345,27 @@ Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG_grasp, const LiftP
 class LiftTrial {
  public:
   LiftTrial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper, const Grasp& grasp,
-            const LiftProtocol& protocol)
+            const LiftProtocol& protocol, const TrialPerturbation& perturbation)
       : scene_(scene),
         gripper_(gripper),
         p_(protocol),
         dt_(protocol.time_step),
         world_(world_settings(protocol)),
-        objects_(physics::add_scene(world_, scene, settled.X_WO)),
+        objects_(physics::add_scene(world_, scene, settled.X_WO, perturbation.mass_scale, perturbation.friction_scale)),
         n_(objects_.size()),
-        X_WG_grasp_(grasp.X_WG),
-        X_WG_(pregrasp_pose(grasp.X_WG, protocol)),
+        X_WG_grasp_(grasp.X_WG * perturbation.X_GG),
+        X_WG_(pregrasp_pose(X_WG_grasp_, protocol)),
         gb_(build_gripper(world_, gripper, X_WG_, grasp.opening, protocol)),
         palm_state_(gb_.palm->getMotionState()),
         hold_target_(grasp.opening / 2 + gripper.finger_thickness / 2) {
     if (p_.freeze_until_reached && settled.at_rest) freeze_objects_off_the_path();
     start_.resize(n_);
     max_disp_.assign(n_, 0.0);
+    taking_part_.assign(n_, 0);
+    for (std::size_t i = 0; i < n_; ++i) {
+      mass_.push_back(scene.objects[i].mass *
+                      (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
+    }
     for (std::size_t i = 0; i < n_; ++i) start_[i] = objects_[i].X_WO().translation();
     for (int f = 0; f < 3; ++f) slide_[f] = -gb_.sign[f] * hold_target_;
   }
@@ -337,6 +375,7 @@ class LiftTrial {
   /// into an object or the platform (e.g. spawned inside it) is a collision,
   /// even when the sunk contact also makes the step unstable.
   std::optional<LiftFailure> approach() {
+    phase_ = "approach";
     const long n_approach = phase_steps(p_.pregrasp_offset / p_.approach_speed);
     std::vector<char> touched(n_, 0);
     for (long k = 1; k <= n_approach; ++k) {
@@ -368,6 +407,7 @@ class LiftTrial {
   /// stall_time (a window, not the per-step speed, which chatters on curved
   /// or edge contacts).
   std::optional<LiftFailure> close() {
+    phase_ = "close";
     const long n_close = phase_steps(p_.close_timeout);
     const long window = std::max(1L, phase_steps(p_.stall_time));
     std::vector<double> openings;
@@ -400,6 +440,7 @@ class LiftTrial {
     const long n_lift = phase_steps(p_.lift_height / p_.lift_speed);
     const long n_hold = phase_steps(p_.hold_time);
     for (long k = 1; k <= n_lift + n_hold; ++k) {
+      phase_ = k <= n_lift ? "lift" : "hold";
       Eigen::Isometry3d X = X_WG_grasp_;
       const double tau = n_lift > 0 ? static_cast<double>(std::min(k, n_lift)) / n_lift : 1.0;
       X.translation().z() += p_.lift_height * smooth(tau);
@@ -416,7 +457,8 @@ class LiftTrial {
   /// (normalised; +z_G pulls the object out past the finger tips), each of
   /// peak shake_force_g × m g with minimum-jerk ramps at both ends.
   std::optional<LiftFailure> shake() {
-    const double peak = p_.shake_force_g * scene_.objects[held_].mass * physics::kGravity;
+    phase_ = "shake";
+    const double peak = p_.shake_force_g * mass_[held_] * physics::kGravity;
     const double L = p_.shake_lateral;
     const std::array<Eigen::Vector3d, 5> tugs_G = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, L, 1),
                                                    Eigen::Vector3d(0, -L, 1), Eigen::Vector3d(L, 0, 1),
@@ -448,6 +490,7 @@ class LiftTrial {
   LiftOutcome finish(const std::optional<LiftFailure>& failure, std::chrono::steady_clock::time_point wall_start) {
     out_.failure = failure;
     out_.success = !failure.has_value();
+    if (failure == LiftFailure::UnstableSimulation) out_.instability = instability_;
     out_.sim_s = static_cast<double>(steps_) * dt_;
     double disturbance = 0.0;
     for (std::size_t i = 0; i < n_; ++i) {
@@ -506,9 +549,54 @@ class LiftTrial {
     for (std::size_t i = 0; i < n_; ++i) {
       max_disp_[i] = std::max(max_disp_[i], (objects_[i].X_WO().translation() - start_[i]).norm());
     }
-    last_ = contacts(world_.dynamics(), n_, p_.touch_distance);
-    return !(physics::unstable(world_.dynamics(), p_.max_body_speed, p_.max_angular_speed) ||
-             last_.deepest < -p_.max_penetration);
+    last_ = contacts(world_.dynamics(), n_, p_.touch_distance, taking_part_);
+    return stable();
+  }
+
+  /// True if the bodies taking part are within the limits; else records why
+  /// in instability_.
+  bool stable() {
+    const auto watched = [this](const btRigidBody& body) {
+      const auto kind = static_cast<BodyKind>(body.getUserIndex2());
+      return is_gripper(kind) || (is_object(kind) && taking_part_[static_cast<std::size_t>(body.getUserIndex())] != 0);
+    };
+    if (const auto r = physics::runaway(world_.dynamics(), p_.max_body_speed, p_.max_angular_speed, watched)) {
+      std::string condition = "non-finite pose or velocity";
+      if (r->finite && r->speed > p_.max_body_speed) {
+        condition = "speed " + fixed(r->speed, 1) + " m/s > max_body_speed " + fixed(p_.max_body_speed, 1) + " m/s";
+      } else if (r->finite) {
+        condition = "angular speed " + fixed(r->angular_speed, 1) + " rad/s > max_angular_speed " +
+                    fixed(p_.max_angular_speed, 1) + " rad/s";
+      }
+      instability_ = Instability{phase_, {body_name(*r->body)}, condition};
+      return false;
+    }
+    if (last_.deepest < -p_.max_penetration) {
+      instability_ = Instability{phase_,
+                                 {body_name(*last_.deepest_a), body_name(*last_.deepest_b)},
+                                 "penetration " + fixed(-last_.deepest * 1000.0, 1) + " mm > max_penetration " +
+                                     fixed(p_.max_penetration * 1000.0, 1) + " mm"};
+      return false;
+    }
+    return true;
+  }
+
+  /// A body's name for messages: "palm", "single finger", "paired finger 1",
+  /// "object 0 (mug)", "bag of object 0 (mug)", "platform", "obstacle 1 (wall)".
+  std::string body_name(const btCollisionObject& body) const {
+    const int i = body.getUserIndex();
+    auto object = [&](int k) { return "object " + std::to_string(k) + " (" + scene_.objects[static_cast<std::size_t>(k)].name + ")"; };
+    switch (static_cast<BodyKind>(body.getUserIndex2())) {
+      case BodyKind::Palm: return "palm";
+      case BodyKind::SingleFinger: return "single finger";
+      case BodyKind::PairFinger: return "paired finger " + std::to_string(i);
+      case BodyKind::Object: return object(i);
+      case BodyKind::Bag: return "bag of " + object(i);
+      case BodyKind::Platform: return "platform";
+      case BodyKind::Obstacle:
+        return "obstacle " + std::to_string(i) + " (" + scene_.obstacles[static_cast<std::size_t>(i)].name + ")";
+    }
+    return "body";
   }
 
   /// Whole steps covering `duration` (s).
@@ -565,6 +653,10 @@ class LiftTrial {
   std::optional<physics::FrozenUntilReached> frozen_;  ///< objects frozen until reached, if any
   std::vector<Eigen::Vector3d> start_;  ///< objects' initial positions (m, frame W)
   std::vector<double> max_disp_;        ///< objects' largest displacement so far (m)
+  std::vector<double> mass_;            ///< objects' masses in this trial (kg)
+  std::vector<char> taking_part_;       ///< per object: it touched the gripper or an object taking part
+  const char* phase_ = "approach";      ///< the phase running
+  Instability instability_;             ///< why the last unstable step was unstable
   std::array<double, 3> slide_{};       ///< slider positions = y_G of each finger's centre (m), after the last step
   Contacts last_;                       ///< contacts of the last step
   long steps_ = 0;
@@ -578,10 +670,10 @@ class LiftTrial {
 }  // namespace
 
 LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
-                           const Grasp& grasp, const LiftProtocol& protocol) {
+                           const Grasp& grasp, const LiftProtocol& protocol, const TrialPerturbation* perturbation) {
   const auto wall_start = std::chrono::steady_clock::now();
   validate(scene, settled, gripper, grasp, protocol);
-  LiftTrial trial(scene, settled, gripper, grasp, protocol);
+  LiftTrial trial(scene, settled, gripper, grasp, protocol, perturbation ? *perturbation : TrialPerturbation{});
   std::optional<LiftFailure> failure = trial.approach();
   if (!failure) failure = trial.close();
   if (!failure) failure = trial.lift_and_hold();

@@ -24,6 +24,13 @@ struct SettledScene {
 /// steps until they are at rest. Deterministic.
 SettledScene settle(const Scene& scene, const SettleParams& params);
 
+/// Why a trial was an unstable simulation: where and what.
+struct Instability {
+  std::string phase;                ///< "approach", "close", "lift", "hold" or "shake"
+  std::vector<std::string> bodies;  ///< e.g. "paired finger 2", "object 1 (mug)", "platform"
+  std::string condition;            ///< the limit it broke, with the value, e.g. "penetration 12.3 mm > 10 mm"
+};
+
 /// Outcome of one lift trial.
 struct LiftOutcome {
   bool success = false;          ///< object held between the fingers, raised with the gripper
@@ -37,11 +44,24 @@ struct LiftOutcome {
   double score = 0.0;            ///< stability in [0, 1] (docs/physics.md)
   double sim_s = 0.0;            ///< simulated time (s)
   double wall_ms = 0.0;          ///< wall-clock time (ms)
+  std::optional<Instability> instability;  ///< set when failure is UnstableSimulation
+};
+
+/// The errors of one perturbed trial: the gripper's pose error (applied in
+/// frame G: X_WG' = X_WG * X_GG') and per-object scales of mass and friction.
+struct TrialPerturbation {
+  Eigen::Isometry3d X_GG = Eigen::Isometry3d::Identity();  ///< pose error of the executed grasp, frame G (m)
+  std::vector<double> mass_scale;      ///< per scene object, > 0 (empty: all 1)
+  std::vector<double> friction_scale;  ///< per scene object, >= 0 (empty: all 1)
 };
 
 /// Executes `grasp` with `gripper` in a fresh world built from the scene at
-/// its settled poses. Never throws on a simulation blow-up: that is a failure.
+/// its settled poses, with the errors of `perturbation` if given. Never
+/// throws on a simulation blow-up: that is a failure. The stability limits
+/// apply to the bodies taking part in the grasp: the gripper, the objects it
+/// touched, and the objects those touched in turn.
 LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
-                           const Grasp& grasp, const LiftProtocol& protocol);
+                           const Grasp& grasp, const LiftProtocol& protocol,
+                           const TrialPerturbation* perturbation = nullptr);
 
 }  // namespace graspcell

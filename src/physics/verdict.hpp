@@ -11,14 +11,6 @@
 
 namespace graspcell {
 
-/// The errors of one perturbed trial: the gripper's pose error (applied in
-/// frame G: X_WG' = X_WG * X_GG') and per-object scales of mass and friction.
-struct TrialPerturbation {
-  Eigen::Isometry3d X_GG = Eigen::Isometry3d::Identity();  ///< pose error of the executed grasp, frame G (m)
-  std::vector<double> mass_scale;      ///< per scene object, > 0 (empty: all 1)
-  std::vector<double> friction_scale;  ///< per scene object, >= 0 (empty: all 1)
-};
-
 /// Trial `index` of the ensemble seeded by `seed`, for a scene of `objects`
 /// objects: position error N(0, position_sigma) along each axis of G,
 /// rotation error a rotation vector with N(0, angle_sigma) components,

@@ -15,6 +15,23 @@ namespace graspcell::physics {
 
 namespace {
 
+bool gripper_body(const void* proxy_client) {
+  const auto* object = static_cast<const btCollisionObject*>(proxy_client);
+  return is_gripper(static_cast<BodyKind>(object->getUserIndex2()));
+}
+
+/// The dispatcher's near callback with SAT switched on for pairs that hold a
+/// palm or finger body (btConvexConvexAlgorithm reads the flag per call).
+void sat_for_gripper_pairs(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+  if (gripper_body(pair.m_pProxy0->m_clientObject) || gripper_body(pair.m_pProxy1->m_clientObject)) {
+    btDispatcherInfo sat = info;
+    sat.m_enableSatConvex = true;
+    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, sat);
+    return;
+  }
+  btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+}
+
 btDefaultCollisionConstructionInfo collision_construction_info(const WorldSettings& settings) {
   btDefaultCollisionConstructionInfo info;
   info.m_defaultMaxPersistentManifoldPoolSize = settings.collision_pool_size;
@@ -33,6 +50,7 @@ World::World(const WorldSettings& settings)
       world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                         config_.get())) {
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
+  if (settings.gripper_sat) dispatcher_->setNearCallback(sat_for_gripper_pairs);
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
   info.m_erp = btScalar(settings.joint_erp);
@@ -75,8 +93,7 @@ btRigidBody* World::add_body(btCollisionShape* shape, double mass, const btVecto
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   }
   if (mass > 0.0 || kinematic) body->setActivationState(DISABLE_DEACTIVATION);
-  const bool gripper = kind == BodyKind::Palm || kind == BodyKind::SingleFinger || kind == BodyKind::PairFinger;
-  if (gripper && !settings_.gripper_rolling_friction) {
+  if (is_gripper(kind) && !settings_.gripper_rolling_friction) {
     // Bullet scales the two rolling axes of a contact by both bodies'
     // anisotropic rolling friction and skips an axis scaled to zero.
     body->setAnisotropicFriction(btVector3(0, 0, 0), btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
@@ -203,7 +220,8 @@ namespace {
 
 /// The bag shell of object `index` (at X_WO) as its own body, sprung to the
 /// object's body `b.body`; sets b.bag and b.X_OB.
-void add_bag(World& world, const ObjectSpec& ob, int index, const Eigen::Isometry3d& X_WO, ObjectBody& b) {
+void add_bag(World& world, const ObjectSpec& ob, double item_mass, int index, const Eigen::Isometry3d& X_WO,
+             ObjectBody& b) {
   const BagSpec& bag = *ob.bag;
   const WorldSettings& ws = world.settings();
   if (bag.pieces.empty() || bag.shell.triangles.empty()) {
@@ -238,7 +256,7 @@ void add_bag(World& world, const ObjectSpec& ob, int index, const Eigen::Isometr
   const btVector3 item_inertia = b.body->getLocalInertia();
   auto reduced = [](double a, double c) { return a * c / (a + c); };
   for (int k = 0; k < 6; ++k) {
-    const double m = k < 3 ? reduced(inertial_mass, ob.mass)
+    const double m = k < 3 ? reduced(inertial_mass, item_mass)
                            : reduced(shell_inertia, static_cast<double>(item_inertia[k - 3]));  // kg, or kg m^2
     const double stiffness = ws.bag_spring_rate * m;
     const double damping = 2.0 * ws.bag_spring_damping_ratio * std::sqrt(stiffness * m);
@@ -255,10 +273,15 @@ void add_bag(World& world, const ObjectSpec& ob, int index, const Eigen::Isometr
 
 }  // namespace
 
-std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO) {
-  if (!X_WO.empty() && X_WO.size() != scene.objects.size()) {
-    throw std::invalid_argument("add_scene: " + std::to_string(X_WO.size()) + " poses for " +
-                                std::to_string(scene.objects.size()) + " objects");
+std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO,
+                                  const std::vector<double>& mass_scale, const std::vector<double>& friction_scale) {
+  const std::size_t n = scene.objects.size();
+  if ((!X_WO.empty() && X_WO.size() != n) || (!mass_scale.empty() && mass_scale.size() != n) ||
+      (!friction_scale.empty() && friction_scale.size() != n)) {
+    throw std::invalid_argument("add_scene: " + std::to_string(X_WO.size()) + " poses, " +
+                                std::to_string(mass_scale.size()) + " mass and " +
+                                std::to_string(friction_scale.size()) + " friction scales for " + std::to_string(n) +
+                                " objects");
   }
   const Platform& pf = scene.platform;
   auto slab = std::make_unique<btBoxShape>(
@@ -279,34 +302,27 @@ std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::v
   std::vector<ObjectBody> objects;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const ObjectSpec& ob = scene.objects[i];
-    if (!(ob.mass > 0.0)) throw std::invalid_argument("object " + ob.name + ": mass must be > 0");
-    const BuiltShape s = build_shape(world, ob.shape, ob.mass, "object " + ob.name);
+    const double mass = ob.mass * (mass_scale.empty() ? 1.0 : mass_scale[i]);
+    const double friction = ob.friction * (friction_scale.empty() ? 1.0 : friction_scale[i]);
+    if (!(mass > 0.0)) throw std::invalid_argument("object " + ob.name + ": mass must be > 0");
+    if (!(friction >= 0.0)) throw std::invalid_argument("object " + ob.name + ": friction must be >= 0");
+    const BuiltShape s = build_shape(world, ob.shape, mass, "object " + ob.name);
     const Eigen::Isometry3d& X = X_WO.empty() ? ob.X_WO : X_WO[i];
     ObjectBody b;
     b.X_OC = s.X_OC;
-    b.body = world.add_body(s.shape, ob.mass, s.inertia, to_bt(X * s.X_OC), BodyKind::Object, static_cast<int>(i),
-                            ob.friction);
-    if (ob.bag) add_bag(world, ob, static_cast<int>(i), X, b);
+    b.body = world.add_body(s.shape, mass, s.inertia, to_bt(X * s.X_OC), BodyKind::Object, static_cast<int>(i),
+                            friction);
+    if (ob.bag) add_bag(world, ob, mass, static_cast<int>(i), X, b);
     objects.push_back(b);
   }
   return objects;
 }
 
 bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max_angular_speed) {
-  const btCollisionObjectArray& all = world.getCollisionObjectArray();
-  for (int i = 0; i < all.size(); ++i) {
-    const btRigidBody* body = btRigidBody::upcast(all[i]);
-    if (body == nullptr || body->isStaticObject()) continue;
-    const btTransform& X = body->getWorldTransform();
-    const btVector3 v = body->getLinearVelocity();
-    const btVector3 w = body->getAngularVelocity();
-    const btMatrix3x3& R = X.getBasis();
-    bool finite = std::isfinite(X.getOrigin().length2()) && std::isfinite(v.length2()) && std::isfinite(w.length2());
-    for (int r = 0; r < 3; ++r) finite = finite && std::isfinite(R[r].length2());
-    if (!finite || v.length() > max_speed || w.length() > max_angular_speed) return true;
-  }
-  return false;
+  return runaway(world, max_speed, max_angular_speed, [](const btRigidBody&) { return true; }).has_value();
 }
+
+bool is_gripper(BodyKind k) { return k == BodyKind::Palm || k == BodyKind::SingleFinger || k == BodyKind::PairFinger; }
 
 FrozenUntilReached::FrozenUntilReached(const std::vector<ObjectBody>& objects, double wake_distance)
     : bodies_(objects.size()),

@@ -3,7 +3,9 @@
 /// from a Scene. Not part of the public API (tests may use it).
 #include <btBulletDynamicsCommon.h>
 
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "geometry/geometry.hpp"
@@ -29,6 +31,16 @@ struct WorldSettings {
   /// every fresh world page-faults in and unmaps again, which also makes
   /// concurrent trials contend in the kernel (docs/physics.md, "Measured").
   int collision_pool_size = 128;
+  /// true: every pair with a palm or finger body goes through Bullet's SAT
+  /// polyhedral narrow phase (the gripper's boxes carry polyhedral features);
+  /// other pairs keep GJK/EPA. false: GJK/EPA everywhere, whose contact with a
+  /// sliding box appears late and already millimetres deep (docs/physics.md,
+  /// "Narrow phase").
+  bool gripper_sat = true;
+  /// Collision margin of the palm and finger shapes (m), inside their
+  /// envelope (rounded edges of this radius): GJK then resolves contacts up
+  /// to this deep on the shapes' cores, without EPA (docs/physics.md, "Narrow phase").
+  double gripper_margin = 0.001;
   // Plastic bags (docs/physics.md, "Plastic bags"): a rigid shell with
   // compliant contact, held to its item by a 6-DOF spring with small limits.
   double bag_contact_stiffness = 10000.0;  ///< N/m, shell contacts (the loose film taking up its gap)
@@ -120,9 +132,13 @@ struct ObjectBody {
 /// a dynamic compound of the bag's pieces (mass bag.mass spread over the
 /// shell's surface, friction bag.friction, compliant contact) joined to the
 /// object by a btGeneric6DofSpring2Constraint, shell-object collisions off.
-/// Throws std::invalid_argument on bad shapes (e.g. a mesh with non-positive
-/// volume).
-std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO);
+/// Object i's mass and friction are scaled by mass_scale[i] and
+/// friction_scale[i] (empty: 1; a perturbed trial's). Throws
+/// std::invalid_argument on bad shapes (e.g. a mesh with non-positive volume)
+/// or scale lists of the wrong size.
+std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::vector<Eigen::Isometry3d>& X_WO,
+                                  const std::vector<double>& mass_scale = {},
+                                  const std::vector<double>& friction_scale = {});
 
 /// Scene objects held still until something awake reaches them: each object
 /// (with its bag shell) is made kinematic, massless and asleep, so it costs
@@ -164,6 +180,39 @@ class FrozenUntilReached {
   std::vector<char> frozen_;
   btVector3 grow_;                         ///< the wake distance along each axis (m)
 };
+
+/// True for the palm and the fingers.
+bool is_gripper(BodyKind kind);
+
+/// A body past the stability limits: which, and how.
+struct Runaway {
+  const btRigidBody* body = nullptr;
+  bool finite = true;          ///< false: its pose or velocity is not finite
+  double speed = 0.0;          ///< m/s
+  double angular_speed = 0.0;  ///< rad/s
+};
+
+/// The first dynamic body, in the world's order, whose state is non-finite or
+/// faster than the limits (m/s, rad/s) and for which `watched(body)` holds;
+/// nullopt if none.
+template <typename Watched>
+std::optional<Runaway> runaway(const btDiscreteDynamicsWorld& world, double max_speed, double max_angular_speed,
+                               Watched watched) {
+  const btCollisionObjectArray& all = world.getCollisionObjectArray();
+  for (int i = 0; i < all.size(); ++i) {
+    const btRigidBody* body = btRigidBody::upcast(all[i]);
+    if (body == nullptr || body->isStaticObject() || !watched(*body)) continue;
+    const btTransform& X = body->getWorldTransform();
+    const btVector3 v = body->getLinearVelocity();
+    const btVector3 w = body->getAngularVelocity();
+    const btMatrix3x3& R = X.getBasis();
+    bool finite = std::isfinite(X.getOrigin().length2()) && std::isfinite(v.length2()) && std::isfinite(w.length2());
+    for (int r = 0; r < 3; ++r) finite = finite && std::isfinite(R[r].length2());
+    const double speed = v.length(), angular = w.length();
+    if (!finite || speed > max_speed || angular > max_angular_speed) return Runaway{body, finite, speed, angular};
+  }
+  return std::nullopt;
+}
 
 /// True if any dynamic body's state is non-finite or faster than the limits
 /// (m/s, rad/s).

@@ -40,6 +40,7 @@ LiftRecord lift_record(const LiftOutcome& o, bool timing) {
   r.score = o.score;
   r.sim_s = o.sim_s;
   if (timing) r.wall_ms = o.wall_ms;
+  r.instability = o.instability;
   return r;
 }
 
@@ -55,6 +56,11 @@ json to_json(const LiftRecord& r) {
             {"score", r.score},
             {"sim_s", r.sim_s}};
   if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
+  if (r.instability) {
+    j["instability"] = {{"phase", r.instability->phase},
+                        {"bodies", r.instability->bodies},
+                        {"condition", r.instability->condition}};
+  }
   return j;
 }
 
@@ -75,6 +81,11 @@ LiftRecord lift_record_from_json(const json& j, const RecordSource& source, cons
   l.min_contacts = static_cast<int>(f.number(j, "min_contacts", p + "min_contacts", 0.0));
   l.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
   l.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
+  if (const json* u = f.find(j, "instability"); u != nullptr && !u->is_null()) {
+    l.instability = Instability{f.string(*u, "phase", p + "instability.phase"),
+                                f.strings(*u, "bodies", p + "instability.bodies"),
+                                f.string(*u, "condition", p + "instability.condition")};
+  }
   return l;
 }
 

@@ -45,6 +45,7 @@ struct LiftRecord {
   double score = 0.0;                  ///< lift stability, [0, 1]
   double sim_s = 0.0;                  ///< simulated time (s)
   std::optional<double> wall_ms;       ///< wall-clock time (ms); absent with --no-timing
+  std::optional<Instability> instability;  ///< an unstable simulation's phase, bodies and condition
 };
 
 /// The record of `outcome`; wall_ms kept only if `timing`.
