@@ -104,24 +104,47 @@ VerdictRecord verdict_record_from_json(const json& j, const RecordSource& source
   if (!j.is_object()) f.fail(key, "expected null or an object, got " + j.dump());
   const std::string p = key.empty() ? "" : key + ".";
   VerdictRecord v;
-  v.p_success = f.number(j, "p_success", p + "p_success", std::nullopt);
+  v.p_success = f.number(j, "p_success", p + "p_success", std::nullopt, NAN);
   if (!(v.p_success >= 0.0 && v.p_success <= 1.0)) {
     f.fail(p + "p_success", "p_success " + std::to_string(v.p_success) + " is not in [0, 1]");
   }
-  v.trials = static_cast<int>(f.integer(j, "trials", p + "trials", std::nullopt));
-  if (v.trials < 1) f.fail(p + "trials", "a verdict needs at least one trial, got " + std::to_string(v.trials));
-  v.successes = static_cast<int>(f.integer(j, "successes", p + "successes", std::nullopt));
-  if (v.successes < 0 || v.successes > v.trials) {
-    f.fail(p + "successes", std::to_string(v.successes) + " successes in " + std::to_string(v.trials) + " trials");
+  const long long trials = f.integer(j, "trials", p + "trials", std::nullopt);
+  if (trials < 1 || trials > 1000000) f.fail(p + "trials", "a verdict needs 1 to 1e6 trials, got " + std::to_string(trials));
+  v.trials = static_cast<int>(trials);
+  const long long successes = f.integer(j, "successes", p + "successes", std::nullopt);
+  if (successes < 0 || successes > v.trials) {
+    f.fail(p + "successes", std::to_string(successes) + " successes in " + std::to_string(v.trials) + " trials");
+  }
+  v.successes = static_cast<int>(successes);
+  // p_success is successes / trials as written (shortest round-trip text).
+  if (std::abs(v.p_success - static_cast<double>(v.successes) / v.trials) > 1e-9) {
+    f.fail(p + "p_success", "p_success " + std::to_string(v.p_success) + " is not successes / trials = " +
+                                std::to_string(v.successes) + " / " + std::to_string(v.trials));
   }
   const auto [lo, hi] = wilson_interval(v.successes, v.trials);
-  v.lo = f.number(j, "lo", p + "lo", lo);
-  v.hi = f.number(j, "hi", p + "hi", hi);
+  v.lo = f.number(j, "lo", p + "lo", lo, NAN);
+  v.hi = f.number(j, "hi", p + "hi", hi, NAN);
+  constexpr double rounding = 1e-9;  // a Wilson bound at p_success 0 or 1 may miss it by an ulp
+  if (!(v.lo >= 0.0 && v.lo <= v.p_success + rounding)) {
+    f.fail(p + "lo", "lo " + std::to_string(v.lo) + " is not in [0, p_success " + std::to_string(v.p_success) + "]");
+  }
+  if (!(v.hi >= v.p_success - rounding && v.hi <= 1.0)) {
+    f.fail(p + "hi", "hi " + std::to_string(v.hi) + " is not in [p_success " + std::to_string(v.p_success) + ", 1]");
+  }
   if (const json* failures = f.find(j, "failures"); failures != nullptr && !failures->is_null()) {
     if (!failures->is_object()) f.fail(p + "failures", "expected an object of counts, got " + failures->dump());
+    long long failed = 0;
     for (const auto& [reason, count] : failures->items()) {
-      if (!lift_failure_from_name(reason)) f.fail(p + "failures." + reason, "unknown failure reason \"" + reason + "\"");
-      v.failures[reason] = static_cast<int>(f.integer(*failures, reason, p + "failures." + reason, std::nullopt));
+      const std::string path = p + "failures." + reason;
+      if (!lift_failure_from_name(reason)) f.fail(path, "unknown failure reason \"" + reason + "\"");
+      const long long n = f.integer(*failures, reason, path, std::nullopt);
+      if (n < 0 || n > v.trials) f.fail(path, std::to_string(n) + " failed trials of " + std::to_string(v.trials));
+      v.failures[reason] = static_cast<int>(n);
+      failed += n;
+    }
+    if (failed > v.trials - v.successes) {
+      f.fail(p + "failures", std::to_string(failed) + " failures in " + std::to_string(v.trials - v.successes) +
+                                 " failed trials");
     }
   }
   v.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);

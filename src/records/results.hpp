@@ -68,9 +68,11 @@ struct VerdictRecord {
 
 VerdictRecord verdict_record(const LiftVerdict& verdict, bool timing);
 nlohmann::json to_json(const VerdictRecord& verdict);
-/// Reads a verdict object: p_success (in [0, 1]), trials (>= 1) and successes
-/// (in [0, trials]) are required; lo, hi default to the 95 % Wilson interval;
-/// failure names must be known (`key` prefixes field names).
+/// Reads a verdict object: p_success (in [0, 1], = successes / trials), trials
+/// (1 to 1e6) and successes (in [0, trials]) are required; lo, hi default to
+/// the 95 % Wilson interval and must hold p_success within [0, 1]; failure
+/// names must be known, their counts in [0, trials] and summing to at most
+/// the failed trials (`key` prefixes field names).
 VerdictRecord verdict_record_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
 
 /// A candidate's raw criteria as written (units as CriteriaValues): null

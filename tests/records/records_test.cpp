@@ -12,6 +12,7 @@
 #include "records/results.hpp"
 #include "records/run_files.hpp"
 #include "core/errors.hpp"
+#include "core/stats.hpp"
 
 namespace graspcell {
 namespace {
@@ -161,6 +162,82 @@ TEST(TrialRecord, MalformedRowsNameFileLineAndField) {
   json no_key = to_json(trial());
   no_key.erase("key");
   EXPECT_EQ(trial_error(no_key).key(), "key");
+}
+
+VerdictRecord verdict() { return VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0}; }
+
+TEST(VerdictRecord, RoundTripsInATrialRow) {
+  TrialRecord t = trial();
+  t.verdict = verdict();
+  const TrialRecord back = through_text(t, trial_record_from_json);
+  expect_same(back, t);
+  ASSERT_TRUE(back.verdict);
+  EXPECT_EQ(back.verdict->failures, (std::map<std::string, int>{{"missed", 2}}));
+  EXPECT_TRUE(to_json(trial())["verdict"].is_null());
+}
+
+TEST(VerdictRecord, IntervalDefaultsToWilsonAndOtherFieldsAreOptional) {
+  const json j = {{"p_success", 0.0}, {"trials", 4}, {"successes", 0}};
+  const VerdictRecord v = verdict_record_from_json(j, kSource, "verdict");
+  const auto [lo, hi] = wilson_interval(0, 4);
+  EXPECT_EQ(v.lo, lo);
+  EXPECT_EQ(v.hi, hi);
+  EXPECT_TRUE(v.failures.empty());
+  EXPECT_FALSE(v.wall_ms);
+  // At p_success 1 the Wilson bound is 1 up to rounding: accepted as written.
+  const json all = {{"p_success", 1.0}, {"trials", 16}, {"successes", 16}, {"hi", wilson_interval(16, 16).second}};
+  EXPECT_EQ(verdict_record_from_json(all, kSource, "verdict").successes, 16);
+}
+
+TEST(VerdictRecord, BadFieldsNameFileLineAndField) {
+  const json good = to_json(verdict());
+  const auto with = [&](const std::string& field, const json& value) {
+    json row = to_json(trial());
+    row["verdict"] = good;
+    row["verdict"][field] = value;
+    return row;
+  };
+  const auto without = [&](const std::string& field) {
+    json row = with(field, nullptr);
+    row["verdict"].erase(field);
+    return row;
+  };
+  const std::vector<std::pair<json, std::string>> cases = {
+      {with("p_success", 1.5), "verdict.p_success"},
+      {with("p_success", -0.25), "verdict.p_success"},
+      {with("p_success", nullptr), "verdict.p_success"},
+      {with("p_success", "0.75"), "verdict.p_success"},
+      {without("p_success"), "verdict.p_success"},
+      {with("p_success", 0.5), "verdict.p_success"},  // not 6 / 8
+      {with("trials", 0), "verdict.trials"},
+      {with("trials", 8.5), "verdict.trials"},
+      {with("trials", 5000000000LL), "verdict.trials"},
+      {without("trials"), "verdict.trials"},
+      {with("successes", 9), "verdict.successes"},
+      {with("successes", -1), "verdict.successes"},
+      {without("successes"), "verdict.successes"},
+      {with("lo", 0.8), "verdict.lo"},  // above p_success
+      {with("hi", 1.5), "verdict.hi"},
+      {with("hi", 0.5), "verdict.hi"},  // below p_success
+      {with("lo", "low"), "verdict.lo"},
+      {with("hi", "high"), "verdict.hi"},
+      {with("failures", "missed"), "verdict.failures"},
+      {with("failures", json{{"slipped", 2}}), "verdict.failures.slipped"},
+      {with("failures", json{{"missed", -1}}), "verdict.failures.missed"},
+      {with("failures", json{{"missed", 1.5}}), "verdict.failures.missed"},
+      {with("failures", json{{"missed", 2}, {"unstable simulation", 1}}), "verdict.failures"},  // 3 of 2 failed
+      {with("sim_s", "long"), "verdict.sim_s"},
+      {with("wall_ms", "slow"), "verdict.wall_ms"},
+  };
+  for (const auto& [row, key] : cases) {
+    const InputError e = trial_error(row);
+    EXPECT_EQ(e.file(), kSource.file) << row["verdict"].dump();
+    EXPECT_EQ(e.line(), 7) << row["verdict"].dump();
+    EXPECT_EQ(e.key(), key) << row["verdict"].dump() << ": " << e.what();
+  }
+  json not_object = to_json(trial());
+  not_object["verdict"] = 3;
+  EXPECT_EQ(trial_error(not_object).key(), "verdict");
 }
 
 SceneRecord scene() {
