@@ -52,14 +52,14 @@ struct Replicates {
   }
 };
 
-/// Pooled Spearman over the rows of the groups `pick` (indices into groups).
+/// Pooled Spearman of score vs lift_measure over the rows of the groups `pick` (indices into groups).
 double pooled_rho(const std::vector<Group>& groups, const std::vector<std::size_t>& pick,
                   const std::vector<TrialRow>& rows, const std::vector<double>& scores) {
   std::vector<double> x, y;
   for (std::size_t g : pick) {
     for (int r : groups[g].rows) {
       x.push_back(scores[static_cast<std::size_t>(r)]);
-      y.push_back(rows[static_cast<std::size_t>(r)].lift->score);
+      y.push_back(lift_measure(rows[static_cast<std::size_t>(r)]));
     }
   }
   return spearman(x, y);
@@ -177,6 +177,8 @@ Calibration calibrate(const ResultRows& input, const CriterionWeights& hand, con
   cal.scenes_without_choice = data.scenes_without_choice;
   cal.trial_rows = static_cast<int>(rows.size());
   cal.executed_rows = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const TrialRow& r) { return r.lift.has_value(); }));
+  cal.verdict_rows = static_cast<int>(
+      std::count_if(rows.begin(), rows.end(), [](const TrialRow& r) { return r.lift && r.verdict; }));
 
   const int folds = std::min<int>(options.folds, static_cast<int>(data.scenes.size()));
   cal.options.folds = folds;
@@ -225,8 +227,15 @@ Calibration calibrate(const ResultRows& input, const CriterionWeights& hand, con
   return cal;
 }
 
+std::string calibration_target(const Calibration& c) {
+  if (c.verdict_rows == 0) return "single trial";
+  return c.verdict_rows == c.executed_rows ? "p_success" : "mixed";
+}
+
 json calibration_to_json(const Calibration& c) {
   json j = figures_json(c.all);
+  j["target"] = calibration_target(c);
+  j["verdict_rows"] = c.verdict_rows;
   j["method"] =
       "hand, listwise logistic ranking, or that refined by a pattern search on the weight simplex for the "
       "exact top-1, whichever an inner cross-validation prefers (docs/calibration.md)";

@@ -1,9 +1,10 @@
 #pragma once
 /// Calibration of the criteria weights against lift trials (docs/calibration.md):
-/// results.jsonl rows -> per-scene choice sets -> top-1 lift success of a
-/// weighting -> weights fitted by scene-wise cross-validation, with the hand
-/// weights, a random candidate and the oracle as references and Spearman's rho
-/// of rank score vs lift score as the paper's "reality check" figure.
+/// results.jsonl rows -> per-scene choice sets -> top-1 expected success of a
+/// weighting (a row's robust verdict p_success, else its single trial's 1 or 0)
+/// -> weights fitted by scene-wise cross-validation, with the hand weights, a
+/// random candidate and the oracle as references and Spearman's rho of rank
+/// score vs lift (p_success, else lift score) as the paper's "reality check" figure.
 /// Pure functions on plain structs; only read_results touches files.
 #include <array>
 #include <cstdint>
@@ -19,9 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/stats.hpp"
-
 #include "core/params.hpp"
+#include "core/stats.hpp"
 #include "records/results.hpp"
 
 namespace graspcell {
@@ -53,8 +53,21 @@ struct TrialRow {
   double score = 0.0;          ///< weighted score under the experiment's weights
   std::optional<int> rank;     ///< 1-based among the scene's accepted candidates
   std::optional<LiftRecord> lift;  ///< absent or null: not executed (records/results.hpp)
+  std::optional<VerdictRecord> verdict;  ///< the robust verdict; absent or null: single trial only
   std::string origin;          ///< "FILE:LINE" of the row, for messages
 };
+
+/// A verdict lifts when its p_success is at least this (VerdictParams'
+/// threshold, 0.5): the robust counterpart of one trial's `success`.
+inline constexpr double kVerdictThreshold = VerdictParams{}.threshold;
+
+/// An executed row's expected success in [0, 1], calibration's target: its
+/// verdict's p_success, else 1 or 0 from its single trial's lift.success.
+double expected_success(const TrialRow& row);
+
+/// An executed row's lift figure that Spearman's rho ranks the scores
+/// against, in [0, 1]: its verdict's p_success, else its single trial's lift score.
+double lift_measure(const TrialRow& row);
 
 /// A scene row ("type": "scene", a SceneRecord): what the report's gallery needs.
 struct SceneRow {
@@ -109,12 +122,14 @@ std::vector<double> score_rows(const std::vector<TrialRow>& rows, const Criterio
 /// The chosen row of a group: the highest score, ties to the first in tie order.
 int choose(const Group& group, const std::vector<double>& row_scores);
 
-/// Per group: 1 if its chosen row succeeded, else 0.
+/// Per group: the expected_success of its chosen row (1 or 0 without verdicts).
 std::vector<double> top1_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows,
                                    const std::vector<double>& row_scores);
-/// Per group: the exact expected success of a uniformly random choosable row.
+/// Per group: the exact expected success of a uniformly random choosable row
+/// (the mean expected_success of its rows).
 std::vector<double> random_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows);
-/// Per group: 1 if any choosable row succeeded.
+/// Per group: the best expected_success of its choosable rows (without
+/// verdicts: 1 if any succeeded).
 std::vector<double> oracle_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows);
 
 /// Spearman's rank correlation (average ranks for ties) of x and y; NaN when
@@ -146,12 +161,12 @@ const char* fit_method_name(FitMethod method);
 struct FitResult {
   CriterionWeights weights;
   FitMethod method = FitMethod::Hand;
-  std::array<double, 3> inner_top1{};  ///< inner-cross-validated top-1 of each method, FitMethod order
+  std::array<double, 3> inner_top1{};  ///< inner-cross-validated top-1 (mean expected success) of each method, FitMethod order
 };
 
-/// Picks the method with the best inner-cross-validated top-1 on `groups`
-/// (ties to the simpler) and fits it on all of them. Hand weights when no
-/// group has both a success and a failure.
+/// Picks the method with the best inner-cross-validated top-1 (of expected
+/// success) on `groups` (ties to the simpler) and fits it on all of them. Hand
+/// weights when no group's rows differ in expected success.
 FitResult fit(const std::vector<TrialRow>& rows, const std::vector<Group>& groups, const CriterionWeights& hand,
               const FitOptions& options);
 
@@ -191,6 +206,7 @@ struct Calibration {
   std::vector<FitResult> fold_fits;
   std::vector<int> fold_scenes;               ///< scenes per fold
   int trial_rows = 0, executed_rows = 0, scenes_without_choice = 0, duplicates = 0;
+  int verdict_rows = 0;  ///< executed rows with a robust verdict (their target is p_success)
   Figures all;
   std::map<std::string, Figures> by_object_kind, by_gripper;
   CalibrationOptions options;
@@ -200,14 +216,25 @@ struct Calibration {
 /// (file "calibrate") if fewer than two scenes have a choosable candidate.
 Calibration calibrate(const ResultRows& rows, const CriterionWeights& hand, const CalibrationOptions& options);
 
+/// The success target calibration used: "p_success" when every executed row
+/// has a verdict, "single trial" when none has, "mixed" otherwise (each row's
+/// own: see expected_success).
+std::string calibration_target(const Calibration& calibration);
+
 /// calibration.json (docs/calibration.md, Outputs).
 nlohmann::json calibration_to_json(const Calibration& calibration);
 
 /// Trials of one class in compare_runs: executed in both runs, planned alike.
+/// The single trials (`lift`) of all of them, and the robust verdicts of
+/// those with a verdict in both runs.
 struct AgreementCounts {
   int trials = 0;
-  int same_success = 0;          ///< both lifted or both failed
+  int same_success = 0;          ///< single trials: both lifted or both failed
   int lifted_a = 0, lifted_b = 0;
+  int verdicts = 0;              ///< of `trials`, those with a verdict in both runs
+  int same_verdict = 0;          ///< both verdicts lift (p_success >= kVerdictThreshold) or both do not
+  int verdict_lifted_a = 0, verdict_lifted_b = 0;
+  double abs_p_success_difference = 0.0;  ///< sum of |p_success A - p_success B| over `verdicts`
 };
 
 /// How two runs of the same experiment agree trial by trial, e.g. under two
@@ -221,6 +248,10 @@ struct Agreement {
   /// trial behind the experiment's top-1 success.
   AgreementCounts chosen;
   Interval same_success;        ///< share of all.trials, Wilson 95 % (n = trials)
+  /// Share of all.verdicts whose robust verdicts agree, Wilson 95 % (n =
+  /// verdicts); NaN when no compared trial has a verdict in both runs.
+  Interval same_verdict;
+  double mean_abs_p_success_difference = 0.0;  ///< mean |p_success A - B| over all.verdicts (NaN: none)
   int only_a = 0, only_b = 0;   ///< executed in one run, absent or not executed in the other
   int mismatched = 0;
   double mean_abs_score_difference = 0.0;  ///< mean |lift score A - B| over all.trials

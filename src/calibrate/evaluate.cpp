@@ -60,20 +60,27 @@ int choose(const Group& group, const std::vector<double>& row_scores) {
   return best;
 }
 
+double expected_success(const TrialRow& row) {
+  if (row.verdict) return row.verdict->p_success;
+  return row.lift->success ? 1.0 : 0.0;
+}
+
+double lift_measure(const TrialRow& row) { return row.verdict ? row.verdict->p_success : row.lift->score; }
+
 std::vector<double> top1_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows,
                                    const std::vector<double>& row_scores) {
   std::vector<double> out;
   out.reserve(groups.size());
-  for (const Group& g : groups) out.push_back(rows[static_cast<std::size_t>(choose(g, row_scores))].lift->success ? 1.0 : 0.0);
+  for (const Group& g : groups) out.push_back(expected_success(rows[static_cast<std::size_t>(choose(g, row_scores))]));
   return out;
 }
 
 std::vector<double> random_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows) {
   std::vector<double> out;
   for (const Group& g : groups) {
-    long successes = 0;
-    for (int r : g.rows) successes += rows[static_cast<std::size_t>(r)].lift->success ? 1 : 0;
-    out.push_back(static_cast<double>(successes) / static_cast<double>(g.rows.size()));
+    double expected = 0.0;
+    for (int r : g.rows) expected += expected_success(rows[static_cast<std::size_t>(r)]);
+    out.push_back(expected / static_cast<double>(g.rows.size()));
   }
   return out;
 }
@@ -81,9 +88,9 @@ std::vector<double> random_per_group(const std::vector<Group>& groups, const std
 std::vector<double> oracle_per_group(const std::vector<Group>& groups, const std::vector<TrialRow>& rows) {
   std::vector<double> out;
   for (const Group& g : groups) {
-    bool any = false;
-    for (int r : g.rows) any = any || rows[static_cast<std::size_t>(r)].lift->success;
-    out.push_back(any ? 1.0 : 0.0);
+    double best = 0.0;
+    for (int r : g.rows) best = std::max(best, expected_success(rows[static_cast<std::size_t>(r)]));
+    out.push_back(best);
   }
   return out;
 }

@@ -1,21 +1,17 @@
 // The weight search (docs/calibration.md, Method): a listwise logistic start,
-// refined by a pattern search on the simplex for the exact top-1.
+// refined by a pattern search on the simplex for the exact top-1, both of the
+// rows' expected success (p_success, or a single trial's 1 or 0).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "calibrate/calibrate.hpp"
+#include "calibrate/fit_objective.hpp"
 #include "plan/plan.hpp"
 
 namespace graspcell {
+namespace fitting {
 namespace {
-
-/// A training group in compact form: each candidate's criteria and outcome.
-struct Problem {
-  std::vector<CriterionVector> x;
-  std::vector<char> success;
-  bool mixed = false;  ///< has both a success and a failure
-};
 
 double weighted(const CriterionVector& c, const CriterionWeights& w) {
   CriteriaScores s;
@@ -30,34 +26,85 @@ double weighted(const CriterionVector& c, const CriterionWeights& w) {
   return weighted_score(s, w);
 }
 
-/// Training objective: exact top-1 count first, smoothed top-1 to break ties.
+/// exp(v · x_i - max_j v · x_j) of each row: the softmax's unnormalised weights.
+std::vector<double> softmax_weights(const ChoiceProblem& p, const CriterionVector& v) {
+  std::vector<double> e(p.x.size(), 0.0);
+  double m = -INFINITY;
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    for (std::size_t k = 0; k < v.size(); ++k) e[i] += v[k] * p.x[i][k];
+    m = std::max(m, e[i]);
+  }
+  for (double& x : e) x = std::exp(x - m);
+  return e;
+}
+
+}  // namespace
+
+Top1 top1(const ChoiceProblem& p, const CriterionWeights& weights, double temperature) {
+  std::vector<double> s(p.x.size());
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    s[i] = weighted(p.x[i], weights);
+    if (s[i] > s[best]) best = i;
+  }
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    const double e = std::exp((s[i] - s[best]) / temperature);
+    den += e;
+    num += p.success[i] * e;
+  }
+  return {p.success[best], num / den};
+}
+
+double listwise_log_likelihood(const ChoiceProblem& p, const CriterionVector& v) {
+  // Shifting every v · x_i by the same amount leaves the ratio unchanged.
+  const std::vector<double> e = softmax_weights(p, v);
+  double all = 0, succ = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    all += e[i];
+    succ += p.success[i] * e[i];
+  }
+  return std::log(succ / all);
+}
+
+void add_listwise_gradient(const ChoiceProblem& p, const CriterionVector& v, CriterionVector& grad) {
+  const std::vector<double> e = softmax_weights(p, v);
+  double all = 0, succ = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    all += e[i];
+    succ += p.success[i] * e[i];
+  }
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const double coef = p.success[i] * e[i] / succ - e[i] / all;
+    for (std::size_t k = 0; k < grad.size(); ++k) grad[k] += coef * p.x[i][k];
+  }
+}
+
+}  // namespace fitting
+
+namespace {
+using fitting::ChoiceProblem;
+
+/// Training objective: exact top-1 (summed expected success of the chosen
+/// rows) first, smoothed top-1 to break ties.
 struct Objective {
-  long exact = -1;
+  double exact = -1.0;
   double smooth = 0.0;
   bool better_than(const Objective& o) const {
-    return exact > o.exact || (exact == o.exact && smooth > o.smooth + 1e-12);
+    // Sums of p_success values that differ only by rounding are a tie; sums
+    // of 1s and 0s are whole numbers and compare exactly.
+    constexpr double tie = 1e-9;
+    return exact > o.exact + tie || (exact >= o.exact - tie && smooth > o.smooth + 1e-12);
   }
 };
 
-Objective evaluate(const std::vector<Problem>& problems, const CriterionVector& w, double temperature) {
+Objective evaluate(const std::vector<ChoiceProblem>& problems, const CriterionVector& w, double temperature) {
   const CriterionWeights weights = to_weights(w);
-  Objective obj{0, 0.0};
-  std::vector<double> s;
-  for (const Problem& p : problems) {
-    s.resize(p.x.size());
-    std::size_t best = 0;
-    for (std::size_t i = 0; i < p.x.size(); ++i) {
-      s[i] = weighted(p.x[i], weights);
-      if (s[i] > s[best]) best = i;
-    }
-    obj.exact += p.success[best];
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < p.x.size(); ++i) {
-      const double e = std::exp((s[i] - s[best]) / temperature);
-      den += e;
-      if (p.success[i]) num += e;
-    }
-    obj.smooth += num / den;
+  Objective obj{0.0, 0.0};
+  for (const ChoiceProblem& p : problems) {
+    const fitting::Top1 t = fitting::top1(p, weights, temperature);
+    obj.exact += t.exact;
+    obj.smooth += t.smooth;
   }
   return obj;
 }
@@ -69,33 +116,16 @@ CriterionVector normalised(CriterionVector w) {
 }
 
 /// Listwise logistic ranking: maximise the mean log-probability that a
-/// softmax(v . x) choice succeeds, v >= 0, by projected gradient ascent.
-CriterionVector listwise_start(const std::vector<Problem>& problems, const FitOptions& o) {
+/// softmax(v . x) choice succeeds (its log expected success), v >= 0, by
+/// projected gradient ascent.
+CriterionVector listwise_start(const std::vector<ChoiceProblem>& problems, const FitOptions& o) {
   CriterionVector v{};
   long mixed = 0;
-  for (const Problem& p : problems) mixed += p.mixed ? 1 : 0;
-  std::vector<double> e;
+  for (const ChoiceProblem& p : problems) mixed += p.mixed ? 1 : 0;
   for (int it = 0; it < o.ranking_iterations; ++it) {
     CriterionVector grad{};
-    for (const Problem& p : problems) {
-      if (!p.mixed) continue;
-      e.resize(p.x.size());
-      double m = -INFINITY;
-      for (std::size_t i = 0; i < p.x.size(); ++i) {
-        e[i] = 0;
-        for (int k = 0; k < kCriterionCount; ++k) e[i] += v[static_cast<std::size_t>(k)] * p.x[i][static_cast<std::size_t>(k)];
-        m = std::max(m, e[i]);
-      }
-      double all = 0, succ = 0;
-      for (std::size_t i = 0; i < p.x.size(); ++i) {
-        e[i] = std::exp(e[i] - m);
-        all += e[i];
-        if (p.success[i]) succ += e[i];
-      }
-      for (std::size_t i = 0; i < p.x.size(); ++i) {
-        const double coef = (p.success[i] ? e[i] / succ : 0.0) - e[i] / all;
-        for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) grad[k] += coef * p.x[i][k];
-      }
+    for (const ChoiceProblem& p : problems) {
+      if (p.mixed) fitting::add_listwise_gradient(p, v, grad);
     }
     for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
       const double g = grad[k] / static_cast<double>(mixed) - o.ranking_l2 * v[k];
@@ -107,7 +137,7 @@ CriterionVector listwise_start(const std::vector<Problem>& problems, const FitOp
 
 /// Best-improvement pattern search on the simplex: move mass `step` onto or
 /// off one criterion, renormalise; halve the step when no move improves.
-CriterionVector pattern_search(const std::vector<Problem>& problems, CriterionVector w, const FitOptions& o) {
+CriterionVector pattern_search(const std::vector<ChoiceProblem>& problems, CriterionVector w, const FitOptions& o) {
   w = normalised(w);
   Objective current = evaluate(problems, w, o.temperature);
   for (double step = o.initial_step; step >= o.final_step * (1 - 1e-9); step *= 0.5) {
@@ -150,27 +180,28 @@ CriterionVector quantised(const CriterionVector& w, double quantum) {
 
 namespace {
 
-std::vector<Problem> make_problems(const std::vector<TrialRow>& rows, const std::vector<Group>& groups, bool* any_mixed) {
-  std::vector<Problem> problems;
+std::vector<ChoiceProblem> make_problems(const std::vector<TrialRow>& rows, const std::vector<Group>& groups,
+                                         bool* any_mixed) {
+  std::vector<ChoiceProblem> problems;
   *any_mixed = false;
   for (const Group& g : groups) {
-    Problem p;
-    bool s = false, f = false;
+    ChoiceProblem p;
     for (int r : g.rows) {
       const TrialRow& row = rows[static_cast<std::size_t>(r)];
       p.x.push_back(row.criteria);
-      p.success.push_back(row.lift->success ? 1 : 0);
-      (row.lift->success ? s : f) = true;
+      p.success.push_back(expected_success(row));
     }
-    p.mixed = s && f;
+    if (p.x.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(p.success.begin(), p.success.end());
+    p.mixed = *hi > *lo;
     *any_mixed = *any_mixed || p.mixed;
-    if (!p.x.empty()) problems.push_back(std::move(p));
+    problems.push_back(std::move(p));
   }
   return problems;
 }
 
 /// Fits one method on `problems` (which have a mixed group).
-CriterionVector fit_method(const std::vector<Problem>& problems, const CriterionWeights& hand, FitMethod method,
+CriterionVector fit_method(const std::vector<ChoiceProblem>& problems, const CriterionWeights& hand, FitMethod method,
                            const FitOptions& options) {
   if (method == FitMethod::Hand) return to_vector(hand);
   const CriterionVector listwise = listwise_start(problems, options);
@@ -209,25 +240,25 @@ FitResult fit(const std::vector<TrialRow>& rows, const std::vector<Group>& group
   FitResult result;
   result.weights = hand;
   bool any_mixed = false;
-  const std::vector<Problem> problems = make_problems(rows, groups, &any_mixed);
+  const std::vector<ChoiceProblem> problems = make_problems(rows, groups, &any_mixed);
   if (!any_mixed) return result;
   const FitMethod methods[] = {FitMethod::Hand, FitMethod::Listwise, FitMethod::Search};
   // Inner cross-validation: groups dealt round-robin (they are in scene-id order).
   const std::size_t folds = std::min<std::size_t>(static_cast<std::size_t>(std::max(options.inner_folds, 2)), problems.size());
-  long best_hits = -1;
+  double best_hits = -1.0;
   FitMethod chosen = FitMethod::Hand;
   for (std::size_t m = 0; m < 3; ++m) {
-    long hits = 0;
+    double hits = 0.0;  // held-out expected successes
     for (std::size_t k = 0; k < folds; ++k) {
-      std::vector<Problem> train, test;
+      std::vector<ChoiceProblem> train, test;
       for (std::size_t i = 0; i < problems.size(); ++i) (i % folds == k ? test : train).push_back(problems[i]);
       bool mixed = false;
-      for (const Problem& p : train) mixed = mixed || p.mixed;
+      for (const ChoiceProblem& p : train) mixed = mixed || p.mixed;
       const CriterionVector w = mixed ? fit_method(train, hand, methods[m], options) : to_vector(hand);
       hits += evaluate(test, w, options.temperature).exact;
     }
-    result.inner_top1[m] = static_cast<double>(hits) / static_cast<double>(problems.size());
-    if (hits > best_hits) {  // ties keep the simpler method
+    result.inner_top1[m] = hits / static_cast<double>(problems.size());
+    if (hits > best_hits + 1e-9) {  // ties (up to rounding of p_success sums) keep the simpler method
       best_hits = hits;
       chosen = methods[m];
     }

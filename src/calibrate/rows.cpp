@@ -55,6 +55,7 @@ TrialRow trial_row(const TrialRecord& r, const std::string& origin) {
   t.score = r.score;
   t.rank = r.rank;
   t.lift = r.lift;
+  t.verdict = r.verdict;
   t.origin = origin;
   return t;
 }

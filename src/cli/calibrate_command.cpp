@@ -40,9 +40,10 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
 
   CriteriaWeights fitted = base;
   fitted.weights = cal.calibrated;
+  const std::string target = calibration_target(cal);
+  const std::string judged = target == "single trial" ? " lift trials), " : " candidates, target " + target + "), ";
   const std::string header = "# Calibrated by `graspcell calibrate` from " + std::to_string(cal.all.scenes) +
-                             " scenes (" + std::to_string(cal.all.rows) + " lift trials), " +
-                             std::to_string(cal.options.folds) +
+                             " scenes (" + std::to_string(cal.all.rows) + judged + std::to_string(cal.options.folds) +
                              "-fold cross-validated by scene: see calibration.json and docs/calibration.md.\n";
   const fs::path out = request.out;
   const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
@@ -53,6 +54,8 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
 
   const Figures& f = cal.all;
   log << "scenes " << f.scenes << ", choosable trials " << f.rows << ", folds " << cal.options.folds << "\n"
+      << "target " << target << " (" << cal.verdict_rows << " of " << cal.executed_rows
+      << " executed rows with a robust verdict)\n"
       << "top-1 hand        " << percent(f.top1_hand) << "\n"
       << "top-1 calibrated  " << percent(f.top1_calibrated) << "  (held out)\n"
       << "top-1 random      " << percent(f.top1_random) << "\n"

@@ -18,10 +18,27 @@ namespace {
 fs::path results_file(const fs::path& run) { return fs::is_directory(run) ? run / "results.jsonl" : run; }
 
 std::string line(const std::string& name, const AgreementCounts& c) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "  %-24s %5d trials, same success %5.1f %%, lifted %d / %d\n", name.c_str(),
-                c.trials, 100.0 * c.same_success / c.trials, c.lifted_a, c.lifted_b);
-  return buf;
+  char buf[256];
+  int n = std::snprintf(buf, sizeof buf, "  %-24s %5d trials, same success %5.1f %%, lifted %d / %d", name.c_str(),
+                        c.trials, 100.0 * c.same_success / c.trials, c.lifted_a, c.lifted_b);
+  if (c.verdicts > 0 && n > 0 && static_cast<std::size_t>(n) < sizeof buf) {
+    std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), "; %d verdicts, same verdict %5.1f %%, lifted %d / %d",
+                  c.verdicts, 100.0 * c.same_verdict / c.verdicts, c.verdict_lifted_a, c.verdict_lifted_b);
+  }
+  return std::string(buf) + "\n";
+}
+
+/// The robust verdicts' agreement: the headline figure when both runs judged robustly.
+std::string verdict_head(const Agreement& agreement) {
+  const Interval& v = agreement.same_verdict;
+  char head[320];
+  std::snprintf(head, sizeof head,
+                "%d candidates with a verdict in both runs: same robust verdict (p_success >= %.2f) %.1f %% [%.1f, "
+                "%.1f], lifted %d in A, %d in B, mean |p_success A - B| %.3f\n",
+                agreement.all.verdicts, kVerdictThreshold, 100 * v.value, 100 * v.lo, 100 * v.hi,
+                agreement.all.verdict_lifted_a, agreement.all.verdict_lifted_b,
+                agreement.mean_abs_p_success_difference);
+  return head;
 }
 
 }  // namespace
@@ -50,7 +67,9 @@ void run_compare(const CompareRequest& request, std::ostream& log) {
                 "|score A - B| %.3f\n",
                 agreement.all.trials, 100 * s.value, 100 * s.lo, 100 * s.hi, agreement.all.lifted_a,
                 agreement.all.lifted_b, agreement.mean_abs_score_difference);
-  log << "A: " << file_a.string() << "\nB: " << file_b.string() << "\n" << head;
+  log << "A: " << file_a.string() << "\nB: " << file_b.string() << "\n";
+  if (agreement.all.verdicts > 0) log << verdict_head(agreement);
+  log << head;
   if (agreement.only_a + agreement.only_b + agreement.mismatched > 0) {
     log << "not compared: " << agreement.only_a << " executed in A only, " << agreement.only_b
         << " in B only, " << agreement.mismatched << " planned differently\n";

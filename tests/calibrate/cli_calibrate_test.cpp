@@ -124,5 +124,47 @@ TEST_F(CalibrateCli, CompareCountsTheTrialsBothRunsExecuted) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+// With verdicts, calibrate says its target is p_success, and compare prints
+// the robust verdicts' agreement above the single trials'.
+TEST_F(CalibrateCli, VerdictRowsAreCalibratedAndComparedByPSuccess) {
+  std::vector<testing::RowSpec> rows = testing::height_decides(10, 4, 5);
+  for (testing::RowSpec& r : rows) {
+    r.verdict_trials = 4;
+    r.verdict_successes = r.success ? 3 : 1;
+  }
+  testing::write_rows(dir_ / "a.jsonl", rows);
+  const testing::Result cal = testing::run_graspcell(
+      "calibrate " + (dir_ / "a.jsonl").string() + " --out " + (dir_ / "out/weights.yaml").string() +
+          " --bootstrap 50",
+      dir_);
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  EXPECT_NE(cal.out.find("target p_success (40 of 40 executed rows with a robust verdict)"), std::string::npos)
+      << cal.out;
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir_ / "out/calibration.json"));
+  EXPECT_EQ(c["target"], "p_success");
+  EXPECT_DOUBLE_EQ(c["top1_oracle"]["value"].get<double>(), 0.75);
+
+  // In B the first candidate of every scene moves to 2 of 4 (still lifts) or
+  // from 1 to 3 of 4 (now lifts): 10 scenes' first rows, of which those that
+  // failed in A change sides.
+  int changed = 0;
+  for (std::size_t i = 0; i < rows.size(); i += 4) {
+    changed += rows[i].success ? 0 : 1;
+    rows[i].verdict_successes = rows[i].success ? 2 : 3;
+  }
+  testing::write_rows(dir_ / "b.jsonl", rows);
+  const testing::Result r = testing::run_graspcell(
+      "compare " + (dir_ / "a.jsonl").string() + " " + (dir_ / "b.jsonl").string(), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  char share[32];
+  std::snprintf(share, sizeof share, "%.1f %%", 100.0 * (40 - changed) / 40);
+  EXPECT_NE(r.out.find("40 candidates with a verdict in both runs: same robust verdict (p_success >= 0.50) " +
+                       std::string(share)),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("40 trials in both runs: same success 100.0 %"), std::string::npos) << r.out;
+  EXPECT_GT(changed, 0);
+}
+
 }  // namespace
 }  // namespace graspcell

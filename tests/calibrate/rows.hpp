@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibrate/calibrate.hpp"
+#include "core/stats.hpp"
 
 namespace graspcell::testing {
 
@@ -23,7 +24,23 @@ struct RowSpec {
   double lift_score = 0.0;
   std::string eliminated;  ///< "" = accepted
   int rank = 0;            ///< 1-based rank among the accepted; 0 = null
+  int verdict_trials = 0;  ///< > 0: a robust verdict of verdict_successes in verdict_trials (failed ones dropped during lift)
+  int verdict_successes = 0;
 };
+
+/// A row's "verdict" object: p_success = successes / trials with its 95 % Wilson interval.
+inline nlohmann::json verdict_json(int trials, int successes) {
+  const auto [lo, hi] = wilson_interval(successes, trials);
+  nlohmann::json failures = nlohmann::json::object();
+  if (successes < trials) failures["dropped during lift"] = trials - successes;
+  return {{"p_success", static_cast<double>(successes) / trials},
+          {"lo", lo},
+          {"hi", hi},
+          {"trials", trials},
+          {"successes", successes},
+          {"failures", failures},
+          {"sim_s", 3.0 * trials}};
+}
 
 inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experiment = {}) {
   nlohmann::json crit = nlohmann::json::object(), raw = nlohmann::json::object();
@@ -64,7 +81,8 @@ inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experim
           {"criteria", crit},
           {"score", num / den},
           {"rank", r.rank > 0 ? nlohmann::json(r.rank) : nlohmann::json(nullptr)},
-          {"lift", lift}};
+          {"lift", lift},
+          {"verdict", r.verdict_trials > 0 ? verdict_json(r.verdict_trials, r.verdict_successes) : nlohmann::json(nullptr)}};
 }
 
 inline void write_rows(const std::filesystem::path& file, const std::vector<RowSpec>& rows,

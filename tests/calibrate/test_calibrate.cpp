@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "calibrate/calibrate.hpp"
+#include "calibrate/fit_objective.hpp"
 #include "core/errors.hpp"
 #include "rows.hpp"
 
@@ -379,6 +380,256 @@ TEST(CompareRuns, RunsWithoutACommonTrialThrow) {
   EXPECT_THROW(compare_runs(parse({trial(1, "g", true, 0.9)}), parse({trial(2, "g", true, 0.9)})), InputError);
   EXPECT_THROW(compare_runs(parse({trial(1, "g", true, 0.9)}), parse({trial(1, "g", true, 0.9, false)})),
                InputError);
+}
+
+/// A row of scene `scene`, candidate `c` with clearance 0.1 c, judged by a
+/// verdict of `successes` in `trials` whose single trial failed (or, with
+/// trials = 0, by a single trial that lifted).
+RowSpec judged(const std::string& scene, int c, int trials, int successes) {
+  RowSpec r;
+  r.scene = scene;
+  r.candidate = c;
+  r.criteria = only(0, 0.1 * c);
+  r.success = trials == 0;
+  r.lift_score = 0.3;
+  r.verdict_trials = trials;
+  r.verdict_successes = successes;
+  return r;
+}
+
+// Scene a: p_success 1/4, 3/4, 2/4 at clearance 0.1, 0.2, 0.3. Scene b: a
+// single trial that lifted at 0.1, p_success 4/4 at 0.4, 2/8 at 0.6.
+// Clearance-only weights choose a/2 (0.5) and b/6 (0.25): top-1 (0.5 + 0.25)
+// / 2 = 0.375. Oracle (0.75 + 1) / 2 = 0.875; random ((0.25 + 0.75 + 0.5) / 3
+// + (1 + 1 + 0.25) / 3) / 2 = (0.5 + 0.75) / 2 = 0.625.
+std::vector<RowSpec> two_judged_scenes() {
+  return {judged("a", 1, 4, 1), judged("a", 2, 4, 3), judged("a", 3, 4, 2),
+          judged("b", 1, 0, 0), judged("b", 4, 4, 4), judged("b", 6, 8, 2)};
+}
+
+TEST(Verdicts, TopOneOracleAndRandomAreMeansOfPSuccess) {
+  const ResultRows rows = parse(two_judged_scenes());
+  ASSERT_TRUE(rows.trials[0].verdict);
+  EXPECT_DOUBLE_EQ(expected_success(rows.trials[0]), 0.25);
+  EXPECT_DOUBLE_EQ(lift_measure(rows.trials[0]), 0.25);
+  EXPECT_FALSE(rows.trials[3].verdict);  // b/1: the single trial's 1 and lift score
+  EXPECT_DOUBLE_EQ(expected_success(rows.trials[3]), 1.0);
+  EXPECT_DOUBLE_EQ(lift_measure(rows.trials[3]), 0.3);
+  const Dataset d = make_dataset(rows.trials);
+  const CriterionWeights clearance = to_weights(only(0, 1.0));
+  EXPECT_EQ(top1_per_group(d.groups, rows.trials, score_rows(rows.trials, clearance)), (std::vector<double>{0.5, 0.25}));
+  EXPECT_EQ(oracle_per_group(d.groups, rows.trials), (std::vector<double>{0.75, 1.0}));
+  const std::vector<double> random = random_per_group(d.groups, rows.trials);
+  EXPECT_DOUBLE_EQ(random[0], 0.5);
+  EXPECT_DOUBLE_EQ(random[1], 0.75);
+
+  const Calibration c = calibrate(rows, clearance, quick());
+  EXPECT_DOUBLE_EQ(c.all.top1_hand.value, 0.375);
+  EXPECT_DOUBLE_EQ(c.all.top1_oracle.value, 0.875);
+  EXPECT_DOUBLE_EQ(c.all.top1_random.value, 0.625);
+  // Bootstrap over the two scenes: each figure's interval spans its per-scene values.
+  EXPECT_DOUBLE_EQ(c.all.top1_hand.lo, 0.25);
+  EXPECT_DOUBLE_EQ(c.all.top1_hand.hi, 0.5);
+  EXPECT_DOUBLE_EQ(c.all.top1_oracle.lo, 0.75);
+  EXPECT_DOUBLE_EQ(c.all.top1_oracle.hi, 1.0);
+  EXPECT_EQ(c.verdict_rows, 5);
+  EXPECT_EQ(c.executed_rows, 6);
+  const nlohmann::json j = calibration_to_json(c);
+  EXPECT_EQ(j["target"], "mixed");
+  EXPECT_EQ(j["verdict_rows"], 5);
+  // Pooled rho of clearance against p_success (b/1: its lift score 0.3):
+  // ranks x = 1.5 (a/1, b/1 tie at 0.1), 3, 4, 1.5, 5, 6 against y = 0.25, 0.75,
+  // 0.5, 0.3, 1, 0.25, computed by spearman() on the same values.
+  EXPECT_DOUBLE_EQ(c.all.spearman_rho.value,
+                   spearman({0.1, 0.2, 0.3, 0.1, 0.4, 0.6}, {0.25, 0.75, 0.5, 0.3, 1.0, 0.25}));
+}
+
+TEST(Verdicts, CalibrationSaysWhichTargetItUsed) {
+  std::vector<RowSpec> specs = two_judged_scenes();
+  specs[3].verdict_trials = 2;  // b/1 judged too: 0 of 2
+  EXPECT_EQ(calibration_to_json(calibrate(parse(specs), CriterionWeights{}, quick()))["target"], "p_success");
+  for (RowSpec& r : specs) r.verdict_trials = 0;
+  const nlohmann::json single = calibration_to_json(calibrate(parse(specs), CriterionWeights{}, quick()));
+  EXPECT_EQ(single["target"], "single trial");
+  EXPECT_EQ(single["verdict_rows"], 0);
+}
+
+// A results file of the earlier schema has no "verdict" key at all: read as single trials.
+TEST(Verdicts, RowsWithoutTheVerdictKeyAreSingleTrials) {
+  nlohmann::json row = testing::row_json(judged("a", 1, 0, 0));
+  row.erase("verdict");
+  std::stringstream in(row.dump() + "\n");
+  ResultRows rows;
+  append_results(in, "old/results.jsonl", rows);
+  ASSERT_EQ(rows.trials.size(), 1u);
+  EXPECT_FALSE(rows.trials[0].verdict);
+  EXPECT_DOUBLE_EQ(expected_success(rows.trials[0]), 1.0);
+}
+
+TEST(Verdicts, BadVerdictFieldsNameFileLineAndField) {
+  const fs::path dir = temp_dir();
+  const fs::path file = dir / "results.jsonl";
+  nlohmann::json bad = testing::row_json(judged("a", 2, 4, 3));
+  bad["verdict"]["p_success"] = 1.25;
+  {
+    std::ofstream out(file);
+    out << testing::row_json(judged("a", 1, 4, 1)).dump() << "\n" << bad.dump() << "\n";
+  }
+  const auto error = [&]() -> std::optional<InputError> {
+    try {
+      read_results({file});
+    } catch (const InputError& e) {
+      return e;
+    }
+    return std::nullopt;
+  }();
+  ASSERT_TRUE(error) << "no error";
+  EXPECT_EQ(error->file(), file);
+  EXPECT_EQ(error->line(), 2);
+  EXPECT_EQ(error->key(), "verdict.p_success");
+  fs::remove_all(dir);
+}
+
+// Each of 12 scenes: candidate 0 high on height, p_success 3/4, whose single
+// trial failed; candidate 1 high on clearance, p_success 1/4, whose single
+// trial lifted. Fitted to p_success the weights rank candidate 0 first; fitted
+// to the single trials (the same rows without verdicts), candidate 1.
+std::vector<RowSpec> verdicts_against_single_trials() {
+  std::vector<RowSpec> specs;
+  for (int s = 0; s < 12; ++s) {
+    RowSpec tall, wide;
+    tall.scene = wide.scene = "scene_" + std::to_string(s);
+    tall.candidate = 0;
+    wide.candidate = 1;
+    tall.criteria.fill(0.5);
+    wide.criteria.fill(0.5);
+    tall.criteria[2] = 0.9;  // height
+    tall.criteria[0] = 0.1;  // clearance
+    wide.criteria[2] = 0.1;
+    wide.criteria[0] = 0.9;
+    tall.success = false;
+    wide.success = true;
+    tall.verdict_trials = wide.verdict_trials = 8;
+    tall.verdict_successes = 6;
+    wide.verdict_successes = 2;
+    specs.push_back(tall);
+    specs.push_back(wide);
+  }
+  return specs;
+}
+
+TEST(Verdicts, FitOnFractionalTargetsRanksTheHigherPSuccessFirst) {
+  std::vector<RowSpec> specs = verdicts_against_single_trials();
+  const ResultRows rows = parse(specs);
+  const Dataset d = make_dataset(rows.trials);
+  const CriterionWeights hand = to_weights(only(0, 1.0));  // clearance: chooses p_success 1/4 everywhere
+  const FitResult f = fit(rows.trials, d.groups, hand, FitOptions{});
+  EXPECT_NE(f.method, FitMethod::Hand);
+  EXPECT_GT(share(f.weights, 2), share(f.weights, 0));
+  EXPECT_EQ(top1_per_group(d.groups, rows.trials, score_rows(rows.trials, f.weights)),
+            std::vector<double>(12, 0.75));
+  EXPECT_DOUBLE_EQ(f.inner_top1[0], 0.25);  // the hand weights, held out
+  EXPECT_DOUBLE_EQ(f.inner_top1[static_cast<std::size_t>(f.method)], 0.75);
+
+  for (RowSpec& r : specs) r.verdict_trials = 0;
+  const ResultRows single = parse(specs);
+  const CriterionWeights height = to_weights(only(2, 1.0));
+  const FitResult g = fit(single.trials, make_dataset(single.trials).groups, height, FitOptions{});
+  EXPECT_GT(share(g.weights, 0), share(g.weights, 2));
+}
+
+// The fit's objectives with expected successes that are not 0 or 1.
+TEST(FitObjective, SmoothedTopOneAndLogLikelihoodByHand) {
+  fitting::ChoiceProblem p;
+  p.x = {only(0, 0.5), only(0, 0.5 - 0.02 * std::log(3.0))};
+  p.success = {0.2, 0.6};
+  // Clearance-only weights score 0.5 and 0.5 - T ln 3: softmax weights 1 and
+  // 1/3 at T = 0.02; smoothed top-1 (0.2 + 0.6 / 3) / (4 / 3) = 0.3.
+  const fitting::Top1 t = fitting::top1(p, to_weights(only(0, 1.0)), 0.02);
+  EXPECT_DOUBLE_EQ(t.exact, 0.2);
+  EXPECT_NEAR(t.smooth, 0.3, 1e-12);
+  // v = ln 3 on clearance with x = 1 and 0: p = 3/4, 1/4; log(0.75 0.2 + 0.25 0.6) = log 0.3.
+  fitting::ChoiceProblem q;
+  q.x = {only(0, 1.0), only(0, 0.0)};
+  q.success = {0.2, 0.6};
+  EXPECT_NEAR(fitting::listwise_log_likelihood(q, only(0, std::log(3.0))), std::log(0.3), 1e-12);
+}
+
+TEST(FitObjective, GradientMatchesFiniteDifferencesForFractionalTargets) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  fitting::ChoiceProblem p;
+  p.success = {0.25, 0.8, 0.0, 0.5};
+  p.x.resize(p.success.size());
+  for (CriterionVector& x : p.x) {
+    for (double& v : x) v = u(rng);
+  }
+  CriterionVector v{};
+  for (double& w : v) w = 2.0 * u(rng);
+  CriterionVector grad{};
+  fitting::add_listwise_gradient(p, v, grad);
+  const double h = 1e-6;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    CriterionVector plus = v, minus = v;
+    plus[k] += h;
+    minus[k] -= h;
+    const double numeric =
+        (fitting::listwise_log_likelihood(p, plus) - fitting::listwise_log_likelihood(p, minus)) / (2 * h);
+    // Central differences: error O(h^2) plus rounding ~1e-16 / h.
+    EXPECT_NEAR(grad[k], numeric, 1e-7) << "criterion " << k;
+  }
+}
+
+/// Compare's hand-counted case with verdicts: candidate c of scene "s0",
+/// single trial `success`, and a verdict of `successes` in `trials` (none when 0).
+RowSpec judged_trial(int c, bool success, int trials, int successes) {
+  RowSpec r = trial(c, "g", success, success ? 0.8 : 0.0);
+  r.verdict_trials = trials;
+  r.verdict_successes = successes;
+  return r;
+}
+
+// p_success A / B: c1 0.75 / 0.5 (both lift), c2 0.25 / 0.75 (differ; rank 1),
+// c3 0 / 0.25 (both fail), c4 1 / none (single trial only), c5 0.5 / 0.375
+// (differ). Robustly: 2 of 4 agree, mean |A - B| (0.25 + 0.5 + 0.25 + 0.125) / 4.
+TEST(CompareRuns, RobustVerdictsAgreeOnTheSameSideOfTheThreshold) {
+  RowSpec chosen_a = judged_trial(2, false, 4, 1), chosen_b = judged_trial(2, true, 4, 3);
+  chosen_a.rank = chosen_b.rank = 1;
+  const ResultRows a = parse({judged_trial(1, true, 4, 3), chosen_a, judged_trial(3, false, 4, 0),
+                              judged_trial(4, true, 4, 4), judged_trial(5, true, 8, 4)});
+  const ResultRows b = parse({judged_trial(1, true, 4, 2), chosen_b, judged_trial(3, false, 4, 1),
+                              judged_trial(4, true, 0, 0), judged_trial(5, false, 8, 3)});
+  const Agreement ag = compare_runs(a, b);
+  EXPECT_EQ(ag.all.trials, 5);
+  EXPECT_EQ(ag.all.same_success, 3);  // the single trials: c1, c3, c4
+  EXPECT_EQ(ag.all.verdicts, 4);
+  EXPECT_EQ(ag.all.same_verdict, 2);
+  EXPECT_EQ(ag.all.verdict_lifted_a, 2);  // c1, c5 (0.5 lifts)
+  EXPECT_EQ(ag.all.verdict_lifted_b, 2);  // c1, c2
+  EXPECT_EQ(ag.same_verdict.n, 4);
+  EXPECT_DOUBLE_EQ(ag.same_verdict.value, 0.5);
+  EXPECT_NEAR(ag.same_verdict.lo, 0.15003, 1e-4);  // Wilson 95 % of 2 in 4, as above
+  EXPECT_NEAR(ag.same_verdict.hi, 0.84997, 1e-4);
+  EXPECT_DOUBLE_EQ(ag.mean_abs_p_success_difference, 1.125 / 4);
+  EXPECT_EQ(ag.chosen.verdicts, 1);
+  EXPECT_EQ(ag.chosen.same_verdict, 0);
+  const nlohmann::json j = agreement_to_json(ag);
+  EXPECT_EQ(j["same_verdict"], 2);
+  EXPECT_DOUBLE_EQ(j["same_verdict_share"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["mean_abs_p_success_difference"].get<double>(), 0.28125);
+  EXPECT_NEAR(j["same_verdict_interval"]["lo"].get<double>(), 0.15003, 1e-4);
+  EXPECT_EQ(j["chosen"]["same_verdict"], 0);
+  EXPECT_EQ(j["verdict_threshold"], 0.5);
+}
+
+TEST(CompareRuns, WithoutVerdictsTheRobustFiguresAreNull) {
+  const Agreement ag = compare_runs(parse({trial(1, "g", true, 0.9)}), parse({trial(1, "g", false, 0.0)}));
+  EXPECT_EQ(ag.all.verdicts, 0);
+  EXPECT_TRUE(std::isnan(ag.same_verdict.value));
+  const nlohmann::json j = agreement_to_json(ag);
+  EXPECT_TRUE(j["same_verdict_share"].is_null());
+  EXPECT_TRUE(j["same_verdict_interval"]["lo"].is_null());
+  EXPECT_TRUE(j["mean_abs_p_success_difference"].is_null());
 }
 
 }  // namespace
