@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -109,10 +110,22 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-/// The experiment's own choices (its row scores) for one subset of rows.
+/// Lift trials behind an executed row: its verdict's perturbed trials when it
+/// has one, else its single trial.
+int trials_of(const TrialRow& r) { return r.verdict ? r.verdict->trials : 1; }
+int successes_of(const TrialRow& r) { return r.verdict ? r.verdict->successes : r.lift->success ? 1 : 0; }
+
+/// Wilson 95 % interval of a mean over `n` scenes of values in [0, 1], as
+/// successes n × mean: exact for 1s and 0s, conservative for p_success values
+/// (whose variance is at most mean × (1 - mean)).
+std::pair<double, double> mean_interval(double mean, double n) { return wilson_interval(mean * n, n); }
+
+/// The experiment's own choices (its row scores) for one subset of rows:
+/// top-1, random and oracle as mean expected success over scenes.
 struct GroupStats {
   std::string name;
-  int scenes = 0, executed = 0, executed_success = 0;
+  int scenes = 0, executed = 0;
+  int trials = 0, trial_successes = 0;  ///< lift trials behind the executed rows (trials_of)
   double chosen = NAN, chosen_lo = NAN, chosen_hi = NAN, random = NAN, oracle = NAN, oracle_lo = NAN, oracle_hi = NAN;
 };
 
@@ -125,15 +138,16 @@ GroupStats group_stats(const std::string& name, const std::vector<TrialRow>& row
   for (const TrialRow& r : rows) {
     if (!keep(r) || !r.lift) continue;
     ++g.executed;
-    g.executed_success += r.lift->success ? 1 : 0;
+    g.trials += trials_of(r);
+    g.trial_successes += successes_of(r);
   }
   if (d.groups.empty()) return g;
   const double n = static_cast<double>(d.groups.size());
   g.chosen = mean(top1_per_group(d.groups, rows, scores));
-  std::tie(g.chosen_lo, g.chosen_hi) = wilson_interval(g.chosen * n, n);
+  std::tie(g.chosen_lo, g.chosen_hi) = mean_interval(g.chosen, n);
   g.random = mean(random_per_group(d.groups, rows));
   g.oracle = mean(oracle_per_group(d.groups, rows));
-  std::tie(g.oracle_lo, g.oracle_hi) = wilson_interval(g.oracle * n, n);
+  std::tie(g.oracle_lo, g.oracle_hi) = mean_interval(g.oracle, n);
   return g;
 }
 
@@ -157,15 +171,17 @@ std::string success_section(const std::string& id, const std::string& heading, c
     oracle.hi.push_back(g.oracle_hi);
   }
   s += "<figure>" + svg::bar_chart(heading + ": top-1 lift success", cats, {chosen, random, oracle}, 1.0, true) +
-       "<figcaption>Share of scenes whose chosen candidate (among the scene's executed, accepted candidates of "
-       "that kind or gripper) lifted; whiskers: Wilson 95 % intervals.</figcaption></figure>";
+       "<figcaption>Mean expected success over scenes of the chosen candidate (among the scene's executed, "
+       "accepted candidates of that kind or gripper): its robust verdict's p_success, else 1 or 0 from its single "
+       "trial; the oracle takes each scene's best. Whiskers: Wilson 95 % intervals of the mean over scenes "
+       "(conservative for p_success values).</figcaption></figure>";
   s += "<table><thead><tr><th></th><th>scenes</th><th>chosen</th><th>random</th><th>oracle</th><th>executed "
-       "trials</th><th>of which lifted</th></tr></thead><tbody>";
+       "candidates</th><th>lift trials</th><th>of which lifted</th></tr></thead><tbody>";
   for (const GroupStats& g : groups) {
     s += "<tr><th>" + escape_html(g.name) + "</th><td>" + std::to_string(g.scenes) + "</td><td>" + pct(g.chosen) +
          " [" + pct(g.chosen_lo) + ", " + pct(g.chosen_hi) + "]</td><td>" + pct(g.random) + "</td><td>" +
-         pct(g.oracle) + "</td><td>" + std::to_string(g.executed) + "</td><td>" +
-         pct(g.executed > 0 ? static_cast<double>(g.executed_success) / g.executed : NAN) + "</td></tr>";
+         pct(g.oracle) + "</td><td>" + std::to_string(g.executed) + "</td><td>" + std::to_string(g.trials) +
+         "</td><td>" + pct(g.trials > 0 ? static_cast<double>(g.trial_successes) / g.trials : NAN) + "</td></tr>";
   }
   return s + "</tbody></table></section>";
 }
@@ -224,6 +240,11 @@ std::string calibration_section(const std::optional<json>& cal) {
          "</td></tr>";
   }
   s += "</tbody></table>";
+  if (c.contains("target") && c["target"].is_string()) {
+    s += "<p>Target: " + escape_html(c["target"].get<std::string>()) + " (" +
+         std::to_string(c.value("verdict_rows", 0)) + " of " + std::to_string(c.value("executed_rows", 0)) +
+         " executed rows with a robust verdict; docs/calibration.md).</p>";
+  }
   if (c.contains("goal") && c["goal"].is_object()) {
     const bool met = c["goal"].value("met", false);
     s += std::string("<p class=\"") + (met ? "ok" : "warn") + "\">Goal (calibrated &#8805; hand + 5 points, or &#8805; " +
@@ -272,47 +293,76 @@ std::string image_mime(const fs::path& p) {
   return {};
 }
 
+/// The overlay image of the row's scene as an <img>, or "" when it has none that can be read.
+std::string overlay_image(const ResultRows& rows, const TrialRow& t) {
+  const auto sc = rows.scenes.find(t.scene);
+  if (sc == rows.scenes.end() || !sc->second.overlay || image_mime(*sc->second.overlay).empty()) return {};
+  const std::string bytes = read_bytes(*sc->second.overlay);
+  if (bytes.empty()) return {};
+  return "<img alt=\"overlay of " + escape_html(t.scene) + "\" src=\"data:" + image_mime(*sc->second.overlay) +
+         ";base64," + base64(bytes) + "\">";
+}
+
+/// Failure names and trial counts, "name n, name n" ("" when none).
+std::string failure_counts(const std::map<std::string, int>& failures) {
+  std::string s;
+  for (const auto& [reason, n] : failures) s += (s.empty() ? "" : ", ") + escape_html(reason) + " " + std::to_string(n);
+  return s;
+}
+
+/// The outcome line and the facts of one chosen candidate: its robust verdict when it has one, its single trial.
+std::string card_facts(const TrialRow& t) {
+  const LiftRecord& l = *t.lift;
+  const std::string single = l.success ? "lifted" : "failed: " + escape_html(l.failure ? name(*l.failure) : "unknown");
+  std::string s;
+  if (t.verdict) {
+    const VerdictRecord& v = *t.verdict;
+    s += "<p class=\"outcome\">p_success " + svg::fixed(v.p_success, 2) + " [" + svg::fixed(v.lo, 2) + ", " +
+         svg::fixed(v.hi, 2) + "]: lifted in " + std::to_string(v.successes) + " of " + std::to_string(v.trials) +
+         " perturbed trials</p><dl>";
+    if (!v.failures.empty()) s += "<dt>failures</dt><dd>" + failure_counts(v.failures) + "</dd>";
+    s += "<dt>single trial</dt><dd>" + single + "</dd>";
+  } else {
+    s += "<p class=\"outcome\">" + single + "</p><dl>";
+  }
+  return s + "<dt>object</dt><dd>" + escape_html(t.object_kind) + (t.bagged ? " (bagged)" : "") +
+         (t.pile ? ", pile" : "") + "</dd><dt>gripper</dt><dd>" + escape_html(t.gripper) + "</dd><dt>candidate</dt><dd>" +
+         std::to_string(t.candidate) + " " + escape_html(t.candidate_kind) + "</dd><dt>rank score</dt><dd>" +
+         svg::fixed(t.score, 3) + "</dd><dt>lift score</dt><dd>" + svg::fixed(l.score, 3) + "</dd><dt>slip, tilt</dt><dd>" +
+         svg::fixed(l.slip_mm, 1) + " mm, " + svg::fixed(l.tilt_deg, 1) + "&#176;</dd></dl>";
+}
+
 std::string gallery_section(const ResultRows& rows, const Dataset& data, const std::vector<double>& scores,
                             const ReportOptions& options) {
   std::string s = "<section id=\"gallery\"><h2>Gallery: the chosen grasp of each scene, failures first</h2>";
   struct Item {
     int row;
-    bool success;
+    double expected;  ///< expected_success of the row
     const std::string* scene;
   };
   std::vector<Item> items;
   for (const Group& g : data.groups) {
     const int r = choose(g, scores);
-    items.push_back({r, rows.trials[static_cast<std::size_t>(r)].lift->success, &data.scenes[static_cast<std::size_t>(g.scene)]});
+    items.push_back({r, expected_success(rows.trials[static_cast<std::size_t>(r)]),
+                     &data.scenes[static_cast<std::size_t>(g.scene)]});
   }
-  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return !a.success && b.success; });
+  // Least likely to lift first; without verdicts, failures (0) before successes (1).
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.expected < b.expected; });
   const std::size_t shown = std::min(items.size(), static_cast<std::size_t>(std::max(options.gallery, 0)));
-  const long failures = std::count_if(items.begin(), items.end(), [](const Item& i) { return !i.success; });
-  s += "<p>" + std::to_string(failures) + " of " + std::to_string(items.size()) +
-       " chosen grasps failed; showing " + std::to_string(shown) + ".</p><div class=\"cards\">";
+  const long failures = std::count_if(items.begin(), items.end(), [](const Item& i) { return i.expected < kVerdictThreshold; });
+  const bool judged = std::any_of(items.begin(), items.end(),
+                                  [&](const Item& i) { return rows.trials[static_cast<std::size_t>(i.row)].verdict; });
+  s += "<p>" + std::to_string(failures) + " of " + std::to_string(items.size()) + " chosen grasps failed" +
+       (judged ? " (a robust verdict fails below p_success " + svg::fixed(kVerdictThreshold, 2) + ")" : "") +
+       "; showing " + std::to_string(shown) + ".</p><div class=\"cards\">";
   std::vector<std::string> names(kCriterionNames.begin(), kCriterionNames.end());
   for (std::size_t i = 0; i < shown; ++i) {
     const TrialRow& t = rows.trials[static_cast<std::size_t>(items[i].row)];
-    const LiftRecord& l = *t.lift;
-    s += std::string("<div class=\"card ") + (l.success ? "success" : "failure") + "\">";
+    s += std::string("<div class=\"card ") + (items[i].expected >= kVerdictThreshold ? "success" : "failure") + "\">";
     s += "<h3>" + escape_html(*items[i].scene) + "</h3>";
-    std::string image;
-    const auto sc = rows.scenes.find(t.scene);
-    if (sc != rows.scenes.end() && sc->second.overlay && !image_mime(*sc->second.overlay).empty()) {
-      const std::string bytes = read_bytes(*sc->second.overlay);
-      if (!bytes.empty()) {
-        image = "<img alt=\"overlay of " + escape_html(t.scene) + "\" src=\"data:" + image_mime(*sc->second.overlay) +
-                ";base64," + base64(bytes) + "\">";
-      }
-    }
+    const std::string image = overlay_image(rows, t);
     s += image.empty() ? svg::mini_bars(names, std::vector<double>(t.criteria.begin(), t.criteria.end())) : image;
-    const std::string outcome = l.success ? "lifted" : "failed: " + escape_html(l.failure ? name(*l.failure) : "unknown");
-    s += "<p class=\"outcome\">" + outcome +
-         "</p><dl><dt>object</dt><dd>" + escape_html(t.object_kind) + (t.bagged ? " (bagged)" : "") +
-         (t.pile ? ", pile" : "") + "</dd><dt>gripper</dt><dd>" + escape_html(t.gripper) + "</dd><dt>candidate</dt><dd>" +
-         std::to_string(t.candidate) + " " + escape_html(t.candidate_kind) + "</dd><dt>rank score</dt><dd>" +
-         svg::fixed(t.score, 3) + "</dd><dt>lift score</dt><dd>" + svg::fixed(l.score, 3) + "</dd><dt>slip, tilt</dt><dd>" +
-         svg::fixed(l.slip_mm, 1) + " mm, " + svg::fixed(l.tilt_deg, 1) + "&#176;</dd></dl></div>";
+    s += card_facts(t) + "</div>";
   }
   return s + "</div></section>";
 }
@@ -349,13 +399,16 @@ std::string html_head(const ReportOptions& options) {
 std::string summary_section(const std::vector<TrialRow>& trials, const std::vector<double>& scores,
                             const Dataset& data, const std::optional<json>& calibration) {
   std::set<std::string> scenes;
-  int executed = 0, lifted = 0;
+  int executed = 0, lifted = 0, judged = 0, verdict_trials = 0, verdict_successes = 0;
   for (const TrialRow& t : trials) {
     scenes.insert(t.scene);
-    if (t.lift) {
-      ++executed;
-      lifted += t.lift->success ? 1 : 0;
-    }
+    if (!t.lift) continue;
+    ++executed;
+    lifted += t.lift->success ? 1 : 0;
+    if (!t.verdict) continue;
+    ++judged;
+    verdict_trials += t.verdict->trials;
+    verdict_successes += t.verdict->successes;
   }
   const GroupStats all = group_stats("all", trials, scores, [](const TrialRow&) { return true; });
   std::string h = "<section id=\"summary\"><h2>Summary</h2><table><tbody>";
@@ -365,14 +418,20 @@ std::string summary_section(const std::vector<TrialRow>& trials, const std::vect
   h += "<tr><th>candidate rows</th><td>" + std::to_string(trials.size()) + "</td></tr>";
   h += "<tr><th>executed lift trials</th><td>" + std::to_string(executed) + " (" +
        pct(executed > 0 ? static_cast<double>(lifted) / executed : NAN) + " lifted)</td></tr>";
-  h += "<tr><th>top-1 success of the experiment's ranking</th><td>" + pct(all.chosen) + " [" + pct(all.chosen_lo) +
-       ", " + pct(all.chosen_hi) + "]</td></tr>";
+  if (judged > 0) {
+    h += "<tr><th>candidates with a robust verdict</th><td>" + std::to_string(judged) + ": " +
+         std::to_string(verdict_trials) + " perturbed trials (" +
+         pct(static_cast<double>(verdict_successes) / verdict_trials) + " lifted)</td></tr>";
+  }
+  h += std::string("<tr><th>top-1 success of the experiment's ranking") + (judged > 0 ? " (mean p_success)" : "") +
+       "</th><td>" + pct(all.chosen) + " [" + pct(all.chosen_lo) + ", " + pct(all.chosen_hi) + "]</td></tr>";
   h += "<tr><th>random candidate / oracle</th><td>" + pct(all.random) + " / " + pct(all.oracle) + "</td></tr>";
   if (calibration) {
     h += "<tr><th>top-1 hand &#8594; calibrated (held out)</th><td>" +
          interval_text((*calibration)["top1_hand"], true) + " &#8594; " +
          interval_text((*calibration)["top1_calibrated"], true) + "</td></tr>";
-    h += "<tr><th>Spearman &#961;, rank score vs lift score (hand weights)</th><td>" +
+    h += std::string("<tr><th>Spearman &#961;, rank score vs ") + (judged > 0 ? "p_success" : "lift score") +
+         " (hand weights)</th><td>" +
          interval_text((*calibration)["spearman_rho"], false) + "</td></tr>";
   }
   h += "</tbody></table></section>\n";
@@ -395,11 +454,52 @@ std::string success_sections(const std::vector<TrialRow>& trials, const std::vec
          success_section("success-by-gripper", "Success by gripper", by_gripper) + "\n";
 }
 
+/// Lift trials by outcome over a set of executed rows (trials_of each).
+struct FailureCounts {
+  int trials = 0, lifted = 0;
+  std::map<std::string, int> by_reason;  ///< failure name ("unknown" when a failed trial has none) -> trials
+  void add(const TrialRow& r) {
+    trials += trials_of(r);
+    lifted += successes_of(r);
+    if (r.verdict) {
+      for (const auto& [reason, n] : r.verdict->failures) by_reason[reason] += n;
+    } else if (!r.lift->success) {
+      ++by_reason[r.lift->failure ? name(*r.lift->failure) : "unknown"];
+    }
+  }
+};
+
+/// Why lift trials failed: over every executed candidate, and over each scene's chosen one.
+std::string failures_section(const std::vector<TrialRow>& trials, const std::vector<double>& scores, const Dataset& data) {
+  FailureCounts all, chosen;
+  for (const TrialRow& t : trials) {
+    if (t.lift) all.add(t);
+  }
+  for (const Group& g : data.groups) chosen.add(trials[static_cast<std::size_t>(choose(g, scores))]);
+  std::set<std::string> reasons;
+  for (const auto& [reason, n] : all.by_reason) reasons.insert(reason);
+  std::string s = "<section id=\"failures\"><h2>Why lift trials failed</h2><table><thead><tr><th></th><th>all "
+                  "executed candidates</th><th>chosen candidates</th></tr></thead><tbody>";
+  const auto cells = [](int n, int of) {
+    return "<td>" + std::to_string(n) + " (" + pct(of > 0 ? static_cast<double>(n) / of : NAN) + ")</td>";
+  };
+  s += "<tr><th>lift trials</th><td>" + std::to_string(all.trials) + "</td><td>" + std::to_string(chosen.trials) +
+       "</td></tr><tr><th>lifted</th>" + cells(all.lifted, all.trials) + cells(chosen.lifted, chosen.trials) + "</tr>";
+  for (const std::string& reason : reasons) {
+    const auto it = chosen.by_reason.find(reason);
+    s += "<tr><th>" + escape_html(reason) + "</th>" + cells(all.by_reason[reason], all.trials) +
+         cells(it == chosen.by_reason.end() ? 0 : it->second, chosen.trials) + "</tr>";
+  }
+  return s + "</tbody></table><p class=\"note\">A candidate with a robust verdict counts its perturbed trials and "
+             "their failures; one without counts its single trial.</p></section>\n";
+}
+
 /// Rank score vs lift score of every executed, accepted candidate (at most about scatter_points drawn).
 std::string rank_vs_lift_section(const std::vector<TrialRow>& trials, const Dataset& data,
                                  const ReportOptions& options) {
   std::vector<double> xs, ys;
   std::vector<svg::Point> points;
+  bool judged = false;
   std::vector<int> members;
   for (const Group& g : data.groups) members.insert(members.end(), g.rows.begin(), g.rows.end());
   std::sort(members.begin(), members.end());
@@ -408,16 +508,20 @@ std::string rank_vs_lift_section(const std::vector<TrialRow>& trials, const Data
                                    static_cast<std::size_t>(std::max(options.scatter_points, 1)));
   for (std::size_t i = 0; i < members.size(); ++i) {
     const TrialRow& t = trials[static_cast<std::size_t>(members[i])];
+    judged = judged || t.verdict.has_value();
     xs.push_back(t.score);
-    ys.push_back(t.lift->score);
-    if (i % stride == 0) points.push_back({t.score, t.lift->score, t.lift->success});
+    ys.push_back(lift_measure(t));
+    if (i % stride == 0) points.push_back({t.score, lift_measure(t), expected_success(t) >= kVerdictThreshold});
   }
+  const std::string y = judged ? "p_success (else lift score)" : "lift score";
   return "<section id=\"rank-vs-lift\"><h2>Rank score vs lift score</h2><figure>" +
-         svg::scatter("Rank score (experiment's weights) vs lift stability score", "rank score", "lift score", points,
-                      "lifted", "failed") +
+         svg::scatter("Rank score (experiment's weights) vs " + std::string(judged ? "robust p_success" : "lift stability score"),
+                      "rank score", y, points, "lifted", "failed") +
          "<figcaption>Every executed, accepted candidate" +
          (stride > 1 ? " (every " + std::to_string(stride) + "th of " + std::to_string(members.size()) + ")" : "") +
          ". Spearman &#961; (pooled over rows): " + svg::fixed(spearman(xs, ys), 3) +
+         (judged ? " against p_success where the candidate has a robust verdict (lifted: p_success &#8805; " +
+                       svg::fixed(kVerdictThreshold, 2) + "), else its lift score" : "") +
          ". The paper's reality check: a good ranking puts stable grasps on the right.</figcaption></figure></section>\n";
 }
 
@@ -432,6 +536,7 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
   std::string h = html_head(options);
   h += summary_section(trials, scores, data, calibration);
   h += success_sections(trials, scores);
+  h += failures_section(trials, scores, data);
   h += calibration_section(calibration) + "\n";
   h += rank_vs_lift_section(trials, data, options);
   h += weights_section(calibration) + "\n";

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "../cli/cli_harness.hpp"
+#include "core/stats.hpp"
+#include "report/svg.hpp"
 #include "report_dir.hpp"
 
 namespace graspcell {
@@ -87,6 +89,56 @@ TEST_F(ReportDir, CommandWritesTheFileAndRejectsBadInput) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("results.jsonl"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "report.html"));
+}
+
+/// Candidate c of `scene`, clearance 0.1 c (the rows' score orders by it), a
+/// verdict of `successes` in `trials` (failures dropped during lift), its
+/// single trial failed; trials = 0: a single trial that lifted.
+testing::RowSpec judged(const std::string& scene, int c, int trials, int successes) {
+  testing::RowSpec r;
+  r.scene = scene;
+  r.candidate = c;
+  r.criteria[0] = 0.1 * c;
+  r.success = trials == 0;
+  r.verdict_trials = trials;
+  r.verdict_successes = successes;
+  return r;
+}
+
+// Scene a: p_success 1/4, 3/4, 2/4 at clearance 0.1, 0.2, 0.3; scene b: a
+// single trial that lifted at 0.1, 4/4 at 0.4, 2/8 at 0.6. The experiment's
+// ranking chooses a/3 (0.5) and b/6 (0.25): top-1 37.5 %, random (0.5 + 0.75)
+// / 2 = 62.5 %, oracle (0.75 + 1) / 2 = 87.5 %. Lift trials: 12 + 13 = 25, 13
+// lifted; the chosen ones' 4 + 8 = 12, 4 lifted, 8 dropped during lift.
+TEST(Report, VerdictsAreMeanPSuccessTheirTrialsAndFailures) {
+  const fs::path dir = testing::make_temp_dir("report_verdicts");
+  testing::write_rows(dir / "results.jsonl", {judged("a", 1, 4, 1), judged("a", 2, 4, 3), judged("a", 3, 4, 2),
+                                              judged("b", 1, 0, 0), judged("b", 4, 4, 4), judged("b", 6, 8, 2)});
+  const std::string html = report_html(read_results({dir / "results.jsonl"}), std::nullopt, ReportOptions{});
+  fs::remove_all(dir);
+  const auto [lo, hi] = wilson_interval(0.75, 2);
+  const std::string top1 = "37.5 % [" + svg::fixed(100 * lo, 1) + " %, " + svg::fixed(100 * hi, 1) + " %]";
+  EXPECT_GE(count(html, "(mean p_success)</th><td>" + top1), 1) << top1;
+  EXPECT_GE(count(html, "<td>62.5 % / 87.5 %</td>"), 1);
+  EXPECT_EQ(count(html, "<tr><th>candidates with a robust verdict</th><td>5: 24 perturbed trials (50.0 % lifted)"), 1);
+  const std::size_t failures = html.find("<section id=\"failures\"");
+  ASSERT_NE(failures, std::string::npos);
+  const std::string table = html.substr(failures, html.find("</section>", failures) - failures);
+  EXPECT_EQ(count(table, "<tr><th>lift trials</th><td>25</td><td>12</td></tr>"), 1) << table;
+  EXPECT_EQ(count(table, "<tr><th>lifted</th><td>13 (52.0 %)</td><td>4 (33.3 %)</td></tr>"), 1) << table;
+  EXPECT_EQ(count(table, "<tr><th>dropped during lift</th><td>12 (48.0 %)</td><td>8 (66.7 %)</td></tr>"), 1) << table;
+  // Gallery: b/6 (0.25) before a/3 (0.5, which lifts: p_success >= 0.5).
+  const std::size_t gallery = html.find("<section id=\"gallery\"");
+  const std::size_t b6 = html.find("lifted in 2 of 8 perturbed trials", gallery);
+  const std::size_t a3 = html.find("lifted in 2 of 4 perturbed trials", gallery);
+  ASSERT_NE(b6, std::string::npos);
+  ASSERT_NE(a3, std::string::npos);
+  EXPECT_LT(b6, a3);
+  EXPECT_EQ(count(html, "<div class=\"card failure\">"), 1);
+  EXPECT_EQ(count(html, "<div class=\"card success\">"), 1);
+  const auto [lo8, hi8] = wilson_interval(2, 8);
+  EXPECT_GE(count(html, "p_success 0.25 [" + svg::fixed(lo8, 2) + ", " + svg::fixed(hi8, 2) + "]"), 1);
+  EXPECT_GE(count(html, "<dt>failures</dt><dd>dropped during lift 6</dd>"), 1);
 }
 
 }  // namespace
