@@ -70,8 +70,9 @@ void add_calibrate_command(CLI::App& app, std::function<void()>& run_command) {
   request->weights = data_dir() / "scenes/config/weights.yaml";
   CLI::App* sub = app.add_subcommand(
       "calibrate",
-      "Fit the criteria weights to lift trials for top-1 success, cross-validated by scene: the weights YAML "
-      "and calibration.json beside it (docs/calibration.md)");
+      "Fit the criteria weights to lift trials for top-1 expected success (p_success of rows with a robust "
+      "verdict, else the single trial), cross-validated by scene: the weights YAML and calibration.json beside it "
+      "(docs/calibration.md)");
   sub->add_option("results", request->results, "results.jsonl files of `graspcell experiment` (merged by key)")
       ->required();
   sub->add_option("--out", request->out, "Weights file to write (calibration.json is written beside it)")->required();

@@ -92,8 +92,8 @@ void add_compare_command(CLI::App& app, std::function<void()>& run_command) {
   auto request = std::make_shared<CompareRequest>();
   CLI::App* sub = app.add_subcommand(
       "compare",
-      "Trial-by-trial agreement of two runs of one experiment, e.g. under two lift protocols "
-      "(docs/experiments.md, Comparing two runs)");
+      "Trial-by-trial agreement of two runs of one experiment, e.g. under two lift protocols: of the robust "
+      "verdicts when both runs have them, and of the single trials (docs/experiments.md, Comparing two runs)");
   sub->add_option("a", request->a, "Run A: results.jsonl of `graspcell experiment`, or its directory")->required();
   sub->add_option("b", request->b, "Run B: the same experiment run otherwise")->required();
   sub->add_option("--out", request->out, "Agreement JSON to write");

@@ -36,7 +36,7 @@ void add_report_command(CLI::App& app, std::function<void()>& run_command) {
   CLI::App* sub = app.add_subcommand(
       "report",
       "DIR/report.html from DIR/results.jsonl (and calibration.json): success by object kind and gripper, "
-      "calibration, rank vs lift score, weights, a gallery; one self-contained file");
+      "failures, calibration, rank vs lift score, weights, a gallery; one self-contained file");
   sub->add_option("dir", request->dir, "Experiment folder holding results.jsonl")->required();
   sub->add_option("--calibration", request->calibration, "calibration.json to show (default: DIR/calibration.json if present)");
   sub->add_option("--gallery", request->gallery, "Scenes in the gallery, failures first")
