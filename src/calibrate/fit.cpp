@@ -26,22 +26,21 @@ double weighted(const CriterionVector& c, const CriterionWeights& w) {
   return weighted_score(s, w);
 }
 
-/// exp(v · x_i - max_j v · x_j) of each row: the softmax's unnormalised weights.
-std::vector<double> softmax_weights(const ChoiceProblem& p, const CriterionVector& v) {
-  std::vector<double> e(p.x.size(), 0.0);
+/// exp(v · x_i - max_j v · x_j) of each row into `e`: the softmax's unnormalised weights.
+void softmax_weights(const ChoiceProblem& p, const CriterionVector& v, std::vector<double>& e) {
+  e.assign(p.x.size(), 0.0);
   double m = -INFINITY;
   for (std::size_t i = 0; i < p.x.size(); ++i) {
     for (std::size_t k = 0; k < v.size(); ++k) e[i] += v[k] * p.x[i][k];
     m = std::max(m, e[i]);
   }
   for (double& x : e) x = std::exp(x - m);
-  return e;
 }
 
 }  // namespace
 
-Top1 top1(const ChoiceProblem& p, const CriterionWeights& weights, double temperature) {
-  std::vector<double> s(p.x.size());
+Top1 top1(const ChoiceProblem& p, const CriterionWeights& weights, double temperature, std::vector<double>& s) {
+  s.resize(p.x.size());
   std::size_t best = 0;
   for (std::size_t i = 0; i < p.x.size(); ++i) {
     s[i] = weighted(p.x[i], weights);
@@ -58,7 +57,8 @@ Top1 top1(const ChoiceProblem& p, const CriterionWeights& weights, double temper
 
 double listwise_log_likelihood(const ChoiceProblem& p, const CriterionVector& v) {
   // Shifting every v · x_i by the same amount leaves the ratio unchanged.
-  const std::vector<double> e = softmax_weights(p, v);
+  std::vector<double> e;
+  softmax_weights(p, v, e);
   double all = 0, succ = 0;
   for (std::size_t i = 0; i < e.size(); ++i) {
     all += e[i];
@@ -67,8 +67,9 @@ double listwise_log_likelihood(const ChoiceProblem& p, const CriterionVector& v)
   return std::log(succ / all);
 }
 
-void add_listwise_gradient(const ChoiceProblem& p, const CriterionVector& v, CriterionVector& grad) {
-  const std::vector<double> e = softmax_weights(p, v);
+void add_listwise_gradient(const ChoiceProblem& p, const CriterionVector& v, CriterionVector& grad,
+                           std::vector<double>& e) {
+  softmax_weights(p, v, e);
   double all = 0, succ = 0;
   for (std::size_t i = 0; i < e.size(); ++i) {
     all += e[i];
@@ -101,8 +102,9 @@ struct Objective {
 Objective evaluate(const std::vector<ChoiceProblem>& problems, const CriterionVector& w, double temperature) {
   const CriterionWeights weights = to_weights(w);
   Objective obj{0.0, 0.0};
+  std::vector<double> scratch;
   for (const ChoiceProblem& p : problems) {
-    const fitting::Top1 t = fitting::top1(p, weights, temperature);
+    const fitting::Top1 t = fitting::top1(p, weights, temperature, scratch);
     obj.exact += t.exact;
     obj.smooth += t.smooth;
   }
@@ -122,10 +124,11 @@ CriterionVector listwise_start(const std::vector<ChoiceProblem>& problems, const
   CriterionVector v{};
   long mixed = 0;
   for (const ChoiceProblem& p : problems) mixed += p.mixed ? 1 : 0;
+  std::vector<double> scratch;
   for (int it = 0; it < o.ranking_iterations; ++it) {
     CriterionVector grad{};
     for (const ChoiceProblem& p : problems) {
-      if (p.mixed) fitting::add_listwise_gradient(p, v, grad);
+      if (p.mixed) fitting::add_listwise_gradient(p, v, grad, scratch);
     }
     for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
       const double g = grad[k] / static_cast<double>(mixed) - o.ranking_l2 * v[k];

@@ -23,7 +23,10 @@ struct Top1 {
   double exact = 0.0;
   double smooth = 0.0;
 };
-Top1 top1(const ChoiceProblem& problem, const CriterionWeights& weights, double temperature);
+/// `scratch`: working storage, resized here; reuse one across calls to spare
+/// the fit's inner loops an allocation per scene.
+Top1 top1(const ChoiceProblem& problem, const CriterionWeights& weights, double temperature,
+          std::vector<double>& scratch);
 
 /// The listwise logistic start's log-likelihood on the problem: log of the
 /// expected success of a softmax(v · x) choice, log Σ_i y_i p_i with
@@ -32,6 +35,8 @@ double listwise_log_likelihood(const ChoiceProblem& problem, const CriterionVect
 
 /// Adds the gradient of listwise_log_likelihood with respect to v to `grad`:
 /// Σ_i (y_i e_i / Σ_j y_j e_j - e_i / Σ_j e_j) x_i with e_i = exp(v · x_i).
-void add_listwise_gradient(const ChoiceProblem& problem, const CriterionVector& v, CriterionVector& grad);
+/// `scratch` as for top1.
+void add_listwise_gradient(const ChoiceProblem& problem, const CriterionVector& v, CriterionVector& grad,
+                           std::vector<double>& scratch);
 
 }  // namespace graspcell::fitting

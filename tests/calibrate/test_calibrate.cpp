@@ -545,7 +545,8 @@ TEST(FitObjective, SmoothedTopOneAndLogLikelihoodByHand) {
   p.success = {0.2, 0.6};
   // Clearance-only weights score 0.5 and 0.5 - T ln 3: softmax weights 1 and
   // 1/3 at T = 0.02; smoothed top-1 (0.2 + 0.6 / 3) / (4 / 3) = 0.3.
-  const fitting::Top1 t = fitting::top1(p, to_weights(only(0, 1.0)), 0.02);
+  std::vector<double> scratch;
+  const fitting::Top1 t = fitting::top1(p, to_weights(only(0, 1.0)), 0.02, scratch);
   EXPECT_DOUBLE_EQ(t.exact, 0.2);
   EXPECT_NEAR(t.smooth, 0.3, 1e-12);
   // v = ln 3 on clearance with x = 1 and 0: p = 3/4, 1/4; log(0.75 0.2 + 0.25 0.6) = log 0.3.
@@ -567,7 +568,8 @@ TEST(FitObjective, GradientMatchesFiniteDifferencesForFractionalTargets) {
   CriterionVector v{};
   for (double& w : v) w = 2.0 * u(rng);
   CriterionVector grad{};
-  fitting::add_listwise_gradient(p, v, grad);
+  std::vector<double> scratch;
+  fitting::add_listwise_gradient(p, v, grad, scratch);
   const double h = 1e-6;
   for (std::size_t k = 0; k < v.size(); ++k) {
     CriterionVector plus = v, minus = v;
