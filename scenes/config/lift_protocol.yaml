@@ -44,3 +44,4 @@ settle:                         # dropping the objects before rendering
   solver_iterations: 20         # sequential-impulse iterations per step
   rolling_friction: 0.0001      # objects' rolling friction coefficient (dimensionless)
   spinning_friction: 0.003      # m, objects' spinning friction coefficient
+  lost_depth: 0.01              # m: a settled centre of mass this far below the platform top (or off its x-y extents) is lost

@@ -156,6 +156,13 @@ struct SettleParams {
   int solver_iterations = 20;      ///< sequential-impulse iterations per step
   double rolling_friction = 1e-4;  ///< objects' rolling friction coefficient (dimensionless)
   double spinning_friction = 0.003; ///< objects' spinning friction coefficient (m)
+  /// m, >= 0: an object whose settled centre of mass is more than this below
+  /// the platform top (z = 0) is lost (SettledScene::lost), as is one whose
+  /// centre ends outside the platform's x-y extents. A resting object's
+  /// centre lies above z = 0 (less the few mm a contact may sink), so 1 cm,
+  /// half the default platform thickness, only catches objects that fell
+  /// through or off.
+  double lost_depth = 0.01;
 };
 
 /// Candidate generation and ray sampling of the grasp planner (docs/criteria.md).

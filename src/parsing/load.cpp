@@ -548,7 +548,7 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   SettleParams s;
   if (const auto st = r.find("settle")) {
     st->keys({"time_step", "max_time", "rest_speed", "rest_angular_speed", "rest_duration", "solver_iterations",
-              "rolling_friction", "spinning_friction"});
+              "rolling_friction", "spinning_friction", "lost_depth"});
     s.time_step = st->number("time_step", s.time_step, Range::positive(0.1));
     s.max_time = st->number("max_time", s.max_time, Range::positive(600.0));
     s.rest_speed = st->number("rest_speed", s.rest_speed, Range::positive(1.0));
@@ -557,6 +557,7 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
     s.solver_iterations = st->integer("solver_iterations", s.solver_iterations, 1, 10000);
     s.rolling_friction = st->number("rolling_friction", s.rolling_friction, Range::non_negative());
     s.spinning_friction = st->number("spinning_friction", s.spinning_friction, Range::non_negative());
+    s.lost_depth = st->number("lost_depth", s.lost_depth, Range::non_negative(1.0));
     if (s.time_step > s.max_time) {
       st->fail_at("time_step", "time_step (" + fmt(s.time_step) + ") must be <= max_time (" + fmt(s.max_time) + ")");
     }

@@ -13,15 +13,31 @@
 
 namespace graspcell {
 
+/// A scene object the settle lost (docs/physics.md, "Lost objects"): its
+/// centre of mass ended outside the platform's x-y extents, or more than
+/// SettleParams::lost_depth below the platform top (z = 0), e.g. it fell off
+/// the edge or is still falling.
+struct LostObject {
+  int object = -1;                                  ///< index in Scene::objects
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();   ///< where its centre of mass ended (m, world frame)
+};
+
 /// Object poses after settling, one per scene object, in scene order.
 struct SettledScene {
   std::vector<Eigen::Isometry3d> X_WO;
   double settle_time = 0.0;  ///< simulated s until rest (or the limit)
   bool at_rest = false;      ///< all bodies came to rest within the limit
+  std::vector<LostObject> lost;  ///< objects the settle lost, in object order (empty: none)
 };
 
+/// True if a centre of mass at p_WC (m, world) is off `platform`: outside its
+/// x-y extents (centred at the world origin), or more than `lost_depth` (m)
+/// below its top, z = 0. The rule behind SettledScene::lost.
+bool off_platform(const Eigen::Vector3d& p_WC, const Platform& platform, double lost_depth);
+
 /// Drops the scene's objects from their initial poses onto the platform and
-/// steps until they are at rest. Deterministic.
+/// steps until they are at rest; then lists the objects it lost
+/// (off_platform at their settled poses). Deterministic.
 SettledScene settle(const Scene& scene, const SettleParams& params);
 
 /// Outcome of one lift trial.

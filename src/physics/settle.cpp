@@ -7,6 +7,11 @@
 
 namespace graspcell {
 
+bool off_platform(const Eigen::Vector3d& p_WC, const Platform& platform, double lost_depth) {
+  return std::abs(p_WC.x()) > 0.5 * platform.size.x() || std::abs(p_WC.y()) > 0.5 * platform.size.y() ||
+         p_WC.z() < -lost_depth;
+}
+
 SettledScene settle(const Scene& scene, const SettleParams& params) {
   if (!(params.time_step > 0.0) || !(params.max_time >= 0.0) || params.solver_iterations < 1) {
     throw std::invalid_argument("settle: time_step must be > 0, max_time >= 0, solver_iterations >= 1");
@@ -70,6 +75,9 @@ SettledScene settle(const Scene& scene, const SettleParams& params) {
   out.settle_time = static_cast<double>(step) * params.time_step;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     out.X_WO.push_back(blew_up ? scene.objects[i].X_WO : objects[i].X_WO());
+    if (blew_up) continue;  // the initial poses are returned: nothing is lost
+    const Eigen::Vector3d p_WC = physics::to_eigen(objects[i].body->getCenterOfMassPosition());
+    if (off_platform(p_WC, scene.platform, params.lost_depth)) out.lost.push_back({static_cast<int>(i), p_WC});
   }
   return out;
 }

@@ -77,6 +77,39 @@ TEST(Settle, CylinderRestsOnItsBase) {
   EXPECT_LT(tilt_from_upright_deg(out.X_WO[0]), 0.5);
 }
 
+TEST(Settle, BoxDroppedOnThePlatformIsNotLost) {
+  // Near the edge of the default 0.6 x 0.6 m platform, but with its centre on it.
+  const Scene s = single_box_scene({0.06, 0.04, 0.05}, 0.2, {0.27, -0.27, 0.03});
+  const SettledScene out = settle(s, SettleParams{});
+  ASSERT_TRUE(out.at_rest);
+  EXPECT_TRUE(out.lost.empty());
+}
+
+TEST(Settle, BoxDroppedBeyondThePlatformEdgeIsLostWhereItFell) {
+  // Two boxes: one on the platform, one dropped 5 cm beyond its +x edge (x = 0.3 m).
+  Scene s = single_box_scene({0.06, 0.04, 0.05}, 0.2, {0.0, 0.0, 0.03});
+  s.objects.push_back(box_object("off", {0.04, 0.04, 0.04}, 0.1, at(0.35, 0.0, 0.03)));
+  SettleParams params;
+  params.max_time = 1.0;
+  const SettledScene out = settle(s, params);
+  EXPECT_FALSE(out.at_rest);  // it is still falling
+  ASSERT_EQ(out.lost.size(), 1u);
+  EXPECT_EQ(out.lost[0].object, 1);
+  EXPECT_NEAR(out.lost[0].p_WC.x(), 0.35, 1e-3);
+  // Free fall for 1 s from z = 0.03 m: 0.03 - 9.81 / 2 m.
+  EXPECT_NEAR(out.lost[0].p_WC.z(), 0.03 - 0.5 * 9.81, 0.05);
+  EXPECT_TRUE(out.lost[0].p_WC.isApprox(out.X_WO[1].translation(), 1e-6));  // a box's centre is its frame's origin
+}
+
+TEST(Settle, CentreBelowThePlatformTopByMoreThanLostDepthIsOffThePlatform) {
+  const Platform platform;  // 0.6 x 0.6 m
+  EXPECT_FALSE(off_platform({0.0, 0.0, 0.02}, platform, 0.01));
+  EXPECT_FALSE(off_platform({0.299, -0.299, -0.0099}, platform, 0.01));
+  EXPECT_TRUE(off_platform({0.0, 0.0, -0.0101}, platform, 0.01));
+  EXPECT_TRUE(off_platform({0.301, 0.0, 0.02}, platform, 0.01));
+  EXPECT_TRUE(off_platform({0.0, -0.301, 0.02}, platform, 0.01));
+}
+
 TEST(Settle, IsBitIdenticalTwice) {
   const Scene s = demo_scene();
   const SettledScene a = settle(s, SettleParams{});
