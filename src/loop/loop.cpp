@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "core/clock.hpp"
 #include "core/data_dir.hpp"
@@ -63,6 +66,26 @@ LoopInputs load_loop_inputs(const fs::path& scene_file, const std::vector<fs::pa
   in.settle = load_settle(protocol_file);
   return in;
 }
+
+namespace {
+
+std::string lost_objects_message(const Scene& scene, const std::vector<LostObject>& lost) {
+  std::string text = "settling lost ";
+  for (std::size_t k = 0; k < lost.size(); ++k) {
+    const LostObject& l = lost[k];
+    char where[128];
+    std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", l.p_WC.x(), l.p_WC.y(), l.p_WC.z());  // mm
+    text += (k == 0 ? "object '" : "; object '") + scene.objects[static_cast<std::size_t>(l.object)].name +
+            "' (index " + std::to_string(l.object) + "): its centre of mass ended at " + where + " m, off the " +
+            detail::fmt(scene.platform.size.x()) + " x " + detail::fmt(scene.platform.size.y()) + " m platform";
+  }
+  return text + " (every object must come to rest on the platform: move it, or lower it onto the platform)";
+}
+
+}  // namespace
+
+LostObjectsError::LostObjectsError(const Scene& scene, std::vector<LostObject> lost)
+    : InputError(scene.source, 0, "objects", lost_objects_message(scene, lost)), lost_(std::move(lost)) {}
 
 void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, const fs::path& scene_file) {
   long candidates = 0;
@@ -148,7 +171,10 @@ class Run {
     if (observer_) observer_->stage_done(s, computed, result_);
   }
 
-  void settle() { result_.settled = graspcell::settle(in_.scene, in_.settle); }
+  void settle() {
+    result_.settled = graspcell::settle(in_.scene, in_.settle);
+    if (!result_.settled->lost.empty()) throw LostObjectsError(in_.scene, result_.settled->lost);
+  }
 
   void render(Renderer& renderer) {
     result_.frame = renderer.render(in_.scene, result_.settled->X_WO, request_.ground_truth);

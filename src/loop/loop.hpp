@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/errors.hpp"
 #include "core/params.hpp"
 #include "model/model.hpp"
 #include "physics/physics.hpp"
@@ -155,6 +156,21 @@ class LoopObserver {
   virtual void stage_done(Stage stage, bool computed, const LoopResult& result) = 0;
 };
 
+/// The settle stage's error when the settle lost objects (SettledScene::lost):
+/// an InputError on the scene file, key "objects", naming each lost object
+/// (name, index, where its centre of mass ended). A scene whose settle loses
+/// an object is a scene problem, never a grasp outcome: the loop runs no
+/// stage after it.
+class LostObjectsError : public InputError {
+ public:
+  LostObjectsError(const Scene& scene, std::vector<LostObject> lost);
+  /// The lost objects, in object order.
+  const std::vector<LostObject>& lost() const { return lost_; }
+
+ private:
+  std::vector<LostObject> lost_;
+};
+
 /// The limit on grasp candidates of a model: Limits::max_candidates. Throws
 /// InputError(scene_file, 0, "model", ...) with the count and what to coarsen.
 void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, const std::filesystem::path& scene_file);
@@ -173,7 +189,8 @@ class Loop {
   Loop& operator=(const Loop&) = delete;
 
   /// Runs the stages of `request` on `inputs`, taking `given` outputs as
-  /// they are. Deterministic in the inputs (timing aside). Throws InputError
+  /// they are. Deterministic in the inputs (timing aside). Throws
+  /// LostObjectsError when the settle it runs loses an object, InputError
   /// when the model exceeds the candidate limit or a given grasp names a
   /// gripper that `inputs` does not hold; other failures of a stage propagate.
   LoopResult run(const LoopInputs& inputs, const LoopRequest& request, LoopGiven given = {},

@@ -290,6 +290,21 @@ TEST_F(CliInput, EmptySceneIsANormalResultWithNoGrasp) {
   EXPECT_EQ(trial["failure"], "no grasp");
 }
 
+TEST_F(CliInput, ObjectThatFallsOffThePlatformExitsTwoNamingIt) {
+  // The second object is dropped beyond the 0.6 m platform's -y edge.
+  std::ofstream(dir_ / "off.yaml") << demo_with_objects(
+      "\n  - name: stays\n    shape: {type: box, size: [0.04, 0.04, 0.04]}\n    pose: {position: [0, 0, 0.025]}\n"
+      "    mass: 0.1\n  - name: faller\n    shape: {type: box, size: [0.04, 0.04, 0.04]}\n"
+      "    pose: {position: [0.05, -0.36, 0.025]}\n    mass: 0.1");
+  const Result r = graspcell("run " + (dir_ / "off.yaml").string() + " --out " + (dir_ / "o").string(), dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find((dir_ / "off.yaml").string() + ": objects: settling lost object 'faller' (index 1)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("its centre of mass ended at (0.050, -0.360, "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o/trial.json"));
+}
+
 TEST_F(CliInput, ObjectTooWideForTheGripperGivesNoGrasp) {
   // A 0.16 m wide drum: every chord through it is wider than the 0.10 m opening.
   std::ofstream(dir_ / "wide.yaml") << demo_with_objects(

@@ -130,6 +130,28 @@ TEST_F(DemoLoop, AGraspForAGripperNotLoadedIsAnInputError) {
   EXPECT_THROW(Loop().run(*inputs_, LoopRequest{}, given), InputError);
 }
 
+// A settle that loses an object stops the loop at the settle stage with an
+// InputError naming the scene file and the object: no stage after it runs.
+TEST(LostObjects, ASettleThatLosesAnObjectIsAnInputErrorNamingIt) {
+  LoopInputs inputs = demo_inputs();
+  ASSERT_EQ(inputs.scene.objects.size(), 2u);
+  inputs.scene.objects[1].X_WO.translation().x() = 0.45;  // beyond the 0.6 m platform's +x edge
+  StageLog log;
+  try {
+    Loop().run(inputs, LoopRequest{}, {}, &log);
+    ADD_FAILURE() << "the lost object was not reported";
+  } catch (const LostObjectsError& e) {
+    ASSERT_EQ(e.lost().size(), 1u);
+    EXPECT_EQ(e.lost()[0].object, 1);
+    EXPECT_LT(e.lost()[0].p_WC.z(), -1.0);  // still falling after the 4 s settle
+    const std::string what = e.what();
+    const std::string expected = (kSource / "scenes/demo.yaml").string() + ": objects: settling lost object '" +
+                                 inputs.scene.objects[1].name + "' (index 1): its centre of mass ended at (0.450, -0.050, ";
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+  }
+  EXPECT_TRUE(log.seen.empty());
+}
+
 TEST(CandidateLimit, CountsTwoCandidatesPerSegmentAndGripper) {
   SurfaceModel model;
   ModelObject object;
