@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "io/io.hpp"
@@ -16,6 +17,7 @@ namespace {
 struct GenerateRequest {
   GenerateOptions options;
   std::string kinds;  ///< comma-separated
+  std::vector<double> scale;  ///< --scale MIN,MAX (empty: 1,1)
   std::filesystem::path out;
 };
 
@@ -23,6 +25,10 @@ void run_generate(GenerateRequest request) {
   std::stringstream list(request.kinds);
   for (std::string kind; std::getline(list, kind, ',');) {
     if (!kind.empty()) request.options.kinds.push_back(kind);
+  }
+  if (!request.scale.empty()) {
+    request.options.scale_min = request.scale[0];
+    request.options.scale_max = request.scale[1];
   }
   if (request.out.empty()) throw InputError("", 0, "--out", "missing output file");
   const std::string yaml = generate_scene_yaml(request.options);  // throws before anything is written
@@ -58,6 +64,14 @@ void add_generate_command(CLI::App& app, std::function<void()>& run_command) {
                   "The rig's focal length, px (640 x 480 images); the disparity range follows the rig")
       ->capture_default_str();
   sub->add_option("--baseline", request->options.baseline, "The rig's stereo baseline, m")->capture_default_str();
+  sub->add_option("--scale", request->scale,
+                  "MIN,MAX: procedural objects' lengths scaled by a factor drawn from [MIN, MAX], each in [0.2, 2] "
+                  "(tiny parts below 1)")
+      ->delimiter(',')
+      ->expected(2);
+  sub->add_option("--thin", request->options.thin_fraction,
+                  "Share of procedural objects drawn thin (plates, discs, 1-2 mm walls), [0, 1]")
+      ->capture_default_str();
   sub->add_option("--gripper", request->options.grippers,
                   "Gripper file written into the scene (repeatable; default: the three in grippers/)");
   sub->add_option("--out", request->out, "Scene file to write (atomically)")->required();

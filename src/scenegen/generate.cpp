@@ -138,21 +138,30 @@ struct Item {
   double radius = 0.0, height = 0.0;  ///< cylinder kind
 };
 
+/// How an object's lengths are drawn: scaled by `scale`, thin or not (GenerateOptions).
+struct Sizing {
+  double scale = 1.0;
+  bool thin = false;
+};
+
 /// A box, cylinder or one of the solid generators, its parameters drawn from `rng`.
-Item make_solid_item(const std::string& kind, Rng& rng) {
+Item make_solid_item(const std::string& kind, const Sizing& z, Rng& rng) {
+  const double k = z.scale;
   Item it;
   it.kind = kind;
   if (kind == "box") {
     // The narrower side fits every shipped gripper (max opening 0.08 m or more).
-    it.box = Eigen::Vector3d(mm5(rng.uniform(0.03, 0.06)), mm5(rng.uniform(0.03, 0.09)), mm5(rng.uniform(0.04, 0.10)));
+    it.box = Eigen::Vector3d(mm5(k * rng.uniform(0.03, 0.06)), mm5(k * rng.uniform(0.03, 0.09)),
+                             mm5(k * (z.thin ? rng.uniform(0.002, 0.006) : rng.uniform(0.04, 0.10))));
     it.shape = {scalar("type", "box"), sequence("size", nums(it.box))};
   } else if (kind == "cylinder") {
-    it.radius = mm5(rng.uniform(0.015, 0.03));
-    it.height = mm5(rng.uniform(0.04, 0.12));
+    it.radius = mm5(k * rng.uniform(0.015, 0.03));
+    it.height = mm5(k * (z.thin ? rng.uniform(0.003, 0.008) : rng.uniform(0.04, 0.12)));
     it.shape = {scalar("type", "cylinder"), scalar("radius", num(it.radius)), scalar("height", num(it.height))};
   } else if (kind == "blob") {
     BlobParams p;
-    p.size = Eigen::Vector3d(mm5(rng.uniform(0.03, 0.06)), mm5(rng.uniform(0.03, 0.08)), mm5(rng.uniform(0.04, 0.08)));
+    p.size = Eigen::Vector3d(mm5(k * rng.uniform(0.03, 0.06)), mm5(k * rng.uniform(0.03, 0.08)),
+                             mm5(k * (z.thin ? rng.uniform(0.006, 0.012) : rng.uniform(0.04, 0.08))));
     p.roughness = std::round(rng.uniform(0.05, 0.25) * 100) / 100;
     p.seed = rng.bits() >> 1;
     it.surface = make_blob(p).mesh;
@@ -160,8 +169,9 @@ Item make_solid_item(const std::string& kind, Rng& rng) {
                 scalar("seed", std::to_string(p.seed))};
   } else if (kind == "l_bracket") {
     LBracketParams p;
-    p.size = Eigen::Vector3d(mm5(rng.uniform(0.05, 0.09)), mm5(rng.uniform(0.025, 0.05)), mm5(rng.uniform(0.04, 0.08)));
-    p.thickness = mm5(rng.uniform(0.006, 0.012));
+    p.size = Eigen::Vector3d(mm5(k * rng.uniform(0.05, 0.09)), mm5(k * rng.uniform(0.025, 0.05)),
+                             mm5(k * rng.uniform(0.04, 0.08)));
+    p.thickness = mm5(k * (z.thin ? rng.uniform(0.002, 0.004) : rng.uniform(0.006, 0.012)));
     it.surface = make_l_bracket(p).mesh;
     it.shape = {scalar("type", "l_bracket"), sequence("size", nums(p.size)), scalar("thickness", num(p.thickness))};
   }
@@ -169,14 +179,16 @@ Item make_solid_item(const std::string& kind, Rng& rng) {
 }
 
 /// A shattered cylinder, tube or bottle, its parameters drawn from `rng`.
-Item make_round_item(const std::string& kind, Rng& rng) {
+Item make_round_item(const std::string& kind, const Sizing& z, Rng& rng) {
+  const double k = z.scale;
   Item it;
   it.kind = kind;
   if (kind == "shattered_cylinder") {
     ShatteredCylinderParams p;
-    p.radius = mm5(rng.uniform(0.018, 0.03));
-    p.height = mm5(rng.uniform(0.05, 0.13));
-    p.wall = rng.unit() < 0.5 ? 0.0 : mm5(rng.uniform(0.003, 0.006));
+    p.radius = mm5(k * rng.uniform(0.018, 0.03));
+    p.height = mm5(k * rng.uniform(0.05, 0.13));
+    const bool solid = rng.unit() < 0.5 && !z.thin;  // a thin one is hollow
+    p.wall = solid ? 0.0 : mm5(k * (z.thin ? rng.uniform(0.001, 0.002) : rng.uniform(0.003, 0.006)));
     p.wedges = 6 + static_cast<int>(rng.index(7));
     p.break_depth = std::round(rng.uniform(0.2, 0.5) * 100) / 100;
     p.seed = rng.bits() >> 1;
@@ -186,16 +198,16 @@ Item make_round_item(const std::string& kind, Rng& rng) {
                 scalar("break_depth", num(p.break_depth, 2)), scalar("seed", std::to_string(p.seed))};
   } else if (kind == "tube") {
     TubeParams p;
-    p.radius = mm5(rng.uniform(0.015, 0.03));
-    p.height = mm5(rng.uniform(0.04, 0.12));
-    p.wall = mm5(rng.uniform(0.003, 0.006));
+    p.radius = mm5(k * rng.uniform(0.015, 0.03));
+    p.height = mm5(k * rng.uniform(0.04, 0.12));
+    p.wall = mm5(k * (z.thin ? rng.uniform(0.001, 0.002) : rng.uniform(0.003, 0.006)));
     it.surface = make_tube(p).mesh;
     it.shape = {scalar("type", "tube"), scalar("radius", num(p.radius)), scalar("height", num(p.height)),
                 scalar("wall", num(p.wall))};
   } else if (kind == "bottle") {
     BottleParams p;
-    p.radius = mm5(rng.uniform(0.018, 0.03));
-    p.height = mm5(rng.uniform(0.08, 0.15));
+    p.radius = mm5(k * rng.uniform(0.018, 0.03));
+    p.height = mm5(k * rng.uniform(0.08, 0.15));
     p.neck_radius = mm5(p.radius * rng.uniform(0.3, 0.5));
     p.neck_height = mm5(p.height * rng.uniform(0.15, 0.25));
     p.shoulder_height = mm5(p.height * rng.uniform(0.15, 0.25));
@@ -207,12 +219,17 @@ Item make_round_item(const std::string& kind, Rng& rng) {
   return it;
 }
 
-/// A procedural object of generator kind `kind`: its density, then its
-/// parameters, drawn from `rng`.
-Item make_item(const std::string& kind, Rng& rng) {
+/// A procedural object of generator kind `kind`: its density, its sizing
+/// (each part drawn only when `options` asks for it, so that scenes without
+/// them are drawn as before), then its parameters, drawn from `rng`.
+Item make_item(const std::string& kind, const GenerateOptions& options, Rng& rng) {
   const double density = mm5(rng.uniform(300.0, 800.0));
+  Sizing sizing;
+  sizing.scale = options.scale_min < options.scale_max ? rng.uniform(options.scale_min, options.scale_max)
+                                                       : options.scale_min;
+  sizing.thin = options.thin_fraction > 0.0 && rng.unit() < options.thin_fraction;
   const bool round = kind == "shattered_cylinder" || kind == "tube" || kind == "bottle";
-  Item it = round ? make_round_item(kind, rng) : make_solid_item(kind, rng);
+  Item it = round ? make_round_item(kind, sizing, rng) : make_solid_item(kind, sizing, rng);
   it.mass = scalar("density", num(density, 1));
   return it;
 }
@@ -373,6 +390,15 @@ void check_options(const GenerateOptions& options) {
   if (const auto problem = generated_rig_problem(options.focal_length, options.baseline)) {
     throw option_error(problem->baseline ? "--baseline" : "--focal-length", problem->message);
   }
+  const auto in_scale = [](double v) { return v >= generated_scale_min && v <= generated_scale_max; };
+  if (!in_scale(options.scale_min) || !in_scale(options.scale_max) || options.scale_min > options.scale_max) {
+    throw option_error("--scale", num(options.scale_min) + "," + num(options.scale_max) +
+                                      " is out of range: need min <= max, each in [" + num(generated_scale_min, 1) +
+                                      ", " + num(generated_scale_max, 1) + "]");
+  }
+  if (!(options.thin_fraction >= 0.0 && options.thin_fraction <= 1.0)) {
+    throw option_error("--thin", num(options.thin_fraction) + " is out of range: must be in [0, 1]");
+  }
 }
 
 /// The generator kinds objects are drawn from: `options.kinds`, checked, or all.
@@ -403,7 +429,7 @@ std::vector<Item> draw_items(const GenerateOptions& options, Rng& rng) {
   for (int i = 0; i < options.objects; ++i) {
     const bool mesh = !meshes.empty() && rng.unit() < options.mesh_fraction;
     items.push_back(mesh ? mesh_item(meshes[rng.index(meshes.size())], options.mesh_dir, cache)
-                         : make_item(kinds[rng.index(kinds.size())], rng));
+                         : make_item(kinds[rng.index(kinds.size())], options, rng));
   }
   if (options.pile) std::stable_partition(items.begin(), items.end(), is_round);
   return items;
@@ -477,9 +503,10 @@ std::vector<Footprint> place_apart(const GenerateOptions& options, const std::ve
     }
     if (try_layout(apart, by_size, rng)) return apart;
   }
-  throw option_error("--objects", std::to_string(options.objects) + " objects do not fit apart in the " +
-                                      num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
-                                      " m the cameras see; give fewer objects or --pile");
+  throw LayoutDoesNotFit("", 0, "--objects",
+                         std::to_string(options.objects) + " objects do not fit apart in the " +
+                             num(2 * kPlaceHalfX, 2) + " x " + num(2 * kPlaceHalfY, 2) +
+                             " m the cameras see; give fewer objects or --pile");
 }
 
 /// An object's initial pose as written: position (m) and quaternion [x, y, z, w].
@@ -579,6 +606,10 @@ std::string header_comment(const GenerateOptions& options, bool default_rig) {
          (kinds_text.empty() ? "" : " --kinds " + kinds_text) +
          (options.mesh_dir.empty() ? "" : " --mesh-dir " + options.mesh_dir.string()) +
          (options.projector ? " --projector" : "") +
+         (options.scale_min != 1.0 || options.scale_max != 1.0
+              ? " --scale " + num(options.scale_min) + "," + num(options.scale_max)
+              : "") +
+         (options.thin_fraction > 0 ? " --thin " + num(options.thin_fraction, 3) : "") +
          (default_rig ? "" : " --focal-length " + focal_length_text(options.focal_length) + " --baseline " +
                                  num(options.baseline)) +
          ". Format: docs/formats.md.";

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.hpp"
+
 namespace graspcell {
 
 /// What to generate. Every field has a usable default.
@@ -23,7 +25,21 @@ struct GenerateOptions {
   bool projector = false;        ///< write `projector: {}` (active stereo, default dots)
   double focal_length = 925.0;   ///< px, the rig's focal length (640 x 480 images), > 0 (docs/sensing.md, "The rig")
   double baseline = 0.06;        ///< m, the rig's stereo baseline, (0, 1]
+  /// Procedural objects' lengths are scaled by a factor drawn uniformly from
+  /// [scale_min, scale_max] (each in [generated_scale_min, generated_scale_max],
+  /// min <= max): tiny parts below 1. Drawn only when the two differ.
+  double scale_min = 1.0;
+  double scale_max = 1.0;
+  /// [0, 1]: probability that a procedural object is drawn thin: a box as a
+  /// 2-6 mm plate, a cylinder as a 3-8 mm disc, a blob 6-12 mm high, an
+  /// L-bracket of 2-4 mm plates, a tube or shattered cylinder with a 1-2 mm
+  /// wall (before scale_min..max); a bottle is never thin. Drawn only when > 0.
+  double thin_fraction = 0.0;
 };
+
+/// The range GenerateOptions::scale_min and scale_max must lie in.
+inline constexpr double generated_scale_min = 0.2;
+inline constexpr double generated_scale_max = 2.0;
 
 /// Size of a generated scene's images (px).
 inline constexpr int generated_image_width = 640;
@@ -58,9 +74,18 @@ std::optional<RigProblem> generated_rig_problem(double focal_length, double base
 /// l_bracket, tube, bottle.
 const std::vector<std::string>& generator_kinds();
 
+/// generate_scene_yaml's error (on `--objects`) when the objects, placed
+/// apart, do not fit where the cameras see them: a draw that another seed
+/// may lay out (an experiment draws its scene again, docs/experiments.md).
+class LayoutDoesNotFit : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// The scene file text (YAML, docs/formats.md) for `options`; deterministic.
 /// Throws InputError (core/errors.hpp) naming the option on bad options or an
-/// unreadable mesh directory.
+/// unreadable mesh directory, LayoutDoesNotFit when the objects placed apart
+/// do not fit.
 std::string generate_scene_yaml(const GenerateOptions& options);
 
 }  // namespace graspcell

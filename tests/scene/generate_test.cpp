@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -124,6 +125,40 @@ TEST(Generate, EveryGeneratedSceneLoadsWithItsObjectsKindsAndBags) {
   only.kinds = {"tube", "l_bracket"};
   for (const ObjectSpec& ob : load_generated(only, dir, "k.yaml").objects)
     EXPECT_TRUE(ob.shape.generator == "tube" || ob.shape.generator == "l_bracket") << ob.shape.generator;
+}
+
+// scale and thin_fraction: drawn only when asked for (the defaults keep every
+// draw), scaled boxes stay within the scaled ranges, thin ones are plates.
+TEST(Generate, ScaledAndThinPartsAreDrawnOnlyWhenAskedFor) {
+  const testing::TempDir dir;
+  GenerateOptions o;
+  o.seed = 7;
+  o.objects = 4;
+  o.kinds = {"box"};
+  const std::string plain = generate_scene_yaml(o);
+  o.scale_min = o.scale_max = 1.0;
+  o.thin_fraction = 0.0;
+  EXPECT_EQ(generate_scene_yaml(o), plain);
+  o.scale_min = 0.4;
+  o.scale_max = 0.5;
+  o.thin_fraction = 1.0;
+  const std::string text = generate_scene_yaml(o);
+  EXPECT_NE(text, plain);
+  EXPECT_NE(text.find("--scale 0.4,0.5 --thin 1.0"), std::string::npos) << text.substr(0, 200);
+  for (const ObjectSpec& ob : load_generated(o, dir, "thin.yaml").objects) {
+    ASSERT_EQ(ob.shape.kind, ShapeKind::Box);
+    // Plates: 2-6 mm thick; 30-60 x 30-90 mm across; all x 0.4 .. 0.5 (and rounded to 10 um).
+    EXPECT_GE(ob.shape.size.z(), 0.4 * 0.002 - 1e-5);
+    EXPECT_LE(ob.shape.size.z(), 0.5 * 0.006 + 1e-5);
+    EXPECT_GE(ob.shape.size.x(), 0.4 * 0.03 - 1e-5);
+    EXPECT_LE(ob.shape.size.y(), 0.5 * 0.09 + 1e-5);
+  }
+  GenerateOptions hollow;
+  hollow.objects = 3;
+  hollow.kinds = {"tube", "shattered_cylinder"};
+  hollow.thin_fraction = 1.0;
+  const std::string walls = generate_scene_yaml(hollow);
+  EXPECT_EQ(walls.find("wall: 0.0,"), std::string::npos) << "a thin shattered cylinder is hollow";
 }
 
 // --projector writes the default projector, which loads at half the baseline
@@ -253,7 +288,17 @@ TEST(Generate, BadOptionsAreInputErrorsNamingTheOption) {
   o.mesh_dir.clear();
   o.objects = 60;  // cannot be placed apart in view
   EXPECT_EQ(option_named(o), "--objects");
+  EXPECT_THROW(generate_scene_yaml(o), LayoutDoesNotFit);  // a draw an experiment takes again
   o.objects = 2;
+  for (const auto& [lo, hi] : {std::pair{0.1, 1.0}, std::pair{1.0, 2.5}, std::pair{1.2, 0.8}}) {
+    o.scale_min = lo;
+    o.scale_max = hi;
+    EXPECT_EQ(option_named(o), "--scale") << lo << "," << hi;
+  }
+  o.scale_min = o.scale_max = 1.0;
+  o.thin_fraction = -0.1;
+  EXPECT_EQ(option_named(o), "--thin");
+  o.thin_fraction = 0.0;
   for (const double baseline : {0.0, 1.5, 0.5}) {  // 0.5 m: disparities up to 672 px in a 640 px image
     o.baseline = baseline;
     EXPECT_EQ(option_named(o), "--baseline") << baseline;
