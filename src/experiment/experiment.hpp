@@ -35,6 +35,9 @@ struct GeneratedScenes {
   bool projector = false;        ///< light every scene with the active-stereo projector (GenerateOptions)
   double focal_length = 925.0;   ///< px, every scene's rig (GenerateOptions::focal_length)
   double baseline = 0.06;        ///< m, every scene's stereo baseline (GenerateOptions::baseline)
+  double scale_min = 1.0;        ///< `scale: [min, max]`: procedural objects' size factor (GenerateOptions::scale_min)
+  double scale_max = 1.0;
+  double thin_fraction = 0.0;    ///< [0, 1]: share of procedural objects drawn thin (GenerateOptions::thin_fraction)
 };
 
 /// A whole experiment file, validated; every path absolute.
@@ -58,6 +61,10 @@ struct ExperimentSpec {
 struct ExperimentLimits {
   static constexpr std::uint64_t max_scenes = 1000000;
   static constexpr int max_selection = 10000;  ///< top + sample
+  /// Draws of a generated scene (scene_draw_seed) before its scene row gets
+  /// the last draw's error: a draw is taken again when its objects do not fit
+  /// apart or its settle loses one (docs/experiments.md, "Redrawn scenes").
+  static constexpr int max_scene_draws = 10;
 };
 
 /// Command-line replacements for parts of an experiment file.
@@ -90,6 +97,13 @@ struct SceneJob {
   bool pile = false;        ///< generated: drawn pile flag; files: the experiment's `pile` for the file
   std::filesystem::path mesh_dir;  ///< generated: drawn mesh directory (empty: none)
 };
+
+/// The seed generate_scene_yaml gets for draw `draw` (0-based, below
+/// ExperimentLimits::max_scene_draws) of a generated scene of seed
+/// `scene_seed`: `scene_seed` itself for draw 0 (the scene as first drawn),
+/// else derive_seed(derive_seed(scene_seed, 4), draw) >> 11 (stream 4 of the
+/// scene seed; 1-3 draw its object count, pile flag and mesh folder).
+std::uint64_t scene_draw_seed(std::uint64_t scene_seed, int draw);
 
 /// Every scene of the experiment, ids unique. Scene files keep their own
 /// seed (filled in when run). Generated files go to `out_dir`/scenes/.

@@ -94,11 +94,12 @@ class SceneRowObserver : public LoopObserver {
   std::map<std::string, double>& timing_;
 };
 
-/// Writes a generated scene's file (job.file) and records its origin in the scene row.
-void write_generated_scene(const SceneJob& job, const GeneratedScenes& generated,
+/// Writes a generated scene's file (job.file) from the draw seed `seed` and
+/// records its origin in the scene row.
+void write_generated_scene(const SceneJob& job, std::uint64_t seed, const GeneratedScenes& generated,
                            const std::vector<fs::path>& grippers, SceneRecord& summary) {
   GenerateOptions options;
-  options.seed = job.seed;
+  options.seed = seed;
   options.objects = job.objects;
   options.pile = job.pile;
   options.bagged_fraction = generated.bagged_fraction;
@@ -108,6 +109,9 @@ void write_generated_scene(const SceneJob& job, const GeneratedScenes& generated
   options.projector = generated.projector;
   options.focal_length = generated.focal_length;
   options.baseline = generated.baseline;
+  options.scale_min = generated.scale_min;
+  options.scale_max = generated.scale_max;
+  options.thin_fraction = generated.thin_fraction;
   options.grippers = grippers;
   write_text(job.file, generate_scene_yaml(options));
   summary.generation_index = job.generation_index;
@@ -144,6 +148,40 @@ void describe_scene(const Scene& scene, const std::vector<GripperSpec>& grippers
   std::vector<std::string> gripper_names;
   for (const GripperSpec& g : grippers) gripper_names.push_back(g.name);
   summary.grippers = gripper_names;
+}
+
+/// A scene's loop inputs and what the loop made of them.
+struct SceneRun {
+  LoopInputs inputs;
+  LoopResult result;
+};
+
+/// Loads a scene and runs it through the loop. A generated scene is drawn
+/// again from its next draw seed (scene_draw_seed) when its objects do not fit
+/// apart or its settle loses one, up to ExperimentLimits::max_scene_draws
+/// draws (then the last draw's error is thrown); the scene row gets the
+/// draws taken. `timing` gets "load" summed over the draws.
+SceneRun run_drawn_scene(const SceneJob& job, const RunInputs& in, Loop& loop, const LoopRequest& request,
+                         LoopObserver& observer, SceneRecord& summary, std::map<std::string, double>& timing) {
+  for (int draw = 0;; ++draw) {
+    const auto t = std::chrono::steady_clock::now();
+    try {
+      if (job.generated) {
+        summary.draws = draw + 1;
+        write_generated_scene(job, scene_draw_seed(job.seed, draw), *in.spec.generated, in.spec.grippers, summary);
+      }
+      SceneRun run{scene_inputs(job, in), {}};
+      timing["load"] += ms_since(t);  // generation, scene file, meshes, grippers
+      describe_scene(run.inputs.scene, run.inputs.grippers, summary);
+      run.result = loop.run(run.inputs, request, {}, &observer);
+      return run;
+    } catch (const InputError& e) {
+      const bool redraw = dynamic_cast<const LayoutDoesNotFit*>(&e) || dynamic_cast<const LostObjectsError*>(&e);
+      if (!job.generated || !redraw) throw;
+      if (draw + 1 == ExperimentLimits::max_scene_draws)
+        throw std::runtime_error("no draw of " + std::to_string(draw + 1) + " gave a scene; the last: " + e.what());
+    }
+  }
 }
 
 /// Candidate id -> 1-based rank among the accepted candidates (score
@@ -217,21 +255,15 @@ SceneBlock run_scene(const SceneJob& job, const RunInputs& in, Loop& loop) {
   SceneBlock block;
   std::string rows;
   try {
-    const auto t = std::chrono::steady_clock::now();
-    if (job.generated) write_generated_scene(job, *in.spec.generated, in.spec.grippers, summary);
-    const LoopInputs inputs = scene_inputs(job, in);
-    timing["load"] = ms_since(t);  // generation, scene file, meshes, grippers
-    const Scene& scene = inputs.scene;
-    const std::vector<GripperSpec>& grippers = inputs.grippers;
-    describe_scene(scene, grippers, summary);
-
     LoopRequest request;
     // Ground truth only with sensing_truth: an experiment scores lifts.
     request.ground_truth = request.label_by_colour = request.evaluate_sensing = in.spec.sensing_truth;
     request.selection = in.spec.execute;
     request.selection_seed = derive_seed(in.spec.seed, fnv1a64(job.id));
     SceneRowObserver observer(summary, timing);
-    const LoopResult loop_result = loop.run(inputs, request, {}, &observer);
+    const SceneRun run = run_drawn_scene(job, in, loop, request, observer, summary, timing);
+    const LoopInputs& inputs = run.inputs;
+    const LoopResult& loop_result = run.result;
     const PlanResult& result = *loop_result.plan;
 
     const std::map<int, int> rank = accepted_ranks(result);

@@ -73,7 +73,7 @@ bool read_bool(const Reader& node) {
 
 GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& mesh_dir_override) {
   r.keys({"count", "seeds", "objects", "pile_fraction", "bagged_fraction", "kinds", "mesh_dirs", "mesh_fraction",
-          "projector", "focal_length", "baseline"});
+          "projector", "focal_length", "baseline", "scale", "thin_fraction"});
   GeneratedScenes g;
   const auto count = r.find("count");
   const auto seeds = r.find("seeds");
@@ -110,6 +110,15 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
     const std::string key = problem->baseline ? "baseline" : "focal_length";
     r.fail_at(r.has(key) ? key : (problem->baseline ? "focal_length" : "baseline"), problem->message);
   }
+  if (const auto scale = r.find("scale")) {
+    const std::vector<Reader> range = scale->as_list();
+    if (range.size() != 2) scale->fail("expected [min, max], the size factor of procedural objects");
+    const Range allowed = Range::closed(generated_scale_min, generated_scale_max);
+    g.scale_min = range[0].as_number(allowed);
+    g.scale_max = range[1].as_number(allowed);
+    if (g.scale_max < g.scale_min) scale->fail("max " + detail::fmt(g.scale_max) + " < min " + detail::fmt(g.scale_min));
+  }
+  g.thin_fraction = r.number("thin_fraction", g.thin_fraction, Range::closed(0.0, 1.0));
   if (const auto kinds = r.find("kinds")) {
     const std::vector<std::string>& known = generator_kinds();
     for (const Reader& item : kinds->as_list()) {
@@ -241,12 +250,20 @@ json spec_to_json(const ExperimentSpec& spec) {
                       {"mesh_fraction", g.mesh_fraction}};
     // Only when on: passive experiments keep the experiment.json they had.
     if (g.projector) j["generated"]["projector"] = true;
+    // Only when set: experiments without them keep the experiment.json they had.
+    if (g.scale_min != 1.0 || g.scale_max != 1.0) j["generated"]["scale"] = {g.scale_min, g.scale_max};
+    if (g.thin_fraction > 0.0) j["generated"]["thin_fraction"] = g.thin_fraction;
     if (g.focal_length != GeneratedScenes{}.focal_length || g.baseline != GeneratedScenes{}.baseline) {
       j["generated"]["focal_length"] = g.focal_length;
       j["generated"]["baseline"] = g.baseline;
     }
   }
   return j;
+}
+
+std::uint64_t scene_draw_seed(std::uint64_t scene_seed, int draw) {
+  if (draw == 0) return scene_seed;
+  return derive_seed(derive_seed(scene_seed, 4), static_cast<std::uint64_t>(draw)) >> 11;  // 53 bits, as the scene seed
 }
 
 std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const fs::path& out_dir) {

@@ -283,6 +283,7 @@ json to_json(const SceneRecord& s) {
             {"pile", s.pile},   {"seed", s.seed},     {"error", or_null(s.error)}};
   if (s.generation_index) j["generation_index"] = *s.generation_index;
   if (s.mesh_dir) j["mesh_dir"] = *s.mesh_dir;
+  if (s.draws) j["draws"] = *s.draws;
   if (s.objects) j["objects"] = *s.objects;
   if (s.object_kinds) j["object_kinds"] = *s.object_kinds;
   if (s.bagged_objects) j["bagged_objects"] = *s.bagged_objects;
@@ -319,6 +320,7 @@ SceneRecord scene_record_from_json(const json& r, const RecordSource& source) {
   if (const auto g = f.optional_integer(r, "generation_index", "generation_index"))
     s.generation_index = static_cast<std::uint64_t>(*g);
   s.mesh_dir = f.optional_string(r, "mesh_dir", "mesh_dir");
+  if (const auto n = f.optional_integer(r, "draws", "draws")) s.draws = static_cast<int>(*n);
   if (const auto n = f.optional_integer(r, "objects", "objects")) s.objects = static_cast<std::size_t>(*n);
   s.object_kinds = optional_strings(f, r, "object_kinds");
   if (const auto n = f.optional_integer(r, "bagged_objects", "bagged_objects")) s.bagged_objects = static_cast<int>(*n);

@@ -158,6 +158,9 @@ struct SceneRecord {
   std::optional<std::string> error;   ///< null, or why the scene failed
   std::optional<std::uint64_t> generation_index;  ///< generated scenes
   std::optional<std::string> mesh_dir;            ///< generated scenes with meshes
+  /// Generated scenes: the draws it took, >= 1 (a draw whose objects do not
+  /// fit apart, or whose settle loses one, is drawn again); absent for files.
+  std::optional<int> draws;
   std::optional<std::size_t> objects;             ///< from here on: once the scene loaded
   std::optional<std::vector<std::string>> object_kinds;  ///< per object, its generator
   std::optional<int> bagged_objects;

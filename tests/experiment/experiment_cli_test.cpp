@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "experiment/experiment.hpp"
 #include "parsing/load.hpp"
 #include "scenegen/generate.hpp"
 
@@ -322,6 +323,70 @@ TEST_F(ExperimentCli, GeneratedRigReachesEveryScene) {
   EXPECT_EQ(scene.sensor.num_disparities, range.num_disparities);
   const json recorded = json::parse(slurp(out / "experiment.json"));
   EXPECT_EQ(recorded["spec"]["generated"]["baseline"].get<double>(), 0.08);
+}
+
+/// The scene row of scene `id` in a results.jsonl's text.
+json scene_row(const std::string& text, const std::string& id) {
+  for (const json& row : rows_of(text))
+    if (row["type"] == "scene" && row["scene"] == id) return row;
+  return json();
+}
+
+// Seed 1's gen-000000 with 11 L-brackets does not fit apart at its first draw
+// and does at its second; gen-000001 fits at its first. The redrawn scene's
+// row records 2 draws and the kept draw's seed, its file is that draw's, the
+// other scene is the one it always was, and two jobs give the same rows.
+TEST_F(ExperimentCli, AGeneratedSceneThatDoesNotFitIsDrawnAgainFromItsNextDrawSeed) {
+  const fs::path flat = fs::path(GRASPCELL_SOURCE_DIR) / "grippers/two_one_flat.yaml";
+  const fs::path file = root_ / "crowded.yaml";
+  std::ofstream(file) << "seed: 1\ngenerated: {count: 2, objects: [11, 11], kinds: [l_bracket]}\n"
+                         "grippers: [" + flat.string() + "]\nexecute: {top: 1, sample: 0}\n";
+  const fs::path one = root_ / "crowded_1", two = root_ / "crowded_2";
+  const Result r1 = run_graspcell("experiment " + file.string() + " --out " + one.string() + " --no-timing", root_);
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  const Result r2 = run_graspcell(
+      "experiment " + file.string() + " --out " + two.string() + " --no-timing --jobs 2", root_);
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const std::string text = slurp(one / "results.jsonl");
+  EXPECT_EQ(text, slurp(two / "results.jsonl"));
+
+  const std::vector<SceneJob> jobs = experiment_scenes(load_experiment(file), one);
+  ASSERT_EQ(jobs.size(), 2u);
+  GenerateOptions options;
+  options.objects = 11;
+  options.kinds = {"l_bracket"};
+  options.grippers = {flat};
+  options.seed = jobs[0].seed;
+  EXPECT_THROW(generate_scene_yaml(options), LayoutDoesNotFit);
+  const json redrawn = scene_row(text, "gen-000000");
+  EXPECT_EQ(redrawn["draws"], 2);
+  EXPECT_TRUE(redrawn["error"].is_null()) << redrawn.dump();
+  EXPECT_EQ(redrawn["seed"].get<std::uint64_t>(), scene_draw_seed(jobs[0].seed, 1));
+  options.seed = scene_draw_seed(jobs[0].seed, 1);
+  EXPECT_EQ(slurp(one / "scenes/gen-000000.yaml"), generate_scene_yaml(options));
+  const json first = scene_row(text, "gen-000001");
+  EXPECT_EQ(first["draws"], 1);
+  EXPECT_EQ(first["seed"].get<std::uint64_t>(), jobs[1].seed);
+  options.seed = jobs[1].seed;
+  EXPECT_EQ(slurp(one / "scenes/gen-000001.yaml"), generate_scene_yaml(options));
+  EXPECT_GT(first["executed"].get<int>() + redrawn["executed"].get<int>(), 0);
+}
+
+// 15 L-brackets never fit apart: after the last draw the scene row holds the
+// error and the draws, and the run exits 1 as for any failed scene.
+TEST_F(ExperimentCli, AGeneratedSceneWithNoDrawThatFitsIsAFailedScene) {
+  const fs::path file = root_ / "overfull.yaml";
+  std::ofstream(file) << "seed: 1\ngenerated: {count: 1, objects: [15, 15], kinds: [l_bracket]}\n"
+                         "execute: {top: 1, sample: 0}\n";
+  const fs::path out = root_ / "overfull_run";
+  const Result r = run_graspcell("experiment " + file.string() + " --out " + out.string() + " --no-timing", root_);
+  EXPECT_EQ(r.status, 1) << r.err;
+  const json row = scene_row(slurp(out / "results.jsonl"), "gen-000000");
+  EXPECT_EQ(row["draws"], ExperimentLimits::max_scene_draws);
+  EXPECT_NE(row["error"].get<std::string>().find("no draw of 10 gave a scene; the last: --objects: 15 objects do not "
+                                                 "fit apart"),
+            std::string::npos)
+      << row.dump();
 }
 
 // --protocol: the trial protocol changes, the settle and so every plan stay

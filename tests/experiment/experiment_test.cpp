@@ -13,6 +13,7 @@
 namespace graspcell {
 namespace {
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 /// A plan of `n` candidates with score = id / n (so id n-1 is best); ids in
 /// `eliminated` get that reason.
@@ -150,6 +151,36 @@ TEST_F(ExperimentFile, DefaultsAndRelativePaths) {
   EXPECT_EQ(spec_to_json(wide)["generated"]["focal_length"], 800.0);
 }
 
+TEST_F(ExperimentFile, ScaleAndThinFractionReachTheGeneratedScenesOnlyWhenSet) {
+  const ExperimentSpec plain = load_experiment(write("generated: {count: 1}\n"));
+  EXPECT_DOUBLE_EQ(plain.generated->scale_min, 1.0);
+  EXPECT_DOUBLE_EQ(plain.generated->scale_max, 1.0);
+  EXPECT_DOUBLE_EQ(plain.generated->thin_fraction, 0.0);
+  EXPECT_FALSE(spec_to_json(plain)["generated"].contains("scale"));
+  EXPECT_FALSE(spec_to_json(plain)["generated"].contains("thin_fraction"));
+  const ExperimentSpec stress = load_experiment(write("generated: {count: 1, scale: [0.4, 1.2], thin_fraction: 0.3}\n"));
+  EXPECT_DOUBLE_EQ(stress.generated->scale_min, 0.4);
+  EXPECT_DOUBLE_EQ(stress.generated->scale_max, 1.2);
+  EXPECT_DOUBLE_EQ(stress.generated->thin_fraction, 0.3);
+  EXPECT_EQ(spec_to_json(stress)["generated"]["scale"], json({0.4, 1.2}));
+  EXPECT_EQ(spec_to_json(stress)["generated"]["thin_fraction"], 0.3);
+}
+
+// Draw 0 of a generated scene is the scene seed itself (the scene as it was
+// always drawn); later draws are their own 53-bit seeds, the same every time.
+TEST(SceneDraws, DrawZeroIsTheSceneSeedAndLaterDrawsAreDistinctAndRepeatable) {
+  const std::uint64_t scene_seed = derive_seed(1995, 10) >> 11;
+  EXPECT_EQ(scene_draw_seed(scene_seed, 0), scene_seed);
+  std::set<std::uint64_t> seen{scene_seed};
+  for (int d = 1; d < ExperimentLimits::max_scene_draws; ++d) {
+    const std::uint64_t s = scene_draw_seed(scene_seed, d);
+    EXPECT_EQ(s, scene_draw_seed(scene_seed, d));
+    EXPECT_LT(s, std::uint64_t{1} << 53);
+    EXPECT_TRUE(seen.insert(s).second) << "draw " << d;
+  }
+  EXPECT_EQ(scene_draw_seed(scene_seed, 1), derive_seed(derive_seed(scene_seed, 4), 1) >> 11);
+}
+
 TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
   ::setenv("GRASPCELL_TEST_MESHES", dir_.c_str(), 1);
   ExperimentSpec spec = load_experiment(write("generated: {count: 1, mesh_dirs: [\"${GRASPCELL_TEST_MESHES}\"]}\n"));
@@ -195,6 +226,10 @@ TEST_F(ExperimentFile, BadInputNamesFileLineAndKey) {
       {"generated:\n  count: 1\n  baseline: 0\n", "exp.yaml:3: generated.baseline:"},
       {"generated:\n  count: 1\n  baseline: 0.5\n", "exp.yaml:3: generated.baseline: the disparity range"},
       {"generated:\n  count: 1\n  focal_length: 3000\n", "exp.yaml:3: generated.focal_length: both cameras"},
+      {"generated:\n  count: 1\n  scale: [0.1, 1]\n", "exp.yaml:3: generated.scale[0]:"},
+      {"generated:\n  count: 1\n  scale: [1.2, 0.5]\n", "exp.yaml:3: generated.scale: max 0.5 < min 1.2"},
+      {"generated:\n  count: 1\n  scale: [1]\n", "exp.yaml:3: generated.scale: expected [min, max]"},
+      {"generated:\n  count: 1\n  thin_fraction: 2\n", "exp.yaml:3: generated.thin_fraction:"},
       {"generated: {count: 1}\nsensing_truth: maybe\n", "exp.yaml:2: sensing_truth: expected true or false"},
       {"scenes: [missing.yaml]\n", "exp.yaml:1: scenes[0]: file not found"},
       {"name: x\n", "no scenes"},
