@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -370,6 +371,49 @@ TEST_F(ExperimentCli, AGeneratedSceneThatDoesNotFitIsDrawnAgainFromItsNextDrawSe
   options.seed = jobs[1].seed;
   EXPECT_EQ(slurp(one / "scenes/gen-000001.yaml"), generate_scene_yaml(options));
   EXPECT_GT(first["executed"].get<int>() + redrawn["executed"].get<int>(), 0);
+}
+
+// calibration.yaml's gen-000010 (seed 1995, YCB meshes drawn from
+// $GRASPCELL_REAL_DATA/ycb) loses its shattered cylinder off the platform at
+// its first draw: the experiment draws it again (2 draws, no error), while
+// that first draw as a listed scene file is its scene row's error naming the
+// object, and the run exits 1.
+TEST_F(ExperimentCli, AGeneratedSceneWhoseSettleLosesAnObjectIsDrawnAgainAListedOneIsAnError) {
+  const char* data = std::getenv("GRASPCELL_REAL_DATA");
+  const fs::path ycb = data ? fs::path(data) / "ycb" : fs::path();
+  if (ycb.empty() || !fs::is_directory(ycb)) GTEST_SKIP() << "GRASPCELL_REAL_DATA/ycb not found";
+  const fs::path flat = fs::path(GRASPCELL_SOURCE_DIR) / "grippers/two_one_flat.yaml";
+  const fs::path file = root_ / "lost.yaml";
+  std::ofstream(file) << "seed: 1995\ngenerated: {seeds: [10, 10], objects: [1, 4], pile_fraction: 0.4, "
+                         "bagged_fraction: 0.2, mesh_dirs: [\"" + ycb.string() + "\"], mesh_fraction: 0.3}\n"
+                         "grippers: [" + flat.string() + "]\nexecute: {top: 1, sample: 0}\n";
+  const fs::path out = root_ / "lost_run";
+  const Result r = run_graspcell("experiment " + file.string() + " --out " + out.string() + " --no-timing", root_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json row = scene_row(slurp(out / "results.jsonl"), "gen-000010");
+  EXPECT_EQ(row["draws"], 2);
+  EXPECT_TRUE(row["error"].is_null()) << row.dump();
+
+  const SceneJob job = experiment_scenes(load_experiment(file), out).at(0);
+  GenerateOptions first;
+  first.seed = job.seed;
+  first.objects = job.objects;
+  first.pile = job.pile;
+  first.bagged_fraction = 0.2;
+  first.mesh_dir = job.mesh_dir;
+  first.mesh_fraction = 0.3;
+  first.grippers = {flat};
+  std::ofstream(root_ / "first_draw.yaml") << generate_scene_yaml(first);
+  const fs::path listed = root_ / "listed.yaml";
+  std::ofstream(listed) << "scenes: [first_draw.yaml]\nexecute: {top: 1, sample: 0}\n";
+  const Result l = run_graspcell("experiment " + listed.string() + " --out " + (root_ / "listed_run").string(), root_);
+  EXPECT_EQ(l.status, 1) << l.err;
+  const json error = scene_row(slurp(root_ / "listed_run/results.jsonl"), "first_draw")["error"];
+  ASSERT_TRUE(error.is_string()) << error.dump();
+  EXPECT_NE(error.get<std::string>().find("first_draw.yaml: objects: settling lost object 'shattered_cylinder_0' "
+                                          "(index 0): its centre of mass ended at ("),
+            std::string::npos)
+      << error;
 }
 
 // 15 L-brackets never fit apart: after the last draw the scene row holds the
