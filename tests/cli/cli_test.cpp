@@ -323,21 +323,23 @@ TEST_F(CliInput, FiftyObjectPileRunsEndToEndUnderOneGigabyte) {
   std::uniform_real_distribution<double> xy(-0.12, 0.12), size(0.02, 0.06), angle(0.0, 3.14);
   std::ostringstream objects;
   for (int i = 0; i < 50; ++i) {
-    objects << "\n  - shape: ";
-    if (i % 2 == 0)
-      objects << "{type: box, size: [" << size(rng) << ", " << size(rng) << ", " << size(rng) << "]}";
-    else
-      objects << "{type: cylinder, radius: " << size(rng) / 2 << ", height: " << size(rng) << "}";
-    objects << "\n    pose: {position: [" << xy(rng) << ", " << xy(rng) << ", " << 0.05 + 0.04 * i << "], rpy: ["
+    // Boxes: cylinders on their side roll off the platform, and a settle that
+    // loses an object is an error.
+    objects << "\n  - shape: {type: box, size: [" << size(rng) << ", " << size(rng) << ", " << size(rng) << "]}";
+    // Layers of a 4 x 4 grid 0.105 m apart (about two objects' bounding
+    // radii, jittered by 6 mm): the pile does not burst apart at the start.
+    const int cell = i % 16;
+    objects << "\n    pose: {position: [" << -0.1575 + 0.105 * (cell % 4) + 0.05 * xy(rng) << ", "
+            << -0.1575 + 0.105 * (cell / 4) + 0.05 * xy(rng) << ", " << 0.05 + 0.105 * (i / 16) << "], rpy: ["
             << angle(rng) << ", " << angle(rng) << ", " << angle(rng) << "]}\n    mass: 0.1";
   }
   std::ofstream(dir_ / "pile.yaml") << demo_with_objects(objects.str());
   struct rusage usage {};
   const int status =
       testing::spawn_graspcell({"run", (dir_ / "pile.yaml").string(), "--out", (dir_ / "o").string()}, "/dev/null",
-                               "/dev/null")
+                               dir_ / "stderr.txt")
           .wait(&usage);
-  EXPECT_EQ(status, 0);
+  EXPECT_EQ(status, 0) << slurp(dir_ / "stderr.txt");
   EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak RSS in kB";
   EXPECT_TRUE(fs::is_regular_file(dir_ / "o/trial.json"));
 }
