@@ -154,7 +154,7 @@ struct SceneRecord {
   bool generated = false;
   std::string scene_file;             ///< as in TrialRecord
   bool pile = false;
-  std::uint64_t seed = 0;             ///< the scene's seed (generated: drawn; files: as loaded)
+  std::uint64_t seed = 0;             ///< the scene's seed (generated: the kept draw's, scene_draw_seed; files: as loaded)
   std::optional<std::string> error;   ///< null, or why the scene failed
   std::optional<std::uint64_t> generation_index;  ///< generated scenes
   std::optional<std::string> mesh_dir;            ///< generated scenes with meshes
