@@ -290,6 +290,21 @@ TEST_F(CliInput, EmptySceneIsANormalResultWithNoGrasp) {
   EXPECT_EQ(trial["failure"], "no grasp");
 }
 
+TEST_F(CliInput, ObjectThatFallsOffThePlatformExitsTwoNamingIt) {
+  // The second object is dropped beyond the 0.6 m platform's -y edge.
+  std::ofstream(dir_ / "off.yaml") << demo_with_objects(
+      "\n  - name: stays\n    shape: {type: box, size: [0.04, 0.04, 0.04]}\n    pose: {position: [0, 0, 0.025]}\n"
+      "    mass: 0.1\n  - name: faller\n    shape: {type: box, size: [0.04, 0.04, 0.04]}\n"
+      "    pose: {position: [0.05, -0.36, 0.025]}\n    mass: 0.1");
+  const Result r = graspcell("run " + (dir_ / "off.yaml").string() + " --out " + (dir_ / "o").string(), dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find((dir_ / "off.yaml").string() + ": objects: settling lost object 'faller' (index 1)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("its centre of mass ended at (0.050, -0.360, "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o/trial.json"));
+}
+
 TEST_F(CliInput, ObjectTooWideForTheGripperGivesNoGrasp) {
   // A 0.16 m wide drum: every chord through it is wider than the 0.10 m opening.
   std::ofstream(dir_ / "wide.yaml") << demo_with_objects(
@@ -308,21 +323,23 @@ TEST_F(CliInput, FiftyObjectPileRunsEndToEndUnderOneGigabyte) {
   std::uniform_real_distribution<double> xy(-0.12, 0.12), size(0.02, 0.06), angle(0.0, 3.14);
   std::ostringstream objects;
   for (int i = 0; i < 50; ++i) {
-    objects << "\n  - shape: ";
-    if (i % 2 == 0)
-      objects << "{type: box, size: [" << size(rng) << ", " << size(rng) << ", " << size(rng) << "]}";
-    else
-      objects << "{type: cylinder, radius: " << size(rng) / 2 << ", height: " << size(rng) << "}";
-    objects << "\n    pose: {position: [" << xy(rng) << ", " << xy(rng) << ", " << 0.05 + 0.04 * i << "], rpy: ["
+    // Boxes: cylinders on their side roll off the platform, and a settle that
+    // loses an object is an error.
+    objects << "\n  - shape: {type: box, size: [" << size(rng) << ", " << size(rng) << ", " << size(rng) << "]}";
+    // Layers of a 4 x 4 grid 0.105 m apart (about two objects' bounding
+    // radii, jittered by 6 mm): the pile does not burst apart at the start.
+    const int cell = i % 16;
+    objects << "\n    pose: {position: [" << -0.1575 + 0.105 * (cell % 4) + 0.05 * xy(rng) << ", "
+            << -0.1575 + 0.105 * (cell / 4) + 0.05 * xy(rng) << ", " << 0.05 + 0.105 * (i / 16) << "], rpy: ["
             << angle(rng) << ", " << angle(rng) << ", " << angle(rng) << "]}\n    mass: 0.1";
   }
   std::ofstream(dir_ / "pile.yaml") << demo_with_objects(objects.str());
   struct rusage usage {};
   const int status =
       testing::spawn_graspcell({"run", (dir_ / "pile.yaml").string(), "--out", (dir_ / "o").string()}, "/dev/null",
-                               "/dev/null")
+                               dir_ / "stderr.txt")
           .wait(&usage);
-  EXPECT_EQ(status, 0);
+  EXPECT_EQ(status, 0) << slurp(dir_ / "stderr.txt");
   EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak RSS in kB";
   EXPECT_TRUE(fs::is_regular_file(dir_ / "o/trial.json"));
 }
