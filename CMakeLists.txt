@@ -53,6 +53,16 @@ if(GRASPCELL_TESTS OR GRASPCELL_BENCHMARKS)
   add_subdirectory(tests/support)
 endif()
 
+# Optional: Bullet Extras' HACD for the decomposition comparison tool
+# (tools/decomposition); skipped, saying so, where it is not installed.
+find_path(HACD_INCLUDE_DIR HACD/hacdHACD.h PATH_SUFFIXES bullet)
+find_library(HACD_LIBRARY HACD)
+if(HACD_INCLUDE_DIR AND HACD_LIBRARY)
+  add_subdirectory(tools/decomposition)
+else()
+  message(STATUS "Bullet Extras' HACD not found (libbullet-extras-dev): compare_decompositions not built")
+endif()
+
 # `cmake --install build --prefix P`: P/bin/graspcell and P/share/graspcell/{grippers,scenes},
 # the layout data_dir() looks for beside the executable, so P can be moved as a whole.
 install(TARGETS graspcell RUNTIME DESTINATION bin)

@@ -31,3 +31,9 @@ graspcell_warnings(bench_middlebury)
 target_link_libraries(bench_physics PRIVATE graspcell_loop)
 # BM_Sense runs the loop's sensing stages.
 target_link_libraries(bench_stereo PRIVATE graspcell_loop)
+
+# BM_DecomposeHacd: Bullet Extras' HACD beside decompose_mesh, where it is installed.
+if(TARGET graspcell_hacd)
+  target_link_libraries(bench_physics PRIVATE graspcell_hacd)
+  target_compile_definitions(bench_physics PRIVATE GRASPCELL_HACD)
+endif()

@@ -4,6 +4,7 @@
 // BM_LiftTrialYcb and BM_DecomposeYcb read the YCB scans under
 // $GRASPCELL_REAL_DATA/ycb (default: ../shared/data/ycb beside the source
 // tree) and are skipped, saying so, when that directory is absent.
+// BM_DecomposeHacd exists where Bullet Extras' HACD is installed.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -19,6 +20,9 @@
 #include "physics/physics.hpp"
 #include "shapes/convex.hpp"
 #include "shapes/mesh.hpp"
+#ifdef GRASPCELL_HACD
+#include "hacd.hpp"
+#endif
 
 namespace graspcell {
 namespace {
@@ -243,9 +247,10 @@ BENCHMARK(BM_LiftTrialYcb)
     ->ArgsProduct({{0, 1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
-/// decompose_mesh on a full YCB scan (15 728 triangles): what loading a mesh
-/// object without a `collision:` file costs. Arg: scan (index into kYcbScans).
-void BM_DecomposeYcb(benchmark::State& state) {
+/// `decompose` on a full YCB scan (15 728 triangles) per iteration; counters:
+/// pieces, triangles. Arg: scan (index into kYcbScans).
+template <typename Decompose>
+void time_decomposition(benchmark::State& state, const Decompose& decompose) {
   const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
   if (!fs::is_directory(dir)) {
     skip_without_scan(state, dir);
@@ -254,14 +259,30 @@ void BM_DecomposeYcb(benchmark::State& state) {
   const TriangleMesh mesh = load_mesh(dir / "textured_simple_reoriented.obj", 1.0);
   std::size_t pieces = 0;
   for (auto _ : state) {
-    const std::vector<ConvexPiece> out = decompose_mesh(mesh);
+    const std::vector<ConvexPiece> out = decompose(mesh);
     benchmark::DoNotOptimize(out.data());
     pieces = out.size();
   }
   state.counters["pieces"] = static_cast<double>(pieces);
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
 }
+
+/// decompose_mesh on a scan: what loading a mesh object without a
+/// `collision:` file costs.
+void BM_DecomposeYcb(benchmark::State& state) {
+  time_decomposition(state, [](const TriangleMesh& mesh) { return decompose_mesh(mesh); });
+}
 BENCHMARK(BM_DecomposeYcb)->ArgName("scan")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+#ifdef GRASPCELL_HACD
+/// Bullet Extras' HACD on the same scans, with the comparison tool's default
+/// settings (HacdParams{}: concavity 100, tools/decomposition); built only
+/// where libbullet-extras-dev is installed. One iteration: it takes seconds.
+void BM_DecomposeHacd(benchmark::State& state) {
+  time_decomposition(state, [](const TriangleMesh& mesh) { return hacd_decompose(mesh, HacdParams{}); });
+}
+BENCHMARK(BM_DecomposeHacd)->ArgName("scan")->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+#endif
 
 void BM_SettleDemo(benchmark::State& state) {
   const Scene scene = demo_scene();

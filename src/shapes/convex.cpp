@@ -380,6 +380,59 @@ std::vector<ConvexPiece> pieces_from_components(const TriangleMesh& mesh) {
   return pieces;
 }
 
+// Columns are offset by an irrational fraction of a cell to miss edges.
+std::vector<Eigen::Vector3d> solid_voxel_centres(const TriangleMesh& mesh, double h) {
+  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+  for (const auto& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector2d origin = lo.head<2>() + Eigen::Vector2d(0.5 + 1e-4 * std::sqrt(2.0), 0.5 + 1e-4 * std::sqrt(3.0)) * h;
+  const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / h)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / h)));
+  std::vector<std::vector<double>> hits(static_cast<size_t>(nx) * static_cast<size_t>(ny));
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<size_t>(t[0])];
+    const Eigen::Vector3d& b = mesh.vertices[static_cast<size_t>(t[1])];
+    const Eigen::Vector3d& c = mesh.vertices[static_cast<size_t>(t[2])];
+    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(area2) < 1e-300) continue;  // vertical triangle: no z crossing
+    const double x0 = std::min({a.x(), b.x(), c.x()}), x1 = std::max({a.x(), b.x(), c.x()});
+    const double y0 = std::min({a.y(), b.y(), c.y()}), y1 = std::max({a.y(), b.y(), c.y()});
+    const int i0 = std::max(0, static_cast<int>(std::ceil((x0 - origin.x()) / h)));
+    const int i1 = std::min(nx - 1, static_cast<int>(std::floor((x1 - origin.x()) / h)));
+    const int j0 = std::max(0, static_cast<int>(std::ceil((y0 - origin.y()) / h)));
+    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((y1 - origin.y()) / h)));
+    for (int i = i0; i <= i1; ++i) {
+      for (int j = j0; j <= j1; ++j) {
+        const double px = origin.x() + i * h, py = origin.y() + j * h;
+        const double wa = ((b.x() - px) * (c.y() - py) - (c.x() - px) * (b.y() - py)) / area2;
+        const double wb = ((c.x() - px) * (a.y() - py) - (a.x() - px) * (c.y() - py)) / area2;
+        const double wc = 1.0 - wa - wb;
+        if (wa < 0.0 || wb < 0.0 || wc < 0.0) continue;
+        hits[static_cast<size_t>(i) * static_cast<size_t>(ny) + static_cast<size_t>(j)].push_back(
+            wa * a.z() + wb * b.z() + wc * c.z());
+      }
+    }
+  }
+  std::vector<Eigen::Vector3d> solid;
+  const int nz = std::max(1, static_cast<int>(std::ceil((hi.z() - lo.z()) / h)));
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      auto& z = hits[static_cast<size_t>(i) * static_cast<size_t>(ny) + static_cast<size_t>(j)];
+      if (z.size() < 2) continue;
+      std::sort(z.begin(), z.end());
+      for (int k = 0; k < nz; ++k) {
+        const double pz = lo.z() + (k + 0.5) * h;
+        const auto crossings = std::upper_bound(z.begin(), z.end(), pz) - z.begin();
+        if (crossings % 2 == 1) solid.emplace_back(origin.x() + i * h, origin.y() + j * h, pz);
+      }
+    }
+  }
+  return solid;
+}
+
+
 namespace {
 
 using Polygon3 = std::vector<Eigen::Vector3d>;
@@ -434,59 +487,6 @@ void split(const Part& part, const Eigen::Vector3d& n, double d, Part& below, Pa
   for (const auto& p : part.solid) (n.dot(p) <= d ? below : above).solid.push_back(p);
   finish(below);
   finish(above);
-}
-
-/// Centres of the voxels inside a closed mesh, by ray parity along z per
-/// column (columns offset by an irrational fraction to miss edges).
-std::vector<Eigen::Vector3d> solid_voxels(const TriangleMesh& mesh, double h) {
-  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
-  for (const auto& v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  const Eigen::Vector2d origin = lo.head<2>() + Eigen::Vector2d(0.5 + 1e-4 * std::sqrt(2.0), 0.5 + 1e-4 * std::sqrt(3.0)) * h;
-  const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / h)));
-  const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / h)));
-  std::vector<std::vector<double>> hits(static_cast<size_t>(nx) * static_cast<size_t>(ny));
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d& a = mesh.vertices[static_cast<size_t>(t[0])];
-    const Eigen::Vector3d& b = mesh.vertices[static_cast<size_t>(t[1])];
-    const Eigen::Vector3d& c = mesh.vertices[static_cast<size_t>(t[2])];
-    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-    if (std::abs(area2) < 1e-300) continue;  // vertical triangle: no z crossing
-    const double x0 = std::min({a.x(), b.x(), c.x()}), x1 = std::max({a.x(), b.x(), c.x()});
-    const double y0 = std::min({a.y(), b.y(), c.y()}), y1 = std::max({a.y(), b.y(), c.y()});
-    const int i0 = std::max(0, static_cast<int>(std::ceil((x0 - origin.x()) / h)));
-    const int i1 = std::min(nx - 1, static_cast<int>(std::floor((x1 - origin.x()) / h)));
-    const int j0 = std::max(0, static_cast<int>(std::ceil((y0 - origin.y()) / h)));
-    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((y1 - origin.y()) / h)));
-    for (int i = i0; i <= i1; ++i) {
-      for (int j = j0; j <= j1; ++j) {
-        const double px = origin.x() + i * h, py = origin.y() + j * h;
-        const double wa = ((b.x() - px) * (c.y() - py) - (c.x() - px) * (b.y() - py)) / area2;
-        const double wb = ((c.x() - px) * (a.y() - py) - (a.x() - px) * (c.y() - py)) / area2;
-        const double wc = 1.0 - wa - wb;
-        if (wa < 0.0 || wb < 0.0 || wc < 0.0) continue;
-        hits[static_cast<size_t>(i) * static_cast<size_t>(ny) + static_cast<size_t>(j)].push_back(
-            wa * a.z() + wb * b.z() + wc * c.z());
-      }
-    }
-  }
-  std::vector<Eigen::Vector3d> solid;
-  const int nz = std::max(1, static_cast<int>(std::ceil((hi.z() - lo.z()) / h)));
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      auto& z = hits[static_cast<size_t>(i) * static_cast<size_t>(ny) + static_cast<size_t>(j)];
-      if (z.size() < 2) continue;
-      std::sort(z.begin(), z.end());
-      for (int k = 0; k < nz; ++k) {
-        const double pz = lo.z() + (k + 0.5) * h;
-        const auto crossings = std::upper_bound(z.begin(), z.end(), pz) - z.begin();
-        if (crossings % 2 == 1) solid.emplace_back(origin.x() + i * h, origin.y() + j * h, pz);
-      }
-    }
-  }
-  return solid;
 }
 
 ConvexPiece simplified_piece(const std::vector<Eigen::Vector3d>& points, const DecompositionParams& params) {
@@ -548,7 +548,7 @@ std::vector<ConvexPiece> decompose_mesh(const TriangleMesh& mesh, const Decompos
     parts[0].surface.push_back({mesh.vertices[static_cast<size_t>(t[0])], mesh.vertices[static_cast<size_t>(t[1])],
                                 mesh.vertices[static_cast<size_t>(t[2])]});
   }
-  parts[0].solid = solid_voxels(mesh, h);
+  parts[0].solid = solid_voxel_centres(mesh, h);
   finish(parts[0]);
   auto excess = [&](const Part& p) { return p.hull_volume - cell_volume * static_cast<double>(p.solid.size()); };
 

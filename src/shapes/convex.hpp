@@ -56,6 +56,14 @@ struct SimplifiedHull {
 /// or points spanning no volume (as convex_hull).
 SimplifiedHull simplified_hull(const std::vector<Eigen::Vector3d>& points, int max_vertices, double max_error);
 
+/// Centres of the cubic cells of edge `h` (m, > 0) that lie inside the
+/// closed, outward mesh `mesh` (ray parity along z, one ray per column of
+/// cells; columns start half a cell plus an irrational sliver from the
+/// mesh's lowest x and y, so rays miss the mesh's edges). Each centre stands
+/// for h^3 of solid: their count × h^3 estimates the mesh's volume.
+/// Meaningless for an open mesh (mesh_open_edges > 0).
+std::vector<Eigen::Vector3d> solid_voxel_centres(const TriangleMesh& mesh, double h);
+
 /// Parameters of decompose_mesh (docs/physics.md, "Convex decomposition").
 struct DecompositionParams {
   int max_pieces = 16;          ///< at most this many pieces, >= 1
