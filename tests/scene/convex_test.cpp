@@ -1,6 +1,7 @@
 // Hull distance and hull simplification (shapes/convex.hpp): hand-computed
 // distances to a cube, a finely tessellated sphere simplified within a
-// tolerance or a vertex budget, and the budget on decompose_mesh's pieces.
+// tolerance or a vertex budget, the budget on decompose_mesh's pieces, and
+// the solid cells of a box and an L-bracket.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -128,6 +129,24 @@ TEST(SimplifiedHull, BudgetRespectedOnDecomposedLShape) {
   const std::vector<ConvexPiece> again = decompose_mesh(s.mesh, small);
   ASSERT_EQ(again.size(), pieces.size());
   for (size_t i = 0; i < pieces.size(); ++i) EXPECT_EQ(again[i].points, pieces[i].points);
+}
+
+// A 0.1 x 0.2 x 0.3 m box on 0.01 m cells: its 10 x 20 x 30 cells, every
+// centre inside the box. The L-bracket (hand-computed volume x y t + (z - t)
+// y t = 0.08 0.04 0.01 + 0.05 0.04 0.01 = 5.2e-5 m^3) on 2 mm cells: the
+// count times the cell volume within 2 % of it.
+TEST(SolidVoxelCentres, BoxCellsExactAndLBracketVolume) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) corners.emplace_back(0.1 * (i & 1), 0.2 * ((i >> 1) & 1), 0.3 * ((i >> 2) & 1));
+  const std::vector<Eigen::Vector3d> box = solid_voxel_centres(convex_hull(corners), 0.01);
+  EXPECT_EQ(box.size(), 6000u);
+  for (const auto& p : box) {
+    EXPECT_TRUE((p.array() > 0.0).all() && p.x() < 0.1 && p.y() < 0.2 && p.z() < 0.3) << p.transpose();
+  }
+  const ShapeSpec l = make_l_bracket(LBracketParams{});
+  ASSERT_NEAR(mesh_volume(l.mesh), 5.2e-5, 1e-12);
+  const double h = 0.002;
+  EXPECT_NEAR(static_cast<double>(solid_voxel_centres(l.mesh, h).size()) * h * h * h, 5.2e-5, 0.02 * 5.2e-5);
 }
 
 // A 2000-point blob is one convex part whose exact hull has far more than 64

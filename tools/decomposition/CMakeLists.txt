@@ -8,5 +8,5 @@ graspcell_warnings(graspcell_hacd)
 
 add_executable(compare_decompositions compare_decompositions.cpp)
 target_link_libraries(compare_decompositions PRIVATE graspcell_hacd graspcell_shapes graspcell_parsing graspcell_physics
-                                                     graspcell_loop graspcell_core CLI11::CLI11)
+                                                     graspcell_core CLI11::CLI11)
 graspcell_warnings(compare_decompositions)

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +19,8 @@
 #include <iostream>
 #include <limits>
 #include <optional>
-#include <map>
+#include <mutex>
+#include <thread>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,7 +28,6 @@
 #include "core/data_dir.hpp"
 #include "core/stats.hpp"
 #include "hacd.hpp"
-#include "loop/loop.hpp"
 #include "parsing/load.hpp"
 #include "physics/physics.hpp"
 #include "shapes/convex.hpp"
@@ -61,15 +62,22 @@ struct GraspSpec {
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
 };
 
-/// What one method gave on one object.
+/// The grasp set's trials on one settled object.
+struct Run {
+  SettledScene settled;
+  std::vector<LiftOutcome> outcomes;  ///< in grasp_set order
+};
+
+/// What one method gave on one object. Trials from two starts: `upright`
+/// (the scan as it is, 2 mm above the platform) and `rest` (the shipped
+/// hulls' settled pose, resting_on_platform).
 struct Row {
   std::string object, method;
   int pieces = 0, max_vertices = 0;
   double decompose_ms = 0.0;      ///< wall
   double decompose_cpu_ms = 0.0;  ///< CPU of the decomposing thread
   Coverage cover;
-  SettledScene settled;
-  std::vector<LiftOutcome> outcomes;
+  Run upright, rest;
 };
 
 /// Everything the trials share.
@@ -78,7 +86,6 @@ struct TrialSetup {
   std::vector<GripperSpec> grippers;
   LiftProtocol protocol;
   SettleParams settle;
-  int jobs = 1;
 };
 
 /// `--hacd C[,f][,e][,n]`: concavity C (HACD units), plus face (f), extra
@@ -185,19 +192,18 @@ Scene object_scene(const Scene& base, const fs::path& dir, const TriangleMesh& m
   return scene;
 }
 
-void run_grasps(const TrialSetup& setup, const Scene& scene, const std::vector<GraspSpec>& specs, double shift,
-                Row& row) {
-  row.settled = settle(scene, setup.settle);
-  const Eigen::AlignedBox3d box = world_box(scene.objects[0].shape.mesh, row.settled.X_WO[0]);
-  std::vector<const GripperSpec*> grippers;
-  std::vector<Grasp> grasps;
+Run run_grasps(const TrialSetup& setup, const Scene& scene, const std::vector<GraspSpec>& specs, double shift) {
+  Run run;
+  run.settled = settle(scene, setup.settle);
+  const Eigen::AlignedBox3d box = world_box(scene.objects[0].shape.mesh, run.settled.X_WO[0]);
   for (const GraspSpec& s : specs) {
     const GripperSpec& g = setup.grippers[static_cast<size_t>(s.gripper)];
-    grippers.push_back(&g);
-    grasps.push_back(make_grasp(s, g, box, shift));
+    run.outcomes.push_back(run_lift_trial(scene, run.settled, g, make_grasp(s, g, box, shift), setup.protocol));
   }
-  row.outcomes = run_trials(scene, row.settled, grippers, grasps, setup.protocol, setup.jobs);
+  return run;
 }
+
+std::mutex log_mutex;  ///< one progress line at a time from the object threads
 
 /// CPU time of the calling thread (ms): decomposition cost on a loaded machine.
 double thread_cpu_ms() {
@@ -207,10 +213,10 @@ double thread_cpu_ms() {
 }
 
 /// Every method's row on the object in `dir`; the first method (the shipped
-/// hulls) is the reference. With `from_reference_rest` the other methods'
-/// objects start at the reference's settled pose (resting_on_platform).
+/// hulls) is the reference, and its upright run's settled pose every rest
+/// run's start.
 std::vector<Row> measure_object(const fs::path& dir, const std::vector<Method>& all, const TrialSetup* setup,
-                                int cells, bool from_reference_rest) {
+                                int cells) {
   const TriangleMesh mesh = load_mesh(dir / kMeshFile, 1.0);
   const std::vector<GraspSpec> specs = setup != nullptr ? grasp_set(mesh, setup->grippers) : std::vector<GraspSpec>{};
   std::vector<Row> rows;
@@ -232,12 +238,12 @@ std::vector<Row> measure_object(const fs::path& dir, const std::vector<Method>& 
     for (const ConvexPiece& p : pieces) row.max_vertices = std::max(row.max_vertices, static_cast<int>(p.points.size()));
     row.cover = coverage(mesh, pieces, cells);
     if (setup != nullptr && !pieces.empty()) {
-      std::optional<Eigen::Isometry3d> start;
-      if (from_reference_rest && !rows.empty() && !rows.front().settled.X_WO.empty()) {
-        start = rows.front().settled.X_WO[0];
-      }
-      run_grasps(*setup, object_scene(setup->base, dir, mesh, std::move(pieces), start), specs, m.grasp_shift, row);
+      row.upright = run_grasps(*setup, object_scene(setup->base, dir, mesh, pieces, std::nullopt), specs, m.grasp_shift);
+      const Run& reference = rows.empty() ? row.upright : rows.front().upright;
+      row.rest = run_grasps(*setup, object_scene(setup->base, dir, mesh, pieces, reference.settled.X_WO[0]), specs,
+                            m.grasp_shift);
     }
+    const std::lock_guard<std::mutex> lock(log_mutex);
     std::cerr << row.object << " / " << row.method << ": " << row.pieces << " pieces, " << row.decompose_cpu_ms
               << " ms CPU, " << row.decompose_ms << " ms wall\n";
     rows.push_back(std::move(row));
@@ -245,17 +251,18 @@ std::vector<Row> measure_object(const fs::path& dir, const std::vector<Method>& 
   return rows;
 }
 
-int lifted(const Row& r) {
+int lifted(const Run& r) {
   return static_cast<int>(std::count_if(r.outcomes.begin(), r.outcomes.end(), [](const LiftOutcome& o) { return o.success; }));
 }
 
-int unstable(const Row& r) {
+int unstable(const Run& r) {
   return static_cast<int>(std::count_if(r.outcomes.begin(), r.outcomes.end(), [](const LiftOutcome& o) {
     return o.failure == LiftFailure::UnstableSimulation;
   }));
 }
 
-int agreeing(const Row& r, const Row& reference) {
+/// Trials of `r` whose success equals the reference run's on the same grasp.
+int agreeing(const Run& r, const Run& reference) {
   int n = 0;
   for (size_t i = 0; i < r.outcomes.size() && i < reference.outcomes.size(); ++i) {
     n += r.outcomes[i].success == reference.outcomes[i].success ? 1 : 0;
@@ -272,7 +279,7 @@ std::string fixed(double v, int digits) {
 std::string percent(double v) { return fixed(100.0 * v, 1); }
 
 /// Settled pose of `r` against `reference`'s: "d mm / a deg".
-std::string settle_difference(const Row& r, const Row& reference) {
+std::string settle_difference(const Run& r, const Run& reference) {
   if (r.settled.X_WO.empty() || reference.settled.X_WO.empty()) return "—";
   const Eigen::Isometry3d& a = r.settled.X_WO[0];
   const Eigen::Isometry3d& b = reference.settled.X_WO[0];
@@ -280,73 +287,118 @@ std::string settle_difference(const Row& r, const Row& reference) {
   return fixed(1000.0 * (a.translation() - b.translation()).norm(), 1) + " / " + fixed(angle, 1);
 }
 
+/// "lifted/n | same/n" of `r` against the reference's upright run.
+std::string trial_cells(const Run& r, const Run& reference) {
+  const std::string n = std::to_string(r.outcomes.size());
+  return std::to_string(lifted(r)) + "/" + n + " | " + std::to_string(agreeing(r, reference)) + "/" + n;
+}
+
 void print_object_table(const std::vector<Row>& rows) {
-  std::cout << "| object | decomposition | pieces (max vertices) | ms CPU (wall) | Σ hull vol / mesh − 1 | filled | missed "
-               "| settled Δ vs V-HACD (mm / deg) | lifted | same as V-HACD | unstable |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::cout << "| object | decomposition | pieces (max vertices) | ms CPU (wall) | Σ hull vol / mesh − 1 | filled | "
+               "missed | settled Δ, upright; from rest (mm / deg) | lifted, upright | same as V-HACD, upright | lifted, from rest | same as "
+               "V-HACD, from rest | unstable |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const Row* reference = nullptr;
   for (const Row& r : rows) {
     if (reference == nullptr || reference->object != r.object) reference = &r;
-    const int n = static_cast<int>(r.outcomes.size());
     std::cout << "| " << r.object << " | " << r.method << " | " << r.pieces << " (" << r.max_vertices << ") | "
-              << fixed(r.decompose_cpu_ms, 0) << " (" << fixed(r.decompose_ms, 0) << ") | " << percent(r.cover.hull_sum) << " % | " << percent(r.cover.filled)
-              << " % | " << percent(r.cover.missed) << " % | " << settle_difference(r, *reference) << " | "
-              << lifted(r) << "/" << n << " | " << agreeing(r, *reference) << "/" << n << " | " << unstable(r)
-              << " |\n";
+              << fixed(r.decompose_cpu_ms, 0) << " (" << fixed(r.decompose_ms, 0) << ") | "
+              << percent(r.cover.hull_sum) << " % | " << percent(r.cover.filled) << " % | "
+              << percent(r.cover.missed) << " % | " << settle_difference(r.upright, reference->upright) << "; "
+              << settle_difference(r.rest, reference->upright) << " | "
+              << trial_cells(r.upright, reference->upright) << " | " << trial_cells(r.rest, reference->upright)
+              << " | " << unstable(r.upright) + unstable(r.rest) << " |\n";
   }
+}
+
+/// A method's figures summed over the objects.
+struct Totals {
+  int objects = 0, min_pieces = 1 << 30, max_pieces = 0;
+  double cpu_ms = 0.0, hull = 0.0, filled = 0.0, missed = 0.0;
+  int trials = 0, lifted_upright = 0, same_upright = 0, lifted_rest = 0, same_rest = 0, unstable = 0;
+};
+
+Totals totals(const std::vector<Row>& rows, const std::string& method) {
+  Totals t;
+  const Row* reference = nullptr;
+  for (const Row& r : rows) {
+    if (reference == nullptr || reference->object != r.object) reference = &r;
+    if (r.method != method) continue;
+    ++t.objects;
+    t.min_pieces = std::min(t.min_pieces, r.pieces);
+    t.max_pieces = std::max(t.max_pieces, r.pieces);
+    t.cpu_ms += r.decompose_cpu_ms;
+    t.hull += std::abs(r.cover.hull_sum);
+    t.filled += r.cover.filled;
+    t.missed += r.cover.missed;
+    t.trials += static_cast<int>(r.upright.outcomes.size());
+    t.lifted_upright += lifted(r.upright);
+    t.same_upright += agreeing(r.upright, reference->upright);
+    t.lifted_rest += lifted(r.rest);
+    t.same_rest += agreeing(r.rest, reference->upright);
+    t.unstable += unstable(r.upright) + unstable(r.rest);
+  }
+  return t;
+}
+
+/// "p % [lo, hi]": share and Wilson 95 % interval.
+std::string share(int k, int n) {
+  if (n == 0) return "—";
+  const auto [lo, hi] = wilson_interval(k, n);
+  return percent(static_cast<double>(k) / n) + " % [" + percent(lo) + ", " + percent(hi) + "]";
 }
 
 /// One line per method over all objects: means of the volume measures, the
 /// trials pooled, agreement with its Wilson 95 % interval.
 void print_summary(const std::vector<Row>& rows) {
   std::cout << "\n| decomposition | objects | pieces (range) | mean ms CPU | mean abs(Σ hull − 1) | mean filled | mean "
-               "missed | trials | lifted | same as V-HACD [95 %] | unstable |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "missed | trials per start | lifted, upright | same as V-HACD, upright [95 %] | lifted, from rest | "
+               "same as V-HACD, from rest [95 %] | unstable |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> order;
   for (const Row& r : rows) {
     if (std::find(order.begin(), order.end(), r.method) == order.end()) order.push_back(r.method);
   }
   for (const std::string& method : order) {
-    int objects = 0, lo = 1 << 30, hi = 0, trials = 0, lift = 0, same = 0, unst = 0;
-    double cpu_ms = 0.0, hull = 0.0, filled = 0.0, missed = 0.0;
-    const Row* reference = nullptr;
-    for (const Row& r : rows) {
-      if (reference == nullptr || reference->object != r.object) reference = &r;
-      if (r.method != method) continue;
-      ++objects;
-      lo = std::min(lo, r.pieces);
-      hi = std::max(hi, r.pieces);
-      cpu_ms += r.decompose_cpu_ms;
-      hull += std::abs(r.cover.hull_sum);
-      filled += r.cover.filled;
-      missed += r.cover.missed;
-      trials += static_cast<int>(r.outcomes.size());
-      lift += lifted(r);
-      same += agreeing(r, *reference);
-      unst += unstable(r);
-    }
-    const auto [w_lo, w_hi] = wilson_interval(same, trials);
-    std::cout << "| " << method << " | " << objects << " | " << lo << "-" << hi << " | " << fixed(cpu_ms / objects, 0)
-              << " | " << percent(hull / objects) << " % | " << percent(filled / objects) << " % | "
-              << percent(missed / objects) << " % | " << trials << " | " << lift << " | "
-              << (trials > 0 ? percent(static_cast<double>(same) / trials) + " % [" + percent(w_lo) + ", " +
-                                   percent(w_hi) + "]"
-                             : std::string("—"))
-              << " | " << unst << " |\n";
+    const Totals t = totals(rows, method);
+    std::cout << "| " << method << " | " << t.objects << " | " << t.min_pieces << "-" << t.max_pieces << " | "
+              << fixed(t.cpu_ms / t.objects, 0) << " | " << percent(t.hull / t.objects) << " % | "
+              << percent(t.filled / t.objects) << " % | " << percent(t.missed / t.objects) << " % | " << t.trials
+              << " | " << t.lifted_upright << " | " << share(t.same_upright, t.trials) << " | " << t.lifted_rest
+              << " | " << share(t.same_rest, t.trials) << " | " << t.unstable << " |\n";
   }
 }
 
-/// Every trial as a CSV line: object, method, grasp index, success, failure.
+/// Every trial as a CSV line (the decomposition's name quoted: it may hold commas).
 void write_trials_csv(const fs::path& file, const std::vector<Row>& rows) {
   std::ofstream out(file);
-  out << "object,decomposition,grasp,success,failure,slip_mm\n";
+  out << "object,decomposition,start,grasp,success,failure,slip_mm\n";
   for (const Row& r : rows) {
-    for (size_t i = 0; i < r.outcomes.size(); ++i) {
-      const LiftOutcome& o = r.outcomes[i];
-      out << r.object << "," << r.method << "," << i << "," << (o.success ? 1 : 0) << ","
-          << (o.failure ? name(*o.failure) : "") << "," << fixed(o.slip_mm, 3) << "\n";
+    for (const auto& [start, run] : {std::pair<const char*, const Run*>{"upright", &r.upright}, {"rest", &r.rest}}) {
+      for (size_t i = 0; i < run->outcomes.size(); ++i) {
+        const LiftOutcome& o = run->outcomes[i];
+        out << r.object << ",\"" << r.method << "\"," << start << "," << i << "," << (o.success ? 1 : 0) << ","
+            << (o.failure ? name(*o.failure) : "") << "," << fixed(o.slip_mm, 3) << "\n";
+      }
     }
   }
+}
+
+/// measure_object on every folder, `jobs` folders at a time (rows in folder order).
+std::vector<Row> measure_all(const std::vector<fs::path>& dirs, const std::vector<Method>& all,
+                             const TrialSetup* setup, int cells, int jobs) {
+  std::vector<std::vector<Row>> per_dir(dirs.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < dirs.size(); i = next++) per_dir[i] = measure_object(dirs[i], all, setup, cells);
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  std::vector<Row> rows;
+  for (std::vector<Row>& r : per_dir) rows.insert(rows.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
+  return rows;
 }
 
 std::vector<fs::path> object_dirs(const fs::path& data, const std::vector<std::string>& only) {
@@ -361,7 +413,7 @@ std::vector<fs::path> object_dirs(const fs::path& data, const std::vector<std::s
   return out;
 }
 
-TrialSetup trial_setup(int jobs) {
+TrialSetup trial_setup() {
   const fs::path data = data_dir();
   TrialSetup s;
   s.base = load_scene(data / "scenes/demo.yaml");
@@ -370,7 +422,6 @@ TrialSetup trial_setup(int jobs) {
   }
   s.protocol = load_protocol(data / "scenes/config/lift_protocol.yaml");
   s.settle = load_settle(data / "scenes/config/lift_protocol.yaml");
-  s.jobs = jobs;
   return s;
 }
 
@@ -382,14 +433,14 @@ int main(int argc, char** argv) {
   CLI::App app{"Convex decompositions of mesh objects compared: graspcell's, Bullet Extras' HACD, shipped V-HACD"};
   fs::path data;
   int jobs = 1, cells = 96;
-  bool no_trials = false, from_rest = false;
+  bool no_trials = false;
   std::vector<std::string> only;
   std::vector<std::string> hacd = {"100", "30,f"};
   fs::path csv;
   app.add_option("DIR", data, "folder of object folders (<Name>/textured_simple_reoriented.obj, collision_vhacd.obj)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--jobs", jobs, "trial threads")->check(CLI::Range(1, 64));
+  app.add_option("--jobs", jobs, "objects measured at a time (one thread each)")->check(CLI::Range(1, 64));
   app.add_option("--cells", cells, "grid cells along a mesh's longest extent for the volume measures")
       ->check(CLI::Range(8, 512));
   app.add_option("--objects", only, "only these object folders")->delimiter(',');
@@ -397,18 +448,13 @@ int main(int argc, char** argv) {
                                  "neighbour distance points")
       ->delimiter(';');
   app.add_flag("--no-trials", no_trials, "volumes and times only");
-  app.add_flag("--from-shipped-rest", from_rest,
-               "start every other decomposition's object at the shipped hulls' settled pose (else upright)");
   app.add_option("--trials-csv", csv, "write every trial's outcome here");
   CLI11_PARSE(app, argc, argv);
   try {
     const std::vector<graspcell::Method> all = graspcell::methods(hacd);
-    const graspcell::TrialSetup setup = graspcell::trial_setup(jobs);
-    std::vector<graspcell::Row> rows;
-    for (const fs::path& dir : graspcell::object_dirs(data, only)) {
-      std::vector<graspcell::Row> r = graspcell::measure_object(dir, all, no_trials ? nullptr : &setup, cells, from_rest);
-      rows.insert(rows.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
-    }
+    const graspcell::TrialSetup setup = graspcell::trial_setup();
+    const std::vector<graspcell::Row> rows =
+        graspcell::measure_all(graspcell::object_dirs(data, only), all, no_trials ? nullptr : &setup, cells, jobs);
     graspcell::print_object_table(rows);
     graspcell::print_summary(rows);
     if (!csv.empty()) graspcell::write_trials_csv(csv, rows);
