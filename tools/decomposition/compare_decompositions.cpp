@@ -13,16 +13,18 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
-#include <optional>
 #include <mutex>
-#include <thread>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/data_dir.hpp"
@@ -88,14 +90,22 @@ struct TrialSetup {
   SettleParams settle;
 };
 
-/// `--hacd C[,f][,e][,n]`: concavity C (HACD units), plus face (f), extra
-/// (e) and neighbour (n) distance points.
+/// `--hacd C[,f][,e][,n]`: concavity C (HACD units, > 0), plus face (f),
+/// extra (e) and neighbour (n) distance points.
 HacdParams parse_hacd(const std::string& text) {
   std::stringstream in(text);
   std::string item;
   std::getline(in, item, ',');
   HacdParams p;
-  p.concavity = std::stod(item);
+  size_t used = 0;
+  try {
+    p.concavity = std::stod(item, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  if (used != item.size() || !(p.concavity > 0.0)) {
+    throw CLI::ValidationError("--hacd", "concavity '" + item + "' in " + text + " is not a number > 0");
+  }
   while (std::getline(in, item, ',')) {
     if (item == "f") p.add_face_points = true;
     else if (item == "e") p.add_extra_points = true;
@@ -114,6 +124,7 @@ std::vector<Method> methods(const std::vector<std::string>& hacd_settings) {
   out.push_back({"V-HACD, grasps +0.1 mm", nullptr, kYardstickShift});
   out.push_back({"graspcell decompose_mesh", [](const TriangleMesh& m, const fs::path&) { return decompose_mesh(m); }});
   for (const std::string& s : hacd_settings) {
+    if (s == "none") continue;
     const HacdParams p = parse_hacd(s);
     out.push_back({"HACD " + s, [p](const TriangleMesh& m, const fs::path&) { return hacd_decompose(m, p); }});
   }
@@ -388,14 +399,24 @@ void write_trials_csv(const fs::path& file, const std::vector<Row>& rows) {
 std::vector<Row> measure_all(const std::vector<fs::path>& dirs, const std::vector<Method>& all,
                              const TrialSetup* setup, int cells, int jobs) {
   std::vector<std::vector<Row>> per_dir(dirs.size());
+  std::vector<std::exception_ptr> errors(dirs.size());
   std::atomic<size_t> next{0};
   auto work = [&] {
-    for (size_t i = next++; i < dirs.size(); i = next++) per_dir[i] = measure_object(dirs[i], all, setup, cells);
+    for (size_t i = next++; i < dirs.size(); i = next++) {
+      try {
+        per_dir[i] = measure_object(dirs[i], all, setup, cells);
+      } catch (...) {
+        errors[i] = std::current_exception();  // rethrown below: a bad file fails the run, not the process
+      }
+    }
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
   work();
   for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
   std::vector<Row> rows;
   for (std::vector<Row>& r : per_dir) rows.insert(rows.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
   return rows;
@@ -410,6 +431,10 @@ std::vector<fs::path> object_dirs(const fs::path& data, const std::vector<std::s
     out.push_back(e.path());
   }
   std::sort(out.begin(), out.end());
+  if (out.empty()) {
+    throw std::runtime_error("no object folder in " + data.string() + " holds both " + kMeshFile + " and " +
+                             kShippedHulls + (only.empty() ? "" : " among --objects"));
+  }
   return out;
 }
 
@@ -444,8 +469,8 @@ int main(int argc, char** argv) {
   app.add_option("--cells", cells, "grid cells along a mesh's longest extent for the volume measures")
       ->check(CLI::Range(8, 512));
   app.add_option("--objects", only, "only these object folders")->delimiter(',');
-  app.add_option("--hacd", hacd, "HACD settings C[,f][,e][,n]: concavity C (the diagonal is 2000), face/extra/"
-                                 "neighbour distance points")
+  app.add_option("--hacd", hacd, "HACD settings C[,f][,e][,n] separated by ';': concavity C (the diagonal is 2000), "
+                                 "face/extra/neighbour distance points; 'none': no HACD")
       ->delimiter(';');
   app.add_flag("--no-trials", no_trials, "volumes and times only");
   app.add_option("--trials-csv", csv, "write every trial's outcome here");
