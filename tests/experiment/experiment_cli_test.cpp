@@ -152,6 +152,8 @@ TEST_F(ExperimentCli, TimingFieldsOnlyWhereDocumented) {
     } else {
       EXPECT_TRUE(row["lift"].contains("wall_ms"));
       row["lift"].erase("wall_ms");
+      EXPECT_TRUE(row["verdict"].contains("wall_ms"));
+      row["verdict"].erase("wall_ms");
     }
     stripped += row.dump() + "\n";
   }

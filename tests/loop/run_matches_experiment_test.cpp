@@ -58,8 +58,16 @@ TEST(OneLoop, RunAndAnExperimentRowGiveTheSamePlanAndTrial) {
   json lift = trial_row["lift"], single = trial;
   single.erase("wall_ms");
   single.erase("grasp");
+  single.erase("verdict");
   lift.erase("wall_ms");
   EXPECT_EQ(lift, single);
+  // The robust verdict: the same perturbed trials both ways.
+  json row_verdict = trial_row["verdict"], run_verdict = trial["verdict"];
+  ASSERT_TRUE(row_verdict.is_object());
+  row_verdict.erase("wall_ms");
+  run_verdict.erase("wall_ms");
+  EXPECT_EQ(row_verdict, run_verdict);
+  EXPECT_GE(row_verdict["trials"].get<int>(), 4);
   fs::remove_all(dir);
 }
 
