@@ -37,6 +37,20 @@ class DemoLoop : public ::testing::Test {
     delete inputs_;
     delete full_;
   }
+  /// The full run's settled scene and model, given: the loop plans and executes only.
+  static LoopGiven sensed() {
+    LoopGiven given;
+    given.settled = full_->settled;
+    given.model = full_->model;
+    return given;
+  }
+  /// A request executing `selection` seeded by `seed`.
+  static LoopRequest selecting(const ExecuteSelection& selection, std::uint64_t seed) {
+    LoopRequest request;
+    request.selection = selection;
+    request.selection_seed = seed;
+    return request;
+  }
   static LoopInputs* inputs_;
   static LoopResult* full_;
 };
@@ -104,13 +118,8 @@ TEST_F(DemoLoop, GivenGraspsSkipEveryStageButSettleAndExecute) {
 }
 
 TEST_F(DemoLoop, ASelectionRunsTheSelectedCandidatesInOrder) {
-  LoopRequest request;
-  request.selection = ExecuteSelection{2, 2, false};
-  request.selection_seed = 42;
-  LoopGiven given;
-  given.settled = full_->settled;
-  given.model = full_->model;
-  const LoopResult r = Loop().run(*inputs_, request, given);
+  const LoopRequest request = selecting(ExecuteSelection{2, 2, false}, 42);
+  const LoopResult r = Loop().run(*inputs_, request, sensed());
   const auto chosen = select_candidates(*r.plan, *request.selection, request.selection_seed);
   ASSERT_EQ(r.trials.size(), chosen.size());
   ASSERT_EQ(chosen.size(), 4u);
@@ -120,6 +129,32 @@ TEST_F(DemoLoop, ASelectionRunsTheSelectedCandidatesInOrder) {
   }
   EXPECT_EQ(r.trials[0].request.candidate, full_->plan->best);
   EXPECT_EQ(r.trials[0].outcome.slip_mm, full_->trials[0].outcome.slip_mm);
+}
+
+TEST_F(DemoLoop, VerdictsDoNotDependOnJobsOrOnTheOtherGrasps) {
+  ASSERT_TRUE(full_->trials[0].verdict.has_value()) << "the shipped protocol judges every grasp";
+  const LiftVerdict& alone = *full_->trials[0].verdict;
+  EXPECT_GE(alone.trials, VerdictParams{}.min_trials);
+  EXPECT_LE(alone.trials, VerdictParams{}.max_trials);
+  LoopRequest request = selecting(ExecuteSelection{3, 1, false}, 7);
+  for (const int jobs : {1, 2}) {
+    request.trial_jobs = jobs;
+    const LoopResult r = Loop().run(*inputs_, request, sensed());
+    ASSERT_FALSE(r.trials.empty());
+    ASSERT_EQ(r.trials[0].request.candidate, full_->trials[0].request.candidate);
+    const LiftVerdict& v = *r.trials[0].verdict;
+    EXPECT_EQ(v.trials, alone.trials) << jobs << " jobs";
+    EXPECT_EQ(v.successes, alone.successes);
+    EXPECT_EQ(v.sim_s, alone.sim_s) << "the same perturbed trials, bit for bit";
+    EXPECT_EQ(v.failures, alone.failures);
+  }
+  LoopInputs single = *inputs_;
+  single.protocol.verdict.max_trials = 0;
+  LoopGiven best;
+  best.grasps = std::vector<TrialRequest>{full_->trials[0].request};
+  const LoopResult r = Loop().run(single, LoopRequest{}, best);
+  EXPECT_FALSE(r.trials[0].verdict.has_value());
+  EXPECT_EQ(r.trials[0].outcome.slip_mm, full_->trials[0].outcome.slip_mm) << "the nominal trial is unperturbed";
 }
 
 TEST_F(DemoLoop, AGraspForAGripperNotLoadedIsAnInputError) {

@@ -246,6 +246,18 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.pad_stiffness, d.pad_stiffness);
   EXPECT_EQ(p.pad_damping, d.pad_damping);
   EXPECT_EQ(p.pad_friction_scale, d.pad_friction_scale);
+  EXPECT_EQ(p.gripper_sat, d.gripper_sat);
+  EXPECT_EQ(p.gripper_margin, d.gripper_margin);
+  EXPECT_EQ(p.verdict.min_trials, d.verdict.min_trials);
+  EXPECT_EQ(p.verdict.max_trials, d.verdict.max_trials);
+  EXPECT_EQ(p.verdict.batch, d.verdict.batch);
+  EXPECT_EQ(p.verdict.threshold, d.verdict.threshold);
+  EXPECT_EQ(p.verdict.z, d.verdict.z);
+  EXPECT_EQ(p.verdict.position_sigma, d.verdict.position_sigma);
+  EXPECT_EQ(p.verdict.angle_sigma_deg, d.verdict.angle_sigma_deg);
+  EXPECT_EQ(p.verdict.friction_spread, d.verdict.friction_spread);
+  EXPECT_EQ(p.verdict.mass_spread, d.verdict.mass_spread);
+  EXPECT_EQ(p.verdict.seed, d.verdict.seed);
   const SettleParams s = load_settle(file);
   const SettleParams sd;
   EXPECT_EQ(s.time_step, sd.time_step);
@@ -268,6 +280,32 @@ TEST(LoadProtocol, ValuesAreRead) {
   EXPECT_EQ(p.score_tilt_scale, 10.0);
   EXPECT_EQ(load_settle(file).max_time, 2.5);
   EXPECT_EQ(load_settle(file).solver_iterations, 7);
+}
+
+TEST(LoadProtocol, VerdictValuesAreReadAndChecked) {
+  TempDir dir;
+  const LiftProtocol p = load_protocol(dir.write(
+      "p.yaml", "gripper_sat: false\nverdict:\n  max_trials: 8\n  min_trials: 2\n  threshold: 0.7\n  seed: 5\n"));
+  EXPECT_FALSE(p.gripper_sat);
+  EXPECT_EQ(p.verdict.max_trials, 8);
+  EXPECT_EQ(p.verdict.min_trials, 2);
+  EXPECT_EQ(p.verdict.threshold, 0.7);
+  EXPECT_EQ(p.verdict.seed, 5u);
+  EXPECT_EQ(load_protocol(dir.write("off.yaml", "verdict: {max_trials: 0}\n")).verdict.max_trials, 0);
+  const auto error_of = [&](const std::string& text) {
+    try {
+      load_protocol(dir.write("b.yaml", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error_of("verdict:\n  max_trials: 4\n  min_trials: 6\n").find("b.yaml:3: verdict.min_trials"),
+            std::string::npos)
+      << error_of("verdict:\n  max_trials: 4\n  min_trials: 6\n");
+  EXPECT_NE(error_of("verdict:\n  threshold: 1\n").find("verdict.threshold"), std::string::npos);
+  EXPECT_NE(error_of("verdict:\n  trails: 3\n").find("trails"), std::string::npos);
+  EXPECT_NE(error_of("verdict:\n  mass_spread: 1.5\n").find("verdict.mass_spread"), std::string::npos);
 }
 
 TEST(LoadProtocol, PadRollingFrictionIsABoolean) {
