@@ -92,6 +92,27 @@ void BM_LiftTrial(benchmark::State& state) {
   const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
   time_trials(state, scene, st, g, grasp, p);
 }
+/// The robust verdict of the centred demo-box grasp (judge_grasps on one
+/// thread: its nominal trial and the perturbed ensemble); counter trials =
+/// perturbed trials used. Arg sat: LiftProtocol::gripper_sat. Its time over
+/// BM_LiftTrial/rate:240/iters:20/shake:1/cyl:0 is a verdict's cost in trials.
+void BM_VerdictDemoBox(benchmark::State& state) {
+  const Scene scene = demo_scene();
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  LiftProtocol p;
+  p.gripper_sat = state.range(0) != 0;
+  const Grasp grasp = box_grasp(st, g);
+  int trials = 0;
+  for (auto _ : state) {
+    const std::vector<Judgement> j = judge_grasps(scene, st, {&g}, {grasp}, {1}, p, 1);
+    trials = j[0].verdict->trials;
+    benchmark::DoNotOptimize(j[0].verdict->p_success);
+  }
+  state.counters["trials"] = trials;
+}
+BENCHMARK(BM_VerdictDemoBox)->ArgName("sat")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_LiftTrial)
     ->ArgNames({"rate", "iters", "shake", "cyl", "padroll", "freeze"})
     ->Args({240, 20, 1, 0, 1, 1})
@@ -225,9 +246,10 @@ Grasp ycb_grasp(const Scene& scene, const SettledScene& st, const GripperSpec& g
   return grasp;
 }
 
-/// Args: scan (index into kYcbScans), hulls (0 shipped V-HACD, 1 decompose_mesh).
-/// Default protocol (240 Hz, shake on). Compare its real_time_factor with
-/// BM_LiftTrial's in the same run.
+/// Args: scan (index into kYcbScans), hulls (0 shipped V-HACD, 1
+/// decompose_mesh), sat (LiftProtocol::gripper_sat: the SAT narrow phase for
+/// gripper pairs, the default, or GJK/EPA). Default protocol otherwise (240
+/// Hz, shake on). Compare its real_time_factor with BM_LiftTrial's in the same run.
 void BM_LiftTrialYcb(benchmark::State& state) {
   const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
   if (!fs::is_directory(dir)) {
@@ -237,14 +259,15 @@ void BM_LiftTrialYcb(benchmark::State& state) {
   const Scene scene = ycb_scene(dir, state.range(1) == 0);
   const SettledScene st = settle(scene, SettleParams{});
   const GripperSpec g;
-  const LiftProtocol p;
+  LiftProtocol p;
+  p.gripper_sat = state.range(2) != 0;
   const Grasp grasp = ycb_grasp(scene, st, g);
   time_trials(state, scene, st, g, grasp, p);
   state.counters["pieces"] = static_cast<double>(scene.objects[0].shape.pieces.size());
 }
 BENCHMARK(BM_LiftTrialYcb)
-    ->ArgNames({"scan", "own_hulls"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"scan", "own_hulls", "sat"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond);
 
 /// `decompose` on a full YCB scan (15 728 triangles) per iteration; counters:
