@@ -5,6 +5,8 @@
 /// into the extrusion model by the loop (loop/loop.hpp), as `graspcell sense`
 /// does. The objects stand apart, at rest, so settling would not move them
 /// and is skipped: the loop is given the scene's poses as settled.
+#include <stdlib.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -67,13 +70,21 @@ inline std::string seeded_scene_yaml(std::uint64_t seed, int count = 5) {
   return s.str();
 }
 
-/// Writes `yaml` to a file in the temporary directory and loads it.
+/// Writes `yaml` to `stem`.yaml in a fresh temporary directory (mkdtemp: tests
+/// run in parallel), loads it and removes the directory.
 inline Scene load_scene_text(const std::string& yaml, const std::string& stem) {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / ("graspcell_" + stem + ".yaml");
+  std::string dir = (std::filesystem::temp_directory_path() / ("graspcell_" + stem + "_XXXXXX")).string();
+  if (mkdtemp(dir.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + dir);
+  const std::filesystem::path file = std::filesystem::path(dir) / (stem + ".yaml");
   std::ofstream(file) << yaml;
-  Scene scene = load_scene(file);
-  std::filesystem::remove(file);
-  return scene;
+  struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } remove{dir};
+  return load_scene(file);
 }
 
 /// A scene's surface model from its stereo pair, and the stereo stage's time.

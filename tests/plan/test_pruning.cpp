@@ -10,6 +10,7 @@
 #include "fixtures.hpp"
 #include "parsing/load.hpp"
 #include "real_scenes.hpp"
+#include "../scene/test_files.hpp"
 
 namespace graspcell {
 namespace {
@@ -118,13 +119,8 @@ TEST(Pruning, BestPerGripperAndObjectAreArgmaxes) {
 
 TEST(Pruning, WeightsFileSetsExhaustive) {
   // The plan: section's exhaustive flag (scene/load.cpp), and its check.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspcell_test_pruning";
-  std::filesystem::create_directories(dir);
-  auto write = [&](const char* name, const char* text) {
-    const auto file = dir / name;
-    std::ofstream(file) << text;
-    return file;
-  };
+  const testing::TempDir dir;
+  auto write = [&](const char* name, const char* text) { return dir.write(name, text); };
   EXPECT_TRUE(load_plan_params(write("on.yaml", "plan: {exhaustive: true}\n")).exhaustive);
   EXPECT_FALSE(load_plan_params(write("off.yaml", "plan: {threads: 1}\n")).exhaustive);
   EXPECT_THROW(load_plan_params(write("bad.yaml", "plan: {exhaustive: maybe}\n")), InputError);
@@ -133,7 +129,6 @@ TEST(Pruning, WeightsFileSetsExhaustive) {
   EXPECT_EQ(w.weights.friction_alignment, 0.5);
   EXPECT_EQ(w.weights.gravity_torque, 2.0);
   EXPECT_EQ(w.gravity_torque_scale, 0.1);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -3,10 +3,9 @@
 /// platform 0.6 x 0.6 m, rig at 0.75 m looking down, a 0.06 x 0.04 x 0.05 m
 /// box at (-0.1, 0.05) and an r 0.03 m, h 0.08 m cylinder at (0.1, -0.05).
 /// Also the scene `graspcell generate --seed S --objects N` writes.
-#include <filesystem>
-#include <fstream>
 #include <string>
 
+#include "../scene/test_files.hpp"
 #include "parsing/load.hpp"
 #include "scene/scene.hpp"
 #include "scenegen/generate.hpp"
@@ -43,19 +42,17 @@ inline Scene demo_scene() {
 }
 
 /// The scene of `graspcell generate --seed seed --objects objects` (objects
-/// apart, at their generated poses), loaded through a temporary file; a
-/// positive `focal_length` (px) is `--focal-length`.
+/// apart, at their generated poses), loaded through a file in a temporary
+/// directory of its own (tests run in parallel); a positive `focal_length`
+/// (px) is `--focal-length`.
 inline Scene generated_scene(std::uint64_t seed, int objects, double focal_length = 0.0) {
   GenerateOptions options;
   options.seed = seed;
   options.objects = objects;
   if (focal_length > 0.0) options.focal_length = focal_length;
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("graspcell_generated_" + std::to_string(seed) + "_" + std::to_string(objects) + ".yaml");
-  std::ofstream(file) << generate_scene_yaml(options);
-  Scene scene = load_scene(file);
-  std::filesystem::remove(file);
-  return scene;
+  const TempDir dir;
+  return load_scene(dir.write("generated_" + std::to_string(seed) + "_" + std::to_string(objects) + ".yaml",
+                              generate_scene_yaml(options)));
 }
 
 }  // namespace graspcell::testing
