@@ -37,6 +37,7 @@ pad_damping: 100.0              # N s/m, contact damping of padded fingers
 pad_friction_scale: 1.5         # padded pads' friction = gripper friction x this
 gripper_sat: true               # SAT narrow phase for pairs with a palm or finger (docs/physics.md, Narrow phase)
 gripper_margin: 0.001           # m, collision margin of palm and fingers, inside their envelope
+cylinder_sides: 32              # cylinders as 32-sided prisms with features, so SAT applies (0: implicit cylinder)
 verdict:                        # a grasp's robust verdict: seeded perturbed trials (docs/physics.md, Robust verdict)
   min_trials: 4                 # perturbed trials before the first stop test
   max_trials: 16                # at most (0: no verdict, the nominal trial only)

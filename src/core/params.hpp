@@ -151,6 +151,11 @@ struct LiftProtocol {
   /// m, > 0: collision margin of the palm and finger shapes, inside their
   /// envelope (at most 80 % of a box's smallest half extent).
   double gripper_margin = 0.001;
+  /// Sides of the right prism a cylinder object is simulated as in the
+  /// trial (a hull with polyhedral features, so the gripper's SAT narrow
+  /// phase applies; same area and inertia), >= 8; 0: Bullet's implicit
+  /// cylinder (GJK/EPA; docs/physics.md, "Narrow phase").
+  int cylinder_sides = 32;
   VerdictParams verdict;           ///< the robust verdict's ensemble (`verdict:` in the protocol file)
 };
 

@@ -328,6 +328,7 @@ physics::WorldSettings world_settings(const LiftProtocol& p) {
   ws.gripper_rolling_friction = p.pad_rolling_friction;
   ws.gripper_sat = p.gripper_sat;
   ws.gripper_margin = p.gripper_margin;
+  ws.cylinder_sides = p.cylinder_sides;
   return ws;
 }
 

@@ -174,6 +174,32 @@ BuiltShape build_pieces(World& world, const std::vector<ConvexPiece>& pieces, co
   return out;
 }
 
+/// A cylinder (axis z_O, centred at O) as a right prism of
+/// settings().cylinder_sides sides: a hull with polyhedral features whose
+/// cross-section has the circle's area, with the cylinder's exact inertia.
+BuiltShape build_prism(World& world, const ShapeSpec& spec, double mass) {
+  const int n = world.settings().cylinder_sides;
+  // Circumradius of the regular n-gon of area pi r^2.
+  const double r = spec.radius * std::sqrt(2.0 * M_PI / (n * std::sin(2.0 * M_PI / n)));
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    for (const double z : {-spec.height / 2, spec.height / 2})
+      hull->addPoint(btVector3(btScalar(r * std::cos(a)), btScalar(r * std::sin(a)), btScalar(z)), false);
+  }
+  hull->setMargin(btScalar(world.settings().margin));
+  hull->recalcLocalAabb();
+  hull->initializePolyhedralFeatures();
+  BuiltShape out;
+  out.shape = world.own_shape(std::move(hull));
+  if (mass > 0.0) {
+    const double r2 = spec.radius * spec.radius;
+    const double side = mass * (3.0 * r2 + spec.height * spec.height) / 12.0;
+    out.inertia = btVector3(btScalar(side), btScalar(side), btScalar(mass * r2 / 2.0));
+  }
+  return out;
+}
+
 BuiltShape build_shape(World& world, const ShapeSpec& spec, double mass, const std::string& name) {
   const double margin = world.settings().margin;
   BuiltShape out;
@@ -187,6 +213,7 @@ BuiltShape build_shape(World& world, const ShapeSpec& spec, double mass, const s
     }
     case ShapeKind::Cylinder: {
       if (!(spec.radius > 0.0 && spec.height > 0.0)) throw std::invalid_argument(name + ": cylinder size must be > 0");
+      if (world.settings().cylinder_sides > 0) return build_prism(world, spec, mass);
       auto cyl = std::make_unique<btCylinderShapeZ>(to_bt(Eigen::Vector3d(spec.radius, spec.radius, spec.height / 2)));
       cyl->setMargin(btScalar(margin));
       out.shape = world.own_shape(std::move(cyl));

@@ -41,6 +41,12 @@ struct WorldSettings {
   /// envelope (rounded edges of this radius): GJK then resolves contacts up
   /// to this deep on the shapes' cores, without EPA (docs/physics.md, "Narrow phase").
   double gripper_margin = 0.001;
+  /// > 0: cylinder objects are right prisms of this many sides (a convex
+  /// hull with polyhedral features, of the cylinder's cross-section area and
+  /// exact inertia), so the gripper's SAT narrow phase applies to them too;
+  /// 0: Bullet's implicit btCylinderShape, which has no features and goes
+  /// through GJK/EPA (docs/physics.md, "Narrow phase").
+  int cylinder_sides = 0;
   // Plastic bags (docs/physics.md, "Plastic bags"): a rigid shell with
   // compliant contact, held to its item by a 6-DOF spring with small limits.
   double bag_contact_stiffness = 10000.0;  ///< N/m, shell contacts (the loose film taking up its gap)

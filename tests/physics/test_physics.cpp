@@ -262,6 +262,46 @@ TEST(Lift, TopGraspOnTheDemoCylinderHolds) {
   EXPECT_EQ(shaken.object, 1);
 }
 
+TEST(Lift, LyingCylinderPrismIsGraspedAcrossItsAxisWithoutDeepContacts) {
+  // A cylinder r 0.03 m, h 0.12 m lying along x_W, grasped from above across
+  // its axis at five places along it and two heights. As a 32-sided prism
+  // with polyhedral features (cylinder_sides) the fingers' SAT narrow phase
+  // keeps every contact shallow: no trial may end unstable even with
+  // max_penetration cut from 10 to 3 mm, and the centred grasp lifts (as
+  // Bullet's implicit cylinder, cylinder_sides 0, the centred grasp's
+  // approach collides).
+  Scene s;
+  ObjectSpec c;
+  c.name = "lying_cylinder";
+  c.shape.kind = ShapeKind::Cylinder;
+  c.shape.radius = 0.03;
+  c.shape.height = 0.12;
+  c.mass = 0.2;
+  c.friction = 0.6;
+  c.X_WO = at(0.0, 0.0, 0.0305);
+  c.X_WO.linear() = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  s.objects.push_back(c);
+  SettleParams no_roll;  // an implicit cylinder settling on its side rolls on without rolling friction
+  no_roll.rolling_friction = 0.01;
+  const SettledScene st = settle(s, no_roll);
+  ASSERT_TRUE(st.at_rest);
+  const Eigen::Vector3d p = st.X_WO[0].translation();
+  const GripperSpec g;
+  LiftProtocol strict;
+  strict.max_penetration = 0.003;
+  ASSERT_EQ(strict.cylinder_sides, 32);
+  for (const double x : {-0.04, -0.02, 0.0, 0.02, 0.04}) {
+    for (const double clearance : {0.005, 0.015}) {
+      const Eigen::Vector3d p_WG(p.x() + x, p.y(), top_height(g, clearance));
+      const LiftOutcome out = run_lift_trial(s, st, g, top_grasp(p_WG, 0.08), strict);
+      EXPECT_NE(out.failure, LiftFailure::UnstableSimulation)
+          << "x " << x << ", clearance " << clearance << ": "
+          << (out.instability ? out.instability->condition : std::string());
+      if (x == 0.0) EXPECT_TRUE(out.success) << "clearance " << clearance << ": " << (out.failure ? name(*out.failure) : "");
+    }
+  }
+}
+
 TEST(Lift, HeavyBoxIsDropped) {
   // 5 kg weighs 49 N; 20 N drives through the linkage squeeze with 30 N per
   // side, friction 0.8 * 0.6 on two sides holds at most 28.8 N.
@@ -458,8 +498,9 @@ TEST(Interface, GroovedPadsHoldAStandingCylinderThroughTheShakeBetterThanFlat) {
   // x_G tugs by friction only; each grooved pad's V touches it along two
   // lines and centres it. Over three object frictions the grooved gripper
   // must hold every time and tilt the cylinder less than flat pads do
-  // (a dropped cylinder counts as 90 deg).
-  int flat_held = 0;
+  // (a dropped cylinder counts as 90 deg). The cylinder is a 32-sided prism
+  // (cylinder_sides): flat pads then hold all three (0.4 deg of tilt in all)
+  // where, on Bullet's implicit cylinder, GJK's one contact point let two drop.
   double flat_tilt = 0.0;
   double grooved_tilt = 0.0;
   for (const double friction : {0.3, 0.4, 0.6}) {
@@ -473,11 +514,9 @@ TEST(Interface, GroovedPadsHoldAStandingCylinderThroughTheShakeBetterThanFlat) {
     const LiftOutcome v = run_lift_trial(s, st, grooved, grasp, {});
     EXPECT_TRUE(v.success) << "friction " << friction << ": " << (v.failure ? name(*v.failure) : "");
     EXPECT_LT(v.tilt_deg, 5.0) << "friction " << friction;
-    flat_held += f.success ? 1 : 0;
     flat_tilt += f.success ? f.tilt_deg : 90.0;
     grooved_tilt += v.success ? v.tilt_deg : 90.0;
   }
-  EXPECT_LT(flat_held, 3);
   EXPECT_LT(grooved_tilt, flat_tilt);
 }
 

@@ -248,6 +248,7 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.pad_friction_scale, d.pad_friction_scale);
   EXPECT_EQ(p.gripper_sat, d.gripper_sat);
   EXPECT_EQ(p.gripper_margin, d.gripper_margin);
+  EXPECT_EQ(p.cylinder_sides, d.cylinder_sides);
   EXPECT_EQ(p.verdict.min_trials, d.verdict.min_trials);
   EXPECT_EQ(p.verdict.max_trials, d.verdict.max_trials);
   EXPECT_EQ(p.verdict.batch, d.verdict.batch);
@@ -328,6 +329,20 @@ TEST(LoadProtocol, FreezeUntilReachedAndItsWakeDistance) {
     ADD_FAILURE() << "a zero wake distance was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("w.yaml:2: wake_distance"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadProtocol, CylinderSidesAreZeroOrAtLeastEight) {
+  TempDir dir;
+  EXPECT_EQ(load_protocol(dir.write("a.yaml", "cylinder_sides: 0\n")).cylinder_sides, 0);
+  EXPECT_EQ(load_protocol(dir.write("b.yaml", "cylinder_sides: 8\n")).cylinder_sides, 8);
+  for (const char* bad : {"cylinder_sides: 5\n", "cylinder_sides: -1\n", "cylinder_sides: 12.5\n"}) {
+    try {
+      load_protocol(dir.write("c.yaml", std::string("time_step: 0.004\n") + bad));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml:2: cylinder_sides"), std::string::npos) << e.what();
+    }
   }
 }
 
