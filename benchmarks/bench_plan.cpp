@@ -23,6 +23,9 @@ namespace {
 
 using namespace plan_detail;
 
+/// The shipped protocol's path, as the loop passes it to plan().
+const ApproachPath kPath = approach_path(LiftProtocol{});
+
 struct Demo {
   SurfaceModel model = test::demo_model();
   GripperSpec gripper = test::default_gripper();
@@ -37,20 +40,25 @@ const Demo& demo() {
   return d;
 }
 
+/// path 0: criterion 1 at the grasp pose only (a zero-length path, as
+/// before the approach was checked); 1: along the shipped protocol's path.
 void BM_Plan(benchmark::State& state) {
   const Demo& d = demo();
   PlanParams p;
   p.threads = static_cast<int>(state.range(0));
+  const ApproachPath path = state.range(1) ? kPath : ApproachPath{};
   size_t n = 0;
   for (auto _ : state) {
-    const PlanResult r = plan(d.model, {d.gripper}, {}, CriteriaWeights{}, p);
+    const PlanResult r = plan(d.model, {d.gripper}, {}, CriteriaWeights{}, p, path);
     n = r.candidates.size();
     benchmark::DoNotOptimize(r.best);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
   state.counters["candidates"] = static_cast<double>(n);
 }
-BENCHMARK(BM_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Plan)
+    ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})
+    ->ArgNames({"threads", "path"})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_GenerateCandidates(benchmark::State& state) {
   const Demo& d = demo();
@@ -144,7 +152,7 @@ void BM_CandidateCost(benchmark::State& state) {
         benchmark::DoNotOptimize(below_platform(g, c.grasp.X_WG, c.grasp.opening));
       } else {
         benchmark::DoNotOptimize(evaluate_criteria(f.model, f.bounds, o, {}, g, c.grasp.X_WG, c.grasp.opening, p,
-                                                   w.contact_tolerance, nullptr));
+                                                   w.contact_tolerance, nullptr, kPath));
       }
     }
   }
@@ -317,7 +325,7 @@ void BM_Real_CoarseStage(benchmark::State& state) {
   per_candidate(state, [&w](const RealFive& r, const Candidate& c) {
     const CriteriaValues cheap = cheap_optimistic(pose_criteria(r.object(c), c.grasp.X_WG), 1000, w);
     benchmark::DoNotOptimize(coarse_stage(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
-                                          c.grasp.opening, PlanParams{}, w.contact_tolerance, cheap));
+                                          c.grasp.opening, PlanParams{}, w.contact_tolerance, cheap, kPath));
   });
 }
 BENCHMARK(BM_Real_CoarseStage);
@@ -325,7 +333,7 @@ BENCHMARK(BM_Real_CoarseStage);
 void BM_Real_FullEvaluation(benchmark::State& state) {
   per_candidate(state, [](const RealFive& r, const Candidate& c) {
     benchmark::DoNotOptimize(evaluate_criteria(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
-                                               c.grasp.opening, PlanParams{}, 0.003, nullptr));
+                                               c.grasp.opening, PlanParams{}, 0.003, nullptr, kPath));
   });
 }
 BENCHMARK(BM_Real_FullEvaluation);
@@ -385,7 +393,7 @@ BENCHMARK(BM_BatchDispatch)
 void BM_NormaliseAndScore(benchmark::State& state) {
   const Demo& d = demo();
   const CriteriaValues v = evaluate_criteria(d.model, d.model.objects[1], {}, d.gripper, d.X_WG,
-                                             d.gripper.opening_max, d.params, 0.003)
+                                             d.gripper.opening_max, d.params, 0.003, kPath)
                                .values;
   const CriteriaWeights w;
   for (auto _ : state) benchmark::DoNotOptimize(weighted_score(normalise(v, w), w.weights));

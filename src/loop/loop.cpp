@@ -262,7 +262,8 @@ class Run {
 
   void plan() {
     check_candidate_limit(*result_.model, in_.grippers.size(), in_.scene.source);
-    result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, in_.plan_params);
+    result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, in_.plan_params,
+                                   approach_path(in_.protocol));
   }
 
   void execute(const std::vector<TrialRequest>& trials) {

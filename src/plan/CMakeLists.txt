@@ -1,4 +1,4 @@
-add_library(graspcell_plan plan.cpp candidates.cpp criteria.cpp collision.cpp elimination.cpp)
+add_library(graspcell_plan plan.cpp candidates.cpp criteria.cpp collision.cpp approach.cpp elimination.cpp)
 # plan.hpp includes model/model.hpp, which includes OpenCV's core header
 # (declarations only: no OpenCV symbol is used here, so none is linked).
 target_include_directories(graspcell_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${OpenCV_INCLUDE_DIRS})

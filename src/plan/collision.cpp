@@ -22,38 +22,62 @@ std::array<Vector3d, 8> box_corners(const OrientedBox& box) {
   return corners;
 }
 
-/// The box's cross-section over world z in [z_lo, z_hi] (clipped to the
-/// box's own z-range), projected to xy: a CCW convex polygon. Empty if the
-/// z-ranges overlap by no more than kTouchTolerance.
-Polygon2 box_section(const OrientedBox& box, double z_lo, double z_hi) {
+/// The vertices of a swept box's hull, a superset of them in fact: the box's
+/// 8 corners, then (if `sweep` is non-zero) the same translated by `sweep`.
+struct SweptCorners {
+  std::array<Vector3d, 16> points;
+  int count = 8;
+};
+
+SweptCorners swept_corners(const OrientedBox& box, const Vector3d& sweep) {
+  SweptCorners hull;
   const auto corners = box_corners(box);
+  std::copy(corners.begin(), corners.end(), hull.points.begin());
+  if (sweep.isZero()) return hull;
+  for (int i = 0; i < 8; ++i) hull.points[static_cast<size_t>(i + 8)] = corners[static_cast<size_t>(i)] + sweep;
+  hull.count = 16;
+  return hull;
+}
+
+/// The cross-section of the convex hull of `box` and `box` translated by
+/// `sweep` over world z in [z_lo, z_hi] (clipped to the hull's z-range),
+/// projected to xy: a CCW convex polygon. Empty if the z-ranges overlap by no
+/// more than kTouchTolerance. The section's vertices are the hull's vertices
+/// in the slab and its edges' crossings with the slab's planes; every hull
+/// edge is a box edge at either end or a corner's sweep segment, and any other
+/// of these segments lies in the hull, so their crossings add no point outside.
+Polygon2 swept_section(const OrientedBox& box, const Vector3d& sweep, double z_lo, double z_hi) {
+  const SweptCorners hull = swept_corners(box, sweep);
+  const auto begin = hull.points.begin();
+  const auto end = begin + hull.count;
   double box_lo = std::numeric_limits<double>::infinity();
   double box_hi = -box_lo;
-  for (const auto& c : corners) {
-    box_lo = std::min(box_lo, c.z());
-    box_hi = std::max(box_hi, c.z());
+  for (auto c = begin; c != end; ++c) {
+    box_lo = std::min(box_lo, c->z());
+    box_hi = std::max(box_hi, c->z());
   }
   const double lo = std::max(z_lo, box_lo);
   const double hi = std::min(z_hi, box_hi);
   if (hi - lo <= kTouchTolerance) return {};
   std::vector<Vector2d> points;
-  for (const auto& c : corners)
-    if (c.z() >= lo && c.z() <= hi) points.push_back(c.head<2>());
-  // The 12 edges join corners whose indices differ in one bit.
-  for (int i = 0; i < 8; ++i) {
-    for (int bit = 1; bit < 8; bit <<= 1) {
-      const int j = i | bit;
-      if (j == i) continue;
-      const Vector3d& a = corners[i];
-      const Vector3d& b = corners[j];
-      const double dz = b.z() - a.z();
-      if (std::abs(dz) < 1e-15) continue;
-      for (double plane : {lo, hi}) {
-        const double t = (plane - a.z()) / dz;
-        if (t > 0.0 && t < 1.0) points.push_back((a + t * (b - a)).head<2>());
-      }
+  for (auto c = begin; c != end; ++c)
+    if (c->z() >= lo && c->z() <= hi) points.push_back(c->head<2>());
+  auto cut = [&](const Vector3d& a, const Vector3d& b) {
+    const double dz = b.z() - a.z();
+    if (std::abs(dz) < 1e-15) return;
+    for (double plane : {lo, hi}) {
+      const double t = (plane - a.z()) / dz;
+      if (t > 0.0 && t < 1.0) points.push_back((a + t * (b - a)).head<2>());
     }
-  }
+  };
+  // The 12 edges of a box join corners whose indices differ in one bit.
+  for (int end_offset = 0; end_offset < hull.count; end_offset += 8)
+    for (int i = 0; i < 8; ++i)
+      for (int bit = 1; bit < 8; bit <<= 1)
+        if ((i | bit) != i) cut(hull.points[static_cast<size_t>(end_offset + i)],
+                                hull.points[static_cast<size_t>(end_offset + (i | bit))]);
+  if (hull.count == 16)
+    for (size_t i = 0; i < 8; ++i) cut(hull.points[i], hull.points[i + 8]);
   return convex_hull(std::move(points));
 }
 
@@ -132,7 +156,11 @@ Polygon2 convex_hull(std::vector<Vector2d> points) {
 }
 
 bool box_extrusion_overlap(const OrientedBox& box, const Extrusion& extrusion) {
-  const Polygon2 section = box_section(box, extrusion.z_bottom, extrusion.z_top);
+  return swept_box_extrusion_overlap(box, Vector3d::Zero(), extrusion);
+}
+
+bool swept_box_extrusion_overlap(const OrientedBox& box, const Vector3d& sweep, const Extrusion& extrusion) {
+  const Polygon2 section = swept_section(box, sweep, extrusion.z_bottom, extrusion.z_top);
   return convex_polygon_overlap(section, extrusion.polygon);
 }
 
@@ -165,22 +193,62 @@ bool box_box_overlap(const OrientedBox& a, const OrientedBox& b) {
   return true;
 }
 
+bool swept_box_box_overlap(const OrientedBox& a, const Vector3d& sweep, const OrientedBox& b) {
+  if (sweep.isZero()) return box_box_overlap(a, b);
+  const Eigen::Matrix3d A = a.X_WB.linear();
+  const Eigen::Matrix3d B = b.X_WB.linear();
+  const Vector3d s = sweep.normalized();
+  // Face normals and edge directions of the hull: A's axes and the sweep;
+  // of the box: B's axes. Separating-axis candidates: the normals of either,
+  // the cross products of an edge direction of each.
+  std::array<Vector3d, 22> axes;
+  size_t n = 0;
+  for (int i = 0; i < 3; ++i) {
+    axes[n++] = A.col(i);
+    axes[n++] = B.col(i);
+    axes[n++] = A.col(i).cross(s);
+    axes[n++] = s.cross(B.col(i));
+    for (int j = 0; j < 3; ++j) axes[n++] = A.col(i).cross(B.col(j));
+  }
+  const Vector3d ca = a.X_WB.translation();
+  const Vector3d cb = b.X_WB.translation();
+  for (size_t k = 0; k < n; ++k) {
+    const double length = axes[k].norm();
+    if (length < 1e-6) continue;  // parallel edges add no axis
+    const Vector3d axis = axes[k] / length;
+    const double ra = a.half_extents.dot((A.transpose() * axis).cwiseAbs());
+    const double rb = b.half_extents.dot((B.transpose() * axis).cwiseAbs());
+    const double pa = axis.dot(ca);
+    const double pa_end = pa + axis.dot(sweep);
+    const double a_lo = std::min(pa, pa_end) - ra;
+    const double a_hi = std::max(pa, pa_end) + ra;
+    const double pb = axis.dot(cb);
+    if (a_hi <= pb - rb + kTouchTolerance || pb + rb <= a_lo + kTouchTolerance) return false;
+  }
+  return true;
+}
+
 bool box_obstacle_overlap(const OrientedBox& box, const ObstacleSpec& obstacle) {
+  return swept_box_obstacle_overlap(box, Vector3d::Zero(), obstacle);
+}
+
+bool swept_box_obstacle_overlap(const OrientedBox& box, const Vector3d& sweep, const ObstacleSpec& obstacle) {
   const ShapeSpec& shape = obstacle.shape;
   if (shape.kind == ShapeKind::Box) {
-    return box_box_overlap(box, OrientedBox{obstacle.X_WO, shape.size / 2});
+    return swept_box_box_overlap(box, sweep, OrientedBox{obstacle.X_WO, shape.size / 2});
   }
   if (shape.kind == ShapeKind::Cylinder) {
     const Vector3d axis = obstacle.X_WO.linear().col(2);
     if (std::abs(axis.z()) >= 1.0 - 1e-9) {
       const Vector3d c = obstacle.X_WO.translation();
-      const Polygon2 section = box_section(box, c.z() - shape.height / 2, c.z() + shape.height / 2);
+      const Polygon2 section = swept_section(box, sweep, c.z() - shape.height / 2, c.z() + shape.height / 2);
       if (section.size() < 3) return false;
       const Vector2d centre = c.head<2>();
       return strictly_inside_convex(section, centre) ||
              boundary_distance(section, centre) < shape.radius - kTouchTolerance;
     }
-    return box_box_overlap(box, OrientedBox{obstacle.X_WO, Vector3d(shape.radius, shape.radius, shape.height / 2)});
+    return swept_box_box_overlap(box, sweep,
+                                 OrientedBox{obstacle.X_WO, Vector3d(shape.radius, shape.radius, shape.height / 2)});
   }
   if (shape.mesh.vertices.empty()) return false;
   Vector3d lo = shape.mesh.vertices.front();
@@ -192,7 +260,7 @@ bool box_obstacle_overlap(const OrientedBox& box, const ObstacleSpec& obstacle) 
   OrientedBox bound;
   bound.X_WB = obstacle.X_WO * Eigen::Translation3d((lo + hi) / 2);
   bound.half_extents = (hi - lo) / 2;
-  return box_box_overlap(box, bound);
+  return swept_box_box_overlap(box, sweep, bound);
 }
 
 bool box_below_platform(const OrientedBox& box) {
@@ -253,19 +321,31 @@ bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obsta
 
 bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
-  for (const auto& part : gripper_boxes_W(gripper, X_WG, opening)) {
+  return swept_gripper_collision(model, bounds, obstacles, gripper_boxes_W(gripper, X_WG, opening), Vector3d::Zero(),
+                                 nullptr);
+}
+
+bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bounds,
+                             const std::vector<ObstacleSpec>& obstacles, const std::vector<GripperBox>& boxes_W,
+                             const Vector3d& sweep, const ModelObject* skip) {
+  for (const auto& part : boxes_W) {
     const OrientedBox& box = part.box;
-    if (box_below_platform(box)) return true;
-    for (const auto& obstacle : obstacles)
-      if (box_obstacle_overlap(box, obstacle)) return true;
-    // A box overlaps an extrusion only if their world bounds meet (closed test: touching bounds go on).
+    const SweptCorners hull = swept_corners(box, sweep);
     Eigen::AlignedBox3d box_bounds;
-    for (const auto& c : box_corners(box)) box_bounds.extend(c);
+    for (int i = 0; i < hull.count; ++i) {
+      const Vector3d& c = hull.points[static_cast<size_t>(i)];
+      if (c.z() < -kTouchTolerance) return true;  // below the platform
+      box_bounds.extend(c);
+    }
+    for (const auto& obstacle : obstacles)
+      if (swept_box_obstacle_overlap(box, sweep, obstacle)) return true;
+    // A hull overlaps an extrusion only if their world bounds meet (closed test: touching bounds go on).
     for (size_t o = 0; o < model.objects.size(); ++o) {
-      if (!bounds.objects[o].intersects(box_bounds)) continue;
+      if (&model.objects[o] == skip || !bounds.objects[o].intersects(box_bounds)) continue;
       const auto& extrusions = model.objects[o].extrusions;
       for (size_t k = 0; k < extrusions.size(); ++k)
-        if (bounds.extrusions[o][k].intersects(box_bounds) && box_extrusion_overlap(box, extrusions[k])) return true;
+        if (bounds.extrusions[o][k].intersects(box_bounds) && swept_box_extrusion_overlap(box, sweep, extrusions[k]))
+          return true;
     }
   }
   return false;

@@ -316,9 +316,9 @@ int surface_contact_upper_bound(const ModelObject& object, const GripperSpec& gr
 CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                          const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                          const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
-                         double contact_tolerance, const CriteriaValues& cheap) {
+                         double contact_tolerance, const CriteriaValues& cheap, const ApproachPath& path) {
   CoarseStage stage;
-  stage.collision = collision(model, bounds, obstacles, gripper, X_WG, opening);
+  stage.collision = approach_phase(model, bounds, obstacles, gripper, X_WG, opening, path);
   stage.faces = probe_pads(object, gripper, X_WG, opening, params, PadSamples::Coarse);
   stage.contact = has_contact(stage.faces);
   stage.clearance_upper = clearance(stage.faces);
@@ -345,21 +345,25 @@ CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, c
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
                              const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                              const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
-                             double contact_tolerance) {
+                             double contact_tolerance, const ApproachPath& path) {
   return evaluate_criteria(model, model_bounds(model), object, obstacles, gripper, X_WG, opening, params,
-                           contact_tolerance, nullptr);
+                           contact_tolerance, nullptr, path);
 }
 
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                              const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                              const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
-                             double contact_tolerance, const CoarseStage* coarse) {
+                             double contact_tolerance, const CoarseStage* coarse, const ApproachPath& path) {
   Evaluation result;
   CriteriaValues& v = result.values;
   v = pose_criteria(object, X_WG);
-  v.collision = coarse ? coarse->collision : collision(model, bounds, obstacles, gripper, X_WG, opening);
   const auto faces = coarse ? complete_probe(object, gripper, X_WG, opening, params, coarse->faces)
                             : probe_pads(object, gripper, X_WG, opening, params);
+  result.collision = coarse ? coarse->collision : approach_phase(model, bounds, obstacles, gripper, X_WG, opening, path);
+  if (result.collision == CollisionPhase::None &&
+      lift_collision(model, bounds, object, obstacles, gripper, X_WG, closed_opening(faces, gripper, opening), path))
+    result.collision = CollisionPhase::Lift;
+  v.collision = result.collision != CollisionPhase::None;
   v.clearance = clearance(faces);
   v.angle_stddev = angle_stddev(faces);
   v.clearance_deviation = clearance_deviation(faces);

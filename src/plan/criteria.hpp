@@ -23,14 +23,33 @@ inline constexpr double kTouchTolerance = 1e-9;
 /// polygon) against the extrusion polygon (edge crossing or containment).
 bool box_extrusion_overlap(const OrientedBox& box, const Extrusion& extrusion);
 
+/// True if the volume the box sweeps when translated by `sweep` (m, world)
+/// -- the convex hull of the box and the box translated by `sweep` -- and the
+/// extrusion overlap by more than kTouchTolerance. Exact, as
+/// box_extrusion_overlap (which is this with a zero sweep): the hull's
+/// cross-section over the extrusion's z-range projected to xy is a convex
+/// polygon.
+bool swept_box_extrusion_overlap(const OrientedBox& box, const Eigen::Vector3d& sweep, const Extrusion& extrusion);
+
 /// True if two oriented boxes overlap (separating-axis test, 15 axes).
 bool box_box_overlap(const OrientedBox& a, const OrientedBox& b);
+
+/// True if box `a` swept by `sweep` (m, world; the hull as in
+/// swept_box_extrusion_overlap) and box `b` overlap by more than
+/// kTouchTolerance: separating-axis test over the face normals and edge
+/// cross products of both (A's and B's axes, the sweep). A zero sweep is
+/// box_box_overlap.
+bool swept_box_box_overlap(const OrientedBox& a, const Eigen::Vector3d& sweep, const OrientedBox& b);
 
 /// True if the box overlaps the obstacle. Box obstacles are exact; an upright
 /// cylinder (axis within 1e-9 of z_W) is exact (cross-section polygon vs
 /// circle); a tilted cylinder or a mesh is replaced by its bounding box in O
 /// (conservative).
 bool box_obstacle_overlap(const OrientedBox& box, const ObstacleSpec& obstacle);
+
+/// The same for the box swept by `sweep` (m, world), with the same exactness
+/// (a zero sweep is box_obstacle_overlap).
+bool swept_box_obstacle_overlap(const OrientedBox& box, const Eigen::Vector3d& sweep, const ObstacleSpec& obstacle);
 
 /// True if any corner of the box lies below the platform top (z < -kTouchTolerance).
 bool box_below_platform(const OrientedBox& box);
@@ -59,6 +78,54 @@ bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obsta
 /// identical results, extrusions whose bounds the box misses are skipped.
 bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening);
+
+/// True if any of `boxes_W` (gripper boxes in world), each swept by `sweep`
+/// (m, world), lies below the platform top, overlaps an obstacle or overlaps
+/// an extrusion of a model object other than `skip` (an element of
+/// model.objects, or null for none); `bounds` = model_bounds(model). With a
+/// zero sweep and no skip, this is collision() at the boxes' pose.
+bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bounds,
+                             const std::vector<ObstacleSpec>& obstacles, const std::vector<GripperBox>& boxes_W,
+                             const Eigen::Vector3d& sweep, const ModelObject* skip);
+
+/// Where along the lift trial's path (docs/criteria.md, Collision along the
+/// path) criterion 1 first finds an overlap.
+enum class CollisionPhase {
+  None,      ///< no overlap anywhere on the path
+  Grasp,     ///< at the grasp pose (collision())
+  Approach,  ///< on the approach from the pre-grasp pose, fingers at the planned opening
+  Lift,      ///< on the lift, fingers at the closed opening, against the other objects and obstacles
+};
+
+/// The elimination a collision at `phase` gives (Collision, ApproachCollision,
+/// LiftCollision); phase must not be None.
+Elimination collision_elimination(CollisionPhase phase);
+
+/// The pre-grasp pose of a grasp: X_WG moved back path.pregrasp_offset along
+/// -z_G (physics' lift trial starts there).
+Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG, const ApproachPath& path);
+
+/// True if the gripper at `opening` (m) sweeps into the model (any object, the
+/// grasped one included), an obstacle or the platform on the straight
+/// approach from pregrasp_pose(X_WG, path) to X_WG: each box's hull of both
+/// ends. Includes the grasp pose itself.
+bool approach_collision(const SurfaceModel& model, const ModelBounds& bounds,
+                        const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                        const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path);
+
+/// True if the gripper with its fingers at `closed_opening` (m), swept from
+/// X_WG up by path.lift_height along +z_W, overlaps a model object other than
+/// `object` (the grasped one, an element of model.objects, which rises with
+/// it), an obstacle or the platform.
+bool lift_collision(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
+                    const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                    const Eigen::Isometry3d& X_WG, double closed_opening, const ApproachPath& path);
+
+/// Criterion 1 without the lift: Grasp if collision(), else Approach if
+/// approach_collision(), else None.
+CollisionPhase approach_phase(const SurfaceModel& model, const ModelBounds& bounds,
+                              const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                              const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path);
 
 /// Convex hull (CCW, no collinear points) of 2D points; Andrew's monotone chain.
 Polygon2 convex_hull(std::vector<Eigen::Vector2d> points);
@@ -114,6 +181,13 @@ std::vector<FaceProbe> complete_probe(const ModelObject& object, const GripperSp
 /// True if the single finger's face and at least one paired finger's face
 /// each have a ray that meets the object.
 bool has_contact(const std::vector<FaceProbe>& faces);
+
+/// Predicted opening (m) once the fingers have closed on the object: the
+/// fingers close symmetrically about G (midpoint coupling), so the first pad
+/// to touch pushes the object until the other side touches too; the opening
+/// less the smallest gap of the single side and of the paired side, clamped
+/// to [gripper.opening_min, opening]; gripper.opening_min if a side has no hit.
+double closed_opening(const std::vector<FaceProbe>& faces, const GripperSpec& gripper, double opening);
 
 /// Criterion 2 (m): smallest ray gap over all faces; +inf if no ray hits.
 double clearance(const std::vector<FaceProbe>& faces);
@@ -217,7 +291,7 @@ int surface_contact_upper_bound(const ModelObject& object, const GripperSpec& gr
 /// The coarse stage of a candidate: the exact collision test, the coarse pad
 /// rays and what they bound.
 struct CoarseStage {
-  bool collision = false;       ///< criterion 1, exact
+  CollisionPhase collision = CollisionPhase::None; ///< criterion 1 without the lift (approach_phase), exact
   std::vector<FaceProbe> faces; ///< the PadSamples::Coarse probe
   bool contact = false;         ///< both sides hit among the coarse rays (then has_contact of the full probe too)
   double clearance_upper = 0.0; ///< m: clearance of the coarse rays, >= the full clearance (+inf without hits)
@@ -228,32 +302,35 @@ struct CoarseStage {
 /// `cheap` (the cheap stage's optimistic values) with the coarse rays:
 /// clearance <= clearance_upper, clearance_deviation >= that of the coarse
 /// rays (the same gaps, fewer of them), angle_stddev_lower_bound,
-/// surface_contact_upper_bound.
+/// surface_contact_upper_bound. `path`: the lift trial's (approach_phase).
 CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                          const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                          const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
-                         double contact_tolerance, const CriteriaValues& cheap);
+                         double contact_tolerance, const CriteriaValues& cheap, const ApproachPath& path);
 
 /// The raw criteria of a grasp and whether both sides meet the object.
 struct Evaluation {
   CriteriaValues values;
   bool contact = false;  ///< has_contact() of the pad rays
+  CollisionPhase collision = CollisionPhase::None;  ///< where criterion 1 applies (values.collision: not None)
 };
 
 /// All raw criteria of a grasp of `object` (an element of model.objects)
 /// at `opening` (m); `contact_tolerance` (m) as in surface_contact and
-/// friction_alignment (with the gripper's friction).
+/// friction_alignment (with the gripper's friction); criterion 1 along
+/// `path` (approach_phase, then lift_collision at the closed_opening of the
+/// pad rays).
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelObject& object,
-                                 const std::vector<ObstacleSpec>& obstacles,
-                                 const GripperSpec& gripper, const Eigen::Isometry3d& X_WG,
-                                 double opening, const PlanParams& params, double contact_tolerance);
+                             const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
+                             const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
+                             double contact_tolerance, const ApproachPath& path);
 
 /// The same, identical results, with the model's bounds precomputed and, if
 /// `coarse` is given, its collision and rays reused.
 Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                              const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                              const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
-                             double contact_tolerance, const CoarseStage* coarse);
+                             double contact_tolerance, const CoarseStage* coarse, const ApproachPath& path);
 
 // ------------------------------------------------------------- candidates
 

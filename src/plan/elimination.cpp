@@ -7,9 +7,11 @@ namespace graspcell {
 namespace {
 
 /// Every reason with its name, in enumerator order.
-constexpr std::array<std::pair<Elimination, const char*>, 6> kEliminationNames = {{
+constexpr std::array<std::pair<Elimination, const char*>, 8> kEliminationNames = {{
     {Elimination::DegenerateSegment, "degenerate_segment"},
     {Elimination::Collision, "collision"},
+    {Elimination::ApproachCollision, "approach_collision"},
+    {Elimination::LiftCollision, "lift_collision"},
     {Elimination::NoContact, "no_contact"},
     {Elimination::Clearance, "clearance"},
     {Elimination::BelowMinScore, "below_min_score"},

@@ -36,13 +36,16 @@ struct BoundOrder {
 };
 
 /// Throws on parameters plan() cannot work with.
-void validate(const CriteriaWeights& weights, const PlanParams& params) {
+void validate(const CriteriaWeights& weights, const PlanParams& params, const ApproachPath& path) {
   if (params.pad_rays_across < 1 || params.pad_rays_along < 1)
     throw std::invalid_argument("plan: pad ray counts must be >= 1, got " + std::to_string(params.pad_rays_across) +
                                 " x " + std::to_string(params.pad_rays_along));
   if (params.threads < 0 || !(params.tip_clearance >= 0.0))
     throw std::invalid_argument("plan: need threads >= 0 and tip_clearance >= 0, got " +
                                 std::to_string(params.threads) + ", " + std::to_string(params.tip_clearance));
+  if (!(path.pregrasp_offset >= 0.0 && path.lift_height >= 0.0))
+    throw std::invalid_argument("plan: need pregrasp_offset >= 0 and lift_height >= 0, got " +
+                                std::to_string(path.pregrasp_offset) + ", " + std::to_string(path.lift_height));
   weighted_score(CriteriaScores{}, weights.weights);  // throws on a zero weight sum
 }
 
@@ -54,12 +57,13 @@ class Refinement {
  public:
   Refinement(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
              const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights, const PlanParams& params,
-             std::vector<Candidate>& candidates, PlanTiming& timing)
+             const ApproachPath& path, std::vector<Candidate>& candidates, PlanTiming& timing)
       : model_(model),
         grippers_(grippers),
         obstacles_(obstacles),
         weights_(weights),
         params_(params),
+        path_(path),
         candidates_(candidates),
         timing_(timing),
         bounds_(plan_detail::model_bounds(model)),
@@ -115,7 +119,7 @@ class Refinement {
     const GripperSpec& gripper = grippers_[c.gripper];
     const plan_detail::Evaluation e = plan_detail::evaluate_criteria(
         model_, bounds_, model_.objects[c.object], obstacles_, gripper, c.grasp.X_WG, c.grasp.opening, params_,
-        weights_.contact_tolerance, coarse_[id].get());
+        weights_.contact_tolerance, coarse_[id].get(), path_);
     coarse_[id].reset();
     c.bound = false;
     c.values = e.values;
@@ -123,7 +127,7 @@ class Refinement {
     c.score = weighted_score(c.scores, weights_.weights);
     c.eliminated.reset();
     if (c.values.collision) {
-      c.eliminated = Elimination::Collision;
+      c.eliminated = plan_detail::collision_elimination(e.collision);
     } else if (!e.contact) {
       c.eliminated = Elimination::NoContact;
     } else if (c.values.clearance < weights_.clearance_min) {
@@ -164,12 +168,12 @@ class Refinement {
     const GripperSpec& gripper = grippers_[c.gripper];
     auto stage = std::make_unique<plan_detail::CoarseStage>(plan_detail::coarse_stage(
         model_, bounds_, model_.objects[c.object], obstacles_, gripper, c.grasp.X_WG, c.grasp.opening, params_,
-        weights_.contact_tolerance, cheap_[static_cast<size_t>(id)]));
+        weights_.contact_tolerance, cheap_[static_cast<size_t>(id)], path_));
     c.scores = normalise(stage->optimistic, weights_, gripper.interface);
     c.score = weighted_score(c.scores, weights_.weights);
-    if (stage->collision) {
+    if (stage->collision != plan_detail::CollisionPhase::None) {
       c.values.collision = true;
-      c.eliminated = Elimination::Collision;
+      c.eliminated = plan_detail::collision_elimination(stage->collision);
     } else if (stage->contact && stage->clearance_upper < weights_.clearance_min) {
       c.eliminated = Elimination::Clearance;  // contact is certain and the clearance can only be smaller
     } else {
@@ -230,6 +234,7 @@ class Refinement {
   const std::vector<ObstacleSpec>& obstacles_;
   const CriteriaWeights& weights_;
   const PlanParams& params_;
+  const ApproachPath& path_;
   std::vector<Candidate>& candidates_;
   PlanTiming& timing_;
   const plan_detail::ModelBounds bounds_;
@@ -278,12 +283,18 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
                 const PlanParams& params) {
+  return plan(model, grippers, obstacles, weights, params, approach_path(LiftProtocol{}));
+}
+
+PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
+                const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
+                const PlanParams& params, const ApproachPath& path) {
   const auto start = std::chrono::steady_clock::now();
-  validate(weights, params);
+  validate(weights, params, path);
   PlanResult result;
   result.candidates = plan_detail::generate_candidates(model, grippers, params);
   {
-    Refinement refinement(model, grippers, obstacles, weights, params, result.candidates, result.timing);
+    Refinement refinement(model, grippers, obstacles, weights, params, path, result.candidates, result.timing);
     if (params.exhaustive) {
       refinement.run_exhaustive();
     } else {

@@ -17,6 +17,19 @@
 
 namespace graspcell {
 
+/// The lift trial's path as the planner checks it (criterion 1), taken from
+/// the loaded LiftProtocol by approach_path(): the gripper starts
+/// `pregrasp_offset` back from the grasp along -z_G with the fingers at the
+/// planned opening, moves straight to the grasp, closes, and rises
+/// `lift_height` along +z_W.
+struct ApproachPath {
+  double pregrasp_offset = 0.0;  ///< m, >= 0: pre-grasp pose = grasp pose moved this far along -z_G (LiftProtocol::pregrasp_offset)
+  double lift_height = 0.0;      ///< m, >= 0: rise along +z_W after closing (LiftProtocol::lift_height)
+};
+
+/// The path the lift trial runs with `protocol`.
+ApproachPath approach_path(const LiftProtocol& protocol);
+
 /// Grasp 1 approaches from the top, finger faces parallel to the segment;
 /// Grasp 2 approaches from the side, a finger on the segment.
 enum class GraspKind { Top, Side };
@@ -27,7 +40,7 @@ enum class GraspKind { Top, Side };
 /// only the pose-only ones: height, centroid_distance, gravity_torque (and
 /// collision, if that eliminated it).
 struct CriteriaValues {
-  bool collision = false;            ///< any overlap of the open gripper with the model, obstacles or platform
+  bool collision = false;            ///< any overlap of the gripper along the trial's path (grasp pose, approach, lift) with the model, obstacles or platform (docs/criteria.md)
   double clearance = 0.0;            ///< m, [0, opening] (+inf if no pad ray meets the object): smallest gap between an open finger face and the object
   double centroid_distance = 0.0;    ///< m, >= 0: grasp centre (G's origin) to object centroid
   double height = 0.0;               ///< m: grasp centre z above the platform top (z = 0)
@@ -100,12 +113,20 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights);
 
 /// As above with explicit candidate, sampling and threading parameters
-/// (the overload above uses PlanParams{}). Results are identical for any
-/// `params.threads`. Throws std::invalid_argument if the criterion weights
-/// sum to <= 0, a ray count is < 1, threads < 0 or tip_clearance < 0.
+/// (the overload above uses PlanParams{}), and the path of the default
+/// protocol, approach_path(LiftProtocol{}).
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
                 const PlanParams& params);
+
+/// As above, criterion 1 along `path` (the lift protocol's that will run the
+/// grasps: approach_path(protocol)). Results are identical for any
+/// `params.threads`. Throws std::invalid_argument if the criterion weights
+/// sum to <= 0, a ray count is < 1, threads < 0, tip_clearance < 0, or a
+/// path length is < 0.
+PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
+                const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
+                const PlanParams& params, const ApproachPath& path);
 
 /// Normalised criterion scores for flat fingers (pure; docs/criteria.md).
 CriteriaScores normalise(const CriteriaValues& values, const CriteriaWeights& weights);

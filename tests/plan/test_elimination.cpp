@@ -14,6 +14,8 @@ namespace {
 const std::vector<std::pair<Elimination, std::string>> kExpected = {
     {Elimination::DegenerateSegment, "degenerate_segment"},
     {Elimination::Collision, "collision"},
+    {Elimination::ApproachCollision, "approach_collision"},
+    {Elimination::LiftCollision, "lift_collision"},
     {Elimination::NoContact, "no_contact"},
     {Elimination::Clearance, "clearance"},
     {Elimination::BelowMinScore, "below_min_score"},

@@ -137,6 +137,9 @@ TEST(Pruning, WeightsFileSetsExhaustive) {
 namespace graspcell::plan_detail {
 namespace {
 
+/// The shipped protocol's path, as the loop passes it to plan().
+const ApproachPath kPath = approach_path(LiftProtocol{});
+
 /// Candidate poses of a model, and the same poses moved by up to 1 cm and
 /// turned by up to 0.3 rad about z_W (so the bounds see poses the generator
 /// never makes: off-centre, askew, into neighbouring objects).
@@ -181,12 +184,13 @@ TEST(Bounds, NeverBelowTheFullEvaluation) {
       const double opening = c.grasp.opening;
       const CriteriaValues pose = pose_criteria(o, X);
       const int reach = reachable_extrusions(o, g, X, opening);
-      const Evaluation full = evaluate_criteria(m, o, {}, g, X, opening, params, 0.003);
+      const Evaluation full = evaluate_criteria(m, o, {}, g, X, opening, params, 0.003, kPath);
       const CriteriaValues& v = full.values;
       const CoarseStage coarse =
-          coarse_stage(m, bounds, o, {}, g, X, opening, params, 0.003, cheap_optimistic(pose, reach, CriteriaWeights{}));
-      // The raw bounds.
-      EXPECT_EQ(coarse.collision, v.collision);
+          coarse_stage(m, bounds, o, {}, g, X, opening, params, 0.003, cheap_optimistic(pose, reach, CriteriaWeights{}),
+                       kPath);
+      // The raw bounds; the coarse stage decides criterion 1 but for the lift.
+      EXPECT_EQ(coarse.collision, full.collision == CollisionPhase::Lift ? CollisionPhase::None : full.collision);
       EXPECT_LE(v.surface_contact, reach);
       EXPECT_LE(v.clearance, coarse.clearance_upper);
       EXPECT_TRUE(!coarse.contact || full.contact);
@@ -211,7 +215,7 @@ TEST(Bounds, NeverBelowTheFullEvaluation) {
       for (const CriteriaWeights& w : {CriteriaWeights{}, extra, contact_heavy}) {
         const double score = weighted_score(normalise(v, w, g.interface), w.weights);
         const CoarseStage stage = coarse_stage(m, bounds, o, {}, g, X, opening, params, w.contact_tolerance,
-                                               cheap_optimistic(pose, reach, w));
+                                               cheap_optimistic(pose, reach, w), kPath);
         const double cheap = score_upper_bound(pose, reach, w, g.interface);
         const double refined = bound_score(stage.optimistic, w, g.interface);
         EXPECT_LE(score, refined) << "seed " << seed << " candidate " << c.id;
