@@ -166,6 +166,195 @@ TEST_F(GripperCollision, CylinderObstacleNearPairFinger) {
   EXPECT_TRUE(hit());
 }
 
+// ------------------------------------------------------------- swept boxes
+
+/// A cube of half 0.01 swept across the square prism of SquarePrismTable
+/// (|x|, |y| <= 0.02, z in [0, 0.05]), and the same prism as a box obstacle.
+struct SweptCase {
+  const char* name;
+  Vector3d start;  ///< the cube's centre before the sweep
+  Vector3d sweep;
+  bool expected;
+};
+
+const SweptCase kSweptCases[] = {
+    // Along x at y = 0: ends x in [-0.06, -0.04] and [0.04, 0.06], both clear of
+    // |x| <= 0.02; the middle of the sweep passes through the prism.
+    {"through, both ends clear", {-0.05, 0, 0.025}, {0.1, 0, 0}, true},
+    // y in [0.025, 0.045]: 5 mm beside the prism's face y = 0.02 all along.
+    {"beside, 5 mm gap", {-0.05, 0.035, 0.025}, {0.1, 0, 0}, false},
+    // y in [0.02, 0.04]: sliding along the face y = 0.02 touches only.
+    {"sliding along a face", {-0.05, 0.03, 0.025}, {0.1, 0, 0}, false},
+    // z in [0.06, 0.08]: over the top (z = 0.05) all along.
+    {"over the top", {-0.05, 0, 0.07}, {0.1, 0, 0}, false},
+    // Diagonal (0.1, 0.1, 0) along the line y = x + 0.055: the cube covers
+    // perpendicular distance <= 0.01 sqrt(2) = 0.014142 from it; the prism's
+    // corner (-0.02, 0.02) is (0.055 - 0.04) / sqrt(2) = 0.010607 away. Ends
+    // (-0.05, 0.005) and (0.05, 0.105): x in [-0.06, -0.04], y in [0.095, 0.115].
+    {"diagonal across the corner", {-0.05, 0.005, 0.025}, {0.1, 0.1, 0}, true},
+    // The line y = x + 0.065: the corner (0.065 - 0.04) / sqrt(2) = 0.017678 away.
+    {"diagonal past the corner", {-0.05, 0.015, 0.025}, {0.1, 0.1, 0}, false},
+    // Down and across by (0.1, 0, -0.1): the centre runs along z = 0.055 - x
+    // and at x = 0 the cube spans |x| <= 0.01, z in [0.045, 0.065], 5 mm into
+    // the top. Ends at x in [-0.06, -0.04] and [0.04, 0.06]: clear.
+    {"descending through the top", {-0.05, 0, 0.105}, {0.1, 0, -0.1}, true},
+};
+
+TEST(SweptBoxExtrusionOverlap, Table) {
+  const Extrusion square{rectangle(0, 0, 0.04, 0.04), 0.0, 0.05};
+  const Vector3d h(0.01, 0.01, 0.01);
+  for (const auto& c : kSweptCases) {
+    EXPECT_EQ(swept_box_extrusion_overlap(box_at(c.start, h), c.sweep, square), c.expected) << c.name;
+    // Neither end alone overlaps.
+    EXPECT_FALSE(box_extrusion_overlap(box_at(c.start, h), square)) << c.name;
+    EXPECT_FALSE(box_extrusion_overlap(box_at(c.start + c.sweep, h), square)) << c.name;
+  }
+}
+
+TEST(SweptBoxBoxOverlap, AgreesWithThePrismTable) {
+  const OrientedBox prism = box_at({0, 0, 0.025}, {0.02, 0.02, 0.025});
+  const Vector3d h(0.01, 0.01, 0.01);
+  for (const auto& c : kSweptCases)
+    EXPECT_EQ(swept_box_box_overlap(box_at(c.start, h), c.sweep, prism), c.expected) << c.name;
+  // A zero sweep is the box test: 5 mm overlap along x.
+  EXPECT_TRUE(swept_box_box_overlap(box_at({0.025, 0, 0.025}, h), Vector3d::Zero(), prism));
+  // The prism turned 45 deg about z: its corner on +y is at (0, 0.028284); a
+  // cube sliding along x at y = 0.04 (y >= 0.03) passes 1.7 mm beside it, at
+  // y = 0.035 (y >= 0.025) crosses it.
+  const OrientedBox diamond = box_at({0, 0, 0.025}, {0.02, 0.02, 0.025}, rot_z(M_PI / 4));
+  EXPECT_FALSE(swept_box_box_overlap(box_at({-0.08, 0.04, 0.025}, h), {0.16, 0, 0}, diamond));
+  EXPECT_TRUE(swept_box_box_overlap(box_at({-0.08, 0.035, 0.025}, h), {0.16, 0, 0}, diamond));
+}
+
+TEST(SweptBoxObstacleOverlap, UprightCylinderBesideThePath) {
+  // Cylinder r 0.02 on the z axis, z in [0, 0.05]. The cube slides along x:
+  // at y = 0.035 its face y = 0.025 stays 5 mm off the axis' circle; at
+  // y = 0.025 (face y = 0.015) it cuts the circle; both ends (x = -+0.05) clear.
+  ObstacleSpec ob;
+  ob.shape.kind = ShapeKind::Cylinder;
+  ob.shape.height = 0.05;
+  ob.shape.radius = 0.02;
+  ob.X_WO.translation() = Vector3d(0, 0, 0.025);
+  const Vector3d h(0.01, 0.01, 0.01);
+  EXPECT_FALSE(swept_box_obstacle_overlap(box_at({-0.05, 0.035, 0.025}, h), {0.1, 0, 0}, ob));
+  EXPECT_TRUE(swept_box_obstacle_overlap(box_at({-0.05, 0.025, 0.025}, h), {0.1, 0, 0}, ob));
+  EXPECT_FALSE(box_obstacle_overlap(box_at({-0.05, 0.025, 0.025}, h), ob));
+  EXPECT_FALSE(box_obstacle_overlap(box_at({0.05, 0.025, 0.025}, h), ob));
+}
+
+/// The GripperCollision grasp (clear at the grasp) along the shipped
+/// protocol's path: pre-grasp 0.05 above (z_G = -z_W), so the approach sweeps
+/// the palm over z in [0.075, 0.155] and the fingers over [0.005, 0.125]; the
+/// lift (0.10) sweeps the palm up to z 0.205.
+class ApproachCollision : public GripperCollision {
+ protected:
+  ApproachPath path = approach_path(LiftProtocol{});
+  /// A floating slab x in [x0, x1], |y| <= 0.01, z in [z0, z1] (a neighbour's overhang).
+  void add_slab(double x0, double x1, double z0, double z1) {
+    const int id = static_cast<int>(model.objects.size());
+    model.objects.push_back(test::make_object(id, {Extrusion{rectangle((x0 + x1) / 2, 0, x1 - x0, 0.02), z0, z1}}));
+  }
+  bool approach_hit() const {
+    return approach_collision(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path);
+  }
+  bool lift_hit(double closed) const {
+    return lift_collision(model, model_bounds(model), model.objects[0], obstacles, gripper, X_WG, closed, path);
+  }
+  bool hit_at_pregrasp() const {
+    return collision(model, obstacles, gripper, pregrasp_pose(X_WG, path), gripper.opening_max);
+  }
+};
+
+TEST_F(ApproachCollision, PathOfTheProtocol) {
+  LiftProtocol p;
+  p.pregrasp_offset = 0.07;
+  p.lift_height = 0.2;
+  const ApproachPath a = approach_path(p);
+  EXPECT_EQ(a.pregrasp_offset, 0.07);
+  EXPECT_EQ(a.lift_height, 0.2);
+  // Backed off along -z_G, i.e. up for a top grasp.
+  EXPECT_NEAR((pregrasp_pose(X_WG, a).translation() - Vector3d(0, 0, 0.11)).norm(), 0.0, 1e-12);
+}
+
+TEST_F(ApproachCollision, ClearAllTheWay) {
+  EXPECT_FALSE(approach_hit());
+  EXPECT_FALSE(lift_hit(0.04));
+  EXPECT_EQ(approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path),
+            CollisionPhase::None);
+}
+
+TEST_F(ApproachCollision, PalmInsideANeighbourAtThePregrasp) {
+  // Overhang x in [0.057, 0.10], z in [0.11, 0.20]: the palm at the grasp
+  // (top 0.105) passes under it, at the pre-grasp (x <= 0.07, z in [0.125,
+  // 0.155]) it is 13 mm inside.
+  add_slab(0.057, 0.10, 0.11, 0.20);
+  EXPECT_FALSE(hit());
+  EXPECT_TRUE(hit_at_pregrasp());
+  EXPECT_TRUE(approach_hit());
+  EXPECT_EQ(approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path),
+            CollisionPhase::Approach);
+}
+
+TEST_F(ApproachCollision, SweptPalmHitsWhatBothEndsMiss) {
+  // Slab x in [0.02, 0.045], z in [0.108, 0.122]: above the palm at the
+  // grasp (top 0.105), below it at the pre-grasp (bottom 0.125), and clear of
+  // the pre-grasp fingers (x >= 0.05); the palm sweeps through it.
+  add_slab(0.02, 0.045, 0.108, 0.122);
+  EXPECT_FALSE(hit());
+  EXPECT_FALSE(hit_at_pregrasp());
+  EXPECT_TRUE(approach_hit());
+}
+
+TEST_F(ApproachCollision, TouchingIsNotColliding) {
+  // Above the palm at the grasp (top 0.105), the neighbour's face x = 0.07 is
+  // the palm's: the approach and the lift slide along it.
+  add_slab(0.07, 0.10, 0.11, 0.20);
+  EXPECT_FALSE(approach_hit());
+  EXPECT_FALSE(lift_hit(0.04));
+  model.objects.pop_back();
+  add_slab(0.069, 0.10, 0.11, 0.20);  // 1 mm in
+  EXPECT_FALSE(hit());
+  EXPECT_TRUE(approach_hit());
+  EXPECT_TRUE(lift_hit(0.04));
+}
+
+TEST_F(ApproachCollision, LiftThroughAnOverhang) {
+  // Overhang over the grasp, |x| <= 0.03, z in [0.17, 0.19]: above the
+  // approach (palm up to 0.155), in the lift (palm up to 0.205).
+  add_slab(-0.03, 0.03, 0.17, 0.19);
+  EXPECT_FALSE(approach_hit());
+  EXPECT_TRUE(lift_hit(0.04));
+  // A lower lift (palm up to 0.075 + 0.03 + 0.06 = 0.165) stays under it.
+  path.lift_height = 0.06;
+  EXPECT_FALSE(lift_hit(0.04));
+}
+
+TEST_F(ApproachCollision, LiftSkipsTheGraspedObject) {
+  // Fingers closed to 0.03 lie 5 mm inside the grasped box (0.04 wide):
+  // that object rises with the gripper; the same box as a neighbour does not.
+  EXPECT_FALSE(lift_hit(0.03));
+  model.objects.insert(model.objects.begin(), test::box_object(1, 0, 0.2, 0.02, 0.02, 0.05));
+  EXPECT_TRUE(lift_hit(0.03));  // objects[0] is now the far box; the one in the fingers is a neighbour
+}
+
+TEST_F(ApproachCollision, ClosedOpeningFromThePadRays) {
+  // Open at 0.1 around the 0.04-wide box: 0.03 gap on each side.
+  const PlanParams params;
+  const auto faces = probe_pads(model.objects[0], gripper, X_WG, gripper.opening_max, params);
+  EXPECT_NEAR(closed_opening(faces, gripper, gripper.opening_max), 0.04, 1e-9);
+  // Off to the side by 0.01: gaps 0.02 and 0.04, the same closed opening.
+  Eigen::Isometry3d X = X_WG;
+  X.translation().x() += 0.01;
+  EXPECT_NEAR(closed_opening(probe_pads(model.objects[0], gripper, X, gripper.opening_max, params), gripper,
+                             gripper.opening_max),
+              0.04, 1e-9);
+  // Nothing between the pads: closed to opening_min.
+  X.translation().y() = 0.5;
+  EXPECT_EQ(closed_opening(probe_pads(model.objects[0], gripper, X, gripper.opening_max, params), gripper,
+                           gripper.opening_max),
+            gripper.opening_min);
+}
+
 TEST(ConvexHull, DropsInnerAndCollinearPoints) {
   const Polygon2 hull = convex_hull({{0, 0}, {1, 0}, {0.5, 0}, {1, 1}, {0, 1}, {0.5, 0.5}});
   ASSERT_EQ(hull.size(), 4u);

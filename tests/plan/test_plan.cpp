@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
+#include <utility>
 
 #include "fixtures.hpp"
 
@@ -102,6 +104,38 @@ TEST(Plan, ObstacleAboveAnObjectEliminatesItsGrasps) {
   EXPECT_EQ(r.candidates[*r.best].object, 1);
 }
 
+TEST(Plan, ShelfOverTheBoxEliminatesAlongThePath) {
+  // Box 0.04 x 0.04 x 0.05: its top grasps are clear at the grasp (tips at
+  // 0.005, palm z in [0.075, 0.105]); side grasps put the palm below the
+  // platform. A 0.3 x 0.3 shelf 1 cm thick over it: at z [0.12, 0.13] the
+  // pre-grasp palm (0.05 higher: [0.125, 0.155]) is in it; at [0.17, 0.18]
+  // only the lift (0.10: palm up to 0.205) reaches it.
+  const SurfaceModel m = single(box_object(0, 0, 0, 0.04, 0.04, 0.05));
+  ObstacleSpec shelf;
+  shelf.shape.kind = ShapeKind::Box;
+  shelf.shape.size = Eigen::Vector3d(0.3, 0.3, 0.01);
+  PlanParams p;
+  p.exhaustive = true;
+  const ApproachPath path = approach_path(LiftProtocol{});
+  for (const auto& [z, top_reason] : {std::pair{0.125, Elimination::ApproachCollision},
+                                      std::pair{0.175, Elimination::LiftCollision}}) {
+    shelf.X_WO.translation() = Eigen::Vector3d(0, 0, z);
+    const auto r = plan(m, {test::default_gripper()}, {shelf}, CriteriaWeights{}, p, path);
+    for (const auto& c : r.candidates) {
+      EXPECT_EQ(c.eliminated, c.kind == GraspKind::Top ? top_reason : Elimination::Collision) << c.id;
+      EXPECT_TRUE(c.values.collision) << c.id;
+    }
+    EXPECT_FALSE(r.best);
+    EXPECT_FALSE(plan(m, {test::default_gripper()}, {shelf}, CriteriaWeights{}, PlanParams{}, path).best);
+    // Checked at the grasp pose only (a path of length 0), the top grasps pass.
+    const auto at_grasp = plan(m, {test::default_gripper()}, {shelf}, CriteriaWeights{}, p, ApproachPath{});
+    ASSERT_TRUE(at_grasp.best) << z;
+    EXPECT_EQ(at_grasp.candidates[*at_grasp.best].kind, GraspKind::Top);
+  }
+  EXPECT_THROW(plan(m, {test::default_gripper()}, {}, CriteriaWeights{}, p, ApproachPath{-0.01, 0.1}),
+               std::invalid_argument);
+}
+
 TEST(Plan, MinScoreEliminatesEverything) {
   CriteriaWeights w;
   w.min_score = 1.0;  // no score exceeds 1
@@ -114,7 +148,8 @@ TEST(Plan, MinScoreEliminatesEverything) {
   p.exhaustive = true;  // every reason
   const auto r = plan(test::demo_model(), {test::default_gripper()}, {}, w, p);
   EXPECT_FALSE(r.best);
-  const std::set<Elimination> reasons{Elimination::Collision, Elimination::NoContact, Elimination::Clearance,
+  const std::set<Elimination> reasons{Elimination::Collision, Elimination::ApproachCollision,
+                                     Elimination::LiftCollision, Elimination::NoContact, Elimination::Clearance,
                                      Elimination::BelowMinScore};
   int below = 0;
   for (const auto& c : r.candidates) {
