@@ -6,7 +6,8 @@
 /// five-object model (tests/plan/real_scenes.hpp, seed 1: rendered, SGBM,
 /// modelled once, outside the timed loops) with the three shipped grippers:
 /// candidates per second of each criterion function over all its
-/// candidates, plan() pruned vs exhaustive on 1 and 2 threads, and the stereo
+/// candidates, plan() pruned vs exhaustive on 1 and 2 threads, at the grasp
+/// pose only vs along the lift trial's path, and the stereo
 /// stage on the same frame (for the plan / stereo ratio). Finally the worker
 /// pool against spawning threads per batch, as plan() did before.
 #include <benchmark/benchmark.h>
@@ -351,6 +352,30 @@ void BM_Real_Plan(benchmark::State& state) {
   state.counters["us_per_candidate_exhaustive"] = 1e6 * run.exhaustive_s / n;
 }
 BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The pruned plan() on the real model with criterion 1 at the grasp pose
+/// only (a zero-length path) and along the shipped protocol's path, timed in
+/// the same iteration: counters pose_ms, path_ms and path_ratio.
+void BM_Real_PlanPath(benchmark::State& state) {
+  const RealFive& r = real_five();
+  PlanParams p;
+  p.threads = static_cast<int>(state.range(0));
+  double pose_s = 0.0, path_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, p, ApproachPath{}).best);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, p, kPath).best);
+    const auto t2 = std::chrono::steady_clock::now();
+    pose_s += std::chrono::duration<double>(t1 - t0).count();
+    path_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double k = static_cast<double>(state.iterations());
+  state.counters["pose_ms"] = 1e3 * pose_s / k;
+  state.counters["path_ms"] = 1e3 * path_s / k;
+  state.counters["path_ratio"] = path_s / pose_s;
+}
+BENCHMARK(BM_Real_PlanPath)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The stereo stage on the same frame (compute_disparity + triangulate, as
 /// summary.json's timing_ms.stereo), for the plan / stereo ratio.

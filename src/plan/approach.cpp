@@ -35,14 +35,17 @@ bool approach_collision(const SurfaceModel& model, const ModelBounds& bounds,
                         const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path) {
   const Eigen::Vector3d sweep = path.pregrasp_offset * X_WG.linear().col(2);
   return swept_gripper_collision(model, bounds, obstacles,
-                                 gripper_boxes_W(gripper, pregrasp_pose(X_WG, path), opening), sweep, nullptr);
+                                 gripper_boxes_W(gripper, pregrasp_pose(X_WG, path), opening), sweep, {});
 }
 
 bool lift_collision(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                     const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
-                    const Eigen::Isometry3d& X_WG, double closed_opening, const ApproachPath& path) {
+                    const Eigen::Isometry3d& X_WG, double opening, double closed_opening, const ApproachPath& path) {
+  std::vector<char> rises(model.objects.size(), 0);
+  for (size_t o = 0; o < model.objects.size(); ++o)
+    rises[o] = &model.objects[o] == &object || reachable_extrusions(model.objects[o], gripper, X_WG, opening) > 0;
   return swept_gripper_collision(model, bounds, obstacles, gripper_boxes_W(gripper, X_WG, closed_opening),
-                                 Eigen::Vector3d(0.0, 0.0, path.lift_height), &object);
+                                 Eigen::Vector3d(0.0, 0.0, path.lift_height), rises);
 }
 
 CollisionPhase approach_phase(const SurfaceModel& model, const ModelBounds& bounds,

@@ -322,12 +322,12 @@ bool collision(const SurfaceModel& model, const std::vector<ObstacleSpec>& obsta
 bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::vector<ObstacleSpec>& obstacles,
                const GripperSpec& gripper, const Eigen::Isometry3d& X_WG, double opening) {
   return swept_gripper_collision(model, bounds, obstacles, gripper_boxes_W(gripper, X_WG, opening), Vector3d::Zero(),
-                                 nullptr);
+                                 {});
 }
 
 bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bounds,
                              const std::vector<ObstacleSpec>& obstacles, const std::vector<GripperBox>& boxes_W,
-                             const Vector3d& sweep, const ModelObject* skip) {
+                             const Vector3d& sweep, const std::vector<char>& skip) {
   for (const auto& part : boxes_W) {
     const OrientedBox& box = part.box;
     const SweptCorners hull = swept_corners(box, sweep);
@@ -341,7 +341,7 @@ bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bound
       if (swept_box_obstacle_overlap(box, sweep, obstacle)) return true;
     // A hull overlaps an extrusion only if their world bounds meet (closed test: touching bounds go on).
     for (size_t o = 0; o < model.objects.size(); ++o) {
-      if (&model.objects[o] == skip || !bounds.objects[o].intersects(box_bounds)) continue;
+      if ((o < skip.size() && skip[o]) || !bounds.objects[o].intersects(box_bounds)) continue;
       const auto& extrusions = model.objects[o].extrusions;
       for (size_t k = 0; k < extrusions.size(); ++k)
         if (bounds.extrusions[o][k].intersects(box_bounds) && swept_box_extrusion_overlap(box, sweep, extrusions[k]))

@@ -361,7 +361,8 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
                             : probe_pads(object, gripper, X_WG, opening, params);
   result.collision = coarse ? coarse->collision : approach_phase(model, bounds, obstacles, gripper, X_WG, opening, path);
   if (result.collision == CollisionPhase::None &&
-      lift_collision(model, bounds, object, obstacles, gripper, X_WG, closed_opening(faces, gripper, opening), path))
+      lift_collision(model, bounds, object, obstacles, gripper, X_WG, opening, closed_opening(faces, gripper, opening),
+                     path))
     result.collision = CollisionPhase::Lift;
   v.collision = result.collision != CollisionPhase::None;
   v.clearance = clearance(faces);

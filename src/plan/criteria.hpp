@@ -81,12 +81,12 @@ bool collision(const SurfaceModel& model, const ModelBounds& bounds, const std::
 
 /// True if any of `boxes_W` (gripper boxes in world), each swept by `sweep`
 /// (m, world), lies below the platform top, overlaps an obstacle or overlaps
-/// an extrusion of a model object other than `skip` (an element of
-/// model.objects, or null for none); `bounds` = model_bounds(model). With a
+/// an extrusion of a model object o not skipped (skip[o] != 0; objects past
+/// the end of `skip` are not skipped); `bounds` = model_bounds(model). With a
 /// zero sweep and no skip, this is collision() at the boxes' pose.
 bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bounds,
                              const std::vector<ObstacleSpec>& obstacles, const std::vector<GripperBox>& boxes_W,
-                             const Eigen::Vector3d& sweep, const ModelObject* skip);
+                             const Eigen::Vector3d& sweep, const std::vector<char>& skip);
 
 /// Where along the lift trial's path (docs/criteria.md, Collision along the
 /// path) criterion 1 first finds an overlap.
@@ -114,12 +114,14 @@ bool approach_collision(const SurfaceModel& model, const ModelBounds& bounds,
                         const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path);
 
 /// True if the gripper with its fingers at `closed_opening` (m), swept from
-/// X_WG up by path.lift_height along +z_W, overlaps a model object other than
-/// `object` (the grasped one, an element of model.objects, which rises with
-/// it), an obstacle or the platform.
+/// X_WG up by path.lift_height along +z_W, overlaps an obstacle, the platform
+/// or a model object that does not rise with the gripper: neither `object`
+/// (the grasped one, an element of model.objects) nor one reaching between
+/// the pads open at `opening` (reachable_extrusions > 0: the fingers close on
+/// it too; the model often splits one object in two).
 bool lift_collision(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,
                     const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
-                    const Eigen::Isometry3d& X_WG, double closed_opening, const ApproachPath& path);
+                    const Eigen::Isometry3d& X_WG, double opening, double closed_opening, const ApproachPath& path);
 
 /// Criterion 1 without the lift: Grasp if collision(), else Approach if
 /// approach_collision(), else None.

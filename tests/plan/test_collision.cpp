@@ -258,7 +258,8 @@ class ApproachCollision : public GripperCollision {
     return approach_collision(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path);
   }
   bool lift_hit(double closed) const {
-    return lift_collision(model, model_bounds(model), model.objects[0], obstacles, gripper, X_WG, closed, path);
+    return lift_collision(model, model_bounds(model), model.objects[0], obstacles, gripper, X_WG, gripper.opening_max,
+                          closed, path);
   }
   bool hit_at_pregrasp() const {
     return collision(model, obstacles, gripper, pregrasp_pose(X_WG, path), gripper.opening_max);
@@ -329,12 +330,25 @@ TEST_F(ApproachCollision, LiftThroughAnOverhang) {
   EXPECT_FALSE(lift_hit(0.04));
 }
 
-TEST_F(ApproachCollision, LiftSkipsTheGraspedObject) {
+TEST_F(ApproachCollision, LiftSkipsWhatRisesWithTheGripper) {
   // Fingers closed to 0.03 lie 5 mm inside the grasped box (0.04 wide):
-  // that object rises with the gripper; the same box as a neighbour does not.
+  // that object rises with the gripper.
   EXPECT_FALSE(lift_hit(0.03));
-  model.objects.insert(model.objects.begin(), test::box_object(1, 0, 0.2, 0.02, 0.02, 0.05));
-  EXPECT_TRUE(lift_hit(0.03));  // objects[0] is now the far box; the one in the fingers is a neighbour
+  // The box modelled as two halves, x in [-0.02, 0] (grasped) and [0, 0.02]:
+  // the pad rays on the grasped half give gaps 0.03 and 0.05, closed opening
+  // 0.02, and the closed pair finger (x in [0.01, 0.018]) lies in the other
+  // half -- which is between the open pads, so the fingers close on it too.
+  model.objects[0] = test::box_object(0, -0.01, 0, 0.02, 0.04, 0.05);
+  model.objects.push_back(test::box_object(1, 0.01, 0, 0.02, 0.04, 0.05));
+  const auto faces = probe_pads(model.objects[0], gripper, X_WG, gripper.opening_max, PlanParams{});
+  EXPECT_NEAR(closed_opening(faces, gripper, gripper.opening_max), 0.02, 1e-9);
+  EXPECT_FALSE(lift_hit(0.02));
+  // A neighbour outside the pads is not skipped: an overhang at x in [0.06,
+  // 0.08] (beyond the pads' reach, x <= 0.05), z in [0.16, 0.20]: over the
+  // approach (palm up to 0.155), in the lift.
+  add_slab(0.06, 0.08, 0.16, 0.20);
+  EXPECT_FALSE(hit());
+  EXPECT_TRUE(lift_hit(0.02));
 }
 
 TEST_F(ApproachCollision, ClosedOpeningFromThePadRays) {
