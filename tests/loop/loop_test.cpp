@@ -99,6 +99,40 @@ TEST_F(DemoLoop, AGivenModelSkipsRenderAndStereoAndPlansTheSame) {
     EXPECT_EQ(r.plan->candidates[i].score, full_->plan->candidates[i].score) << i;
 }
 
+TEST_F(DemoLoop, ThePlanChecksTheLoadedProtocolsPath) {
+  // A shelf at z in [0.295, 0.305] over the whole platform: the demo's top
+  // grasps (palm top under 0.15) clear it on the shipped path (approach from
+  // 0.05 higher, lift 0.10), not with a 0.4 m lift.
+  LoopInputs in = *inputs_;
+  ObstacleSpec shelf;
+  shelf.shape.kind = ShapeKind::Box;
+  shelf.shape.size = Eigen::Vector3d(0.6, 0.6, 0.01);
+  shelf.X_WO.translation() = Eigen::Vector3d(0, 0, 0.3);
+  in.scene.obstacles.push_back(shelf);
+  LoopRequest request;
+  request.last = Stage::Plan;
+  auto lift_collisions = [](const PlanResult& plan) {
+    int n = 0;
+    for (const auto& c : plan.candidates) n += c.eliminated == Elimination::LiftCollision;
+    return n;
+  };
+  const LoopResult shipped = Loop().run(in, request, sensed());
+  ASSERT_TRUE(shipped.plan && shipped.plan->best);
+  EXPECT_EQ(lift_collisions(*shipped.plan), 0);
+  in.protocol.lift_height = 0.4;
+  const LoopResult high = Loop().run(in, request, sensed());
+  ASSERT_TRUE(high.plan);
+  EXPECT_GT(lift_collisions(*high.plan), 0);
+  EXPECT_NE(high.plan->best, shipped.plan->best);
+  // The same plan as plan() given the protocol's path.
+  const PlanResult direct =
+      plan(*full_->model, in.grippers, in.scene.obstacles, in.weights, in.plan_params, approach_path(in.protocol));
+  ASSERT_EQ(direct.candidates.size(), high.plan->candidates.size());
+  EXPECT_EQ(direct.best, high.plan->best);
+  for (std::size_t i = 0; i < direct.candidates.size(); ++i)
+    EXPECT_EQ(direct.candidates[i].eliminated, high.plan->candidates[i].eliminated) << i;
+}
+
 TEST_F(DemoLoop, GivenGraspsSkipEveryStageButSettleAndExecute) {
   StageLog log;
   LoopGiven given;
