@@ -6,7 +6,8 @@
 /// five-object model (tests/plan/real_scenes.hpp, seed 1: rendered, SGBM,
 /// modelled once, outside the timed loops) with the three shipped grippers:
 /// candidates per second of each criterion function over all its
-/// candidates, plan() pruned vs exhaustive on 1 and 2 threads, and the stereo
+/// candidates, plan() pruned vs exhaustive on 1 and 2 threads, at the grasp
+/// pose only vs along the lift trial's path, and the stereo
 /// stage on the same frame (for the plan / stereo ratio). Finally the worker
 /// pool against spawning threads per batch, as plan() did before.
 #include <benchmark/benchmark.h>
@@ -23,6 +24,9 @@ namespace {
 
 using namespace plan_detail;
 
+/// The shipped protocol's path, as the loop passes it to plan().
+const ApproachPath kPath = approach_path(LiftProtocol{});
+
 struct Demo {
   SurfaceModel model = test::demo_model();
   GripperSpec gripper = test::default_gripper();
@@ -37,20 +41,25 @@ const Demo& demo() {
   return d;
 }
 
+/// path 0: criterion 1 at the grasp pose only (a zero-length path, as
+/// before the approach was checked); 1: along the shipped protocol's path.
 void BM_Plan(benchmark::State& state) {
   const Demo& d = demo();
   PlanParams p;
   p.threads = static_cast<int>(state.range(0));
+  const ApproachPath path = state.range(1) ? kPath : ApproachPath{};
   size_t n = 0;
   for (auto _ : state) {
-    const PlanResult r = plan(d.model, {d.gripper}, {}, CriteriaWeights{}, p);
+    const PlanResult r = plan(d.model, {d.gripper}, {}, CriteriaWeights{}, p, path);
     n = r.candidates.size();
     benchmark::DoNotOptimize(r.best);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
   state.counters["candidates"] = static_cast<double>(n);
 }
-BENCHMARK(BM_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Plan)
+    ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})
+    ->ArgNames({"threads", "path"})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_GenerateCandidates(benchmark::State& state) {
   const Demo& d = demo();
@@ -144,7 +153,7 @@ void BM_CandidateCost(benchmark::State& state) {
         benchmark::DoNotOptimize(below_platform(g, c.grasp.X_WG, c.grasp.opening));
       } else {
         benchmark::DoNotOptimize(evaluate_criteria(f.model, f.bounds, o, {}, g, c.grasp.X_WG, c.grasp.opening, p,
-                                                   w.contact_tolerance, nullptr));
+                                                   w.contact_tolerance, nullptr, kPath));
       }
     }
   }
@@ -317,7 +326,7 @@ void BM_Real_CoarseStage(benchmark::State& state) {
   per_candidate(state, [&w](const RealFive& r, const Candidate& c) {
     const CriteriaValues cheap = cheap_optimistic(pose_criteria(r.object(c), c.grasp.X_WG), 1000, w);
     benchmark::DoNotOptimize(coarse_stage(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
-                                          c.grasp.opening, PlanParams{}, w.contact_tolerance, cheap));
+                                          c.grasp.opening, PlanParams{}, w.contact_tolerance, cheap, kPath));
   });
 }
 BENCHMARK(BM_Real_CoarseStage);
@@ -325,7 +334,7 @@ BENCHMARK(BM_Real_CoarseStage);
 void BM_Real_FullEvaluation(benchmark::State& state) {
   per_candidate(state, [](const RealFive& r, const Candidate& c) {
     benchmark::DoNotOptimize(evaluate_criteria(r.sensed.model, r.bounds, r.object(c), {}, r.gripper(c), c.grasp.X_WG,
-                                               c.grasp.opening, PlanParams{}, 0.003, nullptr));
+                                               c.grasp.opening, PlanParams{}, 0.003, nullptr, kPath));
   });
 }
 BENCHMARK(BM_Real_FullEvaluation);
@@ -343,6 +352,30 @@ void BM_Real_Plan(benchmark::State& state) {
   state.counters["us_per_candidate_exhaustive"] = 1e6 * run.exhaustive_s / n;
 }
 BENCHMARK(BM_Real_Plan)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The pruned plan() on the real model with criterion 1 at the grasp pose
+/// only (a zero-length path) and along the shipped protocol's path, timed in
+/// the same iteration: counters pose_ms, path_ms and path_ratio.
+void BM_Real_PlanPath(benchmark::State& state) {
+  const RealFive& r = real_five();
+  PlanParams p;
+  p.threads = static_cast<int>(state.range(0));
+  double pose_s = 0.0, path_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, p, ApproachPath{}).best);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, p, kPath).best);
+    const auto t2 = std::chrono::steady_clock::now();
+    pose_s += std::chrono::duration<double>(t1 - t0).count();
+    path_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double k = static_cast<double>(state.iterations());
+  state.counters["pose_ms"] = 1e3 * pose_s / k;
+  state.counters["path_ms"] = 1e3 * path_s / k;
+  state.counters["path_ratio"] = path_s / pose_s;
+}
+BENCHMARK(BM_Real_PlanPath)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The stereo stage on the same frame (compute_disparity + triangulate, as
 /// summary.json's timing_ms.stereo), for the plan / stereo ratio.
@@ -385,7 +418,7 @@ BENCHMARK(BM_BatchDispatch)
 void BM_NormaliseAndScore(benchmark::State& state) {
   const Demo& d = demo();
   const CriteriaValues v = evaluate_criteria(d.model, d.model.objects[1], {}, d.gripper, d.X_WG,
-                                             d.gripper.opening_max, d.params, 0.003)
+                                             d.gripper.opening_max, d.params, 0.003, kPath)
                                .values;
   const CriteriaWeights w;
   for (auto _ : state) benchmark::DoNotOptimize(weighted_score(normalise(v, w), w.weights));
