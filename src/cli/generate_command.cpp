@@ -55,6 +55,10 @@ void add_generate_command(CLI::App& app, std::function<void()>& run_command) {
   sub->add_option("--mesh-dir", request->options.mesh_dir,
                   "Also draw meshes (metres) from every assimp-readable file under DIR (collision_vhacd.obj "
                   "beside one is its decomposition)");
+  sub->add_option("--mesh-names", request->options.mesh_names,
+                  "With --mesh-dir: comma-separated names of the only meshes drawn (a mesh's own folder name, as "
+                  "YCB's <Name>/textured_simple_reoriented.obj, or its file stem)")
+      ->delimiter(',');
   sub->add_option("--mesh-fraction", request->options.mesh_fraction,
                   "With --mesh-dir: share of objects that are meshes, [0, 1]")
       ->capture_default_str();

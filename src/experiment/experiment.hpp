@@ -32,6 +32,9 @@ struct GeneratedScenes {
   std::vector<std::string> kinds;  ///< generator kinds drawn from (empty: all, generator_kinds())
   std::vector<std::filesystem::path> mesh_dirs;  ///< absolute; each scene draws one uniformly (empty: no meshes)
   double mesh_fraction = 1.0;    ///< [0, 1]: with mesh_dirs, share of a scene's objects that are meshes
+  /// Only meshes of these names (folder name or file stem, mesh_names_in) are
+  /// drawn from whichever mesh directory a scene uses (empty: every mesh).
+  std::vector<std::string> mesh_names;
   bool projector = false;        ///< light every scene with the active-stereo projector (GenerateOptions)
   double focal_length = 925.0;   ///< px, every scene's rig (GenerateOptions::focal_length)
   double baseline = 0.06;        ///< m, every scene's stereo baseline (GenerateOptions::baseline)

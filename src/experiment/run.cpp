@@ -105,6 +105,7 @@ void write_generated_scene(const SceneJob& job, std::uint64_t seed, const Genera
   options.bagged_fraction = generated.bagged_fraction;
   options.kinds = generated.kinds;
   options.mesh_dir = job.mesh_dir;
+  options.mesh_names = generated.mesh_names;
   options.mesh_fraction = generated.mesh_fraction;
   options.projector = generated.projector;
   options.focal_length = generated.focal_length;

@@ -71,9 +71,41 @@ bool read_bool(const Reader& node) {
   return v == "true";
 }
 
+/// `mesh_names`, checked against `mesh_dirs` (absolute, existing): each name
+/// names a mesh in one of them, each of them holds a named mesh.
+std::vector<std::string> read_mesh_names(const Reader& list, const std::vector<fs::path>& mesh_dirs) {
+  if (mesh_dirs.empty()) list.fail("needs mesh_dirs: there is no mesh to choose from");
+  std::vector<std::vector<std::string>> present;
+  for (const fs::path& dir : mesh_dirs) {
+    try {
+      present.push_back(mesh_names_in(dir));
+    } catch (const InputError& e) {
+      list.fail(e.message());
+    }
+  }
+  std::vector<std::string> names;
+  for (const Reader& item : list.as_list()) {
+    const std::string name = item.as_string();
+    const bool found = std::any_of(present.begin(), present.end(), [&](const std::vector<std::string>& in) {
+      return std::find(in.begin(), in.end(), name) != in.end();
+    });
+    if (!found) item.fail("no mesh named '" + name + "' (folder name or file stem) in the mesh directories");
+    if (std::find(names.begin(), names.end(), name) != names.end()) item.fail("'" + name + "' is listed twice");
+    names.push_back(name);
+  }
+  if (names.empty()) list.fail("empty list: leave the key out to draw every mesh");
+  for (std::size_t d = 0; d < mesh_dirs.size(); ++d) {
+    const bool any = std::any_of(names.begin(), names.end(), [&](const std::string& n) {
+      return std::find(present[d].begin(), present[d].end(), n) != present[d].end();
+    });
+    if (!any) list.fail("none of the listed meshes is in " + mesh_dirs[d].string());
+  }
+  return names;
+}
+
 GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& mesh_dir_override) {
   r.keys({"count", "seeds", "objects", "pile_fraction", "bagged_fraction", "kinds", "mesh_dirs", "mesh_fraction",
-          "projector", "focal_length", "baseline", "scale", "thin_fraction"});
+          "mesh_names", "projector", "focal_length", "baseline", "scale", "thin_fraction"});
   GeneratedScenes g;
   const auto count = r.find("count");
   const auto seeds = r.find("seeds");
@@ -141,6 +173,7 @@ GeneratedScenes read_generated(const Reader& r, const std::optional<fs::path>& m
       if (std::find(g.mesh_dirs.begin(), g.mesh_dirs.end(), dir) == g.mesh_dirs.end()) g.mesh_dirs.push_back(dir);
     }
   }
+  if (const auto names = r.find("mesh_names")) g.mesh_names = read_mesh_names(*names, g.mesh_dirs);
   return g;
 }
 
@@ -248,6 +281,8 @@ json spec_to_json(const ExperimentSpec& spec) {
                       {"kinds", g.kinds},
                       {"mesh_dirs", paths(g.mesh_dirs)},
                       {"mesh_fraction", g.mesh_fraction}};
+    // Only when set: experiments drawing every mesh keep the experiment.json they had.
+    if (!g.mesh_names.empty()) j["generated"]["mesh_names"] = g.mesh_names;
     // Only when on: passive experiments keep the experiment.json they had.
     if (g.projector) j["generated"]["projector"] = true;
     // Only when set: experiments without them keep the experiment.json they had.

@@ -21,6 +21,9 @@ struct GenerateOptions {
   std::vector<std::string> kinds;   ///< generator kinds drawn from (empty: all of them)
   std::filesystem::path mesh_dir;   ///< if not empty: meshes drawn from every assimp-readable file in it (metres)
   double mesh_fraction = 1.0;       ///< with mesh_dir: share of objects that are meshes, [0, 1]
+  /// With mesh_dir: only meshes of these names are drawn (mesh_names_in);
+  /// each must name one there. Empty: every mesh in mesh_dir.
+  std::vector<std::string> mesh_names;
   std::vector<std::filesystem::path> grippers;  ///< gripper files written into the scene (empty: the default set)
   bool projector = false;        ///< write `projector: {}` (active stereo, default dots)
   double focal_length = 925.0;   ///< px, the rig's focal length (640 x 480 images), > 0 (docs/sensing.md, "The rig")
@@ -73,6 +76,12 @@ std::optional<RigProblem> generated_rig_problem(double focal_length, double base
 /// The procedural generator kinds: box, cylinder, shattered_cylinder, blob,
 /// l_bracket, tube, bottle.
 const std::vector<std::string>& generator_kinds();
+
+/// The names of the meshes generate_scene_yaml draws from `dir`, sorted by
+/// file path: a mesh's folder name when it has a folder of its own (YCB's
+/// <Name>/textured_simple_reoriented.obj), else its file stem. Throws
+/// InputError on `--mesh-dir` when `dir` is not a directory or holds no mesh.
+std::vector<std::string> mesh_names_in(const std::filesystem::path& dir);
 
 /// generate_scene_yaml's error (on `--objects`) when the objects, placed
 /// apart, do not fit where the cameras see them: a draw that another seed

@@ -375,8 +375,8 @@ TEST_F(ExperimentCli, AGeneratedSceneThatDoesNotFitIsDrawnAgainFromItsNextDrawSe
   EXPECT_GT(first["executed"].get<int>() + redrawn["executed"].get<int>(), 0);
 }
 
-// calibration.yaml's gen-000010 (seed 1995, YCB meshes drawn from
-// $GRASPCELL_REAL_DATA/ycb) loses its shattered cylinder off the platform at
+// calibration.yaml's gen-000010 as it was before the calibration/validation
+// split (seed 1995, every kind, every YCB mesh of $GRASPCELL_REAL_DATA/ycb) loses its shattered cylinder off the platform at
 // its first draw: the experiment draws it again (2 draws, no error), while
 // that first draw as a listed scene file is its scene row's error naming the
 // object, and the run exits 1.

@@ -2,6 +2,8 @@
 // reading, without running scenes (those are in experiment_cli_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -192,6 +194,73 @@ TEST_F(ExperimentFile, EnvironmentExpansionWithDefault) {
   EXPECT_NE(error_of("generated: {count: 1, mesh_dirs: [\"${GRASPCELL_TEST_MESHES}/x\"]}\n")
                 .find("exp.yaml:1: generated.mesh_dirs[0]: environment variable GRASPCELL_TEST_MESHES is not set"),
             std::string::npos);
+}
+
+TEST_F(ExperimentFile, MeshNamesAreCheckedAtLoadAgainstTheMeshDirectoriesOrTheOverride) {
+  const std::string cube = "v 0 0 0\nv 0.03 0 0\nv 0 0.03 0\nv 0 0 0.03\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+  for (const char* name : {"CubeA", "CubeB"}) {
+    fs::create_directories(dir_ / "meshes" / name);
+    std::ofstream(dir_ / "meshes" / name / "textured_simple_reoriented.obj") << cube;
+  }
+  fs::create_directories(dir_ / "other");
+  std::ofstream(dir_ / "other" / "wedge.obj") << cube;
+  const std::string head = "generated:\n  count: 1\n  mesh_dirs: [meshes]\n";
+  const ExperimentSpec spec = load_experiment(write(head + "  mesh_names: [CubeB]\n"));
+  EXPECT_EQ(spec.generated->mesh_names, std::vector<std::string>{"CubeB"});
+  EXPECT_EQ(spec_to_json(spec)["generated"]["mesh_names"], json::array({"CubeB"}));
+  // No key: every mesh, and experiment.json as it was.
+  const ExperimentSpec every = load_experiment(write(head));
+  EXPECT_TRUE(every.generated->mesh_names.empty());
+  EXPECT_FALSE(spec_to_json(every)["generated"].contains("mesh_names"));
+
+  const std::string unknown = error_of(head + "  mesh_names: [CubeA, CubeZ]\n");
+  EXPECT_NE(unknown.find("exp.yaml:4: generated.mesh_names[1]: no mesh named 'CubeZ'"), std::string::npos) << unknown;
+  EXPECT_NE(error_of("generated: {count: 1, mesh_names: [CubeA]}\n").find("exp.yaml:1: generated.mesh_names"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "  mesh_names: []\n").find("exp.yaml:4: generated.mesh_names"), std::string::npos);
+
+  // --mesh-dir replaces the folder and the names are checked against it.
+  const fs::path file = write(head + "  mesh_names: [wedge]\n");
+  EXPECT_EQ(load_experiment(file, {dir_ / "other", std::nullopt}).generated->mesh_dirs.at(0),
+            (dir_ / "other").lexically_normal());
+  try {
+    load_experiment(write(head + "  mesh_names: [CubeA]\n"), {dir_ / "other", std::nullopt});
+    ADD_FAILURE() << "a name missing from the --mesh-dir folder was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("exp.yaml:4: generated.mesh_names[0]: no mesh named 'CubeA'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The shipped calibration and validation experiments draw from disjoint
+// seeds, indices, kinds and meshes.
+TEST(ShippedExperiments, CalibrationAndValidationShareNoSeedIndexMeshOrHeldOutKind) {
+  const char* data = std::getenv("GRASPCELL_REAL_DATA");
+  const fs::path ycb = data ? fs::path(data) / "ycb" : fs::path();
+  if (ycb.empty() || !fs::is_directory(ycb)) GTEST_SKIP() << "GRASPCELL_REAL_DATA/ycb not found";
+  const fs::path dir = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/experiments";
+  const ExperimentSpec cal = load_experiment(dir / "calibration.yaml");
+  const ExperimentSpec val = load_experiment(dir / "validation.yaml");
+  EXPECT_NE(cal.seed, val.seed);
+  const GeneratedScenes& c = *cal.generated;
+  const GeneratedScenes& v = *val.generated;
+  EXPECT_TRUE(c.first + c.count <= v.first || v.first + v.count <= c.first);
+  for (const std::string& name : v.mesh_names)
+    EXPECT_EQ(std::count(c.mesh_names.begin(), c.mesh_names.end(), name), 0) << name;
+  EXPECT_EQ(c.mesh_names.size() + v.mesh_names.size(), mesh_names_in(ycb).size());
+  EXPECT_TRUE(v.kinds.empty());  // all seven
+  for (const char* held_out : {"l_bracket", "bottle"})
+    EXPECT_EQ(std::count(c.kinds.begin(), c.kinds.end(), held_out), 0) << held_out;
+  EXPECT_TRUE(val.scenes.empty());
+  EXPECT_EQ(c.objects_min, v.objects_min);
+  EXPECT_EQ(c.objects_max, v.objects_max);
+  EXPECT_EQ(c.pile_fraction, v.pile_fraction);
+  EXPECT_EQ(c.bagged_fraction, v.bagged_fraction);
+  EXPECT_EQ(c.mesh_fraction, v.mesh_fraction);
+  EXPECT_EQ(cal.grippers, val.grippers);
+  EXPECT_EQ(cal.weights, val.weights);
+  EXPECT_EQ(cal.protocol, val.protocol);
 }
 
 TEST_F(ExperimentFile, ProtocolOverrideReplacesTheFilesEntryUnread) {

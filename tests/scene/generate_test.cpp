@@ -7,7 +7,9 @@
 #include <btBulletCollisionCommon.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -334,6 +336,92 @@ TEST(Generate, MeshDirectoryMeshesAreDrawnWithTheirCollisionFiles) {
     EXPECT_EQ(ob.shape.pieces.size(), 1u);
     EXPECT_NEAR(ob.mass, 500.0 * 0.04 * 0.04 * 0.04, 1e-6 * ob.mass);  // assimp stores floats
   }
+}
+
+/// The mesh folder for the mesh_names tests: $GRASPCELL_REAL_DATA/ycb when
+/// set, else `tmp`/meshes with three small cubes of their own folders
+/// (CubeA, CubeB, CubeC) and a loose one named by its stem (loose.obj).
+std::filesystem::path names_mesh_dir(const testing::TempDir& tmp) {
+  if (const char* data = std::getenv("GRASPCELL_REAL_DATA")) {
+    const std::filesystem::path ycb = std::filesystem::path(data) / "ycb";
+    if (std::filesystem::is_directory(ycb)) return ycb;
+  }
+  const std::string cube =
+      "v -0.02 -0.02 -0.02\nv 0.02 -0.02 -0.02\nv 0.02 0.02 -0.02\nv -0.02 0.02 -0.02\n"
+      "v -0.02 -0.02 0.02\nv 0.02 -0.02 0.02\nv 0.02 0.02 0.02\nv -0.02 0.02 0.02\n"
+      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  for (const char* name : {"CubeA", "CubeB", "CubeC"}) {
+    std::filesystem::create_directories(tmp.path() / "meshes" / name);
+    tmp.write(std::string("meshes/") + name + "/textured_simple_reoriented.obj", cube);
+  }
+  tmp.write("meshes/loose.obj", cube);
+  return tmp.path() / "meshes";
+}
+
+/// The mesh names of a generated scene's objects (folder name, or stem for
+/// a file directly in `dir`), one per mesh object.
+std::vector<std::string> drawn_mesh_names(const std::string& yaml, const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  const std::string tag = "type: mesh, file: \"";
+  for (std::size_t at = yaml.find(tag); at != std::string::npos; at = yaml.find(tag, at + 1)) {
+    const std::size_t begin = at + tag.size();
+    const std::filesystem::path file = yaml.substr(begin, yaml.find('"', begin) - begin);
+    names.push_back(file.parent_path() == std::filesystem::absolute(dir).lexically_normal()
+                        ? file.stem().string()
+                        : file.parent_path().filename().string());
+  }
+  return names;
+}
+
+TEST(Generate, MeshNamesDrawOnlyTheListedMeshesFromTheDirectory) {
+  const testing::TempDir tmp;
+  const std::filesystem::path dir = names_mesh_dir(tmp);
+  const std::vector<std::string> all = mesh_names_in(dir);
+  ASSERT_GE(all.size(), 3u);
+  GenerateOptions o;
+  o.objects = 2;
+  o.mesh_dir = dir;
+  o.mesh_names = {all.front(), all.back()};  // with the cubes: CubeA and loose (a stem)
+  std::set<std::string> seen;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    o.seed = seed;
+    const std::vector<std::string> drawn = drawn_mesh_names(generate_scene_yaml(o), dir);
+    EXPECT_EQ(drawn.size(), 2u) << seed;  // mesh_fraction 1: every object a mesh
+    seen.insert(drawn.begin(), drawn.end());
+  }
+  EXPECT_EQ(seen, std::set<std::string>(o.mesh_names.begin(), o.mesh_names.end()));
+
+  // Every name listed draws exactly what no list draws (the header aside).
+  const auto body = [](const std::string& yaml) { return yaml.substr(yaml.find('\n')); };
+  GenerateOptions every = o;
+  every.mesh_fraction = 0.5;
+  every.mesh_names.clear();
+  GenerateOptions listed = every;
+  listed.mesh_names = all;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    every.seed = listed.seed = seed;
+    EXPECT_EQ(body(generate_scene_yaml(every)), body(generate_scene_yaml(listed))) << seed;
+  }
+  EXPECT_EQ(generate_scene_yaml(every).find("--mesh-names"), std::string::npos);
+  EXPECT_NE(generate_scene_yaml(o).find("--mesh-names " + all.front() + "," + all.back()), std::string::npos);
+}
+
+TEST(Generate, AMeshNameThatNamesNoMeshIsAnErrorOnMeshNames) {
+  const testing::TempDir tmp;
+  GenerateOptions o;
+  o.mesh_dir = names_mesh_dir(tmp);
+  o.mesh_names = {mesh_names_in(o.mesh_dir).front(), "NoSuchMesh"};
+  try {
+    generate_scene_yaml(o);
+    ADD_FAILURE() << "an unknown mesh name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--mesh-names");
+    EXPECT_NE(std::string(e.what()).find("no mesh named 'NoSuchMesh' in " + o.mesh_dir.string()), std::string::npos)
+        << e.what();
+  }
+  o.mesh_dir.clear();
+  o.mesh_names = {"CubeA"};
+  EXPECT_EQ(option_named(o), "--mesh-names");  // nothing to choose from
 }
 
 TEST(Generate, ObjectsPlacedApartDoNotTouchAfterSettling) {
