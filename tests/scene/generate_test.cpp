@@ -312,15 +312,17 @@ TEST(Generate, BadOptionsAreInputErrorsNamingTheOption) {
   }
 }
 
+/// A closed 0.04 m cube centred on its origin (OBJ text, metres).
+const std::string kCubeObj =
+    "v -0.02 -0.02 -0.02\nv 0.02 -0.02 -0.02\nv 0.02 0.02 -0.02\nv -0.02 0.02 -0.02\n"
+    "v -0.02 -0.02 0.02\nv 0.02 -0.02 0.02\nv 0.02 0.02 0.02\nv -0.02 0.02 0.02\n"
+    "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+
 TEST(Generate, MeshDirectoryMeshesAreDrawnWithTheirCollisionFiles) {
   const testing::TempDir dir;
   std::filesystem::create_directories(dir.path() / "meshes" / "cube");
-  const std::string cube =
-      "v -0.02 -0.02 -0.02\nv 0.02 -0.02 -0.02\nv 0.02 0.02 -0.02\nv -0.02 0.02 -0.02\n"
-      "v -0.02 -0.02 0.02\nv 0.02 -0.02 0.02\nv 0.02 0.02 0.02\nv -0.02 0.02 0.02\n"
-      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
-  dir.write("meshes/cube/textured.obj", cube);
-  dir.write("meshes/cube/collision_vhacd.obj", cube);
+  dir.write("meshes/cube/textured.obj", kCubeObj);
+  dir.write("meshes/cube/collision_vhacd.obj", kCubeObj);
   dir.write("meshes/notes.txt", "not a mesh");
   GenerateOptions o;
   o.seed = 3;
@@ -346,15 +348,11 @@ std::filesystem::path names_mesh_dir(const testing::TempDir& tmp) {
     const std::filesystem::path ycb = std::filesystem::path(data) / "ycb";
     if (std::filesystem::is_directory(ycb)) return ycb;
   }
-  const std::string cube =
-      "v -0.02 -0.02 -0.02\nv 0.02 -0.02 -0.02\nv 0.02 0.02 -0.02\nv -0.02 0.02 -0.02\n"
-      "v -0.02 -0.02 0.02\nv 0.02 -0.02 0.02\nv 0.02 0.02 0.02\nv -0.02 0.02 0.02\n"
-      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
   for (const char* name : {"CubeA", "CubeB", "CubeC"}) {
     std::filesystem::create_directories(tmp.path() / "meshes" / name);
-    tmp.write(std::string("meshes/") + name + "/textured_simple_reoriented.obj", cube);
+    tmp.write(std::string("meshes/") + name + "/textured_simple_reoriented.obj", kCubeObj);
   }
-  tmp.write("meshes/loose.obj", cube);
+  tmp.write("meshes/loose.obj", kCubeObj);
   return tmp.path() / "meshes";
 }
 
@@ -380,6 +378,7 @@ TEST(Generate, MeshNamesDrawOnlyTheListedMeshesFromTheDirectory) {
   ASSERT_GE(all.size(), 3u);
   GenerateOptions o;
   o.objects = 2;
+  o.pile = true;  // a pile always fits, whatever the meshes' size
   o.mesh_dir = dir;
   o.mesh_names = {all.front(), all.back()};  // with the cubes: CubeA and loose (a stem)
   std::set<std::string> seen;
