@@ -322,7 +322,8 @@ std::vector<MeshFile> drawn_meshes(const fs::path& dir, const std::vector<std::s
   for (const MeshFile& m : all)
     if (std::find(names.begin(), names.end(), mesh_name(m.path, dir)) != names.end()) out.push_back(m);
   for (const std::string& name : names) {
-    const bool found = std::any_of(out.begin(), out.end(), [&](const MeshFile& m) { return mesh_name(m.path, dir) == name; });
+    const bool found =
+        std::any_of(out.begin(), out.end(), [&](const MeshFile& m) { return mesh_name(m.path, dir) == name; });
     if (!found) throw option_error("--mesh-names", "no mesh named '" + name + "' in " + dir.string());
   }
   return out;
