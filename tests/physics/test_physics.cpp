@@ -297,7 +297,9 @@ TEST(Lift, LyingCylinderPrismIsGraspedAcrossItsAxisWithoutDeepContacts) {
       EXPECT_NE(out.failure, LiftFailure::UnstableSimulation)
           << "x " << x << ", clearance " << clearance << ": "
           << (out.instability ? out.instability->condition : std::string());
-      if (x == 0.0) EXPECT_TRUE(out.success) << "clearance " << clearance << ": " << (out.failure ? name(*out.failure) : "");
+      if (x == 0.0) {
+        EXPECT_TRUE(out.success) << "clearance " << clearance << ": " << (out.failure ? name(*out.failure) : "");
+      }
     }
   }
 }
