@@ -264,6 +264,9 @@ class ApproachCollision : public GripperCollision {
   bool hit_at_pregrasp() const {
     return collision(model, obstacles, gripper, pregrasp_pose(X_WG, path), gripper.opening_max);
   }
+  CollisionPhase phase() const {
+    return approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path);
+  }
 };
 
 TEST_F(ApproachCollision, PathOfTheProtocol) {
@@ -280,8 +283,7 @@ TEST_F(ApproachCollision, PathOfTheProtocol) {
 TEST_F(ApproachCollision, ClearAllTheWay) {
   EXPECT_FALSE(approach_hit());
   EXPECT_FALSE(lift_hit(0.04));
-  EXPECT_EQ(approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path),
-            CollisionPhase::None);
+  EXPECT_EQ(phase(), CollisionPhase::None);
 }
 
 TEST_F(ApproachCollision, PalmInsideANeighbourAtThePregrasp) {
@@ -292,8 +294,7 @@ TEST_F(ApproachCollision, PalmInsideANeighbourAtThePregrasp) {
   EXPECT_FALSE(hit());
   EXPECT_TRUE(hit_at_pregrasp());
   EXPECT_TRUE(approach_hit());
-  EXPECT_EQ(approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path),
-            CollisionPhase::Approach);
+  EXPECT_EQ(phase(), CollisionPhase::Approach);
 }
 
 TEST_F(ApproachCollision, SweptPalmHitsWhatBothEndsMiss) {
