@@ -22,6 +22,8 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# Qhull (reentrant): the 6-D wrench hull of the wrench_quality criterion (src/plan/wrench.cpp).
+pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

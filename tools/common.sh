@@ -2,7 +2,7 @@
 # Sourced, not run. Uses: $ROOT (the repository).
 
 PACKAGES=(cmake g++ make pkg-config
-  libbullet-dev libeigen3-dev libopencv-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev
+  libbullet-dev libqhull-dev libeigen3-dev libopencv-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # Only for tools/test: headless Chromium loads report.html (ctest label "chromium";
 # the test skips itself where /usr/bin/chromium is missing).

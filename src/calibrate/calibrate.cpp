@@ -243,6 +243,9 @@ json calibration_to_json(const Calibration& c) {
   j["seed"] = c.options.seed;
   j["bootstrap"] = c.options.bootstrap;
   j["temperature"] = c.options.fit.temperature;
+  j["free_criteria"] = json::array();
+  for (int k = 0; k < kCriterionCount; ++k)
+    if (c.options.fit.free[static_cast<std::size_t>(k)]) j["free_criteria"].push_back(kCriterionNames[static_cast<std::size_t>(k)]);
   j["trial_rows"] = c.trial_rows;
   j["executed_rows"] = c.executed_rows;
   j["scenes_without_choice"] = c.scenes_without_choice;

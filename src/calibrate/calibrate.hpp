@@ -27,7 +27,7 @@
 namespace graspcell {
 
 /// The weighted criteria, in CriterionWeights order.
-inline constexpr int kCriterionCount = 8;
+inline constexpr int kCriterionCount = 11;
 /// Their names: the keys of a row's "criteria" and of `weights:` in a weights file.
 extern const std::array<const char*, kCriterionCount> kCriterionNames;
 /// One value per weighted criterion, in kCriterionNames order.
@@ -35,6 +35,10 @@ using CriterionVector = std::array<double, kCriterionCount>;
 
 CriterionVector to_vector(const CriterionWeights& weights);
 CriterionWeights to_weights(const CriterionVector& values);
+/// Normalised scores from a row's criteria (kCriterionNames order).
+CriteriaScores to_scores(const CriterionVector& criteria);
+/// The index of criterion `name` in kCriterionNames, or -1.
+int criterion_index(const std::string& name);
 
 /// One candidate row ("type": "trial") of results.jsonl (docs/calibration.md):
 /// what calibration reads of its TrialRecord (records/results.hpp).
@@ -150,6 +154,16 @@ struct FitOptions {
   double final_step = 1.0 / 256.0; ///< the search halves the step down to this
   double quantum = 0.001;          ///< fitted weights are divided by their largest and rounded to this
   int inner_folds = 5;             ///< inner cross-validation that picks the method (>= 2)
+  /// Per criterion (kCriterionNames order): may the fit weight it? A
+  /// criterion that may not keeps weight 0 in the listwise fit, the search
+  /// never moves weight onto it, and the uniform start leaves it out (the
+  /// hand weights are the hand weights).
+  std::array<bool, kCriterionCount> free = all_free();
+  static std::array<bool, kCriterionCount> all_free() {
+    std::array<bool, kCriterionCount> a{};
+    a.fill(true);
+    return a;
+  }
 };
 
 /// The candidate methods, simplest first: the hand weights unchanged, the

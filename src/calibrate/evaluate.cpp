@@ -37,17 +37,7 @@ Dataset make_dataset(const std::vector<TrialRow>& rows, const std::function<bool
 std::vector<double> score_rows(const std::vector<TrialRow>& rows, const CriterionWeights& weights) {
   std::vector<double> s(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const CriterionVector& c = rows[i].criteria;
-    CriteriaScores x;
-    x.clearance = c[0];
-    x.centroid_distance = c[1];
-    x.height = c[2];
-    x.angle_stddev = c[3];
-    x.clearance_deviation = c[4];
-    x.surface_contact = c[5];
-    x.friction_alignment = c[6];
-    x.gravity_torque = c[7];
-    s[i] = weighted_score(x, weights);
+    s[i] = weighted_score(to_scores(rows[i].criteria), weights);
   }
   return s;
 }

@@ -13,18 +13,7 @@ namespace graspcell {
 namespace fitting {
 namespace {
 
-double weighted(const CriterionVector& c, const CriterionWeights& w) {
-  CriteriaScores s;
-  s.clearance = c[0];
-  s.centroid_distance = c[1];
-  s.height = c[2];
-  s.angle_stddev = c[3];
-  s.clearance_deviation = c[4];
-  s.surface_contact = c[5];
-  s.friction_alignment = c[6];
-  s.gravity_torque = c[7];
-  return weighted_score(s, w);
-}
+double weighted(const CriterionVector& c, const CriterionWeights& w) { return weighted_score(to_scores(c), w); }
 
 /// exp(v · x_i - max_j v · x_j) of each row into `e`: the softmax's unnormalised weights.
 void softmax_weights(const ChoiceProblem& p, const CriterionVector& v, std::vector<double>& e) {
@@ -131,6 +120,7 @@ CriterionVector listwise_start(const std::vector<ChoiceProblem>& problems, const
       if (p.mixed) fitting::add_listwise_gradient(p, v, grad, scratch);
     }
     for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
+      if (!o.free[k]) continue;
       const double g = grad[k] / static_cast<double>(mixed) - o.ranking_l2 * v[k];
       v[k] = std::max(0.0, v[k] + o.ranking_step * g);
     }
@@ -149,6 +139,7 @@ CriterionVector pattern_search(const std::vector<ChoiceProblem>& problems, Crite
       Objective best = current;
       for (std::size_t k = 0; k < static_cast<std::size_t>(kCriterionCount); ++k) {
         for (const double sign : {1.0, -1.0}) {
+          if (sign > 0.0 && !o.free[k]) continue;
           CriterionVector t = w;
           t[k] = std::max(0.0, t[k] + sign * step);
           if (t == w || !(std::accumulate(t.begin(), t.end(), 0.0) > 0.0)) continue;
@@ -211,7 +202,7 @@ CriterionVector fit_method(const std::vector<ChoiceProblem>& problems, const Cri
   const bool have_listwise = std::accumulate(listwise.begin(), listwise.end(), 0.0) > 0.0;
   if (method == FitMethod::Listwise) return have_listwise ? quantised(listwise, options.quantum) : to_vector(hand);
   CriterionVector uniform;
-  uniform.fill(1.0);
+  for (std::size_t k = 0; k < uniform.size(); ++k) uniform[k] = options.free[k] ? 1.0 : 0.0;
   std::vector<CriterionVector> starts = {to_vector(hand), uniform};
   if (have_listwise) starts.insert(starts.begin() + 1, listwise);
   CriterionVector best_w = quantised(pattern_search(problems, starts.front(), options), options.quantum);

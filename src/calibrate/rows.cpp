@@ -14,24 +14,45 @@ using nlohmann::json;
 
 const std::array<const char*, kCriterionCount> kCriterionNames = {
     "clearance",    "centroid_distance",   "height",         "angle_stddev",
-    "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque"};
+    "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque",
+    "wrench_quality", "contact_area", "grasp_depth"};
 
 CriterionVector to_vector(const CriterionWeights& w) {
   return {w.clearance, w.centroid_distance, w.height, w.angle_stddev,
-          w.clearance_deviation, w.surface_contact, w.friction_alignment, w.gravity_torque};
+          w.clearance_deviation, w.surface_contact, w.friction_alignment, w.gravity_torque,
+          w.wrench_quality, w.contact_area, w.grasp_depth};
 }
 
-CriterionWeights to_weights(const CriterionVector& v) {
-  CriterionWeights w;
-  w.clearance = v[0];
-  w.centroid_distance = v[1];
-  w.height = v[2];
-  w.angle_stddev = v[3];
-  w.clearance_deviation = v[4];
-  w.surface_contact = v[5];
-  w.friction_alignment = v[6];
-  w.gravity_torque = v[7];
-  return w;
+namespace {
+
+/// CriterionWeights or CriteriaScores (the same field names) from a vector in kCriterionNames order.
+template <typename PerCriterion>
+PerCriterion from_vector(const CriterionVector& v) {
+  PerCriterion x;
+  x.clearance = v[0];
+  x.centroid_distance = v[1];
+  x.height = v[2];
+  x.angle_stddev = v[3];
+  x.clearance_deviation = v[4];
+  x.surface_contact = v[5];
+  x.friction_alignment = v[6];
+  x.gravity_torque = v[7];
+  x.wrench_quality = v[8];
+  x.contact_area = v[9];
+  x.grasp_depth = v[10];
+  return x;
+}
+
+}  // namespace
+
+CriterionWeights to_weights(const CriterionVector& v) { return from_vector<CriterionWeights>(v); }
+
+CriteriaScores to_scores(const CriterionVector& c) { return from_vector<CriteriaScores>(c); }
+
+int criterion_index(const std::string& name) {
+  for (int k = 0; k < kCriterionCount; ++k)
+    if (name == kCriterionNames[static_cast<std::size_t>(k)]) return k;
+  return -1;
 }
 
 namespace {
@@ -50,8 +71,9 @@ TrialRow trial_row(const TrialRecord& r, const std::string& origin) {
   t.bagged = r.bagged;
   t.eliminated = r.eliminated;
   const CriteriaScores& s = r.criteria;
-  t.criteria = {s.clearance,           s.centroid_distance, s.height,             s.angle_stddev,
-                s.clearance_deviation, s.surface_contact,   s.friction_alignment, s.gravity_torque};
+  t.criteria = {s.clearance,           s.centroid_distance, s.height,         s.angle_stddev,
+                s.clearance_deviation, s.surface_contact,   s.friction_alignment, s.gravity_torque,
+                s.wrench_quality,      s.contact_area,      s.grasp_depth};
   t.score = r.score;
   t.rank = r.rank;
   t.lift = r.lift;

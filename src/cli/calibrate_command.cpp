@@ -6,6 +6,7 @@
 
 #include "calibrate/calibrate.hpp"
 #include "core/data_dir.hpp"
+#include "core/errors.hpp"
 #include "io/io.hpp"
 #include "parsing/load.hpp"
 
@@ -36,6 +37,14 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
   options.folds = request.folds;
   options.seed = request.seed;
   options.bootstrap = request.bootstrap;
+  if (!request.criteria.empty()) {
+    options.fit.free.fill(false);
+    for (const std::string& name : request.criteria) {
+      const int k = criterion_index(name);
+      if (k < 0) throw InputError("calibrate", 0, "--criteria", "unknown criterion '" + name + "'");
+      options.fit.free[static_cast<std::size_t>(k)] = true;
+    }
+  }
   const Calibration cal = calibrate(rows, base.weights, options);
 
   CriteriaWeights fitted = base;
@@ -86,6 +95,10 @@ void add_calibrate_command(CLI::App& app, std::function<void()>& run_command) {
   sub->add_option("--bootstrap", request->bootstrap, "Bootstrap resamples of the scenes for the 95 % intervals")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  sub->add_option("--criteria", request->criteria,
+                  "Criteria the fit may weight, comma-separated names of calibration.json's weights (default: all); "
+                  "the others keep weight 0 in every fitted weighting")
+      ->delimiter(',');
   sub->callback([request, &run_command] { run_command = [request] { run_calibrate(*request, std::cout); }; });
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,7 @@ struct CalibrateRequest {
   int folds = 5;
   std::uint64_t seed = 1;
   int bootstrap = 1000;
+  std::vector<std::string> criteria;           ///< names the fit may weight (kCriterionNames); empty: all
 };
 
 /// Reads and checks everything, fits, then writes out and calibration.json

@@ -61,6 +61,9 @@ struct CriterionWeights {
   double surface_contact = 1.0;
   double friction_alignment = 0.0;  ///< beyond the paper's seven; 0 reproduces its ranking
   double gravity_torque = 0.0;      ///< beyond the paper's seven; 0 reproduces its ranking
+  double wrench_quality = 0.0;      ///< beyond the paper's seven; 0 reproduces its ranking
+  double contact_area = 0.0;        ///< beyond the paper's seven; 0 reproduces its ranking
+  double grasp_depth = 0.0;         ///< beyond the paper's seven; 0 reproduces its ranking
 };
 
 /// Weights, thresholds and normalisation scales of the seven criteria
@@ -78,6 +81,9 @@ struct CriteriaWeights {
   double min_score = 0.0;               ///< accept only candidates scoring above this
   double friction_alignment_scale = 1.0; ///< dimensionless: worst contact angle / friction-cone half-angle at which the normalised value reaches 0
   double gravity_torque_scale = 0.05;   ///< m: gravity lever arm about the closing axis at which the normalised value reaches 0
+  double wrench_quality_scale = 0.5;    ///< dimensionless: wrench-space epsilon at which the normalised value reaches 1
+  double contact_area_scale = 0.0014;   ///< m^2: pad contact area at which the normalised value reaches 1 (one default pad, 0.02 x 0.07 m)
+  double grasp_depth_scale = 0.07;      ///< m: grasp depth at which the normalised value reaches 1 (the default finger length)
   double grooved_angle_stddev_factor = 2.0;       ///< > 0 (> 1 forgives): angle_stddev_scale multiplier for grooved fingers (a V-groove centres round and angled faces)
   double padded_clearance_deviation_factor = 2.0; ///< > 0 (> 1 forgives): clearance_deviation_scale multiplier for padded fingers (a pad conforms to uneven faces)
 };

@@ -586,12 +586,13 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
   const Reader r = Reader::open(file);
   r.keys({"weights", "clearance_min", "clearance_max", "centroid_distance_scale", "height_scale",
           "angle_stddev_scale", "clearance_deviation_scale", "surface_contact_scale", "contact_tolerance",
-          "min_score", "friction_alignment_scale", "gravity_torque_scale", "grooved_angle_stddev_factor",
+          "min_score", "friction_alignment_scale", "gravity_torque_scale", "wrench_quality_scale",
+          "contact_area_scale", "grasp_depth_scale", "grooved_angle_stddev_factor",
           "padded_clearance_deviation_factor", "plan"});
   CriteriaWeights c;
   if (const auto w = r.find("weights")) {
     w->keys({"clearance", "centroid_distance", "height", "angle_stddev", "clearance_deviation", "surface_contact",
-             "friction_alignment", "gravity_torque"});
+             "friction_alignment", "gravity_torque", "wrench_quality", "contact_area", "grasp_depth"});
     CriterionWeights& k = c.weights;
     k.clearance = w->number("clearance", k.clearance, Range::non_negative());
     k.centroid_distance = w->number("centroid_distance", k.centroid_distance, Range::non_negative());
@@ -601,8 +602,12 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
     k.surface_contact = w->number("surface_contact", k.surface_contact, Range::non_negative());
     k.friction_alignment = w->number("friction_alignment", k.friction_alignment, Range::non_negative());
     k.gravity_torque = w->number("gravity_torque", k.gravity_torque, Range::non_negative());
+    k.wrench_quality = w->number("wrench_quality", k.wrench_quality, Range::non_negative());
+    k.contact_area = w->number("contact_area", k.contact_area, Range::non_negative());
+    k.grasp_depth = w->number("grasp_depth", k.grasp_depth, Range::non_negative());
     const double sum = k.clearance + k.centroid_distance + k.height + k.angle_stddev + k.clearance_deviation +
-                       k.surface_contact + k.friction_alignment + k.gravity_torque;
+                       k.surface_contact + k.friction_alignment + k.gravity_torque + k.wrench_quality +
+                       k.contact_area + k.grasp_depth;
     if (!(sum > 0.0)) w->fail("the sum of weights must be > 0 (all weights are 0)");
   }
   c.clearance_min = r.number("clearance_min", c.clearance_min, Range::non_negative(1.0));
@@ -620,6 +625,9 @@ std::pair<CriteriaWeights, PlanParams> read_weights_file(const std::filesystem::
   c.min_score = r.number("min_score", c.min_score, Range::any());
   c.friction_alignment_scale = r.number("friction_alignment_scale", c.friction_alignment_scale, Range::positive());
   c.gravity_torque_scale = r.number("gravity_torque_scale", c.gravity_torque_scale, Range::positive());
+  c.wrench_quality_scale = r.number("wrench_quality_scale", c.wrench_quality_scale, Range::positive());
+  c.contact_area_scale = r.number("contact_area_scale", c.contact_area_scale, Range::positive());
+  c.grasp_depth_scale = r.number("grasp_depth_scale", c.grasp_depth_scale, Range::positive());
   c.grooved_angle_stddev_factor = r.number("grooved_angle_stddev_factor", c.grooved_angle_stddev_factor, Range::positive());
   c.padded_clearance_deviation_factor =
       r.number("padded_clearance_deviation_factor", c.padded_clearance_deviation_factor, Range::positive());
@@ -674,6 +682,9 @@ std::string weights_yaml(const CriteriaWeights& c, const PlanParams& p, const st
   s += line("  surface_contact: " + num(w.surface_contact), "extrusions touched");
   s += line("  friction_alignment: " + num(w.friction_alignment), "worst contact angle vs the friction cone");
   s += line("  gravity_torque: " + num(w.gravity_torque), "gravity lever arm about the closing axis");
+  s += line("  wrench_quality: " + num(w.wrench_quality), "Ferrari-Canny epsilon of the predicted pad contacts");
+  s += line("  contact_area: " + num(w.contact_area), "predicted pad contact area, the smaller side");
+  s += line("  grasp_depth: " + num(w.grasp_depth), "extent of the object between the pads along the approach");
   s += line("clearance_min: " + num(c.clearance_min), "m: a smaller gap eliminates the candidate");
   s += line("clearance_max: " + num(c.clearance_max), "m: the normalised clearance peaks here, degrades beyond");
   s += line("centroid_distance_scale: " + num(c.centroid_distance_scale), "m: distance at which the normalised value reaches 0");
@@ -688,6 +699,9 @@ std::string weights_yaml(const CriteriaWeights& c, const PlanParams& p, const st
             "worst contact angle / atan(friction) at which the normalised value reaches 0");
   s += line("gravity_torque_scale: " + num(c.gravity_torque_scale),
             "m: gravity lever arm about the closing axis at which the normalised value reaches 0");
+  s += line("wrench_quality_scale: " + num(c.wrench_quality_scale), "wrench-space epsilon at which the normalised value reaches 1");
+  s += line("contact_area_scale: " + num(c.contact_area_scale), "m^2: pad contact area at which the normalised value reaches 1");
+  s += line("grasp_depth_scale: " + num(c.grasp_depth_scale), "m: grasp depth at which the normalised value reaches 1");
   s += line("grooved_angle_stddev_factor: " + num(c.grooved_angle_stddev_factor),
             "grooved fingers: angle_stddev_scale x this", 40);
   s += line("padded_clearance_deviation_factor: " + num(c.padded_clearance_deviation_factor),

@@ -92,6 +92,7 @@ std::optional<RayHit> cast_ray(const ModelObject& object, const Vector3d& p_W, c
       best = hit;
     }
   }
+  if (best) best->point_W = p_W + best->gap * d_W;
   return best;
 }
 
@@ -244,6 +245,74 @@ double friction_alignment(const std::vector<FaceProbe>& faces, double friction, 
   return cone > 0.0 ? worst / cone : std::numeric_limits<double>::infinity();
 }
 
+namespace {
+
+/// Calls f(face index, ray index, hit) for every touched hit: gap within
+/// `tolerance` of the smallest gap of its side.
+template <typename F>
+void for_each_touched(const std::vector<FaceProbe>& faces, double tolerance, F&& f) {
+  const std::array<double, 2> side_min = side_min_gaps(faces);
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (size_t k = 0; k < faces[i].rays.size(); ++k) {
+      const auto& ray = faces[i].rays[k];
+      if (ray && ray->gap <= side_min[faces[i].side] + tolerance) f(i, k, *ray);
+    }
+}
+
+/// Touched hits of one face on one plane of one extrusion, with their pad-grid coordinates.
+struct ContactGroup {
+  size_t face = 0;
+  int extrusion = -1;
+  Vector3d normal_W = Vector3d::Zero();  ///< outward
+  Vector3d origin_W = Vector3d::Zero();  ///< the first hit point, on the plane
+  std::vector<Vector2d> grid;            ///< (across, along) indices
+  std::vector<Vector3d> points_W;
+};
+
+}  // namespace
+
+std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, const PlanParams& params, double tolerance) {
+  const size_t nz = static_cast<size_t>(params.pad_rays_along);
+  std::vector<ContactGroup> groups;
+  for_each_touched(faces, tolerance, [&](size_t face, size_t k, const RayHit& hit) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const ContactGroup& c) {
+      return c.face == face && c.extrusion == hit.extrusion && c.normal_W == hit.normal_W &&
+             std::abs(c.normal_W.dot(hit.point_W - c.origin_W)) <= 1e-9;
+    });
+    if (g == groups.end()) g = groups.insert(groups.end(), ContactGroup{face, hit.extrusion, hit.normal_W, hit.point_W, {}, {}});
+    g->grid.emplace_back(static_cast<double>(k / nz), static_cast<double>(k % nz));
+    g->points_W.push_back(hit.point_W);
+  });
+  std::vector<PadContact> contacts;
+  for (const ContactGroup& g : groups)
+    for (const Vector2d& corner : convex_hull(g.grid)) {
+      const size_t i = static_cast<size_t>(std::find(g.grid.begin(), g.grid.end(), corner) - g.grid.begin());
+      contacts.push_back({g.points_W[i], -g.normal_W});
+    }
+  return contacts;
+}
+
+double contact_area(const std::vector<FaceProbe>& faces, const GripperSpec& gripper, const PlanParams& params,
+                    double tolerance) {
+  int touched[2] = {0, 0};
+  for_each_touched(faces, tolerance, [&](size_t face, size_t, const RayHit&) { ++touched[faces[face].side]; });
+  const double cell = gripper.finger_width * gripper.finger_length / (params.pad_rays_across * params.pad_rays_along);
+  return std::min(touched[0], touched[1]) * cell;
+}
+
+double grasp_depth(const std::vector<FaceProbe>& faces, const GripperSpec& gripper, const PlanParams& params) {
+  const size_t nz = static_cast<size_t>(params.pad_rays_along);
+  size_t first = nz;
+  size_t last = 0;
+  for (const auto& face : faces)
+    for (size_t k = 0; k < face.rays.size(); ++k) {
+      if (!face.rays[k]) continue;
+      first = std::min(first, k % nz);
+      last = std::max(last, k % nz);
+    }
+  return first < nz ? static_cast<double>(last - first + 1) * gripper.finger_length / static_cast<double>(nz) : 0.0;
+}
+
 double gravity_torque(const ModelObject& object, const Eigen::Isometry3d& X_WG) {
   const Vector3d arm = object.centroid_W - X_WG.translation();
   return std::abs(arm.cross(-Vector3d::UnitZ()).dot(X_WG.linear().col(1)));
@@ -269,6 +338,9 @@ CriteriaValues cheap_optimistic(const CriteriaValues& pose_values, int extrusion
   v.gravity_torque = pose_values.gravity_torque;
   v.clearance = weights.clearance_max;  // the peak of the clearance score (exactly 1)
   v.surface_contact = extrusion_count;
+  v.wrench_quality = std::numeric_limits<double>::infinity();  // the three scores' best (1)
+  v.contact_area = std::numeric_limits<double>::infinity();
+  v.grasp_depth = std::numeric_limits<double>::infinity();
   return v;
 }
 
@@ -370,7 +442,10 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
   v.clearance_deviation = clearance_deviation(faces);
   v.surface_contact = surface_contact(faces, contact_tolerance);
   v.friction_alignment = friction_alignment(faces, gripper.friction, contact_tolerance);
+  v.contact_area = contact_area(faces, gripper, params, contact_tolerance);
+  v.grasp_depth = grasp_depth(faces, gripper, params);
   result.contact = has_contact(faces);
+  if (!v.collision && result.contact) v.wrench_quality = wrench_quality(object, faces, params, gripper.friction, contact_tolerance);
   return result;
 }
 
@@ -397,17 +472,22 @@ CriteriaScores normalise(const CriteriaValues& v, const CriteriaWeights& w, Fing
   const double f = v.friction_alignment / w.friction_alignment_scale;
   s.friction_alignment = std::isnan(f) ? 0.0 : 1.0 - unit(f);
   s.gravity_torque = 1.0 - unit(v.gravity_torque / w.gravity_torque_scale);
+  s.wrench_quality = unit(v.wrench_quality / w.wrench_quality_scale);
+  s.contact_area = unit(v.contact_area / w.contact_area_scale);
+  s.grasp_depth = unit(v.grasp_depth / w.grasp_depth_scale);
   return s;
 }
 
 double weighted_score(const CriteriaScores& s, const CriterionWeights& w) {
   const double sum = w.clearance + w.centroid_distance + w.height + w.angle_stddev +
-                     w.clearance_deviation + w.surface_contact + w.friction_alignment + w.gravity_torque;
+                     w.clearance_deviation + w.surface_contact + w.friction_alignment + w.gravity_torque +
+                     w.wrench_quality + w.contact_area + w.grasp_depth;
   if (!(sum > 0.0)) throw std::invalid_argument("criterion weights must sum to > 0, got " + std::to_string(sum));
   return (w.clearance * s.clearance + w.centroid_distance * s.centroid_distance + w.height * s.height +
           w.angle_stddev * s.angle_stddev + w.clearance_deviation * s.clearance_deviation +
           w.surface_contact * s.surface_contact + w.friction_alignment * s.friction_alignment +
-          w.gravity_torque * s.gravity_torque) /
+          w.gravity_torque * s.gravity_torque + w.wrench_quality * s.wrench_quality +
+          w.contact_area * s.contact_area + w.grasp_depth * s.grasp_depth) /
          sum;
 }
 

@@ -140,6 +140,7 @@ struct RayHit {
   int extrusion = -1;                    ///< index in the object's extrusions
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero(); ///< outward unit normal of the hit face
   bool wall = true;                      ///< side wall (true) or top/bottom cap (false)
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();  ///< m, the hit point p_W + gap d_W (world)
 };
 
 /// First hit of the ray p_W + t d_W (d unit, t in [0, t_max]) with any of the
@@ -230,6 +231,22 @@ double friction_alignment(const std::vector<FaceProbe>& faces, double friction, 
 /// |((centroid_W - p_WGo) x (-z_W)) . y_G|: the torque of the object's weight
 /// about the grasp axis divided by m g (the planner does not know the mass).
 double gravity_torque(const ModelObject& object, const Eigen::Isometry3d& X_WG);
+
+/// Criterion 11 (m², >= 0): predicted pad contact area. Each ray of a full
+/// probe stands for a cell of its pad, finger_width x finger_length /
+/// (pad_rays_across x pad_rays_along); a side's area is its touched rays
+/// (gap within `tolerance` (m) of the side's smallest gap, as in
+/// surface_contact) times the cell area, summed over the side's faces; the
+/// smaller of the two sides (0 if a side touches nothing).
+double contact_area(const std::vector<FaceProbe>& faces, const GripperSpec& gripper, const PlanParams& params,
+                    double tolerance);
+
+/// Criterion 12 (m, [0, finger_length]): grasp depth, the extent along the
+/// approach axis z_G of the object's part between the pads: over the rows of
+/// the pad grid (pad_rays_along rows along z_G, each finger_length /
+/// pad_rays_along long) that have a ray hit on any face, (last row - first
+/// row + 1) x row length; 0 without hits. `faces` is a full probe.
+double grasp_depth(const std::vector<FaceProbe>& faces, const GripperSpec& gripper, const PlanParams& params);
 
 /// The criteria that need only the pose (height, centroid_distance,
 /// gravity_torque); the others keep their defaults.
@@ -333,6 +350,58 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
                              const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                              const Eigen::Isometry3d& X_WG, double opening, const PlanParams& params,
                              double contact_tolerance, const CoarseStage* coarse, const ApproachPath& path);
+
+// ------------------------------------------------------------ wrench space
+
+/// 6-D wrench [f (N); tau / rho (N)] on the object, tau about its model centroid.
+using Wrench = Eigen::Matrix<double, 6, 1>;
+
+/// Edges m of each contact's linearised friction cone (GraspIt!'s default
+/// for a point contact with friction).
+inline constexpr int kFrictionConeEdges = 8;
+
+/// A predicted point contact of a finger pad on the object.
+struct PadContact {
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< m, on the model surface (world)
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ(); ///< unit inward normal of the touched face (world): the pad pushes along it
+};
+
+/// The predicted contacts of a full probe: its touched hits (gap within
+/// `tolerance` (m) of their side's smallest gap, as in surface_contact),
+/// grouped by face, extrusion, normal and plane (|n . (p - p0)| <= 1e-9 m);
+/// of each group only the corners of its hits' convex hull in pad-grid
+/// coordinates. Exact for the wrench hull: a coplanar group's hit points
+/// are an affine image of its grid indices, and a wrench is affine in the
+/// contact point for a fixed force, so inner hits add nothing.
+std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, const PlanParams& params, double tolerance);
+
+/// Torque scale rho (m, > 0): the largest distance from the object's
+/// centroid_W to a vertex (bottom or top) of its extrusions, as GraspIt!'s
+/// maximum radius; 1 m for an object without vertices.
+double torque_scale(const ModelObject& object);
+
+/// The primitive wrenches of `contacts`: per contact, for k = 0..edges-1, the
+/// cone edge f = n + mu (cos(2 pi k / edges) t1 + sin(2 pi k / edges) t2)
+/// (unit normal force; t1 = unit(n x z_W), or n x x_W when n is vertical,
+/// t2 = n x t1) and [f; ((p - centre_W) x f) / rho]. mu = max(friction, 0);
+/// with mu = 0 one wrench per contact (the normal force).
+std::vector<Wrench> contact_wrenches(const std::vector<PadContact>& contacts, const Eigen::Vector3d& centre_W,
+                                     double friction, double rho, int edges = kFrictionConeEdges);
+
+/// Ferrari-Canny epsilon of a wrench set (dimensionless, N per unit summed
+/// normal force): the radius of the largest origin-centred ball inside the
+/// convex hull of `wrenches`, the smallest distance from the origin to a
+/// facet of the hull (Qhull, as GraspIt! computes it); 0 if the wrenches do
+/// not span 6-D (fewer than 7, or a singular value below 1e-9 of the
+/// largest) or the origin is not inside the hull.
+double wrench_hull_radius(const std::vector<Wrench>& wrenches);
+
+/// Criterion 10 (dimensionless, >= 0): wrench-space quality epsilon of a
+/// grasp of `object` from its full probe `faces`: wrench_hull_radius of
+/// contact_wrenches(pad_contacts(faces, params, tolerance), centroid_W,
+/// friction, torque_scale(object), edges).
+double wrench_quality(const ModelObject& object, const std::vector<FaceProbe>& faces, const PlanParams& params,
+                      double friction, double tolerance, int edges = kFrictionConeEdges);
 
 // ------------------------------------------------------------- candidates
 

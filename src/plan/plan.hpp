@@ -1,7 +1,7 @@
 #pragma once
 /// Grasp planning after the paper: for every segment of every extrusion
 /// polygon, a top (Grasp 1) and a side (Grasp 2) candidate per gripper, the
-/// seven criteria (and two more, weight 0 by default) at the gripper's widest
+/// seven criteria (and five more, weight 0 by default) at the gripper's widest
 /// opening, and a weighted rank.
 #include <map>
 #include <optional>
@@ -34,7 +34,7 @@ ApproachPath approach_path(const LiftProtocol& protocol);
 /// Grasp 2 approaches from the side, a finger on the segment.
 enum class GraspKind { Top, Side };
 
-/// Raw values of the seven criteria and the two extra ones (units as documented
+/// Raw values of the seven criteria and the five extra ones (units as documented
 /// per field), at the gripper's widest opening. Every fully evaluated candidate
 /// gets all of them, eliminated or not; a candidate that was not (Candidate::bound)
 /// only the pose-only ones: height, centroid_distance, gravity_torque (and
@@ -49,6 +49,9 @@ struct CriteriaValues {
   int surface_contact = 0;           ///< count, >= 0: extrusions within contact_tolerance of the first contact of either side
   double friction_alignment = 0.0;   ///< dimensionless, >= 0 (+inf for a frictionless pad at an angle): worst angle between the closing direction and a touched face's inward normal, over the friction-cone half-angle atan(friction)
   double gravity_torque = 0.0;       ///< m, >= 0: lever arm of gravity about the closing axis, |((centroid - G origin) x -z_W) . y_G| (torque / (m g); the mass is unknown)
+  double wrench_quality = 0.0;       ///< dimensionless, >= 0: Ferrari-Canny epsilon of the predicted pad contacts under the gripper's friction (wrenches [f; tau / rho], unit normal force per contact)
+  double contact_area = 0.0;         ///< m^2, >= 0: predicted touched pad area, the smaller of the two sides
+  double grasp_depth = 0.0;          ///< m, [0, finger_length]: extent along the approach axis z_G of the object's part between the pads
 };
 
 /// The same criteria normalised to [0, 1], 1 best (docs/criteria.md).
@@ -61,6 +64,9 @@ struct CriteriaScores {
   double surface_contact = 0.0;
   double friction_alignment = 0.0;
   double gravity_torque = 0.0;
+  double wrench_quality = 0.0;
+  double contact_area = 0.0;
+  double grasp_depth = 0.0;
 };
 
 /// One candidate, eliminated or not.

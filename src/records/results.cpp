@@ -177,6 +177,9 @@ CriteriaRecord criteria_record(const CriteriaValues& v, bool bound) {
   if (!bound) c.surface_contact = v.surface_contact;
   c.friction_alignment = computed(v.friction_alignment);
   c.gravity_torque = finite(v.gravity_torque);
+  c.wrench_quality = computed(v.wrench_quality);
+  c.contact_area = computed(v.contact_area);
+  c.grasp_depth = computed(v.grasp_depth);
   return c;
 }
 
@@ -199,6 +202,9 @@ CriteriaRecord criteria_record_from_json(const json& j) {
   if (value("surface_contact").is_number_integer()) c.surface_contact = value("surface_contact").get<int>();
   c.friction_alignment = number("friction_alignment");
   c.gravity_torque = number("gravity_torque");
+  c.wrench_quality = number("wrench_quality");
+  c.contact_area = number("contact_area");
+  c.grasp_depth = number("grasp_depth");
   return c;
 }
 
@@ -211,7 +217,10 @@ json to_json(const CriteriaRecord& c) {
           {"clearance_deviation", or_null(c.clearance_deviation)},
           {"surface_contact", or_null(c.surface_contact)},
           {"friction_alignment", or_null(c.friction_alignment)},
-          {"gravity_torque", or_null(c.gravity_torque)}};
+          {"gravity_torque", or_null(c.gravity_torque)},
+          {"wrench_quality", or_null(c.wrench_quality)},
+          {"contact_area", or_null(c.contact_area)},
+          {"grasp_depth", or_null(c.grasp_depth)}};
 }
 
 json to_json(const CriteriaScores& s) {
@@ -222,7 +231,10 @@ json to_json(const CriteriaScores& s) {
           {"clearance_deviation", s.clearance_deviation},
           {"surface_contact", s.surface_contact},
           {"friction_alignment", s.friction_alignment},
-          {"gravity_torque", s.gravity_torque}};
+          {"gravity_torque", s.gravity_torque},
+          {"wrench_quality", s.wrench_quality},
+          {"contact_area", s.contact_area},
+          {"grasp_depth", s.grasp_depth}};
 }
 
 json to_json(const TrialRecord& t) {
@@ -254,9 +266,9 @@ json to_json(const TrialRecord& t) {
 CriteriaScores scores_from_json(const json& j, const RecordSource& source, const std::string& key) {
   const Fields f(source);
   if (!j.is_object()) f.fail(key, "expected an object of normalised scores, got " + j.dump());
-  const auto score = [&](const char* name) {
+  const auto score = [&](const char* name, std::optional<double> absent = std::nullopt) {
     const std::string path = key + "." + name;
-    const double v = f.number(j, name, path, std::nullopt);
+    const double v = f.number(j, name, path, absent);
     if (!(v >= 0.0 && v <= 1.0)) f.fail(path, "normalised score " + std::to_string(v) + " is not in [0, 1]");
     return v;
   };
@@ -269,6 +281,9 @@ CriteriaScores scores_from_json(const json& j, const RecordSource& source, const
   s.surface_contact = score("surface_contact");
   s.friction_alignment = score("friction_alignment");
   s.gravity_torque = score("gravity_torque");
+  s.wrench_quality = score("wrench_quality", 0.0);
+  s.contact_area = score("contact_area", 0.0);
+  s.grasp_depth = score("grasp_depth", 0.0);
   return s;
 }
 

@@ -82,7 +82,7 @@ struct CriteriaRecord {
   std::optional<bool> collision;
   std::optional<double> clearance, centroid_distance, height, angle_stddev, clearance_deviation;
   std::optional<int> surface_contact;
-  std::optional<double> friction_alignment, gravity_torque;
+  std::optional<double> friction_alignment, gravity_torque, wrench_quality, contact_area, grasp_depth;
 };
 
 /// The record of a candidate's values; with `bound` (pruning never evaluated
@@ -94,7 +94,9 @@ nlohmann::json to_json(const CriteriaRecord& criteria);
 CriteriaRecord criteria_record_from_json(const nlohmann::json& j);
 /// Normalised criterion scores, each in [0, 1].
 nlohmann::json to_json(const CriteriaScores& scores);
-/// Reads the eight scores of object `key`: each required, null read as 0, in [0, 1].
+/// Reads the scores of object `key`, each in [0, 1]: the paper's seven and
+/// the first two extra ones required, the last three (wrench_quality,
+/// contact_area, grasp_depth, newer) absent read as 0; null read as 0.
 CriteriaScores scores_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
 
 /// One executed candidate of an experiment: a results.jsonl row with

@@ -102,6 +102,27 @@ TEST(Calibrate, HeightDecidesSuccessAndTheHandWeightsDoNot) {
   }
 }
 
+TEST(Calibrate, ACriterionTheFitMayNotWeighStaysAtZero) {
+  // Height decides success (as above): with height left out of the free
+  // criteria, no fitted weighting, final or per fold, gives it weight, and
+  // the held-out top-1 falls back; free again, it takes the weight. The
+  // folds are the same either way.
+  const ResultRows rows = parse(testing::height_decides(60, 6, 7));
+  CalibrationOptions without = quick();
+  without.fit.free[2] = false;
+  const Calibration c = calibrate(rows, CriterionWeights{}, without);
+  const Calibration all = calibrate(rows, CriterionWeights{}, quick());
+  EXPECT_EQ(to_vector(c.calibrated)[2], 0.0);
+  for (const CriterionWeights& w : c.fold_weights) EXPECT_EQ(to_vector(w)[2], 0.0);
+  EXPECT_GT(share(all.calibrated, 2), 0.6);
+  EXPECT_LT(c.all.top1_calibrated.value, all.all.top1_calibrated.value);
+  EXPECT_EQ(c.fold_scenes, all.fold_scenes);
+  const nlohmann::json j = calibration_to_json(c);
+  EXPECT_EQ(j["free_criteria"].size(), static_cast<size_t>(kCriterionCount - 1));
+  EXPECT_EQ(criterion_index("grasp_depth"), 10);
+  EXPECT_EQ(criterion_index("no_such"), -1);
+}
+
 TEST(Calibrate, SameInputGivesIdenticalOutput) {
   const ResultRows rows = parse(testing::height_decides(30, 5, 3));
   const std::string a = calibration_to_json(calibrate(rows, CriterionWeights{}, quick())).dump();

@@ -116,10 +116,11 @@ TEST_F(ExperimentCli, ReferenceRunHasTheDocumentedRows) {
                           "selection", "eliminated", "score", "rank"})
       EXPECT_TRUE(r.contains(k)) << k;
     for (const char* k : {"collision", "clearance", "centroid_distance", "height", "angle_stddev",
-                          "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque"})
+                          "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque",
+                          "wrench_quality", "contact_area", "grasp_depth"})
       EXPECT_TRUE(r["criteria_raw"].contains(k)) << k;
     EXPECT_FALSE(r["criteria"].contains("collision"));
-    EXPECT_EQ(r["criteria"].size(), 8u);
+    EXPECT_EQ(r["criteria"].size(), 11u);
     for (const char* k : {"success", "failure", "slip_mm", "tilt_deg", "min_contacts", "disturbance_mm", "score", "sim_s"})
       EXPECT_TRUE(r["lift"].contains(k)) << k;
     EXPECT_FALSE(r["lift"].contains("wall_ms"));

@@ -66,6 +66,21 @@ inline Eigen::Isometry3d top_pose(const Eigen::Vector3d& p_W, const Eigen::Vecto
   return X;
 }
 
+/// Default gripper, top grasp at (0, 0, 0.04) closing along +y_W: y_G = +y_W,
+/// x_G = -x_W, z_G = -z_W. At opening 0.10 the single pad face is the plane
+/// y = -0.05 (rays along +y), the pair faces y = +0.05 (rays along -y) with
+/// the pair fingers at |x| in [0.015, 0.035], the single at |x| <= 0.01.
+/// Pads span z in [0.005, 0.075]; with 5 x 7 rays per pad, rows lie at
+/// z = 0.075 - 0.07 j / 6, so an object of height 0.05 is met by rows j = 3..6.
+struct PadRig {
+  GripperSpec gripper = default_gripper();
+  Eigen::Isometry3d X_WG = top_pose({0, 0, 0.04}, {0, 1});
+  PlanParams params;
+  std::vector<plan_detail::FaceProbe> probe(const ModelObject& o) const {
+    return plan_detail::probe_pads(o, gripper, X_WG, gripper.opening_max, params);
+  }
+};
+
 /// The demo model: box 0.06 x 0.04 x 0.05 at (-0.1, 0.05), cylinder r 0.03
 /// h 0.08 at (0.1, -0.05) as a 24-gon.
 inline SurfaceModel demo_model() {

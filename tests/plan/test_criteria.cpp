@@ -17,20 +17,8 @@ using test::rectangle;
 constexpr double kTol = 1e-12;  // exact arithmetic up to rounding of m-scale values
 constexpr double kDeg = M_PI / 180.0;
 
-/// Default gripper, top grasp at (0, 0, 0.04) closing along +y_W: y_G = +y_W,
-/// x_G = -x_W, z_G = -z_W. At opening 0.10 the single pad face is the plane
-/// y = -0.05 (rays along +y), the pair faces y = +0.05 (rays along -y) with
-/// the pair fingers at |x| in [0.015, 0.035], the single at |x| <= 0.01.
-/// Pads span z in [0.005, 0.075]; with 5 x 7 rays per pad, rows lie at
-/// z = 0.075 - 0.07 j / 6, so an object of height 0.05 is met by rows j = 3..6.
-struct PadRig {
-  GripperSpec gripper = test::default_gripper();
-  Eigen::Isometry3d X_WG = test::top_pose({0, 0, 0.04}, {0, 1});
-  PlanParams params;
-  std::vector<FaceProbe> probe(const ModelObject& o) const {
-    return probe_pads(o, gripper, X_WG, gripper.opening_max, params);
-  }
-};
+using test::PadRig;
+
 
 TEST(CastRay, Table) {
   const ModelObject box = box_object(0, 0, 0, 0.04, 0.04, 0.05);

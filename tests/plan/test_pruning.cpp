@@ -31,10 +31,14 @@ TEST(Pruning, SameBestsOnSeededRandomModels) {
   CriteriaWeights gravity;  // the extra criteria weighing too
   gravity.weights.friction_alignment = 1.0;
   gravity.weights.gravity_torque = 2.0;
+  CriteriaWeights physical = gravity;  // and the wrench, area and depth criteria
+  physical.weights.wrench_quality = 1.0;
+  physical.weights.contact_area = 1.0;
+  physical.weights.grasp_depth = 1.0;
   int pruned_somewhere = 0;
   for (std::uint64_t seed = 1; seed <= 32; ++seed) {
     const SurfaceModel m = test::random_model(seed);
-    for (const CriteriaWeights& w : {CriteriaWeights{}, gravity}) {
+    for (const CriteriaWeights& w : {CriteriaWeights{}, gravity, physical}) {
       const PlanResult full = run(m, grippers, w, true);
       const PlanResult pruned = run(m, grippers, w, false);
       expect_same_bests(full, pruned, "seed " + std::to_string(seed));
@@ -170,6 +174,8 @@ TEST(Bounds, NeverBelowTheFullEvaluation) {
   CriteriaWeights contact_heavy;
   contact_heavy.weights = CriterionWeights{0.5, 0.2, 1.0, 3.0, 3.0, 4.0, 0.5, 0.5};
   contact_heavy.surface_contact_scale = 2.0;
+  CriteriaWeights physical;  // the criteria beyond the paper's seven only
+  physical.weights = CriterionWeights{0, 0, 0, 0, 0, 0, 0, 0, 1.0, 1.0, 1.0};
   const PlanParams params;
   std::mt19937_64 rng(42);
   int checked = 0, tighter = 0;
@@ -212,7 +218,7 @@ TEST(Bounds, NeverBelowTheFullEvaluation) {
         }
       }
       // The score bounds, in the same arithmetic as the score.
-      for (const CriteriaWeights& w : {CriteriaWeights{}, extra, contact_heavy}) {
+      for (const CriteriaWeights& w : {CriteriaWeights{}, extra, contact_heavy, physical}) {
         const double score = weighted_score(normalise(v, w, g.interface), w.weights);
         const CoarseStage stage = coarse_stage(m, bounds, o, {}, g, X, opening, params, w.contact_tolerance,
                                                cheap_optimistic(pose, reach, w), kPath);

@@ -81,6 +81,42 @@ TEST(RealScenes, FiveObjectScenesSameBestsEvaluatingAtMostHalf) {
   EXPECT_LE(5 * evaluated, candidates);  // in all, at most a fifth (measured: under a tenth)
 }
 
+TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
+  // The paper's ranking on a sensed five-object scene with the three
+  // grippers: with the new criteria's weights 0 (the default), scaling their
+  // normalisation wildly changes their scores but no candidate's score,
+  // elimination or the bests; each score is the weighted sum of the paper's
+  // criteria alone, and the new criteria are filled for evaluated candidates.
+  const SurfaceModel m = sensed_model(test::seeded_scene_yaml(2), "extra");
+  const auto grippers = test::shipped_grippers();
+  CriteriaWeights rescaled;
+  rescaled.wrench_quality_scale = 1e-3;
+  rescaled.contact_area_scale = 1e-6;
+  rescaled.grasp_depth_scale = 1e-3;
+  for (bool exhaustive : {true, false}) {
+    const PlanResult a = run(m, grippers, exhaustive);
+    const PlanResult b = run(m, grippers, exhaustive, 0, rescaled);
+    ASSERT_TRUE(a.best);
+    EXPECT_EQ(a.best, b.best);
+    EXPECT_EQ(a.best_per_gripper, b.best_per_gripper);
+    ASSERT_EQ(a.candidates.size(), b.candidates.size());
+    int with_epsilon = 0;
+    for (size_t i = 0; i < a.candidates.size(); ++i) {
+      const Candidate& c = a.candidates[i];
+      EXPECT_EQ(c.score, b.candidates[i].score) << i;
+      EXPECT_EQ(c.eliminated, b.candidates[i].eliminated) << i;
+      CriteriaScores paper = c.scores;
+      paper.wrench_quality = paper.contact_area = paper.grasp_depth = 0.0;
+      EXPECT_EQ(c.score, weighted_score(paper, CriterionWeights{})) << i;
+      if (c.bound || c.eliminated) continue;
+      EXPECT_GT(c.values.contact_area, 0.0) << i;
+      EXPECT_GT(c.values.grasp_depth, 0.0) << i;
+      with_epsilon += c.values.wrench_quality > 0.0;
+    }
+    EXPECT_GT(with_epsilon, 0);
+  }
+}
+
 TEST(RealScenes, PrunedPlanIdenticalForAnyThreadCount) {
   const SurfaceModel m = sensed_model(test::seeded_scene_yaml(3), "threads");
   const auto grippers = test::shipped_grippers();

@@ -63,8 +63,12 @@ TrialRecord trial() {
   v.height = 0.02;
   v.surface_contact = 2;
   v.gravity_torque = 1e-300;
+  v.wrench_quality = 0.125;
+  v.contact_area = 4e-4;
+  v.grasp_depth = 0.03;
   t.criteria_raw = criteria_record(v, false);
   t.criteria.clearance = 0.5;
+  t.criteria.wrench_quality = 0.25;
   t.criteria.height = 5e-324;
   t.criteria.gravity_torque = 1.0;
   t.score = 0.236;
