@@ -321,6 +321,31 @@ void BM_Real_FrictionAlignment(benchmark::State& state) {
 }
 BENCHMARK(BM_Real_FrictionAlignment);
 
+void BM_Real_ContactArea(benchmark::State& state) {
+  per_probe(state, [](const auto& f) { return contact_area(f, GripperSpec{}, PlanParams{}, 0.003); });
+}
+BENCHMARK(BM_Real_ContactArea);
+
+void BM_Real_GraspDepth(benchmark::State& state) {
+  per_probe(state, [](const auto& f) { return grasp_depth(f, GripperSpec{}, PlanParams{}); });
+}
+BENCHMARK(BM_Real_GraspDepth);
+
+/// Epsilon of every candidate's full probe (0 without contact, as the
+/// planner skips those: the items/s are per candidate probed).
+void BM_Real_WrenchQuality(benchmark::State& state) {
+  const RealFive& r = real_five();
+  const auto& probes = real_probes();
+  for (auto _ : state)
+    for (size_t i = 0; i < probes.size(); ++i) {
+      const Candidate& c = r.candidates[i];
+      if (has_contact(probes[i]))
+        benchmark::DoNotOptimize(wrench_quality(r.object(c), probes[i], r.gripper(c).friction, 0.003));
+    }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * probes.size()));
+}
+BENCHMARK(BM_Real_WrenchQuality)->Unit(benchmark::kMicrosecond);
+
 void BM_Real_CoarseStage(benchmark::State& state) {
   const CriteriaWeights w;
   per_candidate(state, [&w](const RealFive& r, const Candidate& c) {

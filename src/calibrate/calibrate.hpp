@@ -155,9 +155,9 @@ struct FitOptions {
   double quantum = 0.001;          ///< fitted weights are divided by their largest and rounded to this
   int inner_folds = 5;             ///< inner cross-validation that picks the method (>= 2)
   /// Per criterion (kCriterionNames order): may the fit weight it? A
-  /// criterion that may not keeps weight 0 in the listwise fit, the search
-  /// never moves weight onto it, and the uniform start leaves it out (the
-  /// hand weights are the hand weights).
+  /// criterion that may not has weight 0 in the listwise and search methods
+  /// (the listwise fit keeps it 0, the search starts without it and never
+  /// moves weight onto it); the hand method is the hand weights as given.
   std::array<bool, kCriterionCount> free = all_free();
   static std::array<bool, kCriterionCount> all_free() {
     std::array<bool, kCriterionCount> a{};

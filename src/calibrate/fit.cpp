@@ -201,10 +201,14 @@ CriterionVector fit_method(const std::vector<ChoiceProblem>& problems, const Cri
   const CriterionVector listwise = listwise_start(problems, options);
   const bool have_listwise = std::accumulate(listwise.begin(), listwise.end(), 0.0) > 0.0;
   if (method == FitMethod::Listwise) return have_listwise ? quantised(listwise, options.quantum) : to_vector(hand);
-  CriterionVector uniform;
-  for (std::size_t k = 0; k < uniform.size(); ++k) uniform[k] = options.free[k] ? 1.0 : 0.0;
-  std::vector<CriterionVector> starts = {to_vector(hand), uniform};
-  if (have_listwise) starts.insert(starts.begin() + 1, listwise);
+  CriterionVector uniform, free_hand = to_vector(hand);
+  for (std::size_t k = 0; k < uniform.size(); ++k) {
+    uniform[k] = options.free[k] ? 1.0 : 0.0;
+    if (!options.free[k]) free_hand[k] = 0.0;
+  }
+  std::vector<CriterionVector> starts = {uniform};
+  if (have_listwise) starts.insert(starts.begin(), listwise);
+  if (std::accumulate(free_hand.begin(), free_hand.end(), 0.0) > 0.0) starts.insert(starts.begin(), free_hand);
   CriterionVector best_w = quantised(pattern_search(problems, starts.front(), options), options.quantum);
   Objective best = evaluate(problems, best_w, options.temperature);
   for (std::size_t i = 1; i < starts.size(); ++i) {

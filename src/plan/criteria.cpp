@@ -259,34 +259,45 @@ void for_each_touched(const std::vector<FaceProbe>& faces, double tolerance, F&&
     }
 }
 
-/// Touched hits of one face on one plane of one extrusion, with their pad-grid coordinates.
+/// Touched hits of one side on one plane of one extrusion, with their
+/// coordinates in that plane.
 struct ContactGroup {
-  size_t face = 0;
+  int side = 0;
   int extrusion = -1;
   Vector3d normal_W = Vector3d::Zero();  ///< outward
   Vector3d origin_W = Vector3d::Zero();  ///< the first hit point, on the plane
-  std::vector<Vector2d> grid;            ///< (across, along) indices
+  Vector3d u_W = Vector3d::Zero(), v_W = Vector3d::Zero();  ///< orthonormal basis of the plane
+  std::vector<Vector2d> in_plane;
   std::vector<Vector3d> points_W;
 };
 
+/// A new group for `hit` of `side`.
+ContactGroup contact_group(int side, const RayHit& hit) {
+  ContactGroup g{side, hit.extrusion, hit.normal_W, hit.point_W, Vector3d::Zero(), Vector3d::Zero(), {}, {}};
+  g.u_W = hit.normal_W.unitOrthogonal();
+  g.v_W = hit.normal_W.cross(g.u_W);
+  return g;
+}
+
 }  // namespace
 
-std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, const PlanParams& params, double tolerance) {
-  const size_t nz = static_cast<size_t>(params.pad_rays_along);
+std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, double tolerance) {
   std::vector<ContactGroup> groups;
-  for_each_touched(faces, tolerance, [&](size_t face, size_t k, const RayHit& hit) {
+  for_each_touched(faces, tolerance, [&](size_t face, size_t, const RayHit& hit) {
+    const int side = faces[face].side;
     auto g = std::find_if(groups.begin(), groups.end(), [&](const ContactGroup& c) {
-      return c.face == face && c.extrusion == hit.extrusion && c.normal_W == hit.normal_W &&
+      return c.side == side && c.extrusion == hit.extrusion && c.normal_W == hit.normal_W &&
              std::abs(c.normal_W.dot(hit.point_W - c.origin_W)) <= 1e-9;
     });
-    if (g == groups.end()) g = groups.insert(groups.end(), ContactGroup{face, hit.extrusion, hit.normal_W, hit.point_W, {}, {}});
-    g->grid.emplace_back(static_cast<double>(k / nz), static_cast<double>(k % nz));
+    if (g == groups.end()) g = groups.insert(groups.end(), contact_group(side, hit));
+    const Vector3d d = hit.point_W - g->origin_W;
+    g->in_plane.emplace_back(d.dot(g->u_W), d.dot(g->v_W));
     g->points_W.push_back(hit.point_W);
   });
   std::vector<PadContact> contacts;
   for (const ContactGroup& g : groups)
-    for (const Vector2d& corner : convex_hull(g.grid)) {
-      const size_t i = static_cast<size_t>(std::find(g.grid.begin(), g.grid.end(), corner) - g.grid.begin());
+    for (const Vector2d& corner : convex_hull(g.in_plane)) {
+      const size_t i = static_cast<size_t>(std::find(g.in_plane.begin(), g.in_plane.end(), corner) - g.in_plane.begin());
       contacts.push_back({g.points_W[i], -g.normal_W});
     }
   return contacts;
@@ -429,8 +440,8 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
   Evaluation result;
   CriteriaValues& v = result.values;
   v = pose_criteria(object, X_WG);
-  const auto faces = coarse ? complete_probe(object, gripper, X_WG, opening, params, coarse->faces)
-                            : probe_pads(object, gripper, X_WG, opening, params);
+  std::vector<FaceProbe> faces = coarse ? complete_probe(object, gripper, X_WG, opening, params, coarse->faces)
+                                        : probe_pads(object, gripper, X_WG, opening, params);
   result.collision = coarse ? coarse->collision : approach_phase(model, bounds, obstacles, gripper, X_WG, opening, path);
   if (result.collision == CollisionPhase::None &&
       lift_collision(model, bounds, object, obstacles, gripper, X_WG, opening, closed_opening(faces, gripper, opening),
@@ -445,7 +456,7 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
   v.contact_area = contact_area(faces, gripper, params, contact_tolerance);
   v.grasp_depth = grasp_depth(faces, gripper, params);
   result.contact = has_contact(faces);
-  if (!v.collision && result.contact) v.wrench_quality = wrench_quality(object, faces, params, gripper.friction, contact_tolerance);
+  result.faces = std::move(faces);
   return result;
 }
 
@@ -472,7 +483,8 @@ CriteriaScores normalise(const CriteriaValues& v, const CriteriaWeights& w, Fing
   const double f = v.friction_alignment / w.friction_alignment_scale;
   s.friction_alignment = std::isnan(f) ? 0.0 : 1.0 - unit(f);
   s.gravity_torque = 1.0 - unit(v.gravity_torque / w.gravity_torque_scale);
-  s.wrench_quality = unit(v.wrench_quality / w.wrench_quality_scale);
+  const double q = v.wrench_quality / w.wrench_quality_scale;
+  s.wrench_quality = std::isnan(q) ? 0.0 : unit(q);  // NaN: not computed
   s.contact_area = unit(v.contact_area / w.contact_area_scale);
   s.grasp_depth = unit(v.grasp_depth / w.grasp_depth_scale);
   return s;

@@ -328,10 +328,13 @@ CoarseStage coarse_stage(const SurfaceModel& model, const ModelBounds& bounds, c
                          double contact_tolerance, const CriteriaValues& cheap, const ApproachPath& path);
 
 /// The raw criteria of a grasp and whether both sides meet the object.
+/// values.wrench_quality is left NaN (not computed): it costs a 6-D hull,
+/// and plan() computes it from `faces` only where it is needed.
 struct Evaluation {
   CriteriaValues values;
   bool contact = false;  ///< has_contact() of the pad rays
   CollisionPhase collision = CollisionPhase::None;  ///< where criterion 1 applies (values.collision: not None)
+  std::vector<FaceProbe> faces;  ///< the full probe the values were read from
 };
 
 /// All raw criteria of a grasp of `object` (an element of model.objects)
@@ -366,14 +369,13 @@ struct PadContact {
   Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ(); ///< unit inward normal of the touched face (world): the pad pushes along it
 };
 
-/// The predicted contacts of a full probe: its touched hits (gap within
+/// The predicted contacts of a probe: its touched hits (gap within
 /// `tolerance` (m) of their side's smallest gap, as in surface_contact),
-/// grouped by face, extrusion, normal and plane (|n . (p - p0)| <= 1e-9 m);
-/// of each group only the corners of its hits' convex hull in pad-grid
-/// coordinates. Exact for the wrench hull: a coplanar group's hit points
-/// are an affine image of its grid indices, and a wrench is affine in the
-/// contact point for a fixed force, so inner hits add nothing.
-std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, const PlanParams& params, double tolerance);
+/// grouped by side, extrusion, normal and plane (|n . (p - p0)| <= 1e-9 m);
+/// of each group only the corners of its hit points' convex hull in the
+/// plane. Exact for the wrench hull: a wrench is affine in the contact point
+/// for a fixed force, so points inside the hull of a group add nothing.
+std::vector<PadContact> pad_contacts(const std::vector<FaceProbe>& faces, double tolerance);
 
 /// Torque scale rho (m, > 0): the largest distance from the object's
 /// centroid_W to a vertex (bottom or top) of its extrusions, as GraspIt!'s
@@ -398,10 +400,10 @@ double wrench_hull_radius(const std::vector<Wrench>& wrenches);
 
 /// Criterion 10 (dimensionless, >= 0): wrench-space quality epsilon of a
 /// grasp of `object` from its full probe `faces`: wrench_hull_radius of
-/// contact_wrenches(pad_contacts(faces, params, tolerance), centroid_W,
-/// friction, torque_scale(object), edges).
-double wrench_quality(const ModelObject& object, const std::vector<FaceProbe>& faces, const PlanParams& params,
-                      double friction, double tolerance, int edges = kFrictionConeEdges);
+/// contact_wrenches(pad_contacts(faces, tolerance), centroid_W, friction,
+/// torque_scale(object), edges).
+double wrench_quality(const ModelObject& object, const std::vector<FaceProbe>& faces, double friction,
+                      double tolerance, int edges = kFrictionConeEdges);
 
 // ------------------------------------------------------------- candidates
 

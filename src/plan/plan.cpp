@@ -114,17 +114,19 @@ class Refinement {
 
   /// Full evaluation of candidate `id` (from its coarse stage, if any): every
   /// criterion, the score, and the first elimination that applies.
+  /// wrench_quality (a 6-D hull, costly) only for a candidate that survives
+  /// collision, no_contact and clearance, and only when the plan is
+  /// exhaustive or weighs it; otherwise it stays NaN (not computed).
   void evaluate(int id) {
     Candidate& c = candidate(id);
     const GripperSpec& gripper = grippers_[c.gripper];
+    const ModelObject& object = model_.objects[c.object];
     const plan_detail::Evaluation e = plan_detail::evaluate_criteria(
-        model_, bounds_, model_.objects[c.object], obstacles_, gripper, c.grasp.X_WG, c.grasp.opening, params_,
+        model_, bounds_, object, obstacles_, gripper, c.grasp.X_WG, c.grasp.opening, params_,
         weights_.contact_tolerance, coarse_[id].get(), path_);
     coarse_[id].reset();
     c.bound = false;
     c.values = e.values;
-    c.scores = normalise(c.values, weights_, gripper.interface);
-    c.score = weighted_score(c.scores, weights_.weights);
     c.eliminated.reset();
     if (c.values.collision) {
       c.eliminated = plan_detail::collision_elimination(e.collision);
@@ -132,9 +134,13 @@ class Refinement {
       c.eliminated = Elimination::NoContact;
     } else if (c.values.clearance < weights_.clearance_min) {
       c.eliminated = Elimination::Clearance;
-    } else if (c.score <= weights_.min_score) {
-      c.eliminated = Elimination::BelowMinScore;
+    } else if (params_.exhaustive || weights_.weights.wrench_quality > 0.0) {
+      c.values.wrench_quality =
+          plan_detail::wrench_quality(object, e.faces, gripper.friction, weights_.contact_tolerance);
     }
+    c.scores = normalise(c.values, weights_, gripper.interface);
+    c.score = weighted_score(c.scores, weights_.weights);
+    if (!c.eliminated && c.score <= weights_.min_score) c.eliminated = Elimination::BelowMinScore;
   }
 
   /// Cheap stage: the pose-only criteria and the extrusions in reach bound

@@ -3,6 +3,7 @@
 /// polygon, a top (Grasp 1) and a side (Grasp 2) candidate per gripper, the
 /// seven criteria (and five more, weight 0 by default) at the gripper's widest
 /// opening, and a weighted rank.
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -49,7 +50,11 @@ struct CriteriaValues {
   int surface_contact = 0;           ///< count, >= 0: extrusions within contact_tolerance of the first contact of either side
   double friction_alignment = 0.0;   ///< dimensionless, >= 0 (+inf for a frictionless pad at an angle): worst angle between the closing direction and a touched face's inward normal, over the friction-cone half-angle atan(friction)
   double gravity_torque = 0.0;       ///< m, >= 0: lever arm of gravity about the closing axis, |((centroid - G origin) x -z_W) . y_G| (torque / (m g); the mass is unknown)
-  double wrench_quality = 0.0;       ///< dimensionless, >= 0: Ferrari-Canny epsilon of the predicted pad contacts under the gripper's friction (wrenches [f; tau / rho], unit normal force per contact)
+  /// dimensionless, >= 0: Ferrari-Canny epsilon of the predicted pad contacts under the gripper's friction
+  /// (wrenches [f; tau / rho], unit normal force per contact); NaN where not computed: plan() computes it
+  /// only for candidates that survive collision, no_contact and clearance, in an exhaustive plan or one
+  /// that weighs it (a 6-D hull costs milliseconds; docs/criteria.md)
+  double wrench_quality = std::numeric_limits<double>::quiet_NaN();
   double contact_area = 0.0;         ///< m^2, >= 0: predicted touched pad area, the smaller of the two sides
   double grasp_depth = 0.0;          ///< m, [0, finger_length]: extent along the approach axis z_G of the object's part between the pads
 };

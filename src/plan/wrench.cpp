@@ -41,7 +41,10 @@ std::optional<double> min_facet_distance(const std::vector<Wrench>& wrenches) {
   qhT context;
   qhT* qh = &context;
   qh_zero(qh, sink);
-  char options[] = "qhull Qt";
+  // Joggled input (QJ, as GraspIt! calls Qhull): simplicial facets without
+  // merging, several times faster than Qt on the 30-100 wrenches of a grasp;
+  // the joggle (about 1e-11 relative) is far below the criterion's meaning.
+  char options[] = "qhull QJ";
   const int status = qh_new_qhull(qh, 6, static_cast<int>(wrenches.size()), points.data(), False, options, nullptr,
                                   sink);
   std::optional<double> distance;
@@ -98,9 +101,9 @@ double wrench_hull_radius(const std::vector<Wrench>& wrenches) {
   return d && *d > 0.0 ? *d : 0.0;
 }
 
-double wrench_quality(const ModelObject& object, const std::vector<FaceProbe>& faces, const PlanParams& params,
-                      double friction, double tolerance, int edges) {
-  return wrench_hull_radius(contact_wrenches(pad_contacts(faces, params, tolerance), object.centroid_W, friction,
+double wrench_quality(const ModelObject& object, const std::vector<FaceProbe>& faces, double friction,
+                      double tolerance, int edges) {
+  return wrench_hull_radius(contact_wrenches(pad_contacts(faces, tolerance), object.centroid_W, friction,
                                              torque_scale(object), edges));
 }
 

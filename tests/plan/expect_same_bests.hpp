@@ -3,6 +3,7 @@
 /// exhaustive plan of the same model.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "plan/plan.hpp"
@@ -58,7 +59,8 @@ inline void expect_same_bests(const PlanResult& full, const PlanResult& pruned, 
     EXPECT_EQ(a.values.clearance, b.values.clearance);
     EXPECT_EQ(a.values.friction_alignment, b.values.friction_alignment);
     EXPECT_EQ(a.values.surface_contact, b.values.surface_contact);
-    EXPECT_EQ(a.values.wrench_quality, b.values.wrench_quality);
+    EXPECT_TRUE(a.values.wrench_quality == b.values.wrench_quality ||
+                (std::isnan(a.values.wrench_quality) && std::isnan(b.values.wrench_quality)));
     EXPECT_EQ(a.values.contact_area, b.values.contact_area);
     EXPECT_EQ(a.values.grasp_depth, b.values.grasp_depth);
     EXPECT_EQ(a.score, b.score) << label << " candidate " << i;

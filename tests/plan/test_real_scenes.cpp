@@ -86,7 +86,8 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
   // grippers: with the new criteria's weights 0 (the default), scaling their
   // normalisation wildly changes their scores but no candidate's score,
   // elimination or the bests; each score is the weighted sum of the paper's
-  // criteria alone, and the new criteria are filled for evaluated candidates.
+  // criteria alone, and the new criteria are filled for evaluated candidates
+  // (epsilon only in the exhaustive plan: the pruned one does not weigh it).
   const SurfaceModel m = sensed_model(test::seeded_scene_yaml(2), "extra");
   const auto grippers = test::shipped_grippers();
   CriteriaWeights rescaled;
@@ -112,8 +113,9 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
       EXPECT_GT(c.values.contact_area, 0.0) << i;
       EXPECT_GT(c.values.grasp_depth, 0.0) << i;
       with_epsilon += c.values.wrench_quality > 0.0;
+      EXPECT_EQ(std::isnan(c.values.wrench_quality), !exhaustive) << i;
     }
-    EXPECT_GT(with_epsilon, 0);
+    EXPECT_EQ(with_epsilon > 0, exhaustive);
   }
 }
 

@@ -105,7 +105,7 @@ TEST(WrenchQuality, SpreadContactsResistEveryWrench) {
   ASSERT_EQ(w.size(), 16u);
   const double eps = wrench_hull_radius(w);
   EXPECT_GT(eps, 0.0);
-  EXPECT_NEAR(eps, brute_force_radius(w), 1e-9);
+  EXPECT_NEAR(eps, brute_force_radius(w), 1e-7);
   // Upper bound by hand: along u = torque about y, the support is the largest
   // tau_y / rho = z mu / rho over the edges (f_x = +-mu with edges along x
   // and z), 0.02 x 0.8 / 0.05 = 0.32.
@@ -117,7 +117,7 @@ TEST(WrenchQuality, SpreadContactsResistEveryWrench) {
             eps);
   // Diagonal spots, three edges: still the brute-force value.
   const auto square = contact_wrenches(opposed(0.02, {{-0.01, -0.02}, {0.01, 0.02}}), Vector3d::Zero(), 0.8, rho, 3);
-  EXPECT_NEAR(wrench_hull_radius(square), brute_force_radius(square), 1e-9);
+  EXPECT_NEAR(wrench_hull_radius(square), brute_force_radius(square), 1e-7);
 }
 
 TEST(WrenchQuality, OffCentreGraspHasSmallerEpsilon) {
@@ -131,29 +131,32 @@ TEST(WrenchQuality, OffCentreGraspHasSmallerEpsilon) {
 
 TEST(PadContacts, FlatFacesReduceToTheirCorners) {
   // A 0.10 x 0.04 x 0.05 box between the pads: every face's 5 x 4 hitting
-  // rays touch one wall (gap 0.03 each side); each face keeps the four
-  // corners of that rectangle of rays, 12 contacts, normals into the box.
+  // rays touch one wall (gap 0.03 each side); each side keeps the four
+  // corners of its rays' hull on that wall (the single pad |x| <= 0.01, the
+  // pair's two pads together |x| <= 0.035), 8 contacts, normals into the box.
   const PadRig s;
   const auto faces = s.probe(box_object(0, 0, 0, 0.10, 0.04, 0.05));
-  const auto contacts = pad_contacts(faces, s.params, 0.003);
-  ASSERT_EQ(contacts.size(), 12u);
+  const auto contacts = pad_contacts(faces, 0.003);
+  ASSERT_EQ(contacts.size(), 8u);
   for (const PadContact& c : contacts) {
     EXPECT_NEAR(std::abs(c.point_W.y()), 0.02, kTol);
     EXPECT_TRUE(c.normal_W.isApprox(Vector3d(0, c.point_W.y() < 0 ? 1 : -1, 0)));
+    EXPECT_NEAR(std::abs(c.point_W.x()), c.point_W.y() < 0 ? 0.01 : 0.035, kTol);
     const double z = c.point_W.z();
     EXPECT_TRUE(std::abs(z - 0.04) < kTol || std::abs(z - 0.005) < kTol) << z;
   }
   // Box grasps: frictional pads give a positive epsilon, frictionless ones 0.
   const ModelObject box = box_object(0, 0, 0, 0.10, 0.04, 0.05);
-  EXPECT_GT(wrench_quality(box, faces, s.params, 0.8, 0.003), 0.0);
-  EXPECT_EQ(wrench_quality(box, faces, s.params, 0.0, 0.003), 0.0);
-  // The corners give the same epsilon as every touched ray (inner ones add nothing).
+  EXPECT_GT(wrench_quality(box, faces, 0.8, 0.003), 0.0);
+  EXPECT_EQ(wrench_quality(box, faces, 0.0, 0.003), 0.0);
+  // The corners give the same epsilon as every touched ray (inner ones add
+  // nothing), up to Qhull's joggle of the input (QJ, about 1e-11 relative per coordinate).
   std::vector<PadContact> all;
   for (const auto& f : faces)
     for (const auto& r : f.rays)
       if (r) all.push_back({r->point_W, -r->normal_W});
   EXPECT_NEAR(wrench_hull_radius(contact_wrenches(all, box.centroid_W, 0.8, torque_scale(box))),
-              wrench_quality(box, faces, s.params, 0.8, 0.003), 1e-9);
+              wrench_quality(box, faces, 0.8, 0.003), 1e-7);
 }
 
 TEST(TorqueScale, LargestVertexDistanceFromTheCentroid) {
