@@ -103,19 +103,19 @@ TEST(Calibrate, HeightDecidesSuccessAndTheHandWeightsDoNot) {
 }
 
 TEST(Calibrate, ACriterionTheFitMayNotWeighStaysAtZero) {
-  // Height decides success (as above): with height left out of the free
-  // criteria, no fitted weighting (listwise or search, final or per fold)
-  // gives it weight, and the held-out top-1 falls back; free again, it
-  // takes the weight. The folds are the same either way.
+  // Height decides success (as above) and the hand weights give it none:
+  // with height left out of the free criteria, no weighting of any method,
+  // final or per fold, gives it weight, and the held-out top-1 falls back;
+  // free again, it takes the weight. The folds are the same either way.
   const ResultRows rows = parse(testing::height_decides(60, 6, 7));
+  CriterionWeights hand;
+  hand.height = 0.0;
   CalibrationOptions without = quick();
   without.fit.free[2] = false;
-  const Calibration c = calibrate(rows, CriterionWeights{}, without);
-  const Calibration all = calibrate(rows, CriterionWeights{}, quick());
-  ASSERT_NE(c.final_fit.method, FitMethod::Hand);
+  const Calibration c = calibrate(rows, hand, without);
+  const Calibration all = calibrate(rows, hand, quick());
   EXPECT_EQ(to_vector(c.calibrated)[2], 0.0);
-  for (std::size_t k = 0; k < c.fold_fits.size(); ++k)
-    if (c.fold_fits[k].method != FitMethod::Hand) EXPECT_EQ(to_vector(c.fold_weights[k])[2], 0.0) << k;
+  for (const CriterionWeights& w : c.fold_weights) EXPECT_EQ(to_vector(w)[2], 0.0);
   EXPECT_GT(share(all.calibrated, 2), 0.6);
   EXPECT_LT(c.all.top1_calibrated.value, all.all.top1_calibrated.value);
   EXPECT_EQ(c.fold_scenes, all.fold_scenes);
