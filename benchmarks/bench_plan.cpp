@@ -331,20 +331,22 @@ void BM_Real_GraspDepth(benchmark::State& state) {
 }
 BENCHMARK(BM_Real_GraspDepth);
 
-/// Epsilon of every candidate's full probe (0 without contact, as the
-/// planner skips those: the items/s are per candidate probed).
+/// Epsilon of every candidate's full probe with `edges` friction-cone edges
+/// (0 without contact, as the planner skips those: the items/s are per
+/// candidate probed).
 void BM_Real_WrenchQuality(benchmark::State& state) {
   const RealFive& r = real_five();
   const auto& probes = real_probes();
+  const int edges = static_cast<int>(state.range(0));
   for (auto _ : state)
     for (size_t i = 0; i < probes.size(); ++i) {
       const Candidate& c = r.candidates[i];
       if (has_contact(probes[i]))
-        benchmark::DoNotOptimize(wrench_quality(r.object(c), probes[i], r.gripper(c).friction, 0.003));
+        benchmark::DoNotOptimize(wrench_quality(r.object(c), probes[i], r.gripper(c).friction, 0.003, edges));
     }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * probes.size()));
 }
-BENCHMARK(BM_Real_WrenchQuality)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Real_WrenchQuality)->Arg(8)->Arg(6)->Arg(4)->ArgName("edges")->Unit(benchmark::kMillisecond);
 
 void BM_Real_CoarseStage(benchmark::State& state) {
   const CriteriaWeights w;

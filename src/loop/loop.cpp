@@ -266,6 +266,15 @@ class Run {
                                    approach_path(in_.protocol));
   }
 
+  /// The criteria plan() leaves out unless weighed (wrench_quality), for the
+  /// planned candidates that `trials` will execute, so their records have them.
+  void complete_executed(const std::vector<TrialRequest>& trials) {
+    std::vector<int> ids;
+    for (const TrialRequest& t : trials)
+      if (t.candidate) ids.push_back(*t.candidate);
+    complete_wrench_quality(*result_.plan, *result_.model, in_.grippers, in_.weights, in_.plan_params, ids);
+  }
+
   void execute(const std::vector<TrialRequest>& trials) {
     std::vector<const GripperSpec*> grippers;
     std::vector<Grasp> grasps;
@@ -343,9 +352,16 @@ LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopG
     run.evaluate();
   }
   if (p.model || r.model) run.done(Stage::Model, p.model, start);
-  stage(Stage::Plan, p.plan, false, [&] { run.plan(); });
+  std::vector<TrialRequest> trials;
+  stage(Stage::Plan, p.plan, false, [&] {
+    run.plan();
+    if (p.execute && !given.grasps) {
+      trials = trials_to_run(request, given, &*r.plan);
+      run.complete_executed(trials);
+    }
+  });
   if (p.execute) {
-    const std::vector<TrialRequest> trials = trials_to_run(request, given, r.plan ? &*r.plan : nullptr);
+    if (trials.empty()) trials = trials_to_run(request, given, r.plan ? &*r.plan : nullptr);
     stage(Stage::Execute, true, false, [&] { run.execute(trials); });
   }
   return std::move(r);

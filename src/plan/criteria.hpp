@@ -359,9 +359,10 @@ Evaluation evaluate_criteria(const SurfaceModel& model, const ModelBounds& bound
 /// 6-D wrench [f (N); tau / rho (N)] on the object, tau about its model centroid.
 using Wrench = Eigen::Matrix<double, 6, 1>;
 
-/// Edges m of each contact's linearised friction cone (GraspIt!'s default
-/// for a point contact with friction).
-inline constexpr int kFrictionConeEdges = 8;
+/// Edges m of each contact's linearised friction cone: a pyramid inscribed
+/// in the cone (conservative). GraspIt!'s default is 8; 4 costs a fifth of
+/// it (bench_plan BM_Real_WrenchQuality) and keeps what epsilon predicts.
+inline constexpr int kFrictionConeEdges = 4;
 
 /// A predicted point contact of a finger pad on the object.
 struct PadContact {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -115,8 +116,8 @@ class Refinement {
   /// Full evaluation of candidate `id` (from its coarse stage, if any): every
   /// criterion, the score, and the first elimination that applies.
   /// wrench_quality (a 6-D hull, costly) only for a candidate that survives
-  /// collision, no_contact and clearance, and only when the plan is
-  /// exhaustive or weighs it; otherwise it stays NaN (not computed).
+  /// collision, no_contact and clearance, and only when the weights weigh it;
+  /// otherwise it stays NaN (complete_wrench_quality() fills it in later).
   void evaluate(int id) {
     Candidate& c = candidate(id);
     const GripperSpec& gripper = grippers_[c.gripper];
@@ -134,7 +135,7 @@ class Refinement {
       c.eliminated = Elimination::NoContact;
     } else if (c.values.clearance < weights_.clearance_min) {
       c.eliminated = Elimination::Clearance;
-    } else if (params_.exhaustive || weights_.weights.wrench_quality > 0.0) {
+    } else if (weights_.weights.wrench_quality > 0.0) {
       c.values.wrench_quality =
           plan_detail::wrench_quality(object, e.faces, gripper.friction, weights_.contact_tolerance);
     }
@@ -310,6 +311,21 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
   choose_bests(model, grippers.size(), weights, result);
   result.timing.ms = ms_since(start);
   return result;
+}
+
+void complete_wrench_quality(PlanResult& result, const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
+                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids) {
+  for (const int id : ids) {
+    Candidate& c = result.candidates.at(static_cast<std::size_t>(id));
+    const bool scored = !c.eliminated || *c.eliminated == Elimination::BelowMinScore;
+    if (c.bound || !scored || !std::isnan(c.values.wrench_quality)) continue;
+    const GripperSpec& gripper = grippers.at(static_cast<std::size_t>(c.gripper));
+    const ModelObject& object = model.objects.at(static_cast<std::size_t>(c.object));
+    const auto faces = plan_detail::probe_pads(object, gripper, c.grasp.X_WG, c.grasp.opening, params);
+    c.values.wrench_quality = plan_detail::wrench_quality(object, faces, gripper.friction, weights.contact_tolerance);
+    c.scores = normalise(c.values, weights, gripper.interface);
+    c.score = weighted_score(c.scores, weights.weights);
+  }
 }
 
 }  // namespace graspcell

@@ -52,8 +52,9 @@ struct CriteriaValues {
   double gravity_torque = 0.0;       ///< m, >= 0: lever arm of gravity about the closing axis, |((centroid - G origin) x -z_W) . y_G| (torque / (m g); the mass is unknown)
   /// dimensionless, >= 0: Ferrari-Canny epsilon of the predicted pad contacts under the gripper's friction
   /// (wrenches [f; tau / rho], unit normal force per contact); NaN where not computed: plan() computes it
-  /// only for candidates that survive collision, no_contact and clearance, in an exhaustive plan or one
-  /// that weighs it (a 6-D hull costs milliseconds; docs/criteria.md)
+  /// only for candidates that survive collision, no_contact and clearance, and only if the weights weigh it;
+  /// complete_wrench_quality() adds it where it is wanted for the record (a 6-D hull costs milliseconds;
+  /// docs/criteria.md)
   double wrench_quality = std::numeric_limits<double>::quiet_NaN();
   double contact_area = 0.0;         ///< m^2, >= 0: predicted touched pad area, the smaller of the two sides
   double grasp_depth = 0.0;          ///< m, [0, finger_length]: extent along the approach axis z_G of the object's part between the pads
@@ -150,5 +151,13 @@ CriteriaScores normalise(const CriteriaValues& values, const CriteriaWeights& we
 /// Weighted mean of normalised scores: sum(w_i s_i) / sum(w_i), in [0, 1].
 /// Throws std::invalid_argument if the weights sum to <= 0.
 double weighted_score(const CriteriaScores& scores, const CriterionWeights& weights);
+
+/// Computes wrench_quality for the candidates `ids` of `result` (a plan of
+/// `model` with `grippers`, `weights` and `params`) that plan() left NaN and
+/// that it scored (fully evaluated; not eliminated, or only below min_score).
+/// plan() leaves it NaN only where its weight is 0, so no score or choice
+/// changes: it is for the record, e.g. of the candidates an experiment executes.
+void complete_wrench_quality(PlanResult& result, const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
+                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids);
 
 }  // namespace graspcell

@@ -119,6 +119,10 @@ TEST_F(ExperimentCli, ReferenceRunHasTheDocumentedRows) {
                           "clearance_deviation", "surface_contact", "friction_alignment", "gravity_torque",
                           "wrench_quality", "contact_area", "grasp_depth"})
       EXPECT_TRUE(r["criteria_raw"].contains(k)) << k;
+    // Epsilon is unweighed by default, yet an executed accepted candidate has it.
+    if (r["eliminated"].is_null()) {
+      EXPECT_TRUE(r["criteria_raw"]["wrench_quality"].is_number()) << r.dump();
+    }
     EXPECT_FALSE(r["criteria"].contains("collision"));
     EXPECT_EQ(r["criteria"].size(), 11u);
     for (const char* k : {"success", "failure", "slip_mm", "tilt_deg", "min_contacts", "disturbance_mm", "score", "sim_s"})

@@ -60,8 +60,9 @@ inline void expect_same_bests(const PlanResult& full, const PlanResult& pruned, 
     EXPECT_EQ(a.values.friction_alignment, b.values.friction_alignment);
     EXPECT_EQ(a.values.surface_contact, b.values.surface_contact);
     // Epsilon where both computed it (a pruned plan that does not weigh it leaves it NaN).
-    if (!std::isnan(a.values.wrench_quality) && !std::isnan(b.values.wrench_quality))
+    if (!std::isnan(a.values.wrench_quality) && !std::isnan(b.values.wrench_quality)) {
       EXPECT_EQ(a.values.wrench_quality, b.values.wrench_quality);
+    }
     EXPECT_EQ(a.values.contact_area, b.values.contact_area);
     EXPECT_EQ(a.values.grasp_depth, b.values.grasp_depth);
     EXPECT_EQ(a.score, b.score) << label << " candidate " << i;

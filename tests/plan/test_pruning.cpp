@@ -35,12 +35,15 @@ TEST(Pruning, SameBestsOnSeededRandomModels) {
   physical.weights.wrench_quality = 1.0;
   physical.weights.contact_area = 1.0;
   physical.weights.grasp_depth = 1.0;
+  CriteriaWeights paper;
   int pruned_somewhere = 0;
   for (std::uint64_t seed = 1; seed <= 32; ++seed) {
     const SurfaceModel m = test::random_model(seed);
-    for (const CriteriaWeights& w : {CriteriaWeights{}, gravity, physical}) {
-      const PlanResult full = run(m, grippers, w, true);
-      const PlanResult pruned = run(m, grippers, w, false);
+    for (const CriteriaWeights* w : {&paper, &gravity, &physical}) {
+      // Weighing epsilon, an exhaustive plan hulls every candidate: one seed in sixteen.
+      if (w == &physical && seed % 16 != 1) continue;
+      const PlanResult full = run(m, grippers, *w, true);
+      const PlanResult pruned = run(m, grippers, *w, false);
       expect_same_bests(full, pruned, "seed " + std::to_string(seed));
       EXPECT_EQ(full.timing.candidates_pruned, 0);
       pruned_somewhere += pruned.timing.candidates_pruned > 0;

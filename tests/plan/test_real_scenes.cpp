@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <string>
@@ -87,7 +88,8 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
   // normalisation wildly changes their scores but no candidate's score,
   // elimination or the bests; each score is the weighted sum of the paper's
   // criteria alone, and the new criteria are filled for evaluated candidates
-  // (epsilon only in the exhaustive plan: the pruned one does not weigh it).
+  // (epsilon, unweighed, in neither plan: complete_wrench_quality() fills it
+  // in without changing a score).
   const SurfaceModel m = sensed_model(test::seeded_scene_yaml(2), "extra");
   const auto grippers = test::shipped_grippers();
   CriteriaWeights rescaled;
@@ -95,8 +97,12 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
   rescaled.contact_area_scale = 1e-6;
   rescaled.grasp_depth_scale = 1e-3;
   for (bool exhaustive : {true, false}) {
-    const PlanResult a = run(m, grippers, exhaustive);
+    PlanResult a = run(m, grippers, exhaustive);
     const PlanResult b = run(m, grippers, exhaustive, 0, rescaled);
+    std::vector<int> all(a.candidates.size());
+    std::iota(all.begin(), all.end(), 0);
+    const std::vector<Candidate> before = a.candidates;
+    complete_wrench_quality(a, m, grippers, CriteriaWeights{}, PlanParams{}, all);
     ASSERT_TRUE(a.best);
     EXPECT_EQ(a.best, b.best);
     EXPECT_EQ(a.best_per_gripper, b.best_per_gripper);
@@ -105,6 +111,9 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
     for (size_t i = 0; i < a.candidates.size(); ++i) {
       const Candidate& c = a.candidates[i];
       EXPECT_EQ(c.score, b.candidates[i].score) << i;
+      EXPECT_EQ(c.score, before[i].score) << i;
+      EXPECT_TRUE(std::isnan(before[i].values.wrench_quality)) << i;
+      EXPECT_TRUE(std::isnan(b.candidates[i].values.wrench_quality)) << i;
       EXPECT_EQ(c.eliminated, b.candidates[i].eliminated) << i;
       CriteriaScores paper = c.scores;
       paper.wrench_quality = paper.contact_area = paper.grasp_depth = 0.0;
@@ -113,9 +122,9 @@ TEST(RealScenes, ExtraCriteriaAtWeightZeroLeaveTheRankingAlone) {
       EXPECT_GT(c.values.contact_area, 0.0) << i;
       EXPECT_GT(c.values.grasp_depth, 0.0) << i;
       with_epsilon += c.values.wrench_quality > 0.0;
-      EXPECT_EQ(std::isnan(c.values.wrench_quality), !exhaustive) << i;
+      EXPECT_FALSE(std::isnan(c.values.wrench_quality)) << i;
     }
-    EXPECT_EQ(with_epsilon > 0, exhaustive);
+    EXPECT_GT(with_epsilon, 0);
   }
 }
 
