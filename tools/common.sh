@@ -1,7 +1,7 @@
 # Shared by tools/demo and tools/test: install what is missing, then build.
 # Sourced, not run. Uses: $ROOT (the repository).
 
-PACKAGES=(cmake g++ make pkg-config
+PACKAGES=(cmake g++ make pkg-config libcpp-httplib-dev
   libbullet-dev libeigen3-dev libopencv-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # Only for tools/test: headless Chromium loads report.html (ctest label "chromium";
