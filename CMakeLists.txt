@@ -29,6 +29,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# `graspcell serve`'s HTTP server (Debian's libcpp-httplib-dev, header plus shared library).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # The shipped data (grippers/, scenes/) is found at run time (src/core/data_dir.hpp):
 # this marker tells the binaries of this build tree that it is the source folder.

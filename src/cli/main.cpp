@@ -13,6 +13,7 @@
 #include "cli/generate_command.hpp"
 #include "cli/pipeline.hpp"
 #include "cli/report_command.hpp"
+#include "cli/serve_command.hpp"
 #include "cli/stereo_command.hpp"
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
@@ -143,8 +144,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   graspcell::RunRequest request;
   // The defaults below (and the commands') live in the data folder: without one, no command runs.
+  std::filesystem::path data;
   try {
-    const std::filesystem::path data = graspcell::data_dir();
+    data = graspcell::data_dir();
     request.weights = data / "scenes/config/weights.yaml";
     request.protocol = data / "scenes/config/lift_protocol.yaml";
   } catch (const std::runtime_error& e) {
@@ -162,6 +164,7 @@ int main(int argc, char** argv) {
   graspcell::add_compare_command(app, run_command);
   graspcell::add_report_command(app, run_command);
   graspcell::add_generate_command(app, run_command);
+  graspcell::add_serve_command(app, run_command, data);
   int command_status = 0;  // a command that ends with a status of its own (experiment: 130 interrupted)
   graspcell::add_experiment_commands(app, run_command, command_status);
 

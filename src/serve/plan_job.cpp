@@ -1,0 +1,145 @@
+#include "serve/plan_job.hpp"
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <fstream>
+#include <system_error>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/io.hpp"
+#include "parsing/load.hpp"
+#include "records/grasps.hpp"
+
+namespace graspcell {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// A private folder (mode 0700, mkdtemp) for one request's files, removed with it.
+class RequestFolder {
+ public:
+  RequestFolder() {
+    std::string pattern = (fs::temp_directory_path() / "graspcell-serve-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr)
+      throw std::system_error(errno, std::generic_category(), "cannot make a temporary folder");
+    dir_ = pattern;
+  }
+  ~RequestFolder() {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  RequestFolder(const RequestFolder&) = delete;
+  RequestFolder& operator=(const RequestFolder&) = delete;
+
+  /// Writes `content` to the file `name` in the folder.
+  fs::path file(const std::string& name, const std::string& content) const {
+    const fs::path path = dir_ / name;
+    std::ofstream out(path, std::ios::binary);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+    return path;
+  }
+
+ private:
+  fs::path dir_;
+};
+
+/// Calls load(file) on `content` saved to a file; an InputError names `shown` instead of that file.
+template <typename Load>
+auto load_part(const RequestFolder& folder, const std::string& name, const std::string& content,
+               const std::string& shown, Load load) {
+  const fs::path file = folder.file(name, content);
+  try {
+    return load(file);
+  } catch (const InputError& e) {
+    throw InputError(e.file() == file ? fs::path(shown) : e.file(), e.line(), e.key(), e.message());
+  }
+}
+
+/// A PNG part decoded to 8-bit BGR, as the loop's stereo and colour steps take it.
+cv::Mat decode_image(const std::string& png, const std::string& field) {
+  const cv::Mat raw(1, static_cast<int>(png.size()), CV_8U, const_cast<char*>(png.data()));
+  const cv::Mat image = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+  if (image.empty()) throw InputError("", 0, field, "not a readable PNG image");
+  if (image.depth() != CV_8U) throw InputError("", 0, field, "expected an 8-bit image");
+  if (image.channels() == 3) return image;
+  cv::Mat bgr;
+  cv::cvtColor(image, bgr, image.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
+/// The grippers of `cell` that `names` asks for (all when empty), in the order asked.
+std::vector<GripperSpec> chosen_grippers(const std::vector<GripperSpec>& loaded, const std::vector<std::string>& names) {
+  if (names.empty()) return loaded;
+  std::vector<GripperSpec> chosen;
+  for (const std::string& name : names) {
+    const auto g = std::find_if(loaded.begin(), loaded.end(), [&](const GripperSpec& s) { return s.name == name; });
+    if (g == loaded.end()) {
+      std::string known;
+      for (const GripperSpec& s : loaded) known += (known.empty() ? "" : ", ") + s.name;
+      throw InputError("", 0, "grippers", "gripper '" + name + "' is not loaded by this server (loaded: " + known + ")");
+    }
+    chosen.push_back(*g);
+  }
+  return chosen;
+}
+
+}  // namespace
+
+PlanInputs plan_inputs(const PlanRequest& request, const LoopInputs& cell) {
+  PlanInputs plan{cell, {}};
+  LoopInputs& in = plan.inputs;
+  in.grippers = chosen_grippers(cell.grippers, request.grippers);
+  const RequestFolder folder;
+  in.scene.rig = load_part(folder, "camera.yaml", request.camera_yaml, request.camera_name, read_camera);
+  if (in.scene.rig.width != request.width || in.scene.rig.height != request.height)
+    throw InputError(request.camera_name, 0, "image_width",
+                     "camera size " + std::to_string(in.scene.rig.width) + "x" + std::to_string(in.scene.rig.height) +
+                         " differs from the images' " + std::to_string(request.width) + "x" +
+                         std::to_string(request.height));
+  if (request.weights_yaml) {
+    in.weights = load_part(folder, "weights.yaml", *request.weights_yaml, request.weights_name, load_weights);
+    in.plan_params = load_part(folder, "weights.yaml", *request.weights_yaml, request.weights_name, load_plan_params);
+  }
+  plan.frame.left = decode_image(request.left_png, "left");
+  plan.frame.right = decode_image(request.right_png, "right");
+  return plan;
+}
+
+json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k) {
+  const PlanResult& plan = *result.plan;
+  // grasps.json's candidates, ranked as the execute stage ranks its top K.
+  const json record = to_json(grasps_record(plan, grippers));
+  json grasps = json::array();
+  for (const auto& [id, why] : select_candidates(plan, ExecuteSelection{top_k, 0, false}, 0)) {
+    json c = record.at("candidates").at(static_cast<std::size_t>(id));
+    c["rank"] = grasps.size() + 1;
+    grasps.push_back(std::move(c));
+  }
+  std::size_t accepted = 0;
+  for (const Candidate& c : plan.candidates) accepted += c.eliminated ? 0 : 1;
+  const SurfaceModel& model = *result.model;
+  json surfaces = json::array();
+  std::size_t extrusions = 0;
+  for (const ModelObject& o : model.objects) {
+    surfaces.push_back(surface_count(o));
+    extrusions += o.extrusions.size();
+  }
+  json timing = json::object();
+  for (const Stage s : {Stage::Stereo, Stage::Model, Stage::Plan})
+    if (result.timing_ms[s] >= 0) timing[stage_name(s)] = result.timing_ms[s];
+  return {{"frame", "world"},
+          {"grippers", record.at("grippers")},
+          {"grasps", grasps},
+          {"best", record.at("best")},
+          {"candidates", plan.candidates.size()},
+          {"accepted", accepted},
+          {"model", {{"objects", model.objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}}},
+          {"timing_ms", timing}};
+}
+
+}  // namespace graspcell

@@ -1,0 +1,66 @@
+#pragma once
+/// The requests of `graspcell serve` decoded into plain structs (docs/serve.md).
+/// Decoding is pure (no files, no image decoding, no clock), so that the
+/// fuzzer can drive it with any bytes (tests/fuzz/fuzz_plan_request.cpp): it
+/// checks a request's shape and sizes; the files a request carries are read
+/// later by the same loaders the command line uses.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+
+namespace graspcell {
+
+/// One part of a multipart/form-data body, as the HTTP layer received it.
+struct FormPart {
+  std::string name;      ///< the form field (`left`, `right`, `camera`, ...)
+  std::string filename;  ///< the uploaded file's name, if any (messages name it)
+  std::string content;   ///< its bytes
+};
+
+/// Bounds a request is checked against before any of its work starts.
+struct RequestLimits {
+  long max_image_pixels = 2048L * 2048;  ///< width x height of each image, at most Limits::max_image_pixels
+  int max_top_k = 1000;                  ///< largest `top_k` a request may ask for, >= 1
+};
+
+/// A request too large to take (HTTP 413): an InputError naming the field.
+class RequestTooLarge : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// POST /v1/plan, decoded: a rectified stereo pair and its camera file, and
+/// what to plan with.
+struct PlanRequest {
+  std::string left_png;     ///< the left (reference) image, PNG bytes
+  std::string right_png;    ///< the right image, PNG bytes, the left's size
+  std::string camera_yaml;  ///< OpenCV FileStorage camera file, as `graspcell render` writes camera.yaml
+  std::string camera_name;  ///< what messages call the camera file: its part's file name, else "camera"
+  std::optional<std::string> weights_yaml;  ///< a criteria weights file (default: the server's)
+  std::string weights_name;                 ///< what messages call the weights file: its part's file name, else "weights"
+  std::vector<std::string> grippers;        ///< gripper names, unique (empty: every gripper the server loaded)
+  int top_k = 5;                            ///< ranked grasps to return, in [1, RequestLimits::max_top_k]
+  int width = 0, height = 0;                ///< px, the images' size (from the PNG headers)
+};
+
+/// The size of a PNG from its header (signature and IHDR chunk), without
+/// decoding it. Throws InputError(field, 0, field, ...) if `bytes` do not
+/// start as a PNG does.
+struct PngSize {
+  int width = 0;   ///< px, >= 1
+  int height = 0;  ///< px, >= 1
+};
+PngSize png_size(const std::string& bytes, const std::string& field);
+
+/// Decodes the parts of a POST /v1/plan body: `left` and `right` (PNG, the
+/// same size, each at most limits.max_image_pixels, else RequestTooLarge),
+/// `camera` (required), optional `weights`, `grippers` (comma-separated
+/// names) and `top_k` (a decimal integer). A part named otherwise, a part
+/// given twice, a missing or empty required part and a malformed value throw
+/// InputError whose file and key are the part's name. Pure.
+PlanRequest decode_plan_request(const std::vector<FormPart>& parts, const RequestLimits& limits);
+
+}  // namespace graspcell
