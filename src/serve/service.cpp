@@ -169,15 +169,25 @@ bool Service::Impl::read_parts(const httplib::ContentReader& reader, std::vector
 void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
   const auto admitted = std::chrono::steady_clock::now();
   std::shared_ptr<WorkQueue::Ticket> ticket = queue.admit();
-  if (!ticket) {
-    res.set_header("Retry-After", std::to_string(options.retry_after_s));
+  // A refused request's body is read and dropped (no memory kept): a client
+  // still sending cannot read an answer from a connection closed under it.
+  const auto refuse = [&] {
+    const auto drop = [](const char*, std::size_t) { return true; };
+    if (req.is_multipart_form_data())
+      reader([](const httplib::MultipartFormData&) { return true; }, drop);
+    else
+      reader(drop);
     res.set_header("Connection", "close");
+  };
+  if (!ticket) {
+    refuse();
+    res.set_header("Retry-After", std::to_string(options.retry_after_s));
     answer(res, 429, error_body("busy: " + std::to_string(options.workers + options.queue) +
                                 " requests are admitted already; retry later"));
     return;
   }
   if (!req.is_multipart_form_data()) {
-    res.set_header("Connection", "close");
+    refuse();
     answer(res, 400, error_body("expected a multipart/form-data body", "Content-Type"));
     return;
   }

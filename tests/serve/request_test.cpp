@@ -1,0 +1,136 @@
+// decode_plan_request and png_size on hand-made parts, and WorkQueue's
+// admission with jobs that wait for the test (no clock in any assertion).
+#include <future>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "serve/request.hpp"
+#include "serve/work_queue.hpp"
+
+namespace graspcell {
+namespace {
+
+/// The first 24 bytes of a PNG of `width` x `height`: signature, IHDR length, type, size.
+std::string png_header(std::uint32_t width, std::uint32_t height) {
+  std::string h("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+  for (std::uint32_t v : {width, height})
+    for (int shift = 24; shift >= 0; shift -= 8) h.push_back(static_cast<char>((v >> shift) & 0xff));
+  return h;
+}
+
+std::vector<FormPart> pair_parts(std::uint32_t width = 640, std::uint32_t height = 480) {
+  return {{"left", "left.png", png_header(width, height)},
+          {"right", "right.png", png_header(width, height)},
+          {"camera", "cam.yaml", "%YAML:1.0\n"}};
+}
+
+/// The InputError's key, or "" if decoding succeeded.
+std::string failing_field(const std::vector<FormPart>& parts, const RequestLimits& limits = {}) {
+  try {
+    decode_plan_request(parts, limits);
+  } catch (const InputError& e) {
+    return e.key();
+  }
+  return "";
+}
+
+TEST(PngSize, ReadsTheHeaderAndRejectsOtherBytes) {
+  const PngSize s = png_size(png_header(640, 480), "left");
+  EXPECT_EQ(s.width, 640);
+  EXPECT_EQ(s.height, 480);
+  EXPECT_THROW(png_size("GIF89a", "left"), InputError);
+  EXPECT_THROW(png_size(png_header(0, 480), "left"), InputError);
+  EXPECT_THROW(png_size(png_header(0x80000000u, 1), "left"), InputError);
+}
+
+TEST(DecodePlanRequest, TakesAWellFormedRequest) {
+  std::vector<FormPart> parts = pair_parts();
+  parts.push_back({"grippers", "", " a, b "});
+  parts.push_back({"top_k", "", "12"});
+  const PlanRequest r = decode_plan_request(parts, {});
+  EXPECT_EQ(r.width, 640);
+  EXPECT_EQ(r.height, 480);
+  EXPECT_EQ(r.camera_name, "cam.yaml");
+  EXPECT_EQ(r.grippers, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(r.top_k, 12);
+  EXPECT_FALSE(r.weights_yaml.has_value());
+}
+
+TEST(DecodePlanRequest, NamesTheFieldOfEachMistake) {
+  std::vector<FormPart> parts = pair_parts();
+  parts.erase(parts.begin() + 1);
+  EXPECT_EQ(failing_field(parts), "right");
+  parts = pair_parts();
+  parts.push_back({"camera", "", "again"});
+  EXPECT_EQ(failing_field(parts), "camera");
+  parts = pair_parts();
+  parts.push_back({"colour", "", "red"});
+  EXPECT_EQ(failing_field(parts), "colour");
+  parts = pair_parts(640, 480);
+  parts[1].content = png_header(640, 479);
+  EXPECT_EQ(failing_field(parts), "right");
+  for (const char* bad : {"0", "-1", "1001", "3.5", "", "12345678901"}) {
+    parts = pair_parts();
+    parts.push_back({"top_k", "", bad});
+    EXPECT_EQ(failing_field(parts), "top_k") << bad;
+  }
+  for (const char* bad : {"a,,b", "a,a", " "}) {
+    parts = pair_parts();
+    parts.push_back({"grippers", "", bad});
+    EXPECT_EQ(failing_field(parts), "grippers") << bad;
+  }
+}
+
+TEST(DecodePlanRequest, ImagesOverThePixelLimitAreTooLarge) {
+  RequestLimits limits;
+  limits.max_image_pixels = 640 * 480 - 1;
+  EXPECT_THROW(decode_plan_request(pair_parts(), limits), RequestTooLarge);
+  limits.max_image_pixels = 640 * 480;
+  EXPECT_NO_THROW(decode_plan_request(pair_parts(), limits));
+}
+
+TEST(WorkQueue, AdmitsWorkersPlusQueueThenRefuses) {
+  WorkQueue queue(1, 1);
+  auto a = queue.admit();
+  auto b = queue.admit();
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(queue.admit());
+  EXPECT_EQ(queue.stats().admitted, 2);
+  a.reset();
+  EXPECT_TRUE(queue.admit());  // a place freed is a place again
+}
+
+TEST(WorkQueue, RunsJobsAndDropsOnesPastTheirDeadlineBeforeTheyStart) {
+  WorkQueue queue(1, 1);
+  int ran = 0;
+  EXPECT_TRUE(queue.run(queue.admit(), [&](Loop&) { ++ran; }, std::chrono::steady_clock::time_point::max()));
+  EXPECT_EQ(ran, 1);
+  // Job a holds the only worker until the test releases it.
+  std::promise<void> started, release;
+  std::shared_future<void> released = release.get_future().share();
+  auto a = std::async(std::launch::async, [&] {
+    return queue.run(
+        queue.admit(),
+        [&started, released](Loop&) {
+          started.set_value();
+          released.wait();
+        },
+        std::chrono::steady_clock::time_point::max());
+  });
+  started.get_future().wait();
+  EXPECT_EQ(queue.stats().running, 1);
+  // Job b's deadline passes while it waits: its caller is told so, and it never runs.
+  bool b_ran = false;
+  EXPECT_FALSE(queue.run(queue.admit(), [&](Loop&) { b_ran = true; }, std::chrono::steady_clock::now()));
+  EXPECT_FALSE(queue.admit());  // b keeps its place until the worker drops it
+  release.set_value();
+  EXPECT_TRUE(a.get());
+  for (int i = 0; i < 2000 && queue.stats().admitted > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(queue.stats().admitted, 0);
+  EXPECT_FALSE(b_ran);
+}
+
+}  // namespace
+}  // namespace graspcell

@@ -1,0 +1,406 @@
+// graspcell serve over real HTTP: a Service on a loopback port chosen by the
+// OS, driven with httplib::Client (and a raw socket where a request must stay
+// half-sent), on the demo scene's stereo pair as `graspcell render` writes it.
+#include <arpa/inet.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../cli/cli_harness.hpp"
+#include "io/io.hpp"
+#include "loop/loop.hpp"
+#include "parsing/load.hpp"
+#include "serve/service.hpp"
+// After Eigen: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include <httplib.h>
+
+namespace graspcell {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSource = GRASPCELL_SOURCE_DIR;
+
+LoopInputs demo_inputs() {
+  return load_loop_inputs(kSource / "scenes/demo.yaml", {}, kSource / "scenes/config/weights.yaml",
+                          kSource / "scenes/config/lift_protocol.yaml");
+}
+
+/// The demo scene run to the plan in process (what `graspcell plan` runs),
+/// and its stereo pair and camera file as `graspcell render` writes them.
+struct DemoPair {
+  fs::path dir;
+  std::string left, right, camera;
+  PlanResult plan;
+};
+
+const DemoPair& demo_pair() {
+  static const DemoPair pair = [] {
+    DemoPair p;
+    const LoopInputs in = demo_inputs();
+    LoopRequest request;
+    request.last = Stage::Plan;
+    Loop loop;
+    const LoopResult result = loop.run(in, request);
+    p.plan = *result.plan;
+    p.dir = testing::make_temp_dir("serve");
+    write_image(p.dir / "left.png", result.frame->left);
+    write_image(p.dir / "right.png", result.frame->right);
+    write_camera(p.dir / "camera.yaml", in.scene.rig);
+    p.left = testing::slurp(p.dir / "left.png");
+    p.right = testing::slurp(p.dir / "right.png");
+    p.camera = testing::slurp(p.dir / "camera.yaml");
+    return p;
+  }();
+  return pair;
+}
+
+/// A Service serving on its own thread until the test ends.
+class TestServer {
+ public:
+  explicit TestServer(ServeOptions options = {}) : service_(with_port_zero(options), demo_inputs(), log_) {
+    port_ = service_.bind();
+    thread_ = std::thread([this] { service_.serve(); });
+  }
+  ~TestServer() { stop(); }
+
+  int port() const { return port_; }
+  httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
+  std::string log() const { return log_.str(); }
+
+  /// Stops the service and waits until serve() has answered what it holds and returned.
+  void stop() {
+    service_.stop();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  /// GET /v1/health's body.
+  json health() const {
+    const auto res = client().Get("/v1/health");
+    return res ? json::parse(res->body) : json();
+  }
+
+  /// Polls health until `field` equals `value` (at most 2000 polls, 5 ms apart); true if it did.
+  bool wait_for(const std::string& field, int value) const {
+    for (int i = 0; i < 2000; ++i) {
+      if (health().value(field, -1) == value) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+ private:
+  static ServeOptions with_port_zero(ServeOptions o) {
+    o.port = 0;
+    return o;
+  }
+  std::ostringstream log_;
+  Service service_;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+httplib::MultipartFormDataItems demo_form(const std::string& top_k = "5") {
+  const DemoPair& p = demo_pair();
+  return {{"left", p.left, "left.png", "image/png"},
+          {"right", p.right, "right.png", "image/png"},
+          {"camera", p.camera, "camera.yaml", "application/x-yaml"},
+          {"top_k", top_k, "", ""}};
+}
+
+/// A multipart/form-data body with the demo pair, by hand, for a raw socket.
+std::string raw_plan_request(int port, std::string& body) {
+  const std::string boundary = "graspcellboundary";
+  body.clear();
+  for (const auto& item : demo_form()) {
+    body += "--" + boundary + "\r\nContent-Disposition: form-data; name=\"" + item.name + "\"";
+    if (!item.filename.empty()) body += "; filename=\"" + item.filename + "\"";
+    body += "\r\n\r\n" + item.content + "\r\n";
+  }
+  body += "--" + boundary + "--\r\n";
+  return "POST /v1/plan HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+         "\r\nConnection: close\r\nContent-Type: multipart/form-data; boundary=" + boundary +
+         "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n";
+}
+
+/// A connection to the server that sends what it is given, when it is given.
+class RawConnection {
+ public:
+  explicit RawConnection(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<std::uint16_t>(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+  }
+  ~RawConnection() { ::close(fd_); }
+  bool connected() const { return connected_; }
+  bool send(const std::string& bytes) const {
+    return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size());
+  }
+  /// Everything the server sends until it closes the connection.
+  std::string receive_all() const {
+    std::string all;
+    char buffer[4096];
+    for (ssize_t n; (n = ::recv(fd_, buffer, sizeof buffer, 0)) > 0;) all.append(buffer, static_cast<std::size_t>(n));
+    return all;
+  }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+};
+
+TEST(Serve, HealthVersionAndGrippers) {
+  TestServer server;
+  auto client = server.client();
+  const auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  const json h = json::parse(health->body);
+  EXPECT_EQ(h["status"], "ok");
+  EXPECT_EQ(h["workers"], 1);
+  EXPECT_EQ(h["capacity"], 5);  // 1 worker + a queue of 4 (the defaults)
+  const auto version = client.Get("/v1/version");
+  ASSERT_TRUE(version);
+  EXPECT_EQ(json::parse(version->body)["api"], "v1");
+  EXPECT_EQ(json::parse(version->body)["graspcell"], "0.1.0");
+  const auto grippers = client.Get("/v1/grippers");
+  ASSERT_TRUE(grippers);
+  const json g = json::parse(grippers->body)["grippers"];
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0]["name"], "two_one_flat");
+  EXPECT_DOUBLE_EQ(g[0]["opening_max"].get<double>(), 0.10);
+}
+
+TEST(Serve, PlanGivesTheLoopsRankedGrasps) {
+  const DemoPair& pair = demo_pair();
+  TestServer server;
+  const auto res = server.client().Post("/v1/plan", demo_form("3"));
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const json body = json::parse(res->body);
+  const auto ranked = select_candidates(pair.plan, ExecuteSelection{3, 0, false}, 0);
+  ASSERT_EQ(body["grasps"].size(), ranked.size());
+  ASSERT_TRUE(pair.plan.best.has_value());
+  EXPECT_EQ(body["best"], *pair.plan.best);
+  EXPECT_EQ(body["candidates"], pair.plan.candidates.size());
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    const json& g = body["grasps"][i];
+    const Candidate& c = pair.plan.candidates[static_cast<std::size_t>(ranked[i].first)];
+    EXPECT_EQ(g["rank"], i + 1);
+    EXPECT_EQ(g["id"], c.id);
+    EXPECT_EQ(g["gripper"], c.grasp.gripper);
+    // JSON doubles round-trip exactly: the same numbers, not merely close ones.
+    EXPECT_EQ(g["score"].get<double>(), c.score);
+    EXPECT_EQ(g["opening"].get<double>(), c.grasp.opening);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(g["pose"]["position"][k].get<double>(), c.grasp.X_WG.translation()[k]);
+    const Eigen::Quaterniond q(c.grasp.X_WG.linear());
+    const json& o = g["pose"]["orientation"];  // [x, y, z, w]
+    EXPECT_NEAR(std::abs(o[0].get<double>() * q.x() + o[1].get<double>() * q.y() + o[2].get<double>() * q.z() +
+                         o[3].get<double>() * q.w()),
+                1.0, 1e-12);
+    EXPECT_TRUE(g["criteria"].is_object());
+  }
+  EXPECT_EQ(body["model"]["objects"], 2);
+  EXPECT_TRUE(body["timing_ms"].contains("stereo"));
+  EXPECT_TRUE(body["timing_ms"].contains("plan"));
+}
+
+TEST(Serve, BadFilesAre400WithTheCommandLinesMessage) {
+  TestServer server;
+  auto client = server.client();
+  // A weights file with an unknown key: the loader's FILE:LINE: KEY: text, the file named as uploaded.
+  const fs::path bad = testing::make_temp_dir("serve_weights") / "weights.yaml";
+  std::ofstream(bad) << "weights:\n  clearance: 1.0\n  no_such_criterion: 2.0\n";
+  std::string expected;
+  try {
+    load_weights(bad);
+  } catch (const InputError& e) {
+    expected = InputError("weights.yaml", e.line(), e.key(), e.message()).what();
+  }
+  ASSERT_FALSE(expected.empty());
+  auto form = demo_form();
+  form.push_back({"weights", testing::slurp(bad), "weights.yaml", "application/x-yaml"});
+  const auto res = client.Post("/v1/plan", form);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  const json body = json::parse(res->body);
+  EXPECT_EQ(body["error"], expected);
+  EXPECT_EQ(body["line"], 3);
+  fs::remove_all(bad.parent_path());
+
+  // A camera file that is not one.
+  form = demo_form();
+  form[2].content = "not: a camera\n";
+  const auto camera = client.Post("/v1/plan", form);
+  ASSERT_TRUE(camera);
+  EXPECT_EQ(camera->status, 400);
+  EXPECT_EQ(json::parse(camera->body)["error"].get<std::string>().rfind("camera.yaml: ", 0), 0u) << camera->body;
+}
+
+TEST(Serve, MalformedRequestsAre400NamingTheField) {
+  TestServer server;
+  auto client = server.client();
+  const auto field_of = [&](const httplib::MultipartFormDataItems& form) {
+    const auto res = client.Post("/v1/plan", form);
+    EXPECT_TRUE(res);
+    EXPECT_EQ(res ? res->status : 0, 400);
+    return res ? json::parse(res->body)["field"] : json();
+  };
+  auto form = demo_form();
+  form.erase(form.begin() + 2);
+  EXPECT_EQ(field_of(form), "camera");
+  EXPECT_EQ(field_of(demo_form("0")), "top_k");
+  form = demo_form();
+  form.push_back({"grippers", "no_such_gripper", "", ""});
+  EXPECT_EQ(field_of(form), "grippers");
+  form = demo_form();
+  form[0].content = "GIF89a, not a PNG";
+  EXPECT_EQ(field_of(form), "left");
+  const auto not_multipart = client.Post("/v1/plan", "{}", "application/json");
+  ASSERT_TRUE(not_multipart);
+  EXPECT_EQ(not_multipart->status, 400);
+  EXPECT_EQ(json::parse(not_multipart->body)["field"], "Content-Type");
+}
+
+TEST(Serve, UnknownRouteIs404) {
+  TestServer server;
+  const auto res = server.client().Get("/v1/no_such_route");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  EXPECT_EQ(json::parse(res->body)["error"], "no such route: GET /v1/no_such_route");
+}
+
+TEST(Serve, TooLargeImagesAndBodiesAre413) {
+  ServeOptions small_images;
+  small_images.limits.max_image_pixels = 100 * 100;
+  TestServer images(small_images);
+  const auto image = images.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->status, 413);
+  EXPECT_EQ(json::parse(image->body)["field"], "left");
+
+  ServeOptions small_bodies;
+  small_bodies.max_body_bytes = 1000;
+  TestServer bodies(small_bodies);
+  const auto body = bodies.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(body);
+  EXPECT_EQ(body->status, 413);
+}
+
+TEST(Serve, TokenIsRequiredWhenGiven) {
+  const fs::path dir = testing::make_temp_dir("serve_token");
+  std::ofstream(dir / "token") << "s3cret-token\n";
+  ServeOptions options;
+  options.token_file = dir / "token";
+  TestServer server(options);
+  auto client = server.client();
+  const auto none = client.Get("/v1/health");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 401);
+  EXPECT_EQ(none->get_header_value("WWW-Authenticate"), "Bearer");
+  client.set_bearer_token_auth("s3cret-toke");
+  const auto wrong = client.Get("/v1/health");
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 401);
+  client.set_bearer_token_auth("s3cret-token");
+  const auto right = client.Get("/v1/health");
+  ASSERT_TRUE(right);
+  EXPECT_EQ(right->status, 200);
+  fs::remove_all(dir);
+}
+
+TEST(Serve, FullIs429WithRetryAfter) {
+  ServeOptions options;
+  options.queue = 0;
+  TestServer server(options);
+  // A request admitted and half-sent holds the only place.
+  std::string body;
+  RawConnection held(server.port());
+  ASSERT_TRUE(held.connected());
+  const std::string headers = raw_plan_request(server.port(), body);
+  ASSERT_TRUE(held.send(headers + body.substr(0, 100)));
+  ASSERT_TRUE(server.wait_for("admitted", 1));
+  const auto busy = server.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(busy);
+  EXPECT_EQ(busy->status, 429);
+  EXPECT_EQ(busy->get_header_value("Retry-After"), "1");
+  // The held request, completed, is answered in full.
+  ASSERT_TRUE(held.send(body.substr(100)));
+  const std::string answer = held.receive_all();
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer.substr(0, 200);
+}
+
+TEST(Serve, PastTheDeadlineIs504) {
+  ServeOptions options;
+  options.deadline_s = 1e-6;  // over before any plan could be done
+  TestServer server(options);
+  const auto res = server.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 504);
+}
+
+TEST(Serve, StopAnswersTheRequestInFlight) {
+  TestServer server;
+  std::string body;
+  RawConnection in_flight(server.port());
+  ASSERT_TRUE(in_flight.connected());
+  const std::string headers = raw_plan_request(server.port(), body);
+  ASSERT_TRUE(in_flight.send(headers + body.substr(0, 100)));
+  ASSERT_TRUE(server.wait_for("admitted", 1));
+  std::thread stopper([&] { server.stop(); });
+  // Stopping does not drop it: the rest of its body is read and the plan answered.
+  ASSERT_TRUE(in_flight.send(body.substr(100)));
+  const std::string answer = in_flight.receive_all();
+  stopper.join();
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer.substr(0, 200);
+  EXPECT_NE(answer.find("\"grasps\""), std::string::npos);
+}
+
+TEST(Serve, OneAccessLogLinePerRequest) {
+  TestServer server;
+  server.client().Get("/v1/health");
+  server.client().Get("/v1/no_such_route");
+  server.stop();
+  std::istringstream lines(server.log());
+  std::vector<json> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(json::parse(line));
+  ASSERT_EQ(rows.size(), 2u);
+  // A line is written once its answer is sent: by id, not in file order.
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["id"] < b["id"]; });
+  EXPECT_EQ(rows[0]["route"], "/v1/health");
+  EXPECT_EQ(rows[0]["status"], 200);
+  EXPECT_EQ(rows[1]["status"], 404);
+  EXPECT_NE(rows[0]["id"], rows[1]["id"]);
+  EXPECT_TRUE(rows[1]["ms"].is_number());
+}
+
+TEST(ServeOptions, ListenAndLoopback) {
+  ServeOptions o;
+  set_listen(o, "[::1]:0");
+  EXPECT_EQ(o.host, "::1");
+  EXPECT_EQ(o.port, 0);
+  EXPECT_TRUE(is_loopback("127.0.0.2"));
+  EXPECT_TRUE(is_loopback("localhost"));
+  EXPECT_FALSE(is_loopback("0.0.0.0"));
+  EXPECT_FALSE(is_loopback("192.0.2.1"));
+  EXPECT_THROW(set_listen(o, "127.0.0.1"), InputError);
+  EXPECT_THROW(set_listen(o, "127.0.0.1:70000"), InputError);
+  o.host = "0.0.0.0";
+  EXPECT_THROW(validate(o), InputError);
+  o.token_file = "token";
+  EXPECT_NO_THROW(validate(o));
+}
+
+}  // namespace
+}  // namespace graspcell
