@@ -117,47 +117,49 @@ httplib::MultipartFormDataItems demo_form(const std::string& top_k = "5") {
           {"top_k", top_k, "", ""}};
 }
 
-/// A multipart/form-data body with the demo pair, by hand, for a raw socket.
-std::string raw_plan_request(int port, std::string& body) {
-  const std::string boundary = "graspcellboundary";
-  body.clear();
-  for (const auto& item : demo_form()) {
-    body += "--" + boundary + "\r\nContent-Disposition: form-data; name=\"" + item.name + "\"";
-    if (!item.filename.empty()) body += "; filename=\"" + item.filename + "\"";
-    body += "\r\n\r\n" + item.content + "\r\n";
-  }
-  body += "--" + boundary + "--\r\n";
-  return "POST /v1/plan HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-         "\r\nConnection: close\r\nContent-Type: multipart/form-data; boundary=" + boundary +
-         "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n";
-}
-
-/// A connection to the server that sends what it is given, when it is given.
-class RawConnection {
+/// A POST /v1/plan of the demo pair on a raw socket, sent in two steps: the
+/// headers and the body's first bytes at once, so that it is admitted and
+/// waits for the rest; the rest on finish().
+class HeldPlanRequest {
  public:
-  explicit RawConnection(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+  explicit HeldPlanRequest(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    const std::string boundary = "graspcellboundary";
+    for (const auto& item : demo_form()) {
+      body_ += "--" + boundary + "\r\nContent-Disposition: form-data; name=\"" + item.name + "\"";
+      if (!item.filename.empty()) body_ += "; filename=\"" + item.filename + "\"";
+      body_ += "\r\n\r\n" + item.content + "\r\n";
+    }
+    body_ += "--" + boundary + "--\r\n";
+    const std::string headers = "POST /v1/plan HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
+                                "Content-Type: multipart/form-data; boundary=" + boundary +
+                                "\r\nContent-Length: " + std::to_string(body_.size()) + "\r\n\r\n";
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_port = htons(static_cast<std::uint16_t>(port));
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    sent_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+            send(headers + body_.substr(0, kFirst));
   }
-  ~RawConnection() { ::close(fd_); }
-  bool connected() const { return connected_; }
-  bool send(const std::string& bytes) const {
-    return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size());
-  }
-  /// Everything the server sends until it closes the connection.
-  std::string receive_all() const {
+  ~HeldPlanRequest() { ::close(fd_); }
+  /// The first step went out.
+  bool sent() const { return sent_; }
+  /// Sends the rest of the body; everything the server answers until it closes.
+  std::string finish() const {
     std::string all;
+    if (!send(body_.substr(kFirst))) return all;
     char buffer[4096];
     for (ssize_t n; (n = ::recv(fd_, buffer, sizeof buffer, 0)) > 0;) all.append(buffer, static_cast<std::size_t>(n));
     return all;
   }
 
  private:
+  static constexpr std::size_t kFirst = 100;  ///< body bytes of the first step
+  bool send(const std::string& bytes) const {
+    return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size());
+  }
   int fd_;
-  bool connected_ = false;
+  std::string body_;
+  bool sent_ = false;
 };
 
 TEST(Serve, HealthVersionAndGrippers) {
@@ -325,19 +327,15 @@ TEST(Serve, FullIs429WithRetryAfter) {
   options.queue = 0;
   TestServer server(options);
   // A request admitted and half-sent holds the only place.
-  std::string body;
-  RawConnection held(server.port());
-  ASSERT_TRUE(held.connected());
-  const std::string headers = raw_plan_request(server.port(), body);
-  ASSERT_TRUE(held.send(headers + body.substr(0, 100)));
+  const HeldPlanRequest held(server.port());
+  ASSERT_TRUE(held.sent());
   ASSERT_TRUE(server.wait_for("admitted", 1));
   const auto busy = server.client().Post("/v1/plan", demo_form());
   ASSERT_TRUE(busy);
   EXPECT_EQ(busy->status, 429);
   EXPECT_EQ(busy->get_header_value("Retry-After"), "1");
   // The held request, completed, is answered in full.
-  ASSERT_TRUE(held.send(body.substr(100)));
-  const std::string answer = held.receive_all();
+  const std::string answer = held.finish();
   EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer.substr(0, 200);
 }
 
@@ -352,16 +350,12 @@ TEST(Serve, PastTheDeadlineIs504) {
 
 TEST(Serve, StopAnswersTheRequestInFlight) {
   TestServer server;
-  std::string body;
-  RawConnection in_flight(server.port());
-  ASSERT_TRUE(in_flight.connected());
-  const std::string headers = raw_plan_request(server.port(), body);
-  ASSERT_TRUE(in_flight.send(headers + body.substr(0, 100)));
+  const HeldPlanRequest in_flight(server.port());
+  ASSERT_TRUE(in_flight.sent());
   ASSERT_TRUE(server.wait_for("admitted", 1));
   std::thread stopper([&] { server.stop(); });
   // Stopping does not drop it: the rest of its body is read and the plan answered.
-  ASSERT_TRUE(in_flight.send(body.substr(100)));
-  const std::string answer = in_flight.receive_all();
+  const std::string answer = in_flight.finish();
   stopper.join();
   EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer.substr(0, 200);
   EXPECT_NE(answer.find("\"grasps\""), std::string::npos);
