@@ -11,3 +11,9 @@ foreach(index RANGE ${last})
   target_link_options(fuzz_${kind} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${kind} PRIVATE graspcell_io graspcell_parsing graspcell_shapes)
 endforeach()
+
+# The decoder of graspcell serve's POST /v1/plan (tests/fuzz/fuzz_plan_request.cpp).
+add_executable(fuzz_plan_request fuzz_plan_request.cpp)
+target_compile_options(fuzz_plan_request PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_plan_request PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_plan_request PRIVATE graspcell_serve)
