@@ -1,6 +1,7 @@
 // graspcell serve over real HTTP: a Service on a loopback port chosen by the
 // OS, driven with httplib::Client (and a raw socket where a request must stay
-// half-sent), on the demo scene's stereo pair as `graspcell render` writes it.
+// half-sent), on the demo scene's stereo pair as `graspcell render` writes it;
+// every answer checked against docs/openapi.yaml.
 #include <arpa/inet.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/cli_harness.hpp"
+#include "openapi_check.hpp"
 #include "io/io.hpp"
 #include "loop/loop.hpp"
 #include "parsing/load.hpp"
@@ -109,6 +111,15 @@ class TestServer {
   std::thread thread_;
 };
 
+/// The answer's body, failing the test unless docs/openapi.yaml documents
+/// its status for `method route` and the body fits the schema there.
+json documented(const std::string& method, const std::string& route, const httplib::Response& res) {
+  static const testing::OpenApi api(kSource / "docs/openapi.yaml");
+  const json body = json::parse(res.body);
+  EXPECT_EQ(api.problems(method, route, res.status, body), "") << res.body.substr(0, 300);
+  return body;
+}
+
 httplib::MultipartFormDataItems demo_form(const std::string& top_k = "5") {
   const DemoPair& p = demo_pair();
   return {{"left", p.left, "left.png", "image/png"},
@@ -168,17 +179,18 @@ TEST(Serve, HealthVersionAndGrippers) {
   const auto health = client.Get("/v1/health");
   ASSERT_TRUE(health);
   EXPECT_EQ(health->status, 200);
-  const json h = json::parse(health->body);
+  const json h = documented("get", "/v1/health", *health);
   EXPECT_EQ(h["status"], "ok");
   EXPECT_EQ(h["workers"], 1);
   EXPECT_EQ(h["capacity"], 5);  // 1 worker + a queue of 4 (the defaults)
   const auto version = client.Get("/v1/version");
   ASSERT_TRUE(version);
-  EXPECT_EQ(json::parse(version->body)["api"], "v1");
-  EXPECT_EQ(json::parse(version->body)["graspcell"], "0.1.0");
+  const json v = documented("get", "/v1/version", *version);
+  EXPECT_EQ(v["api"], "v1");
+  EXPECT_EQ(v["graspcell"], "0.1.0");
   const auto grippers = client.Get("/v1/grippers");
   ASSERT_TRUE(grippers);
-  const json g = json::parse(grippers->body)["grippers"];
+  const json g = documented("get", "/v1/grippers", *grippers)["grippers"];
   ASSERT_EQ(g.size(), 1u);
   EXPECT_EQ(g[0]["name"], "two_one_flat");
   EXPECT_DOUBLE_EQ(g[0]["opening_max"].get<double>(), 0.10);
@@ -190,7 +202,7 @@ TEST(Serve, PlanGivesTheLoopsRankedGrasps) {
   const auto res = server.client().Post("/v1/plan", demo_form("3"));
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
-  const json body = json::parse(res->body);
+  const json body = documented("post", "/v1/plan", *res);
   const auto ranked = select_candidates(pair.plan, ExecuteSelection{3, 0, false}, 0);
   ASSERT_EQ(body["grasps"].size(), ranked.size());
   ASSERT_TRUE(pair.plan.best.has_value());
@@ -236,7 +248,7 @@ TEST(Serve, BadFilesAre400WithTheCommandLinesMessage) {
   const auto res = client.Post("/v1/plan", form);
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 400);
-  const json body = json::parse(res->body);
+  const json body = documented("post", "/v1/plan", *res);
   EXPECT_EQ(body["error"], expected);
   EXPECT_EQ(body["line"], 3);
   fs::remove_all(bad.parent_path());
@@ -247,7 +259,7 @@ TEST(Serve, BadFilesAre400WithTheCommandLinesMessage) {
   const auto camera = client.Post("/v1/plan", form);
   ASSERT_TRUE(camera);
   EXPECT_EQ(camera->status, 400);
-  EXPECT_EQ(json::parse(camera->body)["error"].get<std::string>().rfind("camera.yaml: ", 0), 0u) << camera->body;
+  EXPECT_EQ(documented("post", "/v1/plan", *camera)["error"].get<std::string>().rfind("camera.yaml: ", 0), 0u) << camera->body;
 }
 
 TEST(Serve, MalformedRequestsAre400NamingTheField) {
@@ -257,7 +269,7 @@ TEST(Serve, MalformedRequestsAre400NamingTheField) {
     const auto res = client.Post("/v1/plan", form);
     EXPECT_TRUE(res);
     EXPECT_EQ(res ? res->status : 0, 400);
-    return res ? json::parse(res->body)["field"] : json();
+    return res ? documented("post", "/v1/plan", *res)["field"] : json();
   };
   auto form = demo_form();
   form.erase(form.begin() + 2);
@@ -272,7 +284,7 @@ TEST(Serve, MalformedRequestsAre400NamingTheField) {
   const auto not_multipart = client.Post("/v1/plan", "{}", "application/json");
   ASSERT_TRUE(not_multipart);
   EXPECT_EQ(not_multipart->status, 400);
-  EXPECT_EQ(json::parse(not_multipart->body)["field"], "Content-Type");
+  EXPECT_EQ(documented("post", "/v1/plan", *not_multipart)["field"], "Content-Type");
 }
 
 TEST(Serve, UnknownRouteIs404) {
@@ -290,7 +302,7 @@ TEST(Serve, TooLargeImagesAndBodiesAre413) {
   const auto image = images.client().Post("/v1/plan", demo_form());
   ASSERT_TRUE(image);
   EXPECT_EQ(image->status, 413);
-  EXPECT_EQ(json::parse(image->body)["field"], "left");
+  EXPECT_EQ(documented("post", "/v1/plan", *image)["field"], "left");
 
   ServeOptions small_bodies;
   small_bodies.max_body_bytes = 1000;
@@ -298,6 +310,7 @@ TEST(Serve, TooLargeImagesAndBodiesAre413) {
   const auto body = bodies.client().Post("/v1/plan", demo_form());
   ASSERT_TRUE(body);
   EXPECT_EQ(body->status, 413);
+  documented("post", "/v1/plan", *body);
 }
 
 TEST(Serve, TokenIsRequiredWhenGiven) {
@@ -311,6 +324,7 @@ TEST(Serve, TokenIsRequiredWhenGiven) {
   ASSERT_TRUE(none);
   EXPECT_EQ(none->status, 401);
   EXPECT_EQ(none->get_header_value("WWW-Authenticate"), "Bearer");
+  documented("get", "/v1/health", *none);
   client.set_bearer_token_auth("s3cret-toke");
   const auto wrong = client.Get("/v1/health");
   ASSERT_TRUE(wrong);
@@ -334,6 +348,7 @@ TEST(Serve, FullIs429WithRetryAfter) {
   ASSERT_TRUE(busy);
   EXPECT_EQ(busy->status, 429);
   EXPECT_EQ(busy->get_header_value("Retry-After"), "1");
+  documented("post", "/v1/plan", *busy);
   // The held request, completed, is answered in full.
   const std::string answer = held.finish();
   EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer.substr(0, 200);
@@ -346,6 +361,7 @@ TEST(Serve, PastTheDeadlineIs504) {
   const auto res = server.client().Post("/v1/plan", demo_form());
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 504);
+  documented("post", "/v1/plan", *res);
 }
 
 TEST(Serve, StopAnswersTheRequestInFlight) {
@@ -377,6 +393,22 @@ TEST(Serve, OneAccessLogLinePerRequest) {
   EXPECT_EQ(rows[1]["status"], 404);
   EXPECT_NE(rows[0]["id"], rows[1]["id"]);
   EXPECT_TRUE(rows[1]["ms"].is_number());
+}
+
+TEST(OpenApiCheck, FindsWhatDoesNotFit) {
+  const testing::OpenApi api(kSource / "docs/openapi.yaml");
+  const json ok = {{"status", "ok"}, {"workers", 1}, {"capacity", 5}, {"admitted", 0}, {"running", 0}};
+  EXPECT_EQ(api.problems("get", "/v1/health", 200, ok), "");
+  json wrong = ok;
+  wrong["status"] = "sleepy";
+  wrong.erase("running");
+  wrong["workers"] = 1.5;
+  const std::string problems = api.problems("get", "/v1/health", 200, wrong);
+  EXPECT_NE(problems.find("body.status"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("'running'"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("body.workers"), std::string::npos) << problems;
+  EXPECT_NE(api.problems("get", "/v1/health", 418, ok), "");
+  EXPECT_NE(api.problems("post", "/v1/plan", 400, {{"error", "x"}, {"field", nullptr}}), "");  // no `line`
 }
 
 TEST(ServeOptions, ListenAndLoopback) {
