@@ -305,6 +305,9 @@ Service::Service(ServeOptions options, LoopInputs cell, std::ostream& access_log
   s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   s.set_payload_max_length(static_cast<std::size_t>(o.max_body_bytes));
   s.set_read_timeout(o.read_timeout_s, 0);
+  // An answer's headers and body go out in separate writes: without this,
+  // Nagle's algorithm holds the body for the client's delayed ACK (~40 ms).
+  s.set_tcp_nodelay(true);
   impl_->routes();
 }
 
