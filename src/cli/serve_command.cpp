@@ -83,7 +83,8 @@ void add_serve_command(CLI::App& app, std::function<void()>& run_command, const 
   sub->add_option("--gripper", command->grippers, "Gripper file (repeatable; default: the scene's grippers)");
   sub->add_option("--weights", command->weights, "Criteria weights file: the default of every request")
       ->capture_default_str();
-  sub->add_option("--protocol", command->protocol, "Lift protocol file")->capture_default_str();
+  sub->add_option("--protocol", command->protocol, "Lift protocol file (the plan checks its approach path)")
+      ->capture_default_str();
   sub->callback([command, &run_command] { run_command = [command] { run_serve(*command); }; });
 }
 
