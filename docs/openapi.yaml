@@ -41,14 +41,14 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorised"}
   /v1/plan:
     post:
-      summary: Ranked grasps for a rectified stereo pair
+      summary: Ranked grasps for a rectified stereo pair or a point cloud
       requestBody:
         required: true
         content:
           multipart/form-data:
             schema:
               type: object
-              required: [left, right, camera]
+              description: "Either left, right and camera (a stereo pair), or cloud"
               properties:
                 left:
                   type: string
@@ -65,6 +65,10 @@ paths:
                     OpenCV FileStorage camera file as `graspcell render` writes
                     camera.yaml (image_width, image_height, camera_matrix,
                     baseline, T_world_left)
+                cloud:
+                  type: string
+                  format: binary
+                  description: "A point cloud instead of the pair: PLY or PCD (the file's name ends .ply or .pcd), world frame, z up, platform top at z = 0, as `graspcell plan --cloud` reads"
                 weights:
                   type: string
                   format: binary
@@ -198,6 +202,7 @@ components:
           type: object
           required: [objects, extrusions, surfaces]
           properties:
+            points: {type: integer, description: "Points of a given cloud (cloud requests only)"}
             objects: {type: integer}
             extrusions: {type: integer}
             surfaces: {type: array, items: {type: integer}}

@@ -48,15 +48,14 @@ class RequestFolder {
   fs::path dir_;
 };
 
-/// Calls load(file) on `content` saved to a file; an InputError names `shown` instead of that file.
+/// Calls load(file) on `part` saved as the file `name`; an InputError names part.name instead of that file.
 template <typename Load>
-auto load_part(const RequestFolder& folder, const std::string& name, const std::string& content,
-               const std::string& shown, Load load) {
-  const fs::path file = folder.file(name, content);
+auto load_part(const RequestFolder& folder, const std::string& name, const RequestFile& part, Load load) {
+  const fs::path file = folder.file(name, part.content);
   try {
     return load(file);
   } catch (const InputError& e) {
-    throw InputError(e.file() == file ? fs::path(shown) : e.file(), e.line(), e.key(), e.message());
+    throw InputError(e.file() == file ? fs::path(part.name) : e.file(), e.line(), e.key(), e.message());
   }
 }
 
@@ -95,22 +94,56 @@ PlanInputs plan_inputs(const PlanRequest& request, const LoopInputs& cell) {
   LoopInputs& in = plan.inputs;
   in.grippers = chosen_grippers(cell.grippers, request.grippers);
   const RequestFolder folder;
-  in.scene.rig = load_part(folder, "camera.yaml", request.camera_yaml, request.camera_name, read_camera);
-  if (in.scene.rig.width != request.width || in.scene.rig.height != request.height)
-    throw InputError(request.camera_name, 0, "image_width",
-                     "camera size " + std::to_string(in.scene.rig.width) + "x" + std::to_string(in.scene.rig.height) +
-                         " differs from the images' " + std::to_string(request.width) + "x" +
-                         std::to_string(request.height));
-  if (request.weights_yaml) {
-    in.weights = load_part(folder, "weights.yaml", *request.weights_yaml, request.weights_name, load_weights);
-    in.plan_params = load_part(folder, "weights.yaml", *request.weights_yaml, request.weights_name, load_plan_params);
+  if (request.weights) {
+    const RequestFile& w = *request.weights;
+    in.weights = load_part(folder, "weights.yaml", w, load_weights);
+    in.plan_params = load_part(folder, "weights.yaml", w, load_plan_params);
   }
-  plan.frame.left = decode_image(request.left_png, "left");
-  plan.frame.right = decode_image(request.right_png, "right");
+  if (request.cloud) {
+    plan.given.cloud = request.cloud_is_ply ? load_part(folder, "cloud.ply", *request.cloud, read_ply)
+                           : load_part(folder, "cloud.pcd", *request.cloud, read_pcd);
+    return plan;
+  }
+  const StereoPairFiles& pair = *request.pair;
+  in.scene.rig = load_part(folder, "camera.yaml", pair.camera, read_camera);
+  if (in.scene.rig.width != pair.width || in.scene.rig.height != pair.height)
+    throw InputError(pair.camera.name, 0, "image_width",
+                     "camera size " + std::to_string(in.scene.rig.width) + "x" + std::to_string(in.scene.rig.height) +
+                         " differs from the images' " + std::to_string(pair.width) + "x" +
+                         std::to_string(pair.height));
+  StereoFrame frame;
+  frame.left = decode_image(pair.left_png, "left");
+  frame.right = decode_image(pair.right_png, "right");
+  plan.given.frame = std::move(frame);
   return plan;
 }
 
-json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k) {
+json error_body(const std::string& error, const std::string& field, int line) {
+  return {{"error", error},
+          {"field", field.empty() ? json(nullptr) : json(field)},
+          {"line", line > 0 ? json(line) : json(nullptr)}};
+}
+
+Answer input_error_answer(const InputError& e) {
+  return {dynamic_cast<const RequestTooLarge*>(&e) ? 413 : 400, error_body(e.what(), e.key(), e.line())};
+}
+
+Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop) {
+  try {
+    PlanInputs in = plan_inputs(request, cell);
+    LoopRequest loop_request;
+    loop_request.last = Stage::Plan;
+    const LoopResult result = loop.run(in.inputs, loop_request, std::move(in.given));
+    return {200, plan_response(result, in.inputs.grippers, request.top_k, request.cloud.has_value())};
+  } catch (const InputError& e) {
+    return input_error_answer(e);
+  } catch (const std::exception& e) {
+    return {500, error_body(std::string("internal failure: ") + e.what())};
+  }
+}
+
+json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k,
+                   bool given_cloud) {
   const PlanResult& plan = *result.plan;
   // grasps.json's candidates, ranked as the execute stage ranks its top K.
   const json record = to_json(grasps_record(plan, grippers));
@@ -129,16 +162,18 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
     surfaces.push_back(surface_count(o));
     extrusions += o.extrusions.size();
   }
+  json summary = {{"objects", model.objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}};
+  if (given_cloud) summary["points"] = result.cloud->points_W.size();
   json timing = json::object();
   for (const Stage s : {Stage::Stereo, Stage::Model, Stage::Plan})
-    if (result.timing_ms[s] >= 0) timing[stage_name(s)] = result.timing_ms[s];
+    if (result.timing_ms[s] >= 0 && !(given_cloud && s == Stage::Stereo)) timing[stage_name(s)] = result.timing_ms[s];
   return {{"frame", "world"},
           {"grippers", record.at("grippers")},
           {"grasps", grasps},
           {"best", record.at("best")},
           {"candidates", plan.candidates.size()},
           {"accepted", accepted},
-          {"model", {{"objects", model.objects.size()}, {"extrusions", extrusions}, {"surfaces", surfaces}}},
+          {"model", summary},
           {"timing_ms", timing}};
 }
 

@@ -9,20 +9,42 @@
 
 namespace graspcell {
 
-/// The stereo pair of `request` as the loop takes it (8-bit, 3-channel BGR),
-/// and the rig, weights and grippers of `cell` that the request replaces or
-/// narrows. Reads the camera and weights files through a private temporary
-/// folder with the command line's loaders; an InputError names
-/// request.camera_name or weights_name instead of the temporary file. Throws InputError.
+/// What the loop is given for `request` (its stereo pair as 8-bit,
+/// 3-channel BGR images, or its point cloud) and the inputs of `cell` with
+/// the rig, weights and grippers the request replaces or narrows. Reads the
+/// request's camera, weights and cloud files through a private temporary
+/// folder with the command line's loaders; an InputError names the file as
+/// the request did (RequestFile::name), not the temporary file.
 struct PlanInputs {
   LoopInputs inputs;
-  StereoFrame frame;
+  LoopGiven given;
 };
 PlanInputs plan_inputs(const PlanRequest& request, const LoopInputs& cell);
 
+/// {error, field, line}: the body of every error answer (field "" and line
+/// 0 are written as null).
+nlohmann::json error_body(const std::string& error, const std::string& field = "", int line = 0);
+
+/// An HTTP status and its JSON body.
+struct Answer {
+  int status = 500;
+  nlohmann::json body;
+};
+
+/// The answer to an InputError: 413 for RequestTooLarge, else 400, with its
+/// FILE:LINE: KEY: message text, key and line.
+Answer input_error_answer(const InputError& e);
+
+/// Runs POST /v1/plan's work on `loop`: plan_inputs, the loop from the
+/// given pair or cloud to the plan, plan_response. Never throws: bad input is
+/// input_error_answer, any other failure a 500.
+Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop);
+
 /// The answer to a plan: the top_k accepted candidates ranked by score (as
 /// select_candidates ranks them), each as grasps.json writes a candidate
-/// plus its `rank`; `best`; the model summary; the stage times (ms).
-nlohmann::json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k);
+/// plus its `rank`; `best`; the model summary (with `points` for a given
+/// cloud); the times of the stages that ran (ms).
+nlohmann::json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k,
+                             bool given_cloud);
 
 }  // namespace graspcell

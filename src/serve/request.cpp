@@ -1,15 +1,18 @@
 #include "serve/request.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
+#include <iterator>
 #include <map>
+#include <utility>
 
 namespace graspcell {
 
 namespace {
 
-/// The fields of POST /v1/plan, and whether each is required.
-const std::map<std::string, bool> kPlanFields = {{"left", true},      {"right", true},    {"camera", true},
-                                                 {"weights", false},  {"grippers", false}, {"top_k", false}};
+/// The fields of POST /v1/plan.
+const char* const kPlanFields[] = {"left", "right", "camera", "cloud", "weights", "grippers", "top_k"};
 
 std::uint32_t big_endian_u32(const std::string& bytes, std::size_t at) {
   std::uint32_t v = 0;
@@ -64,6 +67,33 @@ PngSize checked_image(const FormPart& part, const RequestLimits& limits) {
   return size;
 }
 
+/// The part as a file, its bytes moved out.
+RequestFile file_of(FormPart& part) {
+  return {std::move(part.content), part.filename.empty() ? part.name : part.filename};
+}
+
+/// The pair's images checked and moved out of their parts.
+StereoPairFiles stereo_pair(FormPart& left_part, FormPart& right_part, FormPart& camera, const RequestLimits& limits) {
+  const PngSize left = checked_image(left_part, limits);
+  const PngSize right = checked_image(right_part, limits);
+  if (left.width != right.width || left.height != right.height)
+    throw InputError(right_part.filename, 0, "right",
+                     "size " + std::to_string(right.width) + "x" + std::to_string(right.height) +
+                         " differs from the left image's " + std::to_string(left.width) + "x" +
+                         std::to_string(left.height));
+  return {std::move(left_part.content), std::move(right_part.content), file_of(camera), left.width, left.height};
+}
+
+/// True for a cloud named *.ply, false for *.pcd (any case), as `plan --cloud` tells them.
+bool cloud_is_ply(const FormPart& part) {
+  const std::size_t dot = part.filename.rfind('.');
+  std::string ext = dot == std::string::npos ? "" : part.filename.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".ply" && ext != ".pcd")
+    throw InputError(part.filename, 0, part.name, "expected a file named *.ply or *.pcd");
+  return ext == ".ply";
+}
+
 }  // namespace
 
 PngSize png_size(const std::string& bytes, const std::string& field) {
@@ -78,41 +108,30 @@ PngSize png_size(const std::string& bytes, const std::string& field) {
   return {static_cast<int>(width), static_cast<int>(height)};
 }
 
-PlanRequest decode_plan_request(const std::vector<FormPart>& parts, const RequestLimits& limits) {
-  std::map<std::string, const FormPart*> by_name;
-  for (const FormPart& part : parts) {
-    if (kPlanFields.count(part.name) == 0)
+PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits) {
+  std::map<std::string, FormPart*> by_name;
+  for (FormPart& part : parts) {
+    if (std::find(std::begin(kPlanFields), std::end(kPlanFields), part.name) == std::end(kPlanFields))
       throw InputError(part.filename, 0, part.name,
-                       "unknown field (expected left, right, camera, weights, grippers, top_k)");
+                       "unknown field (expected left, right, camera, cloud, weights, grippers, top_k)");
     if (!by_name.emplace(part.name, &part).second) throw InputError(part.filename, 0, part.name, "given twice");
+    if (part.content.empty()) throw InputError(part.filename, 0, part.name, "empty");
   }
-  for (const auto& [name, required] : kPlanFields) {
-    const auto found = by_name.find(name);
-    if (required && found == by_name.end()) throw InputError("", 0, name, "missing (a required field)");
-    if (found != by_name.end() && found->second->content.empty())
-      throw InputError(found->second->filename, 0, name, "empty");
-  }
+  const auto has = [&](const char* name) { return by_name.count(name) > 0; };
   PlanRequest request;
-  const PngSize left = checked_image(*by_name.at("left"), limits);
-  const PngSize right = checked_image(*by_name.at("right"), limits);
-  if (left.width != right.width || left.height != right.height)
-    throw InputError(by_name.at("right")->filename, 0, "right",
-                     "size " + std::to_string(right.width) + "x" + std::to_string(right.height) +
-                         " differs from the left image's " + std::to_string(left.width) + "x" +
-                         std::to_string(left.height));
-  request.width = left.width;
-  request.height = left.height;
-  request.left_png = by_name.at("left")->content;
-  request.right_png = by_name.at("right")->content;
-  const auto shown = [](const FormPart& part) { return part.filename.empty() ? part.name : part.filename; };
-  request.camera_yaml = by_name.at("camera")->content;
-  request.camera_name = shown(*by_name.at("camera"));
-  if (by_name.count("weights")) {
-    request.weights_yaml = by_name.at("weights")->content;
-    request.weights_name = shown(*by_name.at("weights"));
+  if (has("cloud")) {
+    for (const char* name : {"left", "right", "camera"})
+      if (has(name)) throw InputError("", 0, name, "give a stereo pair (left, right, camera) or a cloud, not both");
+    request.cloud_is_ply = cloud_is_ply(*by_name.at("cloud"));
+    request.cloud = file_of(*by_name.at("cloud"));
+  } else {
+    for (const char* name : {"left", "right", "camera"})
+      if (!has(name)) throw InputError("", 0, name, "missing (a stereo pair needs left, right and camera; or give cloud)");
+    request.pair = stereo_pair(*by_name.at("left"), *by_name.at("right"), *by_name.at("camera"), limits);
   }
-  if (by_name.count("grippers")) request.grippers = gripper_names(*by_name.at("grippers"));
-  if (by_name.count("top_k")) request.top_k = top_k(*by_name.at("top_k"), limits);
+  if (has("weights")) request.weights = file_of(*by_name.at("weights"));
+  if (has("grippers")) request.grippers = gripper_names(*by_name.at("grippers"));
+  if (has("top_k")) request.top_k = top_k(*by_name.at("top_k"), limits);
   return request;
 }
 

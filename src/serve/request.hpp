@@ -32,18 +32,29 @@ class RequestTooLarge : public InputError {
   using InputError::InputError;
 };
 
-/// POST /v1/plan, decoded: a rectified stereo pair and its camera file, and
-/// what to plan with.
+/// A file a request carries.
+struct RequestFile {
+  std::string content;  ///< its bytes
+  std::string name;     ///< what messages call it: its part's file name, else the field's name
+};
+
+/// A rectified stereo pair and its rig.
+struct StereoPairFiles {
+  std::string left_png;  ///< the left (reference) image, PNG bytes
+  std::string right_png; ///< the right image, PNG bytes, the left's size
+  RequestFile camera;    ///< OpenCV FileStorage camera file, as `graspcell render` writes camera.yaml
+  int width = 0, height = 0;  ///< px, the images' size (from the PNG headers)
+};
+
+/// POST /v1/plan, decoded: what to sense (a stereo pair, or a point cloud)
+/// and what to plan with.
 struct PlanRequest {
-  std::string left_png;     ///< the left (reference) image, PNG bytes
-  std::string right_png;    ///< the right image, PNG bytes, the left's size
-  std::string camera_yaml;  ///< OpenCV FileStorage camera file, as `graspcell render` writes camera.yaml
-  std::string camera_name;  ///< what messages call the camera file: its part's file name, else "camera"
-  std::optional<std::string> weights_yaml;  ///< a criteria weights file (default: the server's)
-  std::string weights_name;                 ///< what messages call the weights file: its part's file name, else "weights"
-  std::vector<std::string> grippers;        ///< gripper names, unique (empty: every gripper the server loaded)
-  int top_k = 5;                            ///< ranked grasps to return, in [1, RequestLimits::max_top_k]
-  int width = 0, height = 0;                ///< px, the images' size (from the PNG headers)
+  std::optional<StereoPairFiles> pair;  ///< exactly one of pair and cloud is set
+  std::optional<RequestFile> cloud;     ///< a point cloud in the world frame (z up, platform top at z = 0)
+  bool cloud_is_ply = false;            ///< the cloud is PLY (its name ends .ply), else PCD (.pcd)
+  std::optional<RequestFile> weights;   ///< a criteria weights file (default: the server's)
+  std::vector<std::string> grippers;    ///< gripper names, unique (empty: every gripper the server loaded)
+  int top_k = 5;                        ///< ranked grasps to return, in [1, RequestLimits::max_top_k]
 };
 
 /// The size of a PNG from its header (signature and IHDR chunk), without
@@ -55,12 +66,14 @@ struct PngSize {
 };
 PngSize png_size(const std::string& bytes, const std::string& field);
 
-/// Decodes the parts of a POST /v1/plan body: `left` and `right` (PNG, the
-/// same size, each at most limits.max_image_pixels, else RequestTooLarge),
-/// `camera` (required), optional `weights`, `grippers` (comma-separated
-/// names) and `top_k` (a decimal integer). A part named otherwise, a part
-/// given twice, a missing or empty required part and a malformed value throw
-/// InputError whose file and key are the part's name. Pure.
-PlanRequest decode_plan_request(const std::vector<FormPart>& parts, const RequestLimits& limits);
+/// Decodes the parts of a POST /v1/plan body: either `left` and `right`
+/// (PNG, the same size, each at most limits.max_image_pixels, else
+/// RequestTooLarge) with `camera`, or `cloud` (a file named *.ply or *.pcd);
+/// optional `weights`, `grippers` (comma-separated names) and `top_k` (a
+/// decimal integer). A part named otherwise, a part given twice, a missing
+/// or empty part, a pair and a cloud together, and a malformed value throw
+/// InputError whose key is the part's name. Pure; the parts' bytes are
+/// moved into the result, not copied.
+PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits);
 
 }  // namespace graspcell

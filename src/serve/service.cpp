@@ -80,20 +80,17 @@ bool equal_in_constant_time(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-/// {error, field, line}: the body of every error answer.
-json error_body(const std::string& error, const std::string& field = "", int line = 0) {
-  return {{"error", error},
-          {"field", field.empty() ? json(nullptr) : json(field)},
-          {"line", line > 0 ? json(line) : json(nullptr)}};
-}
-
 void answer(httplib::Response& res, int status, const json& body) {
   res.status = status;
   res.set_content(body.dump(), "application/json");
 }
 
-void answer_error(httplib::Response& res, const InputError& e) {
-  answer(res, dynamic_cast<const RequestTooLarge*>(&e) ? 413 : 400, error_body(e.what(), e.key(), e.line()));
+void answer(httplib::Response& res, const Answer& a) { answer(res, a.status, a.body); }
+
+void unauthorised(httplib::Response& res) {
+  res.set_header("WWW-Authenticate", "Bearer");
+  res.set_header("Connection", "close");
+  answer(res, 401, error_body("missing or wrong bearer token (Authorization: Bearer TOKEN)", "Authorization"));
 }
 
 /// When this thread's request arrived (the access log's ms): httplib runs a
@@ -137,8 +134,9 @@ bool Service::Impl::authorised(const httplib::Request& req) const {
 }
 
 void Service::Impl::log(const httplib::Request& req, const httplib::Response& res) {
-  const json line = {{"id", std::stol(res.get_header_value("X-Request-Id").empty() ? "0"
-                                                                                    : res.get_header_value("X-Request-Id"))},
+  // Every answer has an id (pre-routing), except one httplib refused before routing.
+  const std::string id = res.get_header_value("X-Request-Id");
+  const json line = {{"id", id.empty() ? json(nullptr) : json(std::stol(id))},
                      {"method", req.method},
                      {"route", req.path},
                      {"status", res.status},
@@ -179,6 +177,11 @@ void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, co
       reader(drop);
     res.set_header("Connection", "close");
   };
+  if (!authorised(req)) {
+    refuse();
+    unauthorised(res);
+    return;
+  }
   if (!ticket) {
     refuse();
     res.set_header("Retry-After", std::to_string(options.retry_after_s));
@@ -201,56 +204,37 @@ void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, co
       answer(res, 400, error_body("malformed multipart/form-data body"));
     return;
   }
-  struct Work {
-    PlanRequest request;
-    int status = 500;
-    json body;
-  };
-  auto work = std::make_shared<Work>();
+  auto request = std::make_shared<PlanRequest>();
   try {
-    work->request = decode_plan_request(parts, options.limits);
+    *request = decode_plan_request(std::move(parts), options.limits);
   } catch (const InputError& e) {
-    answer_error(res, e);
+    answer(res, input_error_answer(e));
     return;
   }
-  parts.clear();
   const auto deadline = admitted + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                        std::chrono::duration<double>(options.deadline_s));
-  // The job owns what it touches (`work`, and the cell, which outlives the
-  // queue): past the deadline it may still be running when this returns.
+  // The job owns what it touches (the request and its answer; the cell
+  // outlives the queue): past the deadline it may run on after this returns.
+  auto done = std::make_shared<Answer>();
   const LoopInputs& cell_inputs = cell;
-  const bool answered = queue.run(std::move(ticket), [work, &cell_inputs](Loop& loop) {
-    try {
-      PlanInputs in = plan_inputs(work->request, cell_inputs);
-      LoopRequest request;
-      request.last = Stage::Plan;
-      LoopGiven given;
-      given.frame = std::move(in.frame);
-      const LoopResult result = loop.run(in.inputs, request, std::move(given));
-      work->body = plan_response(result, in.inputs.grippers, work->request.top_k);
-      work->status = 200;
-    } catch (const InputError& e) {
-      work->status = dynamic_cast<const RequestTooLarge*>(&e) ? 413 : 400;
-      work->body = error_body(e.what(), e.key(), e.line());
-    } catch (const std::exception& e) {
-      work->body = error_body(std::string("internal failure: ") + e.what());
-    }
-  }, deadline);
+  const bool answered = queue.run(
+      std::move(ticket), [request, done, &cell_inputs](Loop& loop) { *done = run_plan(*request, cell_inputs, loop); },
+      deadline);
   if (!answered) {
     answer(res, 504, error_body("not answered within the deadline of " + detail::fmt(options.deadline_s) + " s"));
     return;
   }
-  answer(res, work->status, work->body);
+  answer(res, *done);
 }
 
 void Service::Impl::routes() {
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     request_start = std::chrono::steady_clock::now();
     res.set_header("X-Request-Id", std::to_string(next_id++));
-    if (authorised(req)) return httplib::Server::HandlerResponse::Unhandled;
-    res.set_header("WWW-Authenticate", "Bearer");
-    res.set_header("Connection", "close");
-    answer(res, 401, error_body("missing or wrong bearer token (Authorization: Bearer TOKEN)", "Authorization"));
+    // POST /v1/plan checks the token itself, once it can drop the body.
+    if (authorised(req) || (req.method == "POST" && req.path == "/v1/plan"))
+      return httplib::Server::HandlerResponse::Unhandled;
+    unauthorised(res);
     return httplib::Server::HandlerResponse::Handled;
   });
   server.set_logger([this](const httplib::Request& req, const httplib::Response& res) { log(req, res); });

@@ -50,12 +50,27 @@ TEST(DecodePlanRequest, TakesAWellFormedRequest) {
   parts.push_back({"grippers", "", " a, b "});
   parts.push_back({"top_k", "", "12"});
   const PlanRequest r = decode_plan_request(parts, {});
-  EXPECT_EQ(r.width, 640);
-  EXPECT_EQ(r.height, 480);
-  EXPECT_EQ(r.camera_name, "cam.yaml");
+  ASSERT_TRUE(r.pair.has_value());
+  EXPECT_FALSE(r.cloud.has_value());
+  EXPECT_EQ(r.pair->width, 640);
+  EXPECT_EQ(r.pair->height, 480);
+  EXPECT_EQ(r.pair->camera.name, "cam.yaml");
   EXPECT_EQ(r.grippers, (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(r.top_k, 12);
-  EXPECT_FALSE(r.weights_yaml.has_value());
+  EXPECT_FALSE(r.weights.has_value());
+}
+
+TEST(DecodePlanRequest, TakesACloudInsteadOfAPair) {
+  const PlanRequest ply = decode_plan_request({{"cloud", "scan.PLY", "ply\n"}}, {});
+  ASSERT_TRUE(ply.cloud.has_value());
+  EXPECT_FALSE(ply.pair.has_value());
+  EXPECT_TRUE(ply.cloud_is_ply);
+  EXPECT_EQ(ply.cloud->name, "scan.PLY");
+  EXPECT_FALSE(decode_plan_request({{"cloud", "scan.pcd", "VERSION 0.7\n"}}, {}).cloud_is_ply);
+  EXPECT_EQ(failing_field({{"cloud", "scan.xyz", "1 2 3\n"}}), "cloud");
+  std::vector<FormPart> both = pair_parts();
+  both.push_back({"cloud", "scan.ply", "ply\n"});
+  EXPECT_EQ(failing_field(both), "left");
 }
 
 TEST(DecodePlanRequest, NamesTheFieldOfEachMistake) {

@@ -38,11 +38,13 @@ LoopInputs demo_inputs() {
 }
 
 /// The demo scene run to the plan in process (what `graspcell plan` runs),
-/// and its stereo pair and camera file as `graspcell render` writes them.
+/// its stereo pair and camera file as `graspcell render` writes them, and
+/// its point cloud as `graspcell sense` writes cloud.ply with the plan the
+/// loop makes of that file (what `graspcell plan --cloud` runs).
 struct DemoPair {
   fs::path dir;
-  std::string left, right, camera;
-  PlanResult plan;
+  std::string left, right, camera, cloud;
+  PlanResult plan, cloud_plan;
 };
 
 const DemoPair& demo_pair() {
@@ -61,6 +63,11 @@ const DemoPair& demo_pair() {
     p.left = testing::slurp(p.dir / "left.png");
     p.right = testing::slurp(p.dir / "right.png");
     p.camera = testing::slurp(p.dir / "camera.yaml");
+    write_ply(p.dir / "cloud.ply", *result.cloud);
+    p.cloud = testing::slurp(p.dir / "cloud.ply");
+    LoopGiven given;
+    given.cloud = read_ply(p.dir / "cloud.ply");
+    p.cloud_plan = *loop.run(in, request, std::move(given)).plan;
     return p;
   }();
   return pair;
@@ -196,28 +203,23 @@ TEST(Serve, HealthVersionAndGrippers) {
   EXPECT_DOUBLE_EQ(g[0]["opening_max"].get<double>(), 0.10);
 }
 
-TEST(Serve, PlanGivesTheLoopsRankedGrasps) {
-  const DemoPair& pair = demo_pair();
-  TestServer server;
-  const auto res = server.client().Post("/v1/plan", demo_form("3"));
-  ASSERT_TRUE(res);
-  ASSERT_EQ(res->status, 200) << res->body;
-  const json body = documented("post", "/v1/plan", *res);
-  const auto ranked = select_candidates(pair.plan, ExecuteSelection{3, 0, false}, 0);
+/// Expects `body` (a POST /v1/plan answer) to hold the top `k` of `plan`, the same numbers.
+void expect_ranked_grasps(const json& body, const PlanResult& plan, int k) {
+  const auto ranked = select_candidates(plan, ExecuteSelection{k, 0, false}, 0);
   ASSERT_EQ(body["grasps"].size(), ranked.size());
-  ASSERT_TRUE(pair.plan.best.has_value());
-  EXPECT_EQ(body["best"], *pair.plan.best);
-  EXPECT_EQ(body["candidates"], pair.plan.candidates.size());
+  ASSERT_TRUE(plan.best.has_value());
+  EXPECT_EQ(body["best"], *plan.best);
+  EXPECT_EQ(body["candidates"], plan.candidates.size());
   for (std::size_t i = 0; i < ranked.size(); ++i) {
     const json& g = body["grasps"][i];
-    const Candidate& c = pair.plan.candidates[static_cast<std::size_t>(ranked[i].first)];
+    const Candidate& c = plan.candidates[static_cast<std::size_t>(ranked[i].first)];
     EXPECT_EQ(g["rank"], i + 1);
     EXPECT_EQ(g["id"], c.id);
     EXPECT_EQ(g["gripper"], c.grasp.gripper);
     // JSON doubles round-trip exactly: the same numbers, not merely close ones.
     EXPECT_EQ(g["score"].get<double>(), c.score);
     EXPECT_EQ(g["opening"].get<double>(), c.grasp.opening);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(g["pose"]["position"][k].get<double>(), c.grasp.X_WG.translation()[k]);
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(g["pose"]["position"][j].get<double>(), c.grasp.X_WG.translation()[j]);
     const Eigen::Quaterniond q(c.grasp.X_WG.linear());
     const json& o = g["pose"]["orientation"];  // [x, y, z, w]
     EXPECT_NEAR(std::abs(o[0].get<double>() * q.x() + o[1].get<double>() * q.y() + o[2].get<double>() * q.z() +
@@ -225,9 +227,39 @@ TEST(Serve, PlanGivesTheLoopsRankedGrasps) {
                 1.0, 1e-12);
     EXPECT_TRUE(g["criteria"].is_object());
   }
+}
+
+TEST(Serve, PlanGivesTheLoopsRankedGrasps) {
+  const DemoPair& pair = demo_pair();
+  TestServer server;
+  const auto res = server.client().Post("/v1/plan", demo_form("3"));
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const json body = documented("post", "/v1/plan", *res);
+  expect_ranked_grasps(body, pair.plan, 3);
   EXPECT_EQ(body["model"]["objects"], 2);
   EXPECT_TRUE(body["timing_ms"].contains("stereo"));
   EXPECT_TRUE(body["timing_ms"].contains("plan"));
+}
+
+TEST(Serve, PlanOfACloudGivesThePlanOfThatCloud) {
+  const DemoPair& pair = demo_pair();
+  TestServer server;
+  const httplib::MultipartFormDataItems form = {{"cloud", pair.cloud, "cloud.ply", "application/octet-stream"},
+                                                {"top_k", "4", "", ""}};
+  const auto res = server.client().Post("/v1/plan", form);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const json body = documented("post", "/v1/plan", *res);
+  expect_ranked_grasps(body, pair.cloud_plan, 4);
+  EXPECT_FALSE(body["timing_ms"].contains("stereo"));
+  EXPECT_GT(body["model"]["points"].get<std::size_t>(), 0u);
+
+  // A cloud the PLY reader refuses: its message, the file named as uploaded.
+  const auto bad = server.client().Post("/v1/plan", {{"cloud", "ply\nformat ascii 1.0\nend_header\n", "scan.ply", ""}});
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(documented("post", "/v1/plan", *bad)["error"].get<std::string>().rfind("scan.ply:", 0), 0u) << bad->body;
 }
 
 TEST(Serve, BadFilesAre400WithTheCommandLinesMessage) {
@@ -325,6 +357,10 @@ TEST(Serve, TokenIsRequiredWhenGiven) {
   EXPECT_EQ(none->status, 401);
   EXPECT_EQ(none->get_header_value("WWW-Authenticate"), "Bearer");
   documented("get", "/v1/health", *none);
+  const auto plan = client.Post("/v1/plan", demo_form());  // its body is read and dropped: the answer arrives
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->status, 401);
+  documented("post", "/v1/plan", *plan);
   client.set_bearer_token_auth("s3cret-toke");
   const auto wrong = client.Get("/v1/health");
   ASSERT_TRUE(wrong);
