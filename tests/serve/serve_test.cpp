@@ -262,6 +262,26 @@ TEST(Serve, PlanOfACloudGivesThePlanOfThatCloud) {
   EXPECT_EQ(documented("post", "/v1/plan", *bad)["error"].get<std::string>().rfind("scan.ply:", 0), 0u) << bad->body;
 }
 
+TEST(Serve, ThePythonClientPlansAndReportsErrors) {
+  const DemoPair& pair = demo_pair();
+  TestServer server;
+  const std::string url = "http://127.0.0.1:" + std::to_string(server.port());
+  const std::string client = (kSource / "tools/serve_client.py").string();
+  const testing::Result r = testing::run({"python3", client, "--url", url, "plan", "--left", (pair.dir / "left.png").string(),
+                                          "--right", (pair.dir / "right.png").string(), "--camera",
+                                          (pair.dir / "camera.yaml").string(), "--top-k", "2"},
+                                         pair.dir);
+  if (r.status == 127) GTEST_SKIP() << "no python3";
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_ranked_grasps(json::parse(r.out), pair.plan, 2);
+  const testing::Result bad = testing::run({"python3", client, "--url", url, "plan", "--left", (pair.dir / "left.png").string(),
+                                            "--right", (pair.dir / "right.png").string(), "--camera",
+                                            (pair.dir / "left.png").string()},
+                                           pair.dir);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("serve_client: HTTP 400: left.png: "), std::string::npos) << bad.err;
+}
+
 TEST(Serve, BadFilesAre400WithTheCommandLinesMessage) {
   TestServer server;
   auto client = server.client();
