@@ -37,3 +37,10 @@ if(TARGET graspcell_hacd)
   target_link_libraries(bench_physics PRIVATE graspcell_hacd)
   target_compile_definitions(bench_physics PRIVATE GRASPCELL_HACD)
 endif()
+
+# graspcell serve's overhead over the in-process loop (POST /v1/plan on loopback).
+add_executable(bench_serve bench_serve.cpp)
+target_link_libraries(bench_serve PRIVATE graspcell_serve graspcell_loop graspcell_io PkgConfig::HTTPLIB
+                      opencv_imgcodecs benchmark::benchmark)
+target_compile_definitions(bench_serve PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspcell_warnings(bench_serve)

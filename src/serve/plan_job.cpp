@@ -101,7 +101,7 @@ PlanInputs plan_inputs(const PlanRequest& request, const LoopInputs& cell) {
   }
   if (request.cloud) {
     plan.given.cloud = request.cloud_is_ply ? load_part(folder, "cloud.ply", *request.cloud, read_ply)
-                           : load_part(folder, "cloud.pcd", *request.cloud, read_pcd);
+                                            : load_part(folder, "cloud.pcd", *request.cloud, read_pcd);
     return plan;
   }
   const StereoPairFiles& pair = *request.pair;
