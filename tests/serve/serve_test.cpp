@@ -42,34 +42,36 @@ LoopInputs demo_inputs() {
 /// its point cloud as `graspcell sense` writes cloud.ply with the plan the
 /// loop makes of that file (what `graspcell plan --cloud` runs).
 struct DemoPair {
-  fs::path dir;
-  std::string left, right, camera, cloud;
-  PlanResult plan, cloud_plan;
-};
-
-const DemoPair& demo_pair() {
-  static const DemoPair pair = [] {
-    DemoPair p;
+  DemoPair() : dir(testing::make_temp_dir("serve")) {
     const LoopInputs in = demo_inputs();
     LoopRequest request;
     request.last = Stage::Plan;
     Loop loop;
     const LoopResult result = loop.run(in, request);
-    p.plan = *result.plan;
-    p.dir = testing::make_temp_dir("serve");
-    write_image(p.dir / "left.png", result.frame->left);
-    write_image(p.dir / "right.png", result.frame->right);
-    write_camera(p.dir / "camera.yaml", in.scene.rig);
-    p.left = testing::slurp(p.dir / "left.png");
-    p.right = testing::slurp(p.dir / "right.png");
-    p.camera = testing::slurp(p.dir / "camera.yaml");
-    write_ply(p.dir / "cloud.ply", *result.cloud);
-    p.cloud = testing::slurp(p.dir / "cloud.ply");
+    plan = *result.plan;
+    write_image(dir / "left.png", result.frame->left);
+    write_image(dir / "right.png", result.frame->right);
+    write_camera(dir / "camera.yaml", in.scene.rig);
+    write_ply(dir / "cloud.ply", *result.cloud);
+    left = testing::slurp(dir / "left.png");
+    right = testing::slurp(dir / "right.png");
+    camera = testing::slurp(dir / "camera.yaml");
+    cloud = testing::slurp(dir / "cloud.ply");
     LoopGiven given;
-    given.cloud = read_ply(p.dir / "cloud.ply");
-    p.cloud_plan = *loop.run(in, request, std::move(given)).plan;
-    return p;
-  }();
+    given.cloud = read_ply(dir / "cloud.ply");
+    cloud_plan = *loop.run(in, request, std::move(given)).plan;
+  }
+  ~DemoPair() { fs::remove_all(dir); }
+  DemoPair(const DemoPair&) = delete;
+  DemoPair& operator=(const DemoPair&) = delete;
+
+  fs::path dir;  ///< the files, removed at exit
+  std::string left, right, camera, cloud;
+  PlanResult plan, cloud_plan;
+};
+
+const DemoPair& demo_pair() {
+  static const DemoPair pair;
   return pair;
 }
 
