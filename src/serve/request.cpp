@@ -1,0 +1,138 @@
+#include "serve/request.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <iterator>
+#include <map>
+#include <utility>
+
+namespace graspcell {
+
+namespace {
+
+/// The fields of POST /v1/plan.
+const char* const kPlanFields[] = {"left", "right", "camera", "cloud", "weights", "grippers", "top_k"};
+
+std::uint32_t big_endian_u32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+/// "a,b,c" -> {"a", "b", "c"}: names without surrounding spaces, none empty, none twice.
+std::vector<std::string> gripper_names(const FormPart& part) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (start <= part.content.size()) {
+    std::size_t end = part.content.find(',', start);
+    if (end == std::string::npos) end = part.content.size();
+    const std::string raw = part.content.substr(start, end - start);
+    const std::size_t first = raw.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos) throw InputError(part.filename, 0, part.name, "an empty gripper name");
+    const std::string name = raw.substr(first, raw.find_last_not_of(" \t\r\n") - first + 1);
+    for (const std::string& n : names)
+      if (n == name) throw InputError(part.filename, 0, part.name, "gripper '" + name + "' is named twice");
+    names.push_back(name);
+    start = end + 1;
+  }
+  return names;
+}
+
+int top_k(const FormPart& part, const RequestLimits& limits) {
+  const std::string& text = part.content;
+  const std::string message = "expected an integer in [1, " + std::to_string(limits.max_top_k) + "]";
+  if (text.empty() || text.size() > 9) throw InputError(part.filename, 0, part.name, message);
+  long value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') throw InputError(part.filename, 0, part.name, message);
+    value = value * 10 + (c - '0');
+  }
+  if (value < 1 || value > limits.max_top_k) throw InputError(part.filename, 0, part.name, message);
+  return static_cast<int>(value);
+}
+
+/// The part's PNG size, checked against the pixel limit.
+PngSize checked_image(const FormPart& part, const RequestLimits& limits) {
+  PngSize size;
+  try {
+    size = png_size(part.content, part.name);
+  } catch (const InputError& e) {
+    throw InputError(part.filename, 0, part.name, e.message());
+  }
+  if (static_cast<long>(size.width) * size.height > limits.max_image_pixels)
+    throw RequestTooLarge(part.filename, 0, part.name,
+                          std::to_string(size.width) + "x" + std::to_string(size.height) + " image, over the limit of " +
+                              std::to_string(limits.max_image_pixels) + " pixels");
+  return size;
+}
+
+/// The part as a file, its bytes moved out.
+RequestFile file_of(FormPart& part) {
+  return {std::move(part.content), part.filename.empty() ? part.name : part.filename};
+}
+
+/// The pair's images checked and moved out of their parts.
+StereoPairFiles stereo_pair(FormPart& left_part, FormPart& right_part, FormPart& camera, const RequestLimits& limits) {
+  const PngSize left = checked_image(left_part, limits);
+  const PngSize right = checked_image(right_part, limits);
+  if (left.width != right.width || left.height != right.height)
+    throw InputError(right_part.filename, 0, "right",
+                     "size " + std::to_string(right.width) + "x" + std::to_string(right.height) +
+                         " differs from the left image's " + std::to_string(left.width) + "x" +
+                         std::to_string(left.height));
+  return {std::move(left_part.content), std::move(right_part.content), file_of(camera), left.width, left.height};
+}
+
+/// True for a cloud named *.ply, false for *.pcd (any case), as `plan --cloud` tells them.
+bool cloud_is_ply(const FormPart& part) {
+  const std::size_t dot = part.filename.rfind('.');
+  std::string ext = dot == std::string::npos ? "" : part.filename.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".ply" && ext != ".pcd")
+    throw InputError(part.filename, 0, part.name, "expected a file named *.ply or *.pcd");
+  return ext == ".ply";
+}
+
+}  // namespace
+
+PngSize png_size(const std::string& bytes, const std::string& field) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  // Signature (8), IHDR length (4) and type (4), width (4), height (4).
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0)
+    throw InputError("", 0, field, "not a PNG image");
+  const std::uint32_t width = big_endian_u32(bytes, 16), height = big_endian_u32(bytes, 20);
+  // PNG allows 2^31 - 1 per side; zero is invalid.
+  if (width == 0 || height == 0 || width > 0x7fffffffu || height > 0x7fffffffu)
+    throw InputError("", 0, field, "a PNG header with an invalid size");
+  return {static_cast<int>(width), static_cast<int>(height)};
+}
+
+PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits) {
+  std::map<std::string, FormPart*> by_name;
+  for (FormPart& part : parts) {
+    if (std::find(std::begin(kPlanFields), std::end(kPlanFields), part.name) == std::end(kPlanFields))
+      throw InputError(part.filename, 0, part.name,
+                       "unknown field (expected left, right, camera, cloud, weights, grippers, top_k)");
+    if (!by_name.emplace(part.name, &part).second) throw InputError(part.filename, 0, part.name, "given twice");
+    if (part.content.empty()) throw InputError(part.filename, 0, part.name, "empty");
+  }
+  const auto has = [&](const char* name) { return by_name.count(name) > 0; };
+  PlanRequest request;
+  if (has("cloud")) {
+    for (const char* name : {"left", "right", "camera"})
+      if (has(name)) throw InputError("", 0, name, "give a stereo pair (left, right, camera) or a cloud, not both");
+    request.cloud_is_ply = cloud_is_ply(*by_name.at("cloud"));
+    request.cloud = file_of(*by_name.at("cloud"));
+  } else {
+    for (const char* name : {"left", "right", "camera"})
+      if (!has(name)) throw InputError("", 0, name, "missing (a stereo pair needs left, right and camera; or give cloud)");
+    request.pair = stereo_pair(*by_name.at("left"), *by_name.at("right"), *by_name.at("camera"), limits);
+  }
+  if (has("weights")) request.weights = file_of(*by_name.at("weights"));
+  if (has("grippers")) request.grippers = gripper_names(*by_name.at("grippers"));
+  if (has("top_k")) request.top_k = top_k(*by_name.at("top_k"), limits);
+  return request;
+}
+
+}  // namespace graspcell
