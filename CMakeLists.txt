@@ -18,6 +18,8 @@ if(GRASPCELL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
@@ -37,6 +39,25 @@ file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/graspcell-data-dir CONTENT "${PROJEC
 # Warnings per target, never in CMAKE_CXX_FLAGS.
 function(graspcell_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+endfunction()
+
+# graspcell_library(TARGET): TARGET, the library of its folder src/F, is part of
+# the installed package (docs/install.md): its headers are included as "F/x.hpp"
+# from src/ in the build tree; installed as P/include/graspcell/F/x.hpp, a
+# consumer includes them as <graspcell/F/x.hpp> and they include each other as
+# "F/x.hpp" (P/include/graspcell is on the path too). They and the archive are
+# installed, and the target is exported as graspcell::F (graspcell::graspcell
+# links them all).
+function(graspcell_library target)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/graspcell>)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder})
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspcell/${folder})
+  install(TARGETS ${target} EXPORT graspcellTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  set_property(GLOBAL APPEND PROPERTY GRASPCELL_LIBRARIES ${target})
 endfunction()
 
 if(GRASPCELL_FUZZ)
@@ -64,9 +85,11 @@ else()
 endif()
 
 # `cmake --install build --prefix P`: P/bin/graspcell and P/share/graspcell/{grippers,scenes},
-# the layout data_dir() looks for beside the executable, so P can be moved as a whole.
+# the layout data_dir() looks for beside the executable, so P can be moved as a
+# whole; and the CMake package (cmake/package.cmake, docs/install.md).
 install(TARGETS graspcell RUNTIME DESTINATION bin)
 install(DIRECTORY grippers scenes DESTINATION share/graspcell)
+include(cmake/package.cmake)
 
 if(GRASPCELL_TESTS)
   enable_testing()

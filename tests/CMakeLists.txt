@@ -17,6 +17,8 @@ foreach(stage core geometry io scene render stereo model plan physics evaluate r
 endforeach()
 
 # The installed graspcell, its prefix moved elsewhere, finds its data without
-# the source tree (docs/cli.md, "Data folder").
-add_test(NAME install_relocated COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+# the source tree (docs/cli.md, "Data folder"), and the consumer project
+# (tests/consumer) builds against the installed package and runs the loop.
+add_test(NAME install_relocated
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(install_relocated PROPERTIES TIMEOUT 600)

@@ -4,10 +4,15 @@
 # source tree, on its default data paths only (docs/cli.md, "Data folder").
 # Then checks that a GRASPCELL_DATA_DIR naming a missing folder, and a binary
 # without its share/graspcell, fail with a message saying where they looked.
-# Usage: install_test.sh CMAKE BUILD_DIR
+# Then builds the consumer project (tests/consumer, README.md's "Use it from
+# C++" verbatim) from a copy, against the moved prefix's CMake package only,
+# and runs the whole loop on the demo scene through it (docs/install.md).
+# Usage: install_test.sh CMAKE BUILD_DIR CXX_COMPILER
 set -euo pipefail
 cmake=$1
-build=$2
+build=$(cd "$2" && pwd)
+cxx=$3
+source_dir=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 unset GRASPCELL_DATA_DIR
@@ -49,4 +54,33 @@ cp "$exe" "$tmp/bare/bin/"
 expect_failure "looked in: GRASPCELL_DATA_DIR (not set); $tmp/bare/share/graspcell" \
   "$tmp/bare/bin/graspcell" generate --seed 3 --objects 2 --out t.yaml
 [ ! -e t.yaml ] || fail "a failed generate wrote t.yaml"
-echo "install_test: installed, moved to $prefix and ran from $tmp/work"
+
+version=$("$exe" --version)
+[ "$version" = "$("$build/graspcell" --version)" ] || fail "installed --version said '$version', the build tree's differs"
+
+# readme_block LANG: the first ```LANG block of README.md's "Use it from C++".
+readme_block() {
+  awk -v lang="$1" '/^## /{in_section = ($0 == "## Use it from C++")} \
+    in_section && $0 == "```" lang {copy = 1; next} copy && /^```$/ {exit} copy' "$source_dir/README.md"
+}
+cp -r "$source_dir/tests/consumer" "$tmp/consumer"
+diff <(readme_block cmake) "$tmp/consumer/CMakeLists.txt" >/dev/null ||
+  fail "README.md's 'Use it from C++' CMake block is not tests/consumer/CMakeLists.txt"
+diff <(readme_block cpp) "$tmp/consumer/main.cpp" >/dev/null ||
+  fail "README.md's 'Use it from C++' C++ block is not tests/consumer/main.cpp"
+"$cmake" -S "$tmp/consumer" -B "$tmp/consumer-build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+# The package's include paths and libraries are the prefix's, never the source or build tree's.
+grep -qF "$prefix/include" "$tmp/consumer-build/compile_commands.json" ||
+  fail "the consumer does not compile against $prefix/include"
+! grep -rqsF -e "$source_dir" -e "$build" "$tmp/consumer-build" ||
+  fail "the consumer's build names the source or build tree: $(grep -rlF -e "$source_dir" "$tmp/consumer-build")"
+"$cmake" --build "$tmp/consumer-build" -j2 >/dev/null
+share=$prefix/share/graspcell
+"$tmp/consumer-build/lift_best" "$share/scenes/demo.yaml" "$share/scenes/config/weights.yaml" \
+  "$share/scenes/config/lift_protocol.yaml" >lift.txt || fail "lift_best failed: $(cat lift.txt)"
+[ "$(head -n 1 lift.txt)" = "$version" ] || fail "lift_best says '$(head -n 1 lift.txt)', graspcell --version '$version'"
+grep -qE '^best grasp [0-9]+ \(two_one_flat\) at .* m, score 0\.[0-9]+$' lift.txt || fail "lift_best said '$(cat lift.txt)'"
+grep -qE '^lifted, rose [0-9.]+ mm$' lift.txt || fail "lift_best did not lift: '$(cat lift.txt)'"
+echo "install_test: installed, moved to $prefix and ran from $tmp/work; built and ran the consumer against it:"
+cat lift.txt

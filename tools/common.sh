@@ -5,8 +5,9 @@ PACKAGES=(cmake g++ make pkg-config
   libbullet-dev libeigen3-dev libopencv-dev libassimp-dev libosmesa6-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # Only for tools/test: headless Chromium loads report.html (ctest label "chromium";
-# the test skips itself where /usr/bin/chromium is missing).
-TEST_PACKAGES=(chromium)
+# the test skips itself where /usr/bin/chromium is missing); git for the
+# revision test (tests/cli/version_test.sh).
+TEST_PACKAGES=(chromium git)
 
 # Installs the Debian packages that are not installed yet; silent when none are missing.
 install_missing() {

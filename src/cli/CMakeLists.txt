@@ -16,6 +16,6 @@ graspcell_warnings(graspcell_cli)
 
 add_executable(graspcell main.cpp)
 target_link_libraries(graspcell PRIVATE graspcell_cli CLI11::CLI11)
-target_link_libraries(graspcell PRIVATE graspcell_core)
+target_link_libraries(graspcell PRIVATE graspcell_core graspcell_version)
 graspcell_warnings(graspcell)
 set_target_properties(graspcell PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,6 +16,7 @@
 #include "cli/stereo_command.hpp"
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
+#include "core/version.hpp"
 
 namespace {
 
@@ -141,6 +142,8 @@ int main(int argc, char** argv) {
       "pair, OpenCV SGBM senses it, the planner ranks grasps on an extrusion model by seven criteria, and "
       "Bullet executes the best one. Exit status: 0 done, 1 internal failure, 2 bad input."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("graspcell ") + graspcell::version() + " (git " +
+                                        graspcell::git_revision() + ")");
   graspcell::RunRequest request;
   // The defaults below (and the commands') live in the data folder: without one, no command runs.
   try {
@@ -170,6 +173,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

@@ -1,5 +1,5 @@
 add_library(graspcell_experiment spec.cpp results.cpp run.cpp progress.cpp)
-target_include_directories(graspcell_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+graspcell_library(graspcell_experiment)
 # The experiment file is read with graspcell_parsing's public YAML reader (parsing/yaml_reader.hpp).
 target_link_libraries(graspcell_experiment
   PUBLIC graspcell_loop nlohmann_json::nlohmann_json

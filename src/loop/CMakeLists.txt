@@ -1,6 +1,6 @@
 # The one loop over the stages (docs/architecture.md): every front end runs it.
 add_library(graspcell_loop loop.cpp select.cpp)
-target_include_directories(graspcell_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+graspcell_library(graspcell_loop)
 target_link_libraries(graspcell_loop
   PUBLIC graspcell_scene graspcell_render graspcell_model graspcell_plan graspcell_physics
          nlohmann_json::nlohmann_json opencv_core

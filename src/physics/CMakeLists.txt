@@ -1,5 +1,5 @@
 add_library(graspcell_physics world.cpp mass_properties.cpp settle.cpp lift_trial.cpp lift_failure.cpp verdict.cpp)
-target_include_directories(graspcell_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+graspcell_library(graspcell_physics)
 # Imported targets' include paths are SYSTEM, so Bullet's headers do not warn.
 target_link_libraries(graspcell_physics PUBLIC graspcell_core graspcell_scene PkgConfig::BULLET)
 # shapes: a mesh body's mass properties need its closed surface (mesh_open_edges,

@@ -1,6 +1,7 @@
 add_library(graspcell_plan plan.cpp candidates.cpp criteria.cpp collision.cpp approach.cpp elimination.cpp)
+graspcell_library(graspcell_plan)
 # plan.hpp includes model/model.hpp, which includes OpenCV's core header
 # (declarations only: no OpenCV symbol is used here, so none is linked).
-target_include_directories(graspcell_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${OpenCV_INCLUDE_DIRS})
+target_include_directories(graspcell_plan PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(graspcell_plan PUBLIC graspcell_core graspcell_scene)
 graspcell_warnings(graspcell_plan)
