@@ -12,6 +12,25 @@ option(GRASPCELL_TESTS "Build the test suite" ON)
 option(GRASPCELL_BENCHMARKS "Build the benchmarks" ON)
 option(GRASPCELL_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 option(GRASPCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module (src/python, docs/python.md): on by default where pybind11
+# is found, except in the sanitizer and fuzz builds (an instrumented module
+# would need the sanitizer run-time preloaded into python3).
+# Debian's python3 by default, the one python3-numpy and python3-pytest are
+# for (not, say, a pyenv shim earlier on PATH); -DPython_EXECUTABLE=... for another.
+if(EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module and its tests")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+if(pybind11_FOUND AND NOT GRASPCELL_SANITIZE AND NOT GRASPCELL_FUZZ)
+  set(graspcell_python_default ON)
+else()
+  set(graspcell_python_default OFF)
+endif()
+option(GRASPCELL_PYTHON "Build the Python module (pybind11): build/python/graspcell*.so" ${graspcell_python_default})
+if(GRASPCELL_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "GRASPCELL_PYTHON is ON but pybind11 was not found (Debian: pybind11-dev python3-dev)")
+endif()
 
 if(GRASPCELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -53,7 +72,8 @@ function(graspcell_library target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/graspcell>)
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder})
+  # Position-independent, so the archives link into shared objects too (the Python module).
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
   file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspcell/${folder})
   install(TARGETS ${target} EXPORT graspcellTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

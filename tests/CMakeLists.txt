@@ -20,5 +20,13 @@ endforeach()
 # the source tree (docs/cli.md, "Data folder"), and the consumer project
 # (tests/consumer) builds against the installed package and runs the loop.
 add_test(NAME install_relocated
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER}
+                 $<$<BOOL:${GRASPCELL_PYTHON}>:${Python_EXECUTABLE}>)
 set_tests_properties(install_relocated PROPERTIES TIMEOUT 600)
+
+# The Python module's suite (pytest), against the graspcell program of the same build.
+if(GRASPCELL_PYTHON)
+  add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPCELL_EXE=$<TARGET_FILE:graspcell>;GRASPCELL_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASPCELL_VERSION=${PROJECT_VERSION}")
+endif()

@@ -7,11 +7,14 @@
 # Then builds the consumer project (tests/consumer, README.md's "Use it from
 # C++" verbatim) from a copy, against the moved prefix's CMake package only,
 # and runs the whole loop on the demo scene through it (docs/install.md).
-# Usage: install_test.sh CMAKE BUILD_DIR CXX_COMPILER
+# With PYTHON, the installed Python module runs README.md's "Use it from
+# Python" verbatim from the moved prefix (docs/python.md).
+# Usage: install_test.sh CMAKE BUILD_DIR CXX_COMPILER [PYTHON]
 set -euo pipefail
 cmake=$1
 build=$(cd "$2" && pwd)
 cxx=$3
+python=${4:-}
 source_dir=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -58,15 +61,15 @@ expect_failure "looked in: GRASPCELL_DATA_DIR (not set); $tmp/bare/share/graspce
 version=$("$exe" --version)
 [ "$version" = "$("$build/graspcell" --version)" ] || fail "installed --version said '$version', the build tree's differs"
 
-# readme_block LANG: the first ```LANG block of README.md's "Use it from C++".
+# readme_block SECTION LANG: the first ```LANG block of README.md's "## SECTION".
 readme_block() {
-  awk -v lang="$1" '/^## /{in_section = ($0 == "## Use it from C++")} \
+  awk -v section="## $1" -v lang="$2" '/^## /{in_section = ($0 == section)} \
     in_section && $0 == "```" lang {copy = 1; next} copy && /^```$/ {exit} copy' "$source_dir/README.md"
 }
 cp -r "$source_dir/tests/consumer" "$tmp/consumer"
-diff <(readme_block cmake) "$tmp/consumer/CMakeLists.txt" >/dev/null ||
+diff <(readme_block "Use it from C++" cmake) "$tmp/consumer/CMakeLists.txt" >/dev/null ||
   fail "README.md's 'Use it from C++' CMake block is not tests/consumer/CMakeLists.txt"
-diff <(readme_block cpp) "$tmp/consumer/main.cpp" >/dev/null ||
+diff <(readme_block "Use it from C++" cpp) "$tmp/consumer/main.cpp" >/dev/null ||
   fail "README.md's 'Use it from C++' C++ block is not tests/consumer/main.cpp"
 "$cmake" -S "$tmp/consumer" -B "$tmp/consumer-build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
@@ -84,3 +87,15 @@ grep -qE '^best grasp [0-9]+ \(two_one_flat\) at .* m, score 0\.[0-9]+$' lift.tx
 grep -qE '^lifted, rose [0-9.]+ mm$' lift.txt || fail "lift_best did not lift: '$(cat lift.txt)'"
 echo "install_test: installed, moved to $prefix and ran from $tmp/work; built and ran the consumer against it:"
 cat lift.txt
+
+[ -n "$python" ] || exit 0
+# The module finds the data folder from its own place in the prefix, as the program does.
+readme_block "Use it from Python" python >example.py
+[ -s example.py ] || fail "README.md has no 'Use it from Python' python block"
+# Run from P/share/graspcell, which holds scenes/ as the repository's top does.
+(cd "$share" && PYTHONPATH=$prefix/lib/python3/dist-packages "$python" "$tmp/work/example.py") >python.txt ||
+  fail "example.py failed: $(cat python.txt)"
+grep -qF "$(sed -n 's/^\(best grasp [0-9]* (two_one_flat)\).*/\1/p' lift.txt)" python.txt ||
+  fail "the module's example said '$(cat python.txt)', the consumer '$(cat lift.txt)'"
+echo "install_test: the installed module ran README.md's example:"
+cat python.txt

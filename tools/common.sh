@@ -6,8 +6,9 @@ PACKAGES=(cmake g++ make pkg-config
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # Only for tools/test: headless Chromium loads report.html (ctest label "chromium";
 # the test skips itself where /usr/bin/chromium is missing); git for the
-# revision test (tests/cli/version_test.sh).
-TEST_PACKAGES=(chromium git)
+# revision test (tests/cli/version_test.sh); pybind11, numpy and pytest for
+# the Python module and its suite (src/python, tests/python).
+TEST_PACKAGES=(chromium git pybind11-dev python3-dev python3-numpy python3-pytest)
 
 # Installs the Debian packages that are not installed yet; silent when none are missing.
 install_missing() {

@@ -2,8 +2,8 @@
 # the Grasp type, worker pool, clock, data paths, number text, intervals (docs/architecture.md).
 add_library(graspcell_core errors.cpp worker_pool.cpp data_dir.cpp numbers.cpp stats.cpp)
 graspcell_library(graspcell_core)
-# Eigen: grasp.hpp's pose (header only).
-target_link_libraries(graspcell_core PUBLIC Eigen3::Eigen Threads::Threads)
+# Eigen: grasp.hpp's pose (header only). dl: data_dir() asks which binary it runs in.
+target_link_libraries(graspcell_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 graspcell_warnings(graspcell_core)
 
 # The version and git revision (core/version.hpp), refreshed at every build.
@@ -18,6 +18,6 @@ add_library(graspcell_version ${graspcell_version_cpp})
 add_dependencies(graspcell_version graspcell_revision)
 target_link_libraries(graspcell_version PUBLIC graspcell_core)
 graspcell_warnings(graspcell_version)
-set_target_properties(graspcell_version PROPERTIES EXPORT_NAME version)
+set_target_properties(graspcell_version PROPERTIES EXPORT_NAME version POSITION_INDEPENDENT_CODE ON)
 install(TARGETS graspcell_version EXPORT graspcellTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set_property(GLOBAL APPEND PROPERTY GRASPCELL_LIBRARIES graspcell_version)

@@ -1,5 +1,8 @@
 #include "core/data_dir.hpp"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -22,6 +25,28 @@ fs::path running_executable() {
   return exe;
 }
 
+/// The binary this code runs in: the executable, or the shared object it was
+/// linked into (the Python module), whose installed prefix is one folder
+/// further up (P/lib/python3/dist-packages/graspcell*.so).
+struct RunningBinary {
+  fs::path file;
+  fs::path prefix;  ///< where P/share/graspcell would be if it is installed
+};
+
+RunningBinary running_binary() {
+  Dl_info info{};
+  link_map* map = nullptr;
+  // The main program's link map has an empty name; a shared object's names its file.
+  if (dladdr1(reinterpret_cast<void*>(&is_data_dir), &info, reinterpret_cast<void**>(&map), RTLD_DL_LINKMAP) != 0 &&
+      map != nullptr && map->l_name != nullptr && map->l_name[0] != '\0') {
+    std::error_code ec;
+    const fs::path object = fs::canonical(map->l_name, ec);
+    if (!ec) return {object, object.parent_path().parent_path().parent_path().parent_path()};
+  }
+  const fs::path exe = running_executable();
+  return {exe, exe.parent_path().parent_path()};
+}
+
 /// The build-tree marker file at or nearest above `dir`; empty when there is none.
 fs::path find_marker(fs::path dir) {
   for (;; dir = dir.parent_path()) {
@@ -40,8 +65,8 @@ fs::path data_dir() {
     throw std::runtime_error(std::string("GRASPCELL_DATA_DIR=") + env +
                              " is not a graspcell data folder (one holding grippers/ and scenes/)");
   }
-  const fs::path exe = running_executable();
-  const fs::path installed = exe.parent_path().parent_path() / "share" / "graspcell";
+  const auto [exe, prefix] = running_binary();
+  const fs::path installed = prefix / "share" / "graspcell";
   if (is_data_dir(installed)) return installed;
   const fs::path marker = find_marker(exe.parent_path());
   std::string built;

@@ -15,12 +15,15 @@ inline constexpr const char* kBuildTreeMarker = "graspcell-data-dir";
 ///  1. `$GRASPCELL_DATA_DIR`, when set (an explicit override; it must be such
 ///     a folder, there is no fall-back);
 ///  2. the install layout: `<prefix>/share/graspcell` for the running
-///     executable `<prefix>/bin/<exe>`;
-///  3. the build tree: the folder named in `kBuildTreeMarker` found in the
-///     executable's folder or the nearest folder above it (build/graspcell,
-///     build/tests/<stage>/test_x, build/benchmarks/bench_x).
-/// The executable is /proc/self/exe (Linux). Reads the environment and the
-/// file system on every call; nothing is cached.
+///     executable `<prefix>/bin/<exe>`, or for the shared object this code is
+///     linked into, `<prefix>/lib/python3/dist-packages/<module>.so`;
+///  3. the build tree: the folder named in `kBuildTreeMarker` found in that
+///     binary's folder or the nearest folder above it (build/graspcell,
+///     build/tests/<stage>/test_x, build/benchmarks/bench_x,
+///     build/python/<module>.so).
+/// The executable is /proc/self/exe, the shared object the one dladdr names
+/// (Linux). Reads the environment and the file system on every call; nothing
+/// is cached.
 /// @throws std::runtime_error naming every place looked in when none holds
 ///         both grippers/ and scenes/.
 std::filesystem::path data_dir();

@@ -1,0 +1,9 @@
+# The Python module: build/python/graspcell*.so (PYTHONPATH=build/python),
+# installed into P/lib/python3/dist-packages, where Debian's python3 looks.
+pybind11_add_module(graspcell_python MODULE module.cpp)
+set_target_properties(graspcell_python PROPERTIES OUTPUT_NAME graspcell
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+target_link_libraries(graspcell_python PRIVATE graspcell_loop graspcell_parsing graspcell_physics graspcell_core
+                      graspcell_version)
+graspcell_warnings(graspcell_python)
+install(TARGETS graspcell_python LIBRARY DESTINATION lib/python3/dist-packages)
