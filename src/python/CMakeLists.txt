@@ -1,6 +1,7 @@
 # The Python module: build/python/graspcell*.so (PYTHONPATH=build/python),
 # installed into P/lib/python3/dist-packages, where Debian's python3 looks.
-pybind11_add_module(graspcell_python MODULE module.cpp)
+# NO_EXTRAS: no link-time optimisation or stripping (the archives it links are not LTO objects).
+pybind11_add_module(graspcell_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(graspcell_python PROPERTIES OUTPUT_NAME graspcell
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(graspcell_python PRIVATE graspcell_loop graspcell_parsing graspcell_physics graspcell_core

@@ -64,6 +64,24 @@ py::object float_array(const cv::Mat& image) {
   return std::move(out);
 }
 
+/// A copy of the cloud's points as an N x 3 float32 array (world frame, m).
+py::array_t<float> points_array(const PointCloud& cloud) {
+  const auto n = static_cast<py::ssize_t>(cloud.points_W.size());
+  py::array_t<float> out({n, py::ssize_t{3}});
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points_W is n x 3 contiguous floats");
+  std::memcpy(out.mutable_data(), cloud.points_W.data(), sizeof(float) * 3 * cloud.points_W.size());
+  return out;
+}
+
+/// A copy of the cloud's colours as an N x 3 uint8 RGB array; None when it has none.
+py::object colours_array(const PointCloud& cloud) {
+  if (cloud.rgb.size() != cloud.points_W.size() || cloud.rgb.empty()) return py::none();
+  py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(cloud.rgb.size()), py::ssize_t{3}});
+  static_assert(sizeof(cloud.rgb[0]) == 3, "rgb is n x 3 contiguous bytes");
+  std::memcpy(out.mutable_data(), cloud.rgb.data(), 3 * cloud.rgb.size());
+  return std::move(out);
+}
+
 /// X_WG as a 4 x 4 float64 array (m).
 py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   py::array_t<double> out({4, 4});
@@ -106,6 +124,8 @@ struct Result {
   py::object left = py::none(), right = py::none();  ///< H x W x 3 uint8 RGB
   py::object depth = py::none();                     ///< H x W float32, ground truth, m along the optical axis
   py::object disparity = py::none();                 ///< H x W float32, px
+  py::object points = py::none();                    ///< N x 3 float32, world frame, m
+  py::object colours = py::none();                   ///< N x 3 uint8 RGB, or None
   py::object best = py::none();                      ///< dict, or None
   py::list trials;                                   ///< dicts, in request order
 };
@@ -118,6 +138,10 @@ Result to_python(const LoopResult& r) {
     out.depth = float_array(r.frame->depth);
   }
   out.disparity = float_array(r.disparity);
+  if (r.cloud) {
+    out.points = points_array(*r.cloud);
+    out.colours = colours_array(*r.cloud);
+  }
   if (r.plan) out.best = best_grasp(*r.plan);
   for (const TrialResult& t : r.trials) out.trials.append(trial_dict(t));
   return out;
@@ -194,6 +218,8 @@ PYBIND11_MODULE(graspcell, m) {
       .def_readonly("right", &Result::right, "right image, H x W x 3 uint8 RGB")
       .def_readonly("depth", &Result::depth, "ground-truth depth, H x W float32, m along the optical axis (inf: nothing)")
       .def_readonly("disparity", &Result::disparity, "stereo disparity, H x W float32, px")
+      .def_readonly("points", &Result::points, "the point cloud, N x 3 float32, world frame, m")
+      .def_readonly("colours", &Result::colours, "the cloud's colours, N x 3 uint8 RGB")
       .def_readonly("best", &Result::best, "the best grasp: dict of id, gripper, X_WG (4 x 4, m), opening (m), score")
       .def_readonly("trials", &Result::trials, "the lift trials: dicts of success, failure, lift_height (m), ...");
 

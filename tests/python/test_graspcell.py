@@ -105,6 +105,21 @@ def test_depth_and_disparity_equal_the_programs(result, cli_run):
     assert np.array_equal(result.disparity, read_pfm(cli_run / "disparity.pfm"), equal_nan=True)
 
 
+def read_ply(path):
+    """graspcell's binary PLY cloud (x, y, z float32, red, green, blue uint8)."""
+    data = Path(path).read_bytes()
+    header, body = data.split(b"end_header\n", 1)
+    assert b"format binary_little_endian 1.0" in header and b"property uchar red" in header
+    return np.frombuffer(body, dtype=[("p", "<f4", 3), ("c", "u1", 3)])
+
+
+def test_cloud_equals_the_programs(result, cli_run):
+    cloud = read_ply(cli_run / "cloud.ply")
+    assert result.points.dtype == np.float32 and result.points.shape == (len(cloud), 3)
+    assert result.colours.dtype == np.uint8 and result.colours.shape == (len(cloud), 3)
+    assert np.array_equal(result.points, cloud["p"]) and np.array_equal(result.colours, cloud["c"])
+
+
 def test_best_grasp_and_trial_equal_the_programs(result, cli_run):
     grasps = json.loads((cli_run / "grasps.json").read_text())
     trial = json.loads((cli_run / "trial.json").read_text())
@@ -125,7 +140,7 @@ def test_best_grasp_and_trial_equal_the_programs(result, cli_run):
 def test_run_up_to_render_stops_there():
     early = graspcell.run(graspcell.load_scene(DEMO), last="render")
     assert early.left.shape == (480, 640, 3)
-    assert early.disparity is None and early.best is None and early.trials == []
+    assert early.disparity is None and early.points is None and early.best is None and early.trials == []
 
 
 def test_the_gil_is_released_while_the_loop_runs():
