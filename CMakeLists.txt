@@ -12,16 +12,16 @@ option(GRASPCELL_TESTS "Build the test suite" ON)
 option(GRASPCELL_BENCHMARKS "Build the benchmarks" ON)
 option(GRASPCELL_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 option(GRASPCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# The Python module (src/python, docs/python.md): on by default where pybind11
-# is found, except in the sanitizer and fuzz builds (an instrumented module
-# would need the sanitizer run-time preloaded into python3).
-# Debian's python3 by default, the one python3-numpy and python3-pytest are
-# for (not, say, a pyenv shim earlier on PATH); -DPython_EXECUTABLE=... for another.
+# The Python module (src/python, docs/python.md), for Debian's python3 by
+# default, the one python3-numpy and python3-pytest are for (not, say, a pyenv
+# shim earlier on PATH); -DPython_EXECUTABLE=... for another.
 if(EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module and its tests")
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 CONFIG QUIET)
+# On by default where pybind11 is found, except in the sanitizer and fuzz
+# builds (an instrumented module would need the sanitizer run-time preloaded into python3).
 if(pybind11_FOUND AND NOT GRASPCELL_SANITIZE AND NOT GRASPCELL_FUZZ)
   set(graspcell_python_default ON)
 else()
@@ -72,8 +72,11 @@ function(graspcell_library target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/graspcell>)
-  # Position-independent, so the archives link into shared objects too (the Python module).
+  # Position-independent, so the archives link into shared objects too (the
+  # Python module); no semantic interposition, so the compiler still inlines
+  # and specialises a folder's own functions as it does for an executable.
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -fno-semantic-interposition)
   file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspcell/${folder})
   install(TARGETS ${target} EXPORT graspcellTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace graspcell {
 namespace {
@@ -25,15 +26,18 @@ fs::path running_executable() {
   return exe;
 }
 
-/// The binary this code runs in: the executable, or the shared object it was
-/// linked into (the Python module), whose installed prefix is one folder
-/// further up (P/lib/python3/dist-packages/graspcell*.so).
+/// A binary this code runs in and where its data folder would be installed.
 struct RunningBinary {
   fs::path file;
-  fs::path prefix;  ///< where P/share/graspcell would be if it is installed
+  fs::path installed;  ///< <prefix>/share/graspcell
 };
 
-RunningBinary running_binary() {
+/// The binaries this code runs in, in the order they are asked: the shared
+/// object it is linked into, if it is one (the Python module,
+/// <prefix>/lib/python3/dist-packages/graspcell*.so), then the executable
+/// (<prefix>/bin/<exe>).
+std::vector<RunningBinary> running_binaries() {
+  std::vector<RunningBinary> binaries;
   Dl_info info{};
   link_map* map = nullptr;
   // The main program's link map has an empty name; a shared object's names its file.
@@ -41,10 +45,12 @@ RunningBinary running_binary() {
       map != nullptr && map->l_name != nullptr && map->l_name[0] != '\0') {
     std::error_code ec;
     const fs::path object = fs::canonical(map->l_name, ec);
-    if (!ec) return {object, object.parent_path().parent_path().parent_path().parent_path()};
+    const fs::path prefix = object.parent_path().parent_path().parent_path().parent_path();
+    if (!ec) binaries.push_back({object, prefix / "share" / "graspcell"});
   }
   const fs::path exe = running_executable();
-  return {exe, exe.parent_path().parent_path()};
+  binaries.push_back({exe, exe.parent_path().parent_path() / "share" / "graspcell"});
+  return binaries;
 }
 
 /// The build-tree marker file at or nearest above `dir`; empty when there is none.
@@ -65,20 +71,20 @@ fs::path data_dir() {
     throw std::runtime_error(std::string("GRASPCELL_DATA_DIR=") + env +
                              " is not a graspcell data folder (one holding grippers/ and scenes/)");
   }
-  const auto [exe, prefix] = running_binary();
-  const fs::path installed = prefix / "share" / "graspcell";
-  if (is_data_dir(installed)) return installed;
-  const fs::path marker = find_marker(exe.parent_path());
-  std::string built;
-  if (!marker.empty() && std::getline(std::ifstream(marker), built) && is_data_dir(built)) return built;
-
-  const std::string build_tree =
-      marker.empty() ? "no " + std::string(kBuildTreeMarker) + " file in " + exe.parent_path().string() + " or above"
-                     : marker.string() + " names '" + built + "', which is not one";
-  throw std::runtime_error("no graspcell data folder (one holding grippers/ and scenes/) for " + exe.string() +
-                           "; looked in: GRASPCELL_DATA_DIR (not set); " + installed.string() +
-                           " (install layout, not one); build tree (" + build_tree +
-                           "); set GRASPCELL_DATA_DIR to the folder");
+  std::string looked;
+  for (const RunningBinary& binary : running_binaries()) {
+    if (is_data_dir(binary.installed)) return binary.installed;
+    const fs::path marker = find_marker(binary.file.parent_path());
+    std::string built;
+    if (!marker.empty() && std::getline(std::ifstream(marker), built) && is_data_dir(built)) return built;
+    const std::string build_tree = marker.empty() ? "no " + std::string(kBuildTreeMarker) + " file in " +
+                                                        binary.file.parent_path().string() + " or above"
+                                                  : marker.string() + " names '" + built + "', which is not one";
+    looked += binary.installed.string() + " (install layout of " + binary.file.string() + ", not one); build tree (" +
+              build_tree + "); ";
+  }
+  throw std::runtime_error("no graspcell data folder (one holding grippers/ and scenes/); looked in: "
+                           "GRASPCELL_DATA_DIR (not set); " + looked + "set GRASPCELL_DATA_DIR to the folder");
 }
 
 }  // namespace graspcell

@@ -208,7 +208,8 @@ PYBIND11_MODULE(graspcell, m) {
                                return names;
                              },
                              "object names, in scene order")
-      .def("__repr__", [](const Scene& s) { return "<graspcell.Scene '" + s.name + "' from " + s.source.string() + ">"; });
+      .def("__repr__",
+           [](const Scene& s) { return "<graspcell.Scene '" + s.name + "' from " + s.source.string() + ">"; });
 
   m.def("load_scene", &load_scene, py::arg("path"),
         "Loads and validates a scene file (docs/formats.md); raises InputError on bad input.");
@@ -216,7 +217,8 @@ PYBIND11_MODULE(graspcell, m) {
   py::class_<Result>(m, "Result", "What run() produced; None where a stage was not reached")
       .def_readonly("left", &Result::left, "left image, H x W x 3 uint8 RGB")
       .def_readonly("right", &Result::right, "right image, H x W x 3 uint8 RGB")
-      .def_readonly("depth", &Result::depth, "ground-truth depth, H x W float32, m along the optical axis (inf: nothing)")
+      .def_readonly("depth", &Result::depth,
+                    "ground-truth depth, H x W float32, m along the optical axis (inf: nothing drawn)")
       .def_readonly("disparity", &Result::disparity, "stereo disparity, H x W float32, px")
       .def_readonly("points", &Result::points, "the point cloud, N x 3 float32, world frame, m")
       .def_readonly("colours", &Result::colours, "the cloud's colours, N x 3 uint8 RGB")
