@@ -24,9 +24,10 @@ add_test(NAME install_relocated
                  $<$<BOOL:${GRASPCELL_PYTHON}>:${Python_EXECUTABLE}>)
 set_tests_properties(install_relocated PROPERTIES TIMEOUT 600)
 
-# The Python module's suite (pytest), against the graspcell program of the same build.
+# The Python module's suite (pytest), against the graspcell program of the same
+# build; it writes nothing into the source tree (no bytecode, no pytest cache).
 if(GRASPCELL_PYTHON)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPCELL_EXE=$<TARGET_FILE:graspcell>;GRASPCELL_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASPCELL_VERSION=${PROJECT_VERSION}")
+    "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPCELL_EXE=$<TARGET_FILE:graspcell>;GRASPCELL_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASPCELL_VERSION=${PROJECT_VERSION}")
 endif()
