@@ -4,7 +4,7 @@
 pybind11_add_module(graspcell_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(graspcell_python PROPERTIES OUTPUT_NAME graspcell
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(graspcell_python PRIVATE graspcell_loop graspcell_parsing graspcell_physics graspcell_core
-                      graspcell_version)
+target_link_libraries(graspcell_python PRIVATE graspcell_loop graspcell_parsing graspcell_physics graspcell_records
+                      graspcell_core graspcell_version)
 graspcell_warnings(graspcell_python)
 install(TARGETS graspcell_python LIBRARY DESTINATION lib/python3/dist-packages)

@@ -21,6 +21,8 @@
 #include "loop/loop.hpp"
 #include "parsing/load.hpp"
 #include "physics/lift_failure.hpp"
+#include "records/grasps.hpp"
+#include "records/json.hpp"
 
 namespace py = pybind11;
 
@@ -91,6 +93,11 @@ py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   return out;
 }
 
+/// A JSON record as the Python objects json.loads makes of it (dicts, lists, numbers, strings, None).
+py::object from_json(const nlohmann::json& record) {
+  return py::module_::import("json").attr("loads")(record.dump());
+}
+
 /// The plan's best candidate as a dict; None when no candidate was accepted.
 py::object best_grasp(const PlanResult& plan) {
   if (!plan.best) return py::none();
@@ -126,11 +133,13 @@ struct Result {
   py::object disparity = py::none();                 ///< H x W float32, px
   py::object points = py::none();                    ///< N x 3 float32, world frame, m
   py::object colours = py::none();                   ///< N x 3 uint8 RGB, or None
+  py::object model = py::none();                     ///< model.json's record
+  py::object plan = py::none();                      ///< grasps.json's record: every candidate and its criteria
   py::object best = py::none();                      ///< dict, or None
   py::list trials;                                   ///< dicts, in request order
 };
 
-Result to_python(const LoopResult& r) {
+Result to_python(const LoopResult& r, const std::vector<GripperSpec>& grippers) {
   Result out;
   if (r.frame) {
     out.left = rgb_array(r.frame->left);
@@ -142,7 +151,11 @@ Result to_python(const LoopResult& r) {
     out.points = points_array(*r.cloud);
     out.colours = colours_array(*r.cloud);
   }
-  if (r.plan) out.best = best_grasp(*r.plan);
+  if (r.model) out.model = from_json(model_to_json(*r.model));
+  if (r.plan) {
+    out.plan = from_json(to_json(grasps_record(*r.plan, grippers)));
+    out.best = best_grasp(*r.plan);
+  }
   for (const TrialResult& t : r.trials) out.trials.append(trial_dict(t));
   return out;
 }
@@ -159,6 +172,7 @@ Result run(const Scene& scene, const std::string& last, const std::vector<fs::pa
   LoopRequest request;
   request.last = stage_named(last);
   LoopResult result;
+  std::vector<GripperSpec> specs;
   {
     py::gil_scoped_release unlocked;
     const fs::path data = data_dir();
@@ -171,8 +185,9 @@ Result run(const Scene& scene, const std::string& last, const std::vector<fs::pa
                             load_protocol(protocol_file),
                             load_settle(protocol_file)};
     result = Loop().run(inputs, request);
+    specs = inputs.grippers;
   }
-  return to_python(result);
+  return to_python(result, specs);
 }
 
 }  // namespace
@@ -222,6 +237,9 @@ PYBIND11_MODULE(graspcell, m) {
       .def_readonly("disparity", &Result::disparity, "stereo disparity, H x W float32, px")
       .def_readonly("points", &Result::points, "the point cloud, N x 3 float32, world frame, m")
       .def_readonly("colours", &Result::colours, "the cloud's colours, N x 3 uint8 RGB")
+      .def_readonly("model", &Result::model, "the surface model: model.json's record (docs/outputs.md)")
+      .def_readonly("plan", &Result::plan,
+                    "the plan: grasps.json's record, every candidate with its criteria (docs/outputs.md)")
       .def_readonly("best", &Result::best, "the best grasp: dict of id, gripper, X_WG (4 x 4, m), opening (m), score")
       .def_readonly("trials", &Result::trials, "the lift trials: dicts of success, failure, lift_height (m), ...");
 

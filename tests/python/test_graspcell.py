@@ -137,10 +137,20 @@ def test_best_grasp_and_trial_equal_the_programs(result, cli_run):
     assert lift["p_success"] == trial["verdict"]["p_success"]
 
 
+def test_model_and_plan_records_equal_the_programs(result, cli_run):
+    grasps = json.loads((cli_run / "grasps.json").read_text())
+    assert result.model == json.loads((cli_run / "model.json").read_text())
+    for record in (result.plan, grasps):
+        del record["timing"]["ms"]  # wall time
+    assert result.plan == grasps
+    assert set(result.plan["candidates"][0]["criteria"]) >= {"height", "centroid_distance", "collision"}
+
+
 def test_run_up_to_render_stops_there():
     early = graspcell.run(graspcell.load_scene(DEMO), last="render")
     assert early.left.shape == (480, 640, 3)
-    assert early.disparity is None and early.points is None and early.best is None and early.trials == []
+    assert early.disparity is None and early.points is None and early.model is None
+    assert early.plan is None and early.best is None and early.trials == []
 
 
 def test_the_gil_is_released_while_the_loop_runs():
