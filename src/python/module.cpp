@@ -1,6 +1,7 @@
 /// graspcell's Python module (docs/python.md): load a scene, run the loop on
-/// it, read the images, disparity, depth, best grasp and lift trial as numpy
-/// arrays and plain Python objects. A page over the loop (src/loop/loop.hpp).
+/// it, read the images, depth, disparity and cloud as numpy arrays, and the
+/// model, plan, best grasp and lift trials as plain Python objects. A front
+/// end over the loop (src/loop/loop.hpp), as the command line is.
 #include <pybind11/pybind11.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
