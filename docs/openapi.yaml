@@ -140,9 +140,10 @@ components:
         running: {type: integer, description: "Plans running now"}
     Version:
       type: object
-      required: [graspcell, api, cpp_httplib]
+      required: [graspcell, revision, api, cpp_httplib]
       properties:
         graspcell: {type: string}
+        revision: {type: string, description: "git revision built from (12 hex digits, -dirty if edited) or unknown"}
         api: {type: string, enum: [v1]}
         cpp_httplib: {type: string}
     Grippers:

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/clock.hpp"
+#include "core/version.hpp"
 #include "serve/plan_job.hpp"
 #include "serve/work_queue.hpp"
 
@@ -96,8 +97,6 @@ void unauthorised(httplib::Response& res) {
 /// When this thread's request arrived (the access log's ms): httplib runs a
 /// request's routing and its logger on one thread.
 thread_local std::chrono::steady_clock::time_point request_start;
-
-const char* kVersion = GRASPCELL_VERSION;
 
 }  // namespace
 
@@ -261,7 +260,8 @@ void Service::Impl::routes() {
                       {"admitted", s.admitted}, {"running", s.running}});
   });
   server.Get("/v1/version", [](const httplib::Request&, httplib::Response& res) {
-    answer(res, 200, {{"graspcell", kVersion}, {"api", "v1"}, {"cpp_httplib", CPPHTTPLIB_VERSION}});
+    answer(res, 200, {{"graspcell", version()}, {"revision", git_revision()}, {"api", "v1"},
+                      {"cpp_httplib", CPPHTTPLIB_VERSION}});
   });
   server.Get("/v1/grippers", [this](const httplib::Request&, httplib::Response& res) {
     json grippers = json::array();

@@ -18,6 +18,7 @@
 
 #include "../cli/cli_harness.hpp"
 #include "openapi_check.hpp"
+#include "core/version.hpp"
 #include "io/io.hpp"
 #include "loop/loop.hpp"
 #include "parsing/load.hpp"
@@ -196,7 +197,8 @@ TEST(Serve, HealthVersionAndGrippers) {
   ASSERT_TRUE(version);
   const json v = documented("get", "/v1/version", *version);
   EXPECT_EQ(v["api"], "v1");
-  EXPECT_EQ(v["graspcell"], "0.1.0");
+  EXPECT_EQ(v["graspcell"], version());
+  EXPECT_EQ(v["revision"], git_revision());
   const auto grippers = client.Get("/v1/grippers");
   ASSERT_TRUE(grippers);
   const json g = documented("get", "/v1/grippers", *grippers)["grippers"];
