@@ -197,8 +197,8 @@ TEST(Serve, HealthVersionAndGrippers) {
   ASSERT_TRUE(version);
   const json v = documented("get", "/v1/version", *version);
   EXPECT_EQ(v["api"], "v1");
-  EXPECT_EQ(v["graspcell"], version());
-  EXPECT_EQ(v["revision"], git_revision());
+  EXPECT_EQ(v["graspcell"], std::string(graspcell::version()));
+  EXPECT_EQ(v["revision"], std::string(git_revision()));
   const auto grippers = client.Get("/v1/grippers");
   ASSERT_TRUE(grippers);
   const json g = documented("get", "/v1/grippers", *grippers)["grippers"];
