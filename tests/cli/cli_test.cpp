@@ -177,10 +177,18 @@ TEST_F(DemoRun, FromReusesTheModelAndPlansTheSameGrasps) {
                              *dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(slurp(again / "model.json"), slurp(run() / "model.json"));
-  // Identical but for the planner's own timing section.
+  // Identical but for the planner's own timing section and the executed
+  // grasp's epsilon, which only the run that executes it fills in.
   json first = read_json(run() / "grasps.json"), second = read_json(again / "grasps.json");
   first.erase("timing");
   second.erase("timing");
+  const auto best = first["best"].get<std::size_t>();
+  EXPECT_TRUE(first["candidates"][best]["criteria"]["wrench_quality"].is_number());
+  EXPECT_TRUE(second["candidates"][best]["criteria"]["wrench_quality"].is_null());
+  for (json* g : {&first, &second}) {
+    (*g)["candidates"][best]["criteria"].erase("wrench_quality");
+    (*g)["candidates"][best]["normalised"].erase("wrench_quality");
+  }
   EXPECT_EQ(first, second);
   EXPECT_FALSE(fs::exists(again / "trial.json"));
 }
