@@ -104,6 +104,52 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
+  /v1/execute:
+    post:
+      summary: Lift trials of given grasps in a scene, as `graspcell execute --grasps` runs them
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              required: [scene, grasps]
+              properties:
+                scene:
+                  type: string
+                  format: binary
+                  description: "A scene file (docs/formats.md); its grippers are the server's, and mesh paths resolve against a private temporary folder, so mesh objects need absolute paths"
+                grasps:
+                  type: string
+                  format: binary
+                  description: "grasps.json (named *.json) or another planner's CSV (named *.csv), docs/physics.md \"Batch execution\""
+                top:
+                  type: integer
+                  minimum: 1
+                  maximum: 1000
+                  description: "Only the first K grasps (grasps.json: the K best)"
+      responses:
+        "200":
+          description: One trial per grasp, in the file's order
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Execute"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorised"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "429":
+          description: Every place is taken (workers + queue); retry after Retry-After seconds
+          headers:
+            Retry-After:
+              schema: {type: integer}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
+        "504":
+          description: Not answered within the deadline (--deadline)
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
 components:
   responses:
     BadRequest:
@@ -214,3 +260,28 @@ components:
             stereo: {type: number}
             model: {type: number}
             plan: {type: number}
+    Trial:
+      type: object
+      description: A row of trials.jsonl (docs/outputs.md), without wall times
+      required: [index, gripper, pose, width, success, failure]
+      properties:
+        index: {type: integer, description: "0-based, in the grasps file's order"}
+        gripper: {type: string}
+        pose: {$ref: "#/components/schemas/Pose"}
+        width: {type: number, description: "m, the opening before closing"}
+        candidate: {type: integer, description: "Its id in a grasps.json"}
+        success: {type: boolean}
+        failure: {type: string, nullable: true, description: "null or the reason (docs/outputs.md, trial.json)"}
+        verdict: {type: object, description: "The robust verdict, when the protocol judges robustly"}
+    Execute:
+      type: object
+      required: [trials, lifted, timing_ms]
+      properties:
+        trials: {type: array, items: {$ref: "#/components/schemas/Trial"}}
+        lifted: {type: integer, description: "Trials whose nominal lift succeeded"}
+        timing_ms:
+          type: object
+          required: [settle, execute]
+          properties:
+            settle: {type: number}
+            execute: {type: number}

@@ -1,57 +1,20 @@
 #include "cli/execute_grasps.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
 
 #include "core/clock.hpp"
 #include "core/errors.hpp"
-#include "io/grasp_file.hpp"
 #include "io/io.hpp"
+#include "loop/given_grasps.hpp"
 #include "records/json.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-GraspTrialRecord trial_row(int index, const TrialResult& trial, bool timing) {
-  const Grasp& grasp = trial.request.grasp;
-  GraspTrialRecord row;
-  row.index = index;
-  row.gripper = grasp.gripper;
-  row.X_WG = grasp.X_WG;
-  row.width = grasp.opening;
-  row.candidate = trial.request.candidate;
-  row.lift = lift_record(trial.outcome, timing);
-  if (trial.verdict) row.verdict = verdict_record(*trial.verdict, timing);
-  return row;
-}
-
 namespace {
-
-/// The grasps of request.grasps, each checked against the loaded grippers.
-std::vector<TrialRequest> read_trials(const RunRequest& request, const std::vector<GripperSpec>& grippers) {
-  const fs::path& file = *request.grasps;
-  std::vector<TrialRequest> trials;
-  for (const GraspEntry& e : read_grasp_file(file, grippers.front().name, request.top)) {
-    const std::string key = e.line > 0 ? std::string() : "candidates[id " + std::to_string(e.id.value_or(-1)) + "].";
-    const auto g = std::find_if(grippers.begin(), grippers.end(), [&](const GripperSpec& s) { return s.name == e.gripper; });
-    if (g == grippers.end())
-      throw InputError(file, e.line, key + "gripper", "gripper '" + e.gripper + "' is not loaded by this run");
-    if (e.width < g->opening_min - 1e-9 || e.width > g->opening_max + 1e-9) {
-      throw InputError(file, e.line, key + (e.line > 0 ? "width" : "opening"),
-                       "opening " + std::to_string(e.width) + " m outside gripper " + g->name + "'s [" +
-                           std::to_string(g->opening_min) + ", " + std::to_string(g->opening_max) + "]");
-    }
-    Grasp grasp;
-    grasp.gripper = e.gripper;
-    grasp.X_WG = e.X_WG;
-    grasp.opening = e.width;
-    trials.push_back({grasp, e.id, "given"});
-  }
-  return trials;
-}
 
 /// Writes settled.json as soon as the scene is settled (or reused).
 class SettledWriter : public LoopObserver {
@@ -77,7 +40,7 @@ void execute_grasp_file(const RunRequest& request, const LoopInputs& in, std::os
 
   // Read and check everything before writing anything.
   LoopGiven given;
-  given.grasps = read_trials(request, in.grippers);
+  given.grasps = read_given_grasps(file, in.grippers, request.top);
   const bool reused = request.from.has_value();
   if (reused) {
     const fs::path settled_file = *request.from / "settled.json";

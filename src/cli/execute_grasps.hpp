@@ -8,14 +8,8 @@
 
 #include "cli/pipeline.hpp"
 #include "loop/loop.hpp"
-#include "records/run_files.hpp"
 
 namespace graspcell {
-
-/// The trials.jsonl row of grasp `index` of the grasps file (the request's
-/// candidate: its id in a grasps.json), with its verdict if judged; `wall_ms`
-/// only if `timing`.
-GraspTrialRecord trial_row(int index, const TrialResult& trial, bool timing);
 
 /// The --grasps path of `graspcell execute`: reads request.grasps (InputError
 /// before anything is written), settles the scene (or reuses

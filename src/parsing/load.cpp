@@ -47,8 +47,9 @@ void require_one_of(const Reader& r, const std::string& a, const std::string& b)
   if (!has_a && !has_b) r.fail("missing " + a + " or " + b + " (give exactly one)");
 }
 
-std::filesystem::path resolve(const std::filesystem::path& base_file, const std::string& relative) {
-  return std::filesystem::absolute(base_file.parent_path() / relative).lexically_normal();
+/// `relative` (a path written in a file) resolved from `folder`, absolute and normal.
+std::filesystem::path resolve(const std::filesystem::path& folder, const std::string& relative) {
+  return std::filesystem::absolute(folder / relative).lexically_normal();
 }
 
 TextureSpec read_texture(const std::optional<Reader>& r, std::uint64_t default_seed) {
@@ -104,7 +105,7 @@ ShapeSpec read_mesh_shape(const Reader& r) {
   ShapeSpec s;
   s.kind = ShapeKind::Mesh;
   const Reader file_node = r.at("file");
-  s.mesh_path = resolve(r.file(), file_node.as_string());
+  s.mesh_path = resolve(r.folder(), file_node.as_string());
   s.mesh_scale = r.number("scale", 1.0, Range::positive());
   try {
     s.mesh = load_mesh(s.mesh_path, s.mesh_scale);
@@ -112,7 +113,7 @@ ShapeSpec read_mesh_shape(const Reader& r) {
     file_node.fail("mesh " + s.mesh_path.string() + ": " + e.message());
   }
   if (const auto collision = r.find("collision")) {
-    const std::filesystem::path path = resolve(r.file(), collision->as_string());
+    const std::filesystem::path path = resolve(r.folder(), collision->as_string());
     try {
       s.pieces = pieces_from_components(load_mesh(path, s.mesh_scale));
     } catch (const InputError& e) {
@@ -491,8 +492,10 @@ std::vector<Reader> read_list(const Reader& root, const std::string& key, int li
 
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& file) {
-  const Reader root = Reader::open(file);
+Scene load_scene(const std::filesystem::path& file) { return load_scene(file, file.parent_path()); }
+
+Scene load_scene(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  const Reader root = Reader::open(file, folder);
   root.keys({"name", "seed", "platform", "camera", "sensor", "projector", "model", "objects", "obstacles", "grippers"});
   Scene scene;
   scene.source = file;
@@ -521,7 +524,7 @@ Scene load_scene(const std::filesystem::path& file) {
   }
   if (const auto grippers = root.find("grippers")) {
     for (const Reader& item : grippers->as_list()) {
-      const std::filesystem::path path = resolve(file, item.as_string());
+      const std::filesystem::path path = resolve(item.folder(), item.as_string());
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec)) item.fail("gripper file not found: " + path.string());
       load_gripper(path);  // validate now: a bad gripper file is reported with its own file and line

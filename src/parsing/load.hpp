@@ -16,6 +16,11 @@ namespace graspcell {
 /// Meshes are loaded (assimp) and scaled. Throws InputError.
 Scene load_scene(const std::filesystem::path& file);
 
+/// As load_scene(file), its relative mesh and gripper paths resolved from
+/// `folder` instead: a scene received elsewhere (graspcell serve) read as if
+/// it lay in `folder`. Errors still name `file`.
+Scene load_scene(const std::filesystem::path& file, const std::filesystem::path& folder);
+
 /// Load a gripper file. Throws InputError.
 GripperSpec load_gripper(const std::filesystem::path& file);
 

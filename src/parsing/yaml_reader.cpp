@@ -69,9 +69,19 @@ bool is_quoted(const YAML::Node& node) { return node.IsScalar() && node.Tag() ==
 }  // namespace
 
 Reader::Reader(std::filesystem::path file, const YAML::Node& node, std::string path, int line)
-    : file_(std::move(file)), node_(std::make_shared<const YAML::Node>(node)), path_(std::move(path)), line_(line) {}
+    : file_(std::move(file)),
+      folder_(file_.parent_path()),
+      node_(std::make_shared<const YAML::Node>(node)),
+      path_(std::move(path)),
+      line_(line) {}
 
 bool Reader::is_mapping() const { return node_->IsMap(); }
+
+Reader Reader::open(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  Reader reader = open(file);
+  reader.folder_ = folder;
+  return reader;
+}
 
 Reader Reader::open(const std::filesystem::path& file) {
   std::error_code ec;
@@ -160,7 +170,9 @@ std::optional<Reader> Reader::find(const std::string& key) const {
   require_mapping();
   for (auto it = node_->begin(); it != node_->end(); ++it) {
     if (it->first.IsScalar() && it->first.Scalar() == key) {
-      return Reader(file_, it->second, child_path(key), value_line(it->first, it->second));
+      Reader child(file_, it->second, child_path(key), value_line(it->first, it->second));
+      child.folder_ = folder_;
+      return child;
     }
   }
   return std::nullopt;
@@ -250,6 +262,7 @@ std::vector<Reader> Reader::as_list() const {
     const YAML::Node item = *it;
     const int line = line_of_mark(item.Mark()) > 0 ? line_of_mark(item.Mark()) : line_;
     items.push_back(Reader(file_, item, path_ + "[" + std::to_string(i) + "]", line));
+    items.back().folder_ = folder_;
   }
   return items;
 }

@@ -63,8 +63,13 @@ class Reader {
   /// Reads and parses a file whose top level must be a mapping. Throws
   /// InputError on a missing, unreadable, binary, empty or malformed file.
   static Reader open(const std::filesystem::path& file);
+  /// As open(file), but the relative paths in it resolve from `folder`
+  /// (folder()), not from the file's own folder: a file read as if it lay there.
+  static Reader open(const std::filesystem::path& file, const std::filesystem::path& folder);
 
   const std::filesystem::path& file() const { return file_; }
+  /// Where relative paths in the file resolve: its own folder unless open() was given another.
+  const std::filesystem::path& folder() const { return folder_; }
   /// Dotted key path of this node ("" for the top level).
   const std::string& path() const { return path_; }
   /// 1-based line of this node.
@@ -120,6 +125,7 @@ class Reader {
   std::string describe() const;
 
   std::filesystem::path file_;
+  std::filesystem::path folder_;
   std::shared_ptr<const YAML::Node> node_;  ///< never null; shared, so a Reader stays cheap to copy
   std::string path_;
   int line_ = 0;

@@ -227,7 +227,7 @@ PYBIND11_MODULE(graspcell, m) {
       .def("__repr__",
            [](const Scene& s) { return "<graspcell.Scene '" + s.name + "' from " + s.source.string() + ">"; });
 
-  m.def("load_scene", &load_scene, py::arg("path"),
+  m.def("load_scene", [](const std::filesystem::path& path) { return load_scene(path); }, py::arg("path"),
         "Loads and validates a scene file (docs/formats.md); raises InputError on bad input.");
 
   py::class_<Result>(m, "Result", "What run() produced; None where a stage was not reached")

@@ -9,9 +9,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/data_dir.hpp"
 #include "io/io.hpp"
+#include "loop/given_grasps.hpp"
 #include "parsing/load.hpp"
 #include "records/grasps.hpp"
+#include "records/json.hpp"
 
 namespace graspcell {
 namespace fs = std::filesystem;
@@ -175,6 +178,37 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
           {"accepted", accepted},
           {"model", summary},
           {"timing_ms", timing}};
+}
+
+Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop) {
+  try {
+    LoopInputs in = cell;
+    LoopGiven given;
+    {
+      const RequestFolder folder;
+      // Its relative paths (grippers, meshes) resolve as from the shipped scenes folder.
+      const fs::path scenes = data_dir() / "scenes";
+      in.scene = load_part(folder, "scene.yaml", request.scene,
+                           [&](const fs::path& file) { return load_scene(file, scenes); });
+      given.grasps = load_part(folder, request.grasps_are_json ? "grasps.json" : "grasps.csv", request.grasps,
+                               [&](const fs::path& file) { return read_given_grasps(file, in.grippers, request.top); });
+    }
+    LoopRequest loop_request;
+    loop_request.last = Stage::Execute;
+    const LoopResult result = loop.run(in, loop_request, std::move(given));
+    json trials = json::array();
+    int lifted = 0;
+    for (std::size_t i = 0; i < result.trials.size(); ++i) {
+      trials.push_back(to_json(trial_row(static_cast<int>(i), result.trials[i], false)));
+      lifted += result.trials[i].outcome.success ? 1 : 0;
+    }
+    const json timing = {{"settle", result.timing_ms[Stage::Settle]}, {"execute", result.timing_ms[Stage::Execute]}};
+    return {200, {{"trials", trials}, {"lifted", lifted}, {"timing_ms", timing}}};
+  } catch (const InputError& e) {
+    return input_error_answer(e);
+  } catch (const std::exception& e) {
+    return {500, error_body(std::string("internal failure: ") + e.what())};
+  }
 }
 
 }  // namespace graspcell

@@ -1,7 +1,8 @@
 #pragma once
-/// POST /v1/plan's work on a worker: the request's files read by the
-/// command line's loaders, the loop run from the given stereo pair to the
-/// plan, the answer as JSON (docs/serve.md, "POST /v1/plan").
+/// POST /v1/plan's and POST /v1/execute's work on a worker: the request's
+/// files read by the command line's loaders, the loop run (from the given
+/// stereo pair to the plan; or the settle and the given grasps' lift trials),
+/// the answer as JSON (docs/serve.md).
 #include <nlohmann/json.hpp>
 
 #include "loop/loop.hpp"
@@ -46,5 +47,13 @@ Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop);
 /// cloud); the times of the stages that ran (ms).
 nlohmann::json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k,
                              bool given_cloud);
+
+/// Runs POST /v1/execute's work on `loop`: the request's scene (with the
+/// grippers, protocol and settings of `cell`) settled, then each given grasp
+/// lifted as `graspcell execute --grasps` does (robustly when the protocol
+/// says so). 200 with {`trials`: trials.jsonl's rows, `lifted`, `timing_ms`
+/// {settle, execute}}; bad input (a scene whose settle loses an object
+/// included) is input_error_answer, any other failure a 500. Never throws.
+Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop);
 
 }  // namespace graspcell

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
-#include <iterator>
 #include <map>
 #include <utility>
 
@@ -11,8 +10,23 @@ namespace graspcell {
 
 namespace {
 
-/// The fields of POST /v1/plan.
-const char* const kPlanFields[] = {"left", "right", "camera", "cloud", "weights", "grippers", "top_k"};
+/// The fields of POST /v1/plan and of POST /v1/execute.
+const std::vector<std::string> kPlanFields = {"left", "right", "camera", "cloud", "weights", "grippers", "top_k"};
+const std::vector<std::string> kExecuteFields = {"scene", "grasps", "top"};
+
+/// The parts by name: each one of `fields`, given once and not empty.
+std::map<std::string, FormPart*> parts_by_name(std::vector<FormPart>& parts, const std::vector<std::string>& fields) {
+  std::string expected;
+  for (const std::string& f : fields) expected += (expected.empty() ? "" : ", ") + f;
+  std::map<std::string, FormPart*> by_name;
+  for (FormPart& part : parts) {
+    if (std::find(fields.begin(), fields.end(), part.name) == fields.end())
+      throw InputError(part.filename, 0, part.name, "unknown field (expected " + expected + ")");
+    if (!by_name.emplace(part.name, &part).second) throw InputError(part.filename, 0, part.name, "given twice");
+    if (part.content.empty()) throw InputError(part.filename, 0, part.name, "empty");
+  }
+  return by_name;
+}
 
 std::uint32_t big_endian_u32(const std::string& bytes, std::size_t at) {
   std::uint32_t v = 0;
@@ -84,14 +98,14 @@ StereoPairFiles stereo_pair(FormPart& left_part, FormPart& right_part, FormPart&
   return {std::move(left_part.content), std::move(right_part.content), file_of(camera), left.width, left.height};
 }
 
-/// True for a cloud named *.ply, false for *.pcd (any case), as `plan --cloud` tells them.
-bool cloud_is_ply(const FormPart& part) {
+/// True if the part's file is named *.`first`, false if *.`second` (any case); else InputError.
+bool named_first(const FormPart& part, const std::string& first, const std::string& second) {
   const std::size_t dot = part.filename.rfind('.');
-  std::string ext = dot == std::string::npos ? "" : part.filename.substr(dot);
+  std::string ext = dot == std::string::npos ? "" : part.filename.substr(dot + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".ply" && ext != ".pcd")
-    throw InputError(part.filename, 0, part.name, "expected a file named *.ply or *.pcd");
-  return ext == ".ply";
+  if (ext != first && ext != second)
+    throw InputError(part.filename, 0, part.name, "expected a file named *." + first + " or *." + second);
+  return ext == first;
 }
 
 }  // namespace
@@ -109,20 +123,13 @@ PngSize png_size(const std::string& bytes, const std::string& field) {
 }
 
 PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits) {
-  std::map<std::string, FormPart*> by_name;
-  for (FormPart& part : parts) {
-    if (std::find(std::begin(kPlanFields), std::end(kPlanFields), part.name) == std::end(kPlanFields))
-      throw InputError(part.filename, 0, part.name,
-                       "unknown field (expected left, right, camera, cloud, weights, grippers, top_k)");
-    if (!by_name.emplace(part.name, &part).second) throw InputError(part.filename, 0, part.name, "given twice");
-    if (part.content.empty()) throw InputError(part.filename, 0, part.name, "empty");
-  }
+  const auto by_name = parts_by_name(parts, kPlanFields);
   const auto has = [&](const char* name) { return by_name.count(name) > 0; };
   PlanRequest request;
   if (has("cloud")) {
     for (const char* name : {"left", "right", "camera"})
       if (has(name)) throw InputError("", 0, name, "give a stereo pair (left, right, camera) or a cloud, not both");
-    request.cloud_is_ply = cloud_is_ply(*by_name.at("cloud"));
+    request.cloud_is_ply = named_first(*by_name.at("cloud"), "ply", "pcd");
     request.cloud = file_of(*by_name.at("cloud"));
   } else {
     for (const char* name : {"left", "right", "camera"})
@@ -132,6 +139,18 @@ PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits
   if (has("weights")) request.weights = file_of(*by_name.at("weights"));
   if (has("grippers")) request.grippers = gripper_names(*by_name.at("grippers"));
   if (has("top_k")) request.top_k = top_k(*by_name.at("top_k"), limits);
+  return request;
+}
+
+ExecuteRequest decode_execute_request(std::vector<FormPart> parts, const RequestLimits& limits) {
+  const auto by_name = parts_by_name(parts, kExecuteFields);
+  for (const char* name : {"scene", "grasps"})
+    if (by_name.count(name) == 0) throw InputError("", 0, name, "missing (execute needs scene and grasps)");
+  ExecuteRequest request;
+  request.grasps_are_json = named_first(*by_name.at("grasps"), "json", "csv");
+  request.scene = file_of(*by_name.at("scene"));
+  request.grasps = file_of(*by_name.at("grasps"));
+  if (by_name.count("top") > 0) request.top = top_k(*by_name.at("top"), limits);
   return request;
 }
 

@@ -57,6 +57,14 @@ struct PlanRequest {
   int top_k = 5;                        ///< ranked grasps to return, in [1, RequestLimits::max_top_k]
 };
 
+/// POST /v1/execute, decoded: a scene to settle and the grasps to lift in it.
+struct ExecuteRequest {
+  RequestFile scene;          ///< a scene file (docs/formats.md); its grippers are the server's
+  RequestFile grasps;         ///< grasps.json or another planner's CSV (docs/physics.md, "Batch execution")
+  bool grasps_are_json = false;  ///< the grasps part is named *.json, else *.csv
+  std::optional<int> top;     ///< only the first K grasps, in [1, RequestLimits::max_top_k]
+};
+
 /// The size of a PNG from its header (signature and IHDR chunk), without
 /// decoding it. Throws InputError(field, 0, field, ...) if `bytes` do not
 /// start as a PNG does.
@@ -75,5 +83,11 @@ PngSize png_size(const std::string& bytes, const std::string& field);
 /// InputError whose key is the part's name. Pure; the parts' bytes are
 /// moved into the result, not copied.
 PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits);
+
+/// Decodes the parts of a POST /v1/execute body: `scene` and `grasps` (a
+/// file named *.json or *.csv), optional `top` (a decimal integer). Unknown,
+/// repeated, missing or empty parts and malformed values throw InputError
+/// whose key is the part's name. Pure; the parts' bytes are moved, not copied.
+ExecuteRequest decode_execute_request(std::vector<FormPart> parts, const RequestLimits& limits);
 
 }  // namespace graspcell

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -107,7 +108,13 @@ struct Service::Impl {
   void routes();
   bool authorised(const httplib::Request& req) const;
   void log(const httplib::Request& req, const httplib::Response& res);
-  void plan(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
+  /// The work of one POST: run on a worker's loop, it gives the answer.
+  using Job = std::function<Answer(Loop&)>;
+  /// A POST of multipart parts: authorised, admitted (429 when full), its
+  /// parts read (413 over max_body_bytes), made into a job by `decode`
+  /// (InputError: 400 or 413), run on a worker within the deadline (504).
+  void post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+            const std::function<Job(std::vector<FormPart>)>& decode);
   /// The multipart parts of a body, reading at most max_body_bytes.
   bool read_parts(const httplib::ContentReader& reader, std::vector<FormPart>& parts, bool& too_large) const;
 
@@ -163,7 +170,8 @@ bool Service::Impl::read_parts(const httplib::ContentReader& reader, std::vector
       });
 }
 
-void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+void Service::Impl::post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+                         const std::function<Job(std::vector<FormPart>)>& decode) {
   const auto admitted = std::chrono::steady_clock::now();
   std::shared_ptr<WorkQueue::Ticket> ticket = queue.admit();
   // A refused request's body is read and dropped (no memory kept): a client
@@ -203,9 +211,9 @@ void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, co
       answer(res, 400, error_body("malformed multipart/form-data body"));
     return;
   }
-  auto request = std::make_shared<PlanRequest>();
+  Job job;
   try {
-    *request = decode_plan_request(std::move(parts), options.limits);
+    job = decode(std::move(parts));
   } catch (const InputError& e) {
     answer(res, input_error_answer(e));
     return;
@@ -215,10 +223,8 @@ void Service::Impl::plan(const httplib::Request& req, httplib::Response& res, co
   // The job owns what it touches (the request and its answer; the cell
   // outlives the queue): past the deadline it may run on after this returns.
   auto done = std::make_shared<Answer>();
-  const LoopInputs& cell_inputs = cell;
-  const bool answered = queue.run(
-      std::move(ticket), [request, done, &cell_inputs](Loop& loop) { *done = run_plan(*request, cell_inputs, loop); },
-      deadline);
+  const bool answered =
+      queue.run(std::move(ticket), [job = std::move(job), done](Loop& loop) { *done = job(loop); }, deadline);
   if (!answered) {
     answer(res, 504, error_body("not answered within the deadline of " + detail::fmt(options.deadline_s) + " s"));
     return;
@@ -230,8 +236,8 @@ void Service::Impl::routes() {
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     request_start = std::chrono::steady_clock::now();
     res.set_header("X-Request-Id", std::to_string(next_id++));
-    // POST /v1/plan checks the token itself, once it can drop the body.
-    if (authorised(req) || (req.method == "POST" && req.path == "/v1/plan"))
+    // A POST checks the token itself, once it can drop the body.
+    if (authorised(req) || (req.method == "POST" && (req.path == "/v1/plan" || req.path == "/v1/execute")))
       return httplib::Server::HandlerResponse::Unhandled;
     unauthorised(res);
     return httplib::Server::HandlerResponse::Handled;
@@ -271,8 +277,21 @@ void Service::Impl::routes() {
                           {"finger_length", g.finger_length}, {"finger_force", g.finger_force}});
     answer(res, 200, {{"grippers", grippers}});
   });
-  server.Post("/v1/plan", [this](const httplib::Request& req, httplib::Response& res,
-                                 const httplib::ContentReader& reader) { plan(req, res, reader); });
+  const LoopInputs& cell_inputs = cell;  // outlives the queue and its jobs
+  server.Post("/v1/plan", [this, &cell_inputs](const httplib::Request& req, httplib::Response& res,
+                                               const httplib::ContentReader& reader) {
+    post(req, res, reader, [&](std::vector<FormPart> parts) -> Job {
+      auto request = std::make_shared<const PlanRequest>(decode_plan_request(std::move(parts), options.limits));
+      return [request, &cell_inputs](Loop& loop) { return run_plan(*request, cell_inputs, loop); };
+    });
+  });
+  server.Post("/v1/execute", [this, &cell_inputs](const httplib::Request& req, httplib::Response& res,
+                                                  const httplib::ContentReader& reader) {
+    post(req, res, reader, [&](std::vector<FormPart> parts) -> Job {
+      auto request = std::make_shared<const ExecuteRequest>(decode_execute_request(std::move(parts), options.limits));
+      return [request, &cell_inputs](Loop& loop) { return run_execute(*request, cell_inputs, loop); };
+    });
+  });
 }
 
 Service::Service(ServeOptions options, LoopInputs cell, std::ostream& access_log) {

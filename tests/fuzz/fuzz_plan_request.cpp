@@ -1,5 +1,6 @@
-// libFuzzer target for decode_plan_request (src/serve/request.hpp), the
-// decoder behind POST /v1/plan: any parts must decode or fail with
+// libFuzzer target for decode_plan_request and decode_execute_request
+// (src/serve/request.hpp), the decoders behind POST /v1/plan and POST
+// /v1/execute: any parts must decode or fail with
 // InputError (RequestTooLarge among them). The input is cut into parts at
 // each "\n--\n": a part's first line is its field name and, after a space,
 // its file name; the rest is its bytes.
@@ -26,10 +27,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     parts.push_back(std::move(part));
     start = end + 4;
   }
+  graspcell::RequestLimits limits;
+  limits.max_top_k = 100;
   try {
-    graspcell::RequestLimits limits;
-    limits.max_top_k = 100;
     graspcell::decode_plan_request(parts, limits);
+  } catch (const graspcell::InputError&) {
+  }
+  try {
+    graspcell::decode_execute_request(parts, limits);
   } catch (const graspcell::InputError&) {
   }
   return 0;

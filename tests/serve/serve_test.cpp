@@ -20,8 +20,11 @@
 #include "openapi_check.hpp"
 #include "core/version.hpp"
 #include "io/io.hpp"
+#include "loop/given_grasps.hpp"
 #include "loop/loop.hpp"
 #include "parsing/load.hpp"
+#include "records/grasps.hpp"
+#include "records/json.hpp"
 #include "serve/service.hpp"
 // After Eigen: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
@@ -422,6 +425,59 @@ TEST(Serve, PastTheDeadlineIs504) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 504);
   documented("post", "/v1/plan", *res);
+}
+
+TEST(Serve, ExecuteLiftsTheGivenGraspsAsTheLoopDoes) {
+  // The demo plan's grasps.json and the demo scene file, posted; the same
+  // grasps lifted in process (what `graspcell execute --grasps` runs).
+  const DemoPair& pair = demo_pair();
+  const LoopInputs in = demo_inputs();
+  const fs::path grasps = pair.dir / "grasps.json";
+  std::ofstream(grasps) << to_json(grasps_record(pair.plan, in.grippers)).dump();
+  LoopGiven given;
+  given.grasps = read_given_grasps(grasps, in.grippers, 2);
+  LoopRequest request;
+  request.last = Stage::Execute;
+  const LoopResult expected = Loop().run(in, request, std::move(given));
+  ASSERT_EQ(expected.trials.size(), 2u);
+
+  TestServer server;
+  const httplib::MultipartFormDataItems form = {
+      {"scene", testing::slurp(kSource / "scenes/demo.yaml"), "demo.yaml", "application/x-yaml"},
+      {"grasps", testing::slurp(grasps), "grasps.json", "application/json"},
+      {"top", "2", "", ""}};
+  const auto res = server.client().Post("/v1/execute", form);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const json body = documented("post", "/v1/execute", *res);
+  ASSERT_EQ(body["trials"].size(), 2u);
+  int lifted = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(body["trials"][i], to_json(trial_row(static_cast<int>(i), expected.trials[i], false))) << i;
+    lifted += expected.trials[i].outcome.success ? 1 : 0;
+  }
+  EXPECT_EQ(body["lifted"], lifted);
+  EXPECT_EQ(body["trials"][0]["candidate"], *pair.plan.best);
+  EXPECT_GT(lifted, 0);  // the demo's best grasp lifts its box
+}
+
+TEST(Serve, ExecuteBadInputIs400NamingThePartLineAndKey) {
+  TestServer server;
+  const std::string scene = testing::slurp(kSource / "scenes/demo.yaml");
+  const auto post = [&](const httplib::MultipartFormDataItems& form) {
+    const auto res = server.client().Post("/v1/execute", form);
+    EXPECT_TRUE(res);
+    return res ? documented("post", "/v1/execute", *res) : json();
+  };
+  EXPECT_EQ(post({{"scene", scene, "demo.yaml", ""}})["field"], "grasps");  // missing
+  const json csv = post({{"scene", scene, "demo.yaml", ""},
+                         {"grasps", "px,py,pz,ax,ay,az,bx,by,bz,width,gripper\n0,0,0.1,0,0,-1,0,1,0,0.05,nope\n",
+                          "mine.csv", "text/csv"}});
+  EXPECT_EQ(csv["field"], "gripper");
+  EXPECT_EQ(csv["line"], 2);
+  EXPECT_NE(csv["error"].get<std::string>().find("mine.csv:2"), std::string::npos) << csv;
+  const json bad_scene = post({{"scene", "name: [", "bad.yaml", ""}, {"grasps", "{}", "g.json", ""}});
+  EXPECT_NE(bad_scene["error"].get<std::string>().find("bad.yaml"), std::string::npos) << bad_scene;
 }
 
 TEST(Serve, StopAnswersTheRequestInFlight) {
