@@ -143,8 +143,14 @@ int main(int argc, char** argv) {
       "pair, OpenCV SGBM senses it, the planner ranks grasps on an extrusion model by seven criteria, and "
       "Bullet executes the best one. Exit status: 0 done, 1 internal failure, 2 bad input."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("graspcell ") + graspcell::version() + " (git " +
-                                        graspcell::git_revision() + ")");
+  const std::string version_line =
+      std::string("graspcell ") + graspcell::version() + " (git " + graspcell::git_revision() + ")";
+  app.set_version_flag("--version", version_line);
+  // The version needs no data folder (everything else does, --help included: below).
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::cout << version_line << "\n";
+    return 0;
+  }
   graspcell::RunRequest request;
   // The defaults below (and the commands') live in the data folder: without one, no command runs.
   std::filesystem::path data;

@@ -19,6 +19,14 @@ said=$("$exe" --version)
 [[ "$said" =~ ^graspcell\ ${version//./\\.}\ \(git\ ([0-9a-f]{12}(-dirty)?|unknown)\)$ ]] ||
   fail "graspcell --version said '$said', not 'graspcell $version (git REVISION)'"
 revision=${BASH_REMATCH[1]}
+# A copy with no data folder beside it still names its version (and only that).
+mkdir "$tmp/bin"
+cp "$exe" "$tmp/bin/graspcell"
+[ "$(env -u GRASPCELL_DATA_DIR "$tmp/bin/graspcell" --version)" = "$said" ] ||
+  fail "without a data folder, --version did not say '$said'"
+status=0
+env -u GRASPCELL_DATA_DIR "$tmp/bin/graspcell" --help >/dev/null 2>&1 || status=$?
+[ "$status" -eq 2 ] || fail "without a data folder, --help exited $status, not 2"
 if [ "$("$git" -C "$source_dir" rev-parse --show-toplevel 2>/dev/null)" = "$(cd "$source_dir" && pwd -P)" ]; then
   [ "$revision" != unknown ] || fail "built from a git checkout, --version says 'unknown'"
   "$git" -C "$source_dir" cat-file -e "${revision%-dirty}^{commit}" ||
