@@ -14,4 +14,13 @@ struct Grasp {
   double opening = 0.0;
 };
 
+/// The pre-grasp pose of a grasp at X_WG: moved back `offset` (m, >= 0)
+/// along -z_G, the orientation kept. The lift trial starts there and the
+/// planner's approach check sweeps from there.
+inline Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG, double offset) {
+  Eigen::Isometry3d X_WG_pre = X_WG;
+  X_WG_pre.translation() -= offset * X_WG.linear().col(2);
+  return X_WG_pre;
+}
+
 }  // namespace graspcell

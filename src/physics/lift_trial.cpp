@@ -332,13 +332,6 @@ physics::WorldSettings world_settings(const LiftProtocol& p) {
   return ws;
 }
 
-/// The grasp pose backed off by the pre-grasp offset along -z_G.
-Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG_grasp, const LiftProtocol& p) {
-  Eigen::Isometry3d X_WG_pre = X_WG_grasp;
-  X_WG_pre.translation() -= p.pregrasp_offset * X_WG_grasp.linear().col(2);
-  return X_WG_pre;
-}
-
 /// One lift trial: a fresh world with the scene at its settled poses and the
 /// gripper open at the pre-grasp pose, and the state the phases share. The
 /// phases run in order (approach, close, lift_and_hold, shake); each returns
@@ -355,7 +348,7 @@ class LiftTrial {
         objects_(physics::add_scene(world_, scene, settled.X_WO, perturbation.mass_scale, perturbation.friction_scale)),
         n_(objects_.size()),
         X_WG_grasp_(grasp.X_WG * perturbation.X_GG),
-        X_WG_(pregrasp_pose(X_WG_grasp_, protocol)),
+        X_WG_(pregrasp_pose(X_WG_grasp_, protocol.pregrasp_offset)),
         gb_(build_gripper(world_, gripper, X_WG_, grasp.opening, protocol)),
         palm_state_(gb_.palm->getMotionState()),
         hold_target_(grasp.opening / 2 + gripper.finger_thickness / 2) {

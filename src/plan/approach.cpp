@@ -24,18 +24,12 @@ Elimination collision_elimination(CollisionPhase phase) {
   throw std::logic_error("collision_elimination: no collision");
 }
 
-Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG, const ApproachPath& path) {
-  Eigen::Isometry3d X_WG_pre = X_WG;
-  X_WG_pre.translation() -= path.pregrasp_offset * X_WG.linear().col(2);
-  return X_WG_pre;
-}
-
 bool approach_collision(const SurfaceModel& model, const ModelBounds& bounds,
                         const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                         const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path) {
   const Eigen::Vector3d sweep = path.pregrasp_offset * X_WG.linear().col(2);
   return swept_gripper_collision(model, bounds, obstacles,
-                                 gripper_boxes_W(gripper, pregrasp_pose(X_WG, path), opening), sweep, {});
+                                 gripper_boxes_W(gripper, pregrasp_pose(X_WG, path.pregrasp_offset), opening), sweep, {});
 }
 
 bool lift_collision(const SurfaceModel& model, const ModelBounds& bounds, const ModelObject& object,

@@ -101,14 +101,10 @@ enum class CollisionPhase {
 /// LiftCollision); phase must not be None.
 Elimination collision_elimination(CollisionPhase phase);
 
-/// The pre-grasp pose of a grasp: X_WG moved back path.pregrasp_offset along
-/// -z_G (physics' lift trial starts there).
-Eigen::Isometry3d pregrasp_pose(const Eigen::Isometry3d& X_WG, const ApproachPath& path);
-
 /// True if the gripper at `opening` (m) sweeps into the model (any object, the
 /// grasped one included), an obstacle or the platform on the straight
-/// approach from pregrasp_pose(X_WG, path) to X_WG: each box's hull of both
-/// ends. Includes the grasp pose itself.
+/// approach from pregrasp_pose(X_WG, path.pregrasp_offset) (core/grasp.hpp)
+/// to X_WG: each box's hull of both ends. Includes the grasp pose itself.
 bool approach_collision(const SurfaceModel& model, const ModelBounds& bounds,
                         const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                         const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path);

@@ -262,7 +262,7 @@ class ApproachCollision : public GripperCollision {
                           closed, path);
   }
   bool hit_at_pregrasp() const {
-    return collision(model, obstacles, gripper, pregrasp_pose(X_WG, path), gripper.opening_max);
+    return collision(model, obstacles, gripper, pregrasp_pose(X_WG, path.pregrasp_offset), gripper.opening_max);
   }
   CollisionPhase phase() const {
     return approach_phase(model, model_bounds(model), obstacles, gripper, X_WG, gripper.opening_max, path);
@@ -277,7 +277,7 @@ TEST_F(ApproachCollision, PathOfTheProtocol) {
   EXPECT_EQ(a.pregrasp_offset, 0.07);
   EXPECT_EQ(a.lift_height, 0.2);
   // Backed off along -z_G, i.e. up for a top grasp.
-  EXPECT_NEAR((pregrasp_pose(X_WG, a).translation() - Vector3d(0, 0, 0.11)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((pregrasp_pose(X_WG, a.pregrasp_offset).translation() - Vector3d(0, 0, 0.11)).norm(), 0.0, 1e-12);
 }
 
 TEST_F(ApproachCollision, ClearAllTheWay) {
