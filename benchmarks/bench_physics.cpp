@@ -78,7 +78,9 @@ void time_trials(benchmark::State& state, const Scene& scene, const SettledScene
 }
 
 /// Args: step rate (1/s), solver iterations, shake (0/1), object (0 box, 1
-/// cylinder), rolling-friction rows at gripper contacts (1 default, 0 none).
+/// cylinder), rolling-friction rows at gripper contacts (1 default, 0 none),
+/// freeze_until_reached (0/1), cylinder_sides (32 default: the trial's prism;
+/// 0: Bullet's implicit cylinder, GJK/EPA).
 void BM_LiftTrial(benchmark::State& state) {
   const Scene scene = demo_scene();
   const SettledScene st = settle(scene, SettleParams{});
@@ -89,13 +91,14 @@ void BM_LiftTrial(benchmark::State& state) {
   p.shake_enabled = state.range(2) != 0;
   p.pad_rolling_friction = state.range(4) != 0;
   p.freeze_until_reached = state.range(5) != 0;
+  p.cylinder_sides = static_cast<int>(state.range(6));
   const Grasp grasp = state.range(3) == 0 ? box_grasp(st, g) : cylinder_grasp(st);
   time_trials(state, scene, st, g, grasp, p);
 }
 /// The robust verdict of the centred demo-box grasp (judge_grasps on one
 /// thread: its nominal trial and the perturbed ensemble); counter trials =
 /// perturbed trials used. Arg sat: LiftProtocol::gripper_sat. Its time over
-/// BM_LiftTrial/rate:240/iters:20/shake:1/cyl:0 is a verdict's cost in trials.
+/// BM_LiftTrial/rate:240/iters:20/shake:1/cyl:0/... is a verdict's cost in trials.
 void BM_VerdictDemoBox(benchmark::State& state) {
   const Scene scene = demo_scene();
   const SettledScene st = settle(scene, SettleParams{});
@@ -114,18 +117,20 @@ void BM_VerdictDemoBox(benchmark::State& state) {
 BENCHMARK(BM_VerdictDemoBox)->ArgName("sat")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_LiftTrial)
-    ->ArgNames({"rate", "iters", "shake", "cyl", "padroll", "freeze"})
-    ->Args({240, 20, 1, 0, 1, 1})
-    ->Args({240, 20, 1, 0, 1, 0})
-    ->Args({240, 20, 1, 0, 0, 1})
-    ->Args({240, 10, 1, 0, 1, 1})
-    ->Args({240, 20, 0, 0, 1, 1})
-    ->Args({240, 10, 0, 0, 1, 1})
-    ->Args({1000, 20, 1, 0, 1, 1})
-    ->Args({240, 20, 1, 1, 1, 1})
-    ->Args({240, 20, 1, 1, 1, 0})
-    ->Args({240, 20, 1, 1, 0, 1})
-    ->Args({240, 10, 1, 1, 1, 1})
+    ->ArgNames({"rate", "iters", "shake", "cyl", "padroll", "freeze", "sides"})
+    ->Args({240, 20, 1, 0, 1, 1, 32})
+    ->Args({240, 20, 1, 0, 1, 0, 32})
+    ->Args({240, 20, 1, 0, 0, 1, 32})
+    ->Args({240, 10, 1, 0, 1, 1, 32})
+    ->Args({240, 20, 0, 0, 1, 1, 32})
+    ->Args({240, 10, 0, 0, 1, 1, 32})
+    ->Args({1000, 20, 1, 0, 1, 1, 32})
+    ->Args({240, 20, 1, 1, 1, 1, 32})
+    ->Args({240, 20, 1, 1, 1, 0, 32})
+    ->Args({240, 20, 1, 1, 0, 1, 32})
+    ->Args({240, 10, 1, 1, 1, 1, 32})
+    ->Args({240, 20, 1, 1, 1, 1, 16})
+    ->Args({240, 20, 1, 1, 1, 1, 0})
     ->Unit(benchmark::kMillisecond);
 
 /// The demo box trial with `n` more objects on the platform, a ring of
