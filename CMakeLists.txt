@@ -41,7 +41,7 @@ include(GNUInstallDirs)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d ml)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 # Qhull (reentrant): the 6-D wrench hull of the wrench_quality criterion (src/plan/wrench.cpp).
 pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)

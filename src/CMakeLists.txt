@@ -12,6 +12,7 @@ add_subdirectory(plan)
 add_subdirectory(physics)
 add_subdirectory(evaluate)
 add_subdirectory(records)
+add_subdirectory(rank)
 add_subdirectory(loop)
 # Stages added by later work; each folder is its own library target.
 foreach(stage experiment calibrate report)

@@ -10,7 +10,7 @@ function(graspcell_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(stage core geometry io scene render stereo model plan physics evaluate records loop experiment calibrate report cli serve layers decomposition)
+foreach(stage core geometry io scene render stereo model plan physics evaluate records rank loop experiment calibrate report cli serve layers decomposition)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
