@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "calibrate/ranker.hpp"
 #include "core/errors.hpp"
 
 namespace graspcell {
@@ -157,6 +158,57 @@ json figures_json(const Figures& f) {
   return j;
 }
 
+/// The fitted ranker's figures (RankerCalibration), on cal's folds and fits.
+RankerCalibration calibrate_ranker(const std::vector<TrialRow>& rows, const Dataset& data, const std::vector<int>& fold,
+                                   const std::vector<std::vector<double>>& fold_scores,
+                                   const std::vector<double>& hand_scores, const Calibration& cal) {
+  const CalibrationOptions& o = cal.options;
+  HeldOutRanking held = rank_held_out(rows, data, fold, cal.fold_fits, fold_scores, cal.final_fit, cal.hand, o);
+  RankerCalibration r;
+  for (const auto& [name, scores] : held.model_scores) {
+    const Figures f = figures(data.groups, rows, hand_scores, scores, o.bootstrap, o.seed);
+    ModelFigures m = prediction_quality(rows, data.groups, scores);
+    m.top1 = f.top1_calibrated;
+    m.gain = f.gain;
+    m.spearman_rho_within_scene = f.spearman_rho_calibrated_within_scene;
+    r.models[name] = m;
+  }
+  r.chosen = figures(data.groups, rows, hand_scores, held.chosen_scores, o.bootstrap, o.seed);
+  r.fold_choice = held.fold_choice;
+  r.choice = held.choice;
+  r.inner_top1 = held.inner_top1;
+  r.model = held.model;
+  return r;
+}
+
+json model_json(const ModelFigures& m) {
+  json bins = json::array();
+  for (const ReliabilityBin& b : m.reliability)
+    bins.push_back({{"lo", b.lo}, {"hi", b.hi}, {"rows", b.rows}, {"predicted", number(b.predicted)},
+                    {"observed", number(b.observed)}});
+  return {{"top1", interval_json(m.top1)},
+          {"gain", interval_json(m.gain)},
+          {"spearman_rho_within_scene", interval_json(m.spearman_rho_within_scene)},
+          {"brier", number(m.brier)},
+          {"reliability", bins}};
+}
+
+json ranker_json(const RankerCalibration& r) {
+  json j;
+  j["method"] = "per outer fold, the inner cross-validation's pick of the weighted sum, a logistic regression or a "
+                "regression forest of expected success (docs/calibration.md, Fitted ranker)";
+  j["top1_chosen"] = interval_json(r.chosen.top1_calibrated);
+  j["gain_chosen"] = interval_json(r.chosen.gain);
+  j["spearman_rho_chosen_within_scene"] = interval_json(r.chosen.spearman_rho_calibrated_within_scene);
+  j["fold_choice"] = r.fold_choice;
+  j["choice"] = r.choice;
+  j["inner_top1"] = r.inner_top1;
+  j["model"] = r.model ? json(success_model_name(r.model->kind())) : json(nullptr);
+  j["models"] = json::object();
+  for (const auto& [name, m] : r.models) j["models"][name] = model_json(m);
+  return j;
+}
+
 }  // namespace
 
 Calibration calibrate(const ResultRows& input, const CriterionWeights& hand, const CalibrationOptions& options) {
@@ -224,6 +276,15 @@ Calibration calibrate(const ResultRows& input, const CriterionWeights& hand, con
     if (!d.groups.empty())
       cal.by_gripper[g] = figures(d.groups, rows, hand_scores, held_out, options.bootstrap, options.seed);
   }
+  if (options.success_models) cal.ranker = calibrate_ranker(rows, data, fold, fold_scores, hand_scores, cal);
+  if (options.fixed_model) {
+    const std::vector<double> scores = predict_rows(*options.fixed_model, rows);
+    const Figures f = figures(data.groups, rows, hand_scores, scores, options.bootstrap, options.seed);
+    cal.fixed_model = prediction_quality(rows, data.groups, scores);
+    cal.fixed_model->top1 = f.top1_calibrated;
+    cal.fixed_model->gain = f.gain;
+    cal.fixed_model->spearman_rho_within_scene = f.spearman_rho_calibrated_within_scene;
+  }
   return cal;
 }
 
@@ -270,6 +331,11 @@ json calibration_to_json(const Calibration& c) {
   for (const auto& [k, v] : c.by_object_kind) j["by_object_kind"][k] = figures_json(v);
   j["by_gripper"] = json::object();
   for (const auto& [k, v] : c.by_gripper) j["by_gripper"][k] = figures_json(v);
+  if (c.ranker) j["ranker"] = ranker_json(*c.ranker);
+  if (c.fixed_model) {
+    j["fixed_model"] = model_json(*c.fixed_model);
+    j["fixed_model"]["kind"] = success_model_name(c.options.fixed_model->kind());
+  }
   return j;
 }
 

@@ -22,6 +22,7 @@
 
 #include "core/params.hpp"
 #include "core/stats.hpp"
+#include "rank/success_model.hpp"
 #include "records/results.hpp"
 
 namespace graspcell {
@@ -210,6 +211,45 @@ struct CalibrationOptions {
   std::uint64_t seed = 1;
   int bootstrap = 1000;  ///< resamples of the scenes for every interval
   FitOptions fit;
+  bool success_models = true;  ///< also fit and cross-validate the success models (Calibration::ranker)
+  SuccessModelParams model;    ///< how they are fitted
+  /// A success model to score fixed (never refitted) on these rows, e.g. one
+  /// fitted on the calibration experiment, scored on validation (Calibration::fixed_model).
+  std::optional<SuccessModel> fixed_model;
+};
+
+/// One bin of a reliability diagram: rows whose predicted success lies in [lo, hi).
+struct ReliabilityBin {
+  double lo = 0.0, hi = 0.0;
+  int rows = 0;
+  double predicted = NAN;  ///< mean prediction of its rows
+  double observed = NAN;   ///< mean expected_success of its rows
+};
+
+/// A success model's figures, every row predicted by the model fitted
+/// without its scene's fold (held out), over the choosable rows.
+struct ModelFigures {
+  Interval top1;  ///< mean expected success of each scene's highest predicted row
+  Interval gain;  ///< top1 - hand weights' top-1, paired by scene
+  Interval spearman_rho_within_scene;  ///< predictions vs lift_measure, mean over scenes
+  double brier = NAN;  ///< mean (prediction - expected_success)^2
+  std::vector<ReliabilityBin> reliability;  ///< ten bins of width 0.1
+};
+
+/// The fitted ranker (docs/calibration.md, "Fitted ranker"): in each outer
+/// fold, the inner cross-validation of the training scenes (the folds fit()
+/// uses) picks the weighted sum (fit()'s best method) or a success model, by
+/// top-1; that choice, fitted on the training scenes, ranks the held-out fold.
+struct RankerCalibration {
+  std::map<std::string, ModelFigures> models;  ///< "logistic", "forest": each model held out, without the choice
+  Figures chosen;                  ///< the per-fold choice held out: top1_calibrated is its top-1, gain against hand
+  std::vector<std::string> fold_choice;  ///< per outer fold: "weights", "logistic" or "forest"
+  std::string choice;              ///< the same choice on all scenes
+  std::map<std::string, double> inner_top1;  ///< on all scenes: each one's inner-cross-validated top-1
+  /// The success model of the best inner top-1 of the two, fitted on every
+  /// choosable row (what --ranker-out writes, whether or not it beat the
+  /// weights); none when the rows hold one outcome only.
+  std::optional<SuccessModel> model;
 };
 
 /// The outcome of calibrate().
@@ -223,6 +263,8 @@ struct Calibration {
   int verdict_rows = 0;  ///< executed rows with a robust verdict (their target is p_success)
   Figures all;
   std::map<std::string, Figures> by_object_kind, by_gripper;
+  std::optional<RankerCalibration> ranker;  ///< with options.success_models
+  std::optional<ModelFigures> fixed_model;  ///< options.fixed_model's figures: its top-1, gain over the hand weights, Brier
   CalibrationOptions options;
 };
 

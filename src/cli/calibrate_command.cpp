@@ -45,7 +45,11 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
       options.fit.free[static_cast<std::size_t>(k)] = true;
     }
   }
+  if (request.ranker) options.fixed_model = SuccessModel::load(*request.ranker);
   const Calibration cal = calibrate(rows, base.weights, options);
+  if (request.ranker_out && !cal.ranker->model)
+    throw InputError(request.results.front(), 0, "--ranker-out",
+                     "no success model can be fitted: every choosable row has the same expected success");
 
   CriteriaWeights fitted = base;
   fitted.weights = cal.calibrated;
@@ -60,6 +64,7 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
   const nlohmann::json report = calibration_to_json(cal);
   save_weights(out, fitted, plan, header);
   write_json(dir / "calibration.json", report);
+  if (request.ranker_out) cal.ranker->model->save(*request.ranker_out);
 
   const Figures& f = cal.all;
   log << "scenes " << f.scenes << ", choosable trials " << f.rows << ", folds " << cal.options.folds << "\n"
@@ -70,7 +75,24 @@ void run_calibrate(const CalibrateRequest& request, std::ostream& log) {
       << "top-1 random      " << percent(f.top1_random) << "\n"
       << "top-1 oracle      " << percent(f.top1_oracle) << "\n"
       << "spearman rho hand " << rho(f.spearman_rho) << " pooled, " << rho(f.spearman_rho_within_scene)
-      << " within scene\n"
+      << " within scene\n";
+  for (const auto& [name, m] : cal.ranker->models) {
+    char brier[32];
+    std::snprintf(brier, sizeof brier, "%.4f", m.brier);
+    log << "top-1 " << name << (name == "forest" ? "    " : "  ") << "    " << percent(m.top1) << "  (held out, Brier "
+        << brier << ")\n";
+  }
+  log << "top-1 fitted ranker " << percent(cal.ranker->chosen.top1_calibrated) << "  (held out; folds chose";
+  for (const std::string& c : cal.ranker->fold_choice) log << " " << c;
+  log << ")\n";
+  if (cal.fixed_model) {
+    char brier[32];
+    std::snprintf(brier, sizeof brier, "%.4f", cal.fixed_model->brier);
+    log << "top-1 --ranker       " << percent(cal.fixed_model->top1) << "  (fixed, Brier " << brier << ")\n";
+  }
+  if (request.ranker_out)
+    log << "wrote " << request.ranker_out->string() << " (" << success_model_name(cal.ranker->model->kind()) << ")\n";
+  log
       << "wrote " << out.string() << " and " << (dir / "calibration.json").string() << "\n";
 }
 
@@ -99,6 +121,12 @@ void add_calibrate_command(CLI::App& app, std::function<void()>& run_command) {
                   "Criteria the fit may weight, comma-separated names of calibration.json's weights (default: all); "
                   "the others keep weight 0 in every fitted weighting")
       ->delimiter(',');
+  sub->add_option("--ranker-out", request->ranker_out,
+                  "Success model to write (the better of logistic and forest by inner cross-validation, fitted on "
+                  "every row), for `--ranker` of plan, run and experiment (docs/calibration.md, Fitted ranker)");
+  sub->add_option("--ranker", request->ranker,
+                  "A success model (--ranker-out of another calibration) to score fixed on these rows, beside the "
+                  "--weights: calibration.json's fixed_model (docs/calibration.md, Validation)");
   sub->callback([request, &run_command] { run_command = [request] { run_calibrate(*request, std::cout); }; });
 }
 

@@ -3,6 +3,7 @@
 /// fitted to lift trials, cross-validated by scene (docs/calibration.md).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -21,6 +22,8 @@ struct CalibrateRequest {
   std::uint64_t seed = 1;
   int bootstrap = 1000;
   std::vector<std::string> criteria;           ///< names the fit may weight (kCriterionNames); empty: all
+  std::optional<std::filesystem::path> ranker_out;  ///< success model to write (for --ranker), if any
+  std::optional<std::filesystem::path> ranker;      ///< success model to score fixed on the rows, if any
 };
 
 /// Reads and checks everything, fits, then writes out and calibration.json

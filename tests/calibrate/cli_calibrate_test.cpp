@@ -6,6 +6,7 @@
 
 #include "../cli/cli_harness.hpp"
 #include "parsing/load.hpp"
+#include "rank/success_model.hpp"
 #include "rows.hpp"
 
 namespace graspcell {
@@ -76,6 +77,47 @@ TEST_F(CalibrateCli, TruncatedLastLineIsDroppedWithAWarning) {
             std::string::npos)
       << r.err;
   EXPECT_TRUE(fs::is_regular_file(dir_ / "out/weights.yaml"));
+}
+
+// --ranker-out writes a success model that --ranker scores fixed on rows,
+// and that `graspcell run --ranker` reads; a file that is not one exits 2.
+TEST_F(CalibrateCli, RankerOutWritesAModelThatRankerScores) {
+  const fs::path model = dir_ / "out/ranker.yaml";
+  const testing::Result r = testing::run_graspcell("calibrate " + shards() + " --out " + (dir_ / "out/weights.yaml").string() +
+                                                       " --bootstrap 50 --ranker-out " + model.string(),
+                                                   dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("top-1 fitted ranker"), std::string::npos) << r.out;
+  const SuccessModel loaded = SuccessModel::load(model);
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir_ / "out/calibration.json"));
+  EXPECT_EQ(c["ranker"]["model"].get<std::string>(), success_model_name(loaded.kind()));
+  const double brier = c["ranker"]["models"]["logistic"]["brier"].get<double>();
+  EXPECT_GE(brier, 0.0);
+  EXPECT_LT(brier, 0.2 * 0.8);  // better than the base rate of one lift in five
+
+  const testing::Result fixed = testing::run_graspcell(
+      "calibrate " + (dir_ / "a.jsonl").string() + " --out " + (dir_ / "fixed/weights.yaml").string() +
+          " --bootstrap 50 --ranker " + model.string(),
+      dir_);
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  const nlohmann::json f = nlohmann::json::parse(slurp(dir_ / "fixed/calibration.json"));
+  EXPECT_EQ(f["fixed_model"]["kind"].get<std::string>(), success_model_name(loaded.kind()));
+  EXPECT_GT(f["fixed_model"]["top1"]["value"].get<double>(), f["top1_hand"]["value"].get<double>());
+
+  const testing::Result bad = testing::run_graspcell(
+      "calibrate " + shards() + " --out " + (dir_ / "bad/weights.yaml").string() + " --ranker " +
+          (dir_ / "a.jsonl").string(),
+      dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find((dir_ / "a.jsonl").string()), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  const testing::Result run_bad = testing::run_graspcell(
+      "plan " + (fs::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml").string() + " --out " + (dir_ / "plan").string() +
+          " --ranker " + (dir_ / "none.yaml").string(),
+      dir_);
+  EXPECT_EQ(run_bad.status, 2);
+  EXPECT_NE(run_bad.err.find("none.yaml"), std::string::npos) << run_bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "plan"));
 }
 
 TEST_F(CalibrateCli, MissingFileExitsTwo) {

@@ -52,6 +52,13 @@ double share(const CriterionWeights& w, int k) {
 CalibrationOptions quick() {
   CalibrationOptions o;
   o.bootstrap = 200;
+  o.success_models = false;  // the FittedRanker tests turn them on
+  return o;
+}
+
+CalibrationOptions with_models() {
+  CalibrationOptions o = quick();
+  o.success_models = true;
   return o;
 }
 
@@ -140,6 +147,48 @@ TEST(Calibrate, DoesNotInventSignalWhereThereIsNone) {
   for (RowSpec& r : specs) r.success = (rng() % 3) == 0;
   const Calibration c = calibrate(parse(specs), CriterionWeights{}, quick());
   EXPECT_NEAR(c.all.top1_calibrated.value, c.all.top1_random.value, 0.2);
+}
+
+TEST(FittedRanker, SuccessModelsLearnWhatDecidesSuccess) {
+  // Only the highest grasp lifts: a success model increasing in height finds
+  // it held out in most scenes (a pointwise model of a per-scene argmax: not
+  // all), and predicts better than the base rate.
+  const ResultRows rows = parse(testing::height_decides(60, 6, 7));
+  const Calibration c = calibrate(rows, CriterionWeights{}, with_models());
+  ASSERT_TRUE(c.ranker && c.ranker->model);
+  const ModelFigures& logistic = c.ranker->models.at("logistic");
+  EXPECT_GE(logistic.top1.value, 0.75);
+  EXPECT_GT(logistic.gain.value, 0.3);
+  const double base_rate_brier = (1.0 / 6.0) * (5.0 / 6.0);
+  EXPECT_LT(logistic.brier, base_rate_brier);
+  int binned = 0;
+  for (const ReliabilityBin& b : logistic.reliability) binned += b.rows;
+  EXPECT_EQ(binned, c.all.rows);
+  EXPECT_EQ(c.ranker->fold_choice.size(), static_cast<std::size_t>(c.options.folds));
+  EXPECT_GE(c.ranker->chosen.top1_calibrated.value, 0.75);
+  const nlohmann::json j = calibration_to_json(c)["ranker"];
+  EXPECT_EQ(j["models"]["forest"]["reliability"].size(), 10u);
+  EXPECT_TRUE(j["top1_chosen"].contains("lo"));
+
+  // Scored fixed on other scenes, the model keeps its choice; the hand weights do not.
+  CalibrationOptions fixed = with_models();
+  fixed.fixed_model = c.ranker->model;
+  const Calibration other = calibrate(parse(testing::height_decides(60, 6, 8)), CriterionWeights{}, fixed);
+  ASSERT_TRUE(other.fixed_model);
+  EXPECT_GE(other.fixed_model->top1.value, 0.75);
+  EXPECT_LT(other.all.top1_hand.value, 0.6);
+  EXPECT_GT(other.fixed_model->gain.value, 0.3);
+  EXPECT_GT(other.fixed_model->spearman_rho_within_scene.value, 0.5);
+}
+
+TEST(FittedRanker, DoesNotInventSignalWhereThereIsNone) {
+  std::vector<RowSpec> specs = testing::height_decides(40, 5, 9);
+  std::mt19937_64 rng(4);
+  for (RowSpec& r : specs) r.success = (rng() % 3) == 0;
+  const Calibration c = calibrate(parse(specs), CriterionWeights{}, with_models());
+  ASSERT_TRUE(c.ranker);
+  EXPECT_NEAR(c.ranker->chosen.top1_calibrated.value, c.all.top1_random.value, 0.2);
+  for (const auto& [name, m] : c.ranker->models) EXPECT_NEAR(m.top1.value, c.all.top1_random.value, 0.2) << name;
 }
 
 TEST(Calibrate, NeedsTwoScenes) {
