@@ -77,6 +77,11 @@ void add_experiment_commands(CLI::App& app, std::function<void()>& run_command, 
   sub->add_flag_callback("--no-timing", [request] { request->timing = false; },
                          "Omit wall_ms and timing_ms, so rows are byte-identical between runs");
   sub->add_option("--mesh-dir", request->mesh_dir, "Use this mesh directory for every generated.mesh_dirs entry");
+  sub->add_option("--weights", request->weights,
+                  "Criteria weights file in place of the experiment's `weights:` (e.g. calibrated weights on validation)");
+  sub->add_option("--ranker", request->ranker,
+                  "Rank by this success model (`graspcell calibrate --ranker-out`) instead of the weighted sum; the "
+                  "weights still eliminate (docs/calibration.md, Fitted ranker)");
   sub->add_option("--protocol", request->protocol,
                   "Lift protocol file (and settle) in place of the experiment's `protocol:` (docs/formats.md)");
   sub->callback([request, shard, &run_command, &exit_status] {

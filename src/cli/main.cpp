@@ -34,6 +34,9 @@ void add_run_options(CLI::App& sub, graspcell::RunRequest& request, bool allow_f
   sub.add_option("--gripper", request.grippers, "Gripper file (repeatable; default: the scene's grippers)");
   sub.add_option("--weights", request.weights, "Criteria weights file")->capture_default_str();
   sub.add_option("--protocol", request.protocol, "Lift protocol file")->capture_default_str();
+  sub.add_option("--ranker", request.ranker,
+                 "Rank the candidates by this success model (`graspcell calibrate --ranker-out`) instead of the "
+                 "weighted sum; the weights still eliminate (docs/calibration.md, Fitted ranker)");
 }
 
 /// One loop verb: runs the loop up to `stage`.

@@ -13,6 +13,7 @@
 #include "parsing/load.hpp"
 #include "records/grasps.hpp"
 #include "records/json.hpp"
+#include "rank/success_model.hpp"
 #include "records/run_files.hpp"
 
 namespace graspcell {
@@ -273,6 +274,7 @@ class RunWriter : public LoopObserver {
 void run_pipeline(const RunRequest& request, std::ostream& out, std::ostream& log) {
   LoopInputs in = load_loop_inputs(request.scene, request.grippers, request.weights, request.protocol);
   if (request.exhaustive) in.plan_params.exhaustive = true;
+  if (request.ranker) in.ranker = SuccessModel::load(*request.ranker);
   if (request.grasps) {
     execute_grasp_file(request, in, out, log);
     return;

@@ -27,6 +27,7 @@ struct RunRequest {
   bool timing = true;                          ///< with grasps: write each row's wall_ms
   bool exhaustive = false;                     ///< plan every candidate fully (overrides the weights file's plan.exhaustive)
   std::optional<std::filesystem::path> cloud;  ///< plan: model and plan this point cloud (.ply/.pcd, world frame) instead of settle/render/stereo
+  std::optional<std::filesystem::path> ranker; ///< rank by this success model (`calibrate --ranker-out`) instead of the weights
 };
 
 /// Runs the request; prints progress to `log` and the result to `out`.

@@ -54,6 +54,7 @@ struct ExperimentSpec {
   std::vector<std::filesystem::path> grippers;  ///< override every scene's grippers (empty: each scene's own)
   std::filesystem::path weights;   ///< criteria weights file (default scenes/config/weights.yaml)
   std::filesystem::path protocol;  ///< lift protocol file (default scenes/config/lift_protocol.yaml)
+  std::optional<std::filesystem::path> ranker;  ///< success model that ranks instead of the weights (--ranker), if any
   ExecuteSelection execute;
   /// Render ground truth too and give each scene row `sensing`: the depth
   /// error and segmentation against it, as `graspcell sense` reports them.
@@ -74,6 +75,8 @@ struct ExperimentLimits {
 struct ExperimentOverrides {
   std::optional<std::filesystem::path> mesh_dir;  ///< replaces every generated.mesh_dirs entry
   std::optional<std::filesystem::path> protocol;  ///< replaces `protocol:` (its value is then not read)
+  std::optional<std::filesystem::path> weights;   ///< replaces `weights:` (its value is then not read)
+  std::optional<std::filesystem::path> ranker;    ///< a success model to rank by (ExperimentSpec::ranker)
 };
 
 /// Loads and validates an experiment file: every scene file is loaded, the
@@ -124,6 +127,8 @@ struct ExperimentRequest {
   bool timing = true;         ///< false: no "wall_ms" / "timing_ms" fields (byte-comparable rows)
   std::optional<std::filesystem::path> mesh_dir;  ///< --mesh-dir: replaces the experiment's mesh_dirs
   std::optional<std::filesystem::path> protocol;  ///< --protocol: replaces the experiment's lift protocol file
+  std::optional<std::filesystem::path> weights;   ///< --weights: replaces the experiment's weights file
+  std::optional<std::filesystem::path> ranker;    ///< --ranker: rank by this success model instead of the weights
   std::optional<int> progress_tty;  ///< force the progress style (1 bar, 0 lines); default: isatty(stderr)
   /// Stop token: once it holds a non-zero value (the number of the signal
   /// that asked, e.g. SIGINT), scenes not yet started are left for --resume.

@@ -24,6 +24,7 @@
 #include "core/worker_pool.hpp"
 #include "io/io.hpp"
 #include "parsing/load.hpp"
+#include "rank/success_model.hpp"
 #include "records/json.hpp"
 #include "records/results.hpp"
 #include "scenegen/generate.hpp"
@@ -42,6 +43,7 @@ struct RunInputs {
   LiftProtocol protocol;
   SettleParams settle;
   std::vector<GripperSpec> grippers;  ///< the experiment's grippers (empty: each scene's own)
+  std::optional<SuccessModel> ranker;
   bool timing = true;
 };
 
@@ -131,6 +133,7 @@ LoopInputs scene_inputs(const SceneJob& job, const RunInputs& in) {
   inputs.plan_params.threads = 1;        // scenes are the unit of parallelism (--jobs)
   inputs.protocol = in.protocol;
   inputs.settle = in.settle;
+  inputs.ranker = in.ranker;
   return inputs;
 }
 
@@ -363,7 +366,8 @@ RunInputs load_run_inputs(const ExperimentRequest& request) {
                      "need 0 <= i < N in i/N, got " + std::to_string(request.shard_index) + "/" +
                          std::to_string(request.shard_count));
   RunInputs in;
-  in.spec = load_experiment(request.experiment, {request.mesh_dir, request.protocol});
+  in.spec = load_experiment(request.experiment, {request.mesh_dir, request.protocol, request.weights, request.ranker});
+  if (in.spec.ranker) in.ranker = SuccessModel::load(*in.spec.ranker);
   in.weights = load_weights(in.spec.weights);
   in.plan_params = load_plan_params(in.spec.weights);
   in.protocol = load_protocol(in.spec.protocol);

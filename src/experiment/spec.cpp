@@ -9,6 +9,7 @@
 #include "experiment/experiment.hpp"
 #include "parsing/load.hpp"
 #include "parsing/yaml_reader.hpp"
+#include "rank/success_model.hpp"
 #include "scenegen/generate.hpp"
 
 namespace graspcell {
@@ -236,7 +237,14 @@ ExperimentSpec load_experiment(const fs::path& file, const ExperimentOverrides& 
     }
   }
   const fs::path data = data_dir();
-  spec.weights = root.has("weights") ? existing_file(root.at("weights")) : data / "scenes/config/weights.yaml";
+  if (overrides.weights)
+    spec.weights = fs::absolute(*overrides.weights).lexically_normal();
+  else
+    spec.weights = root.has("weights") ? existing_file(root.at("weights")) : data / "scenes/config/weights.yaml";
+  if (overrides.ranker) {
+    spec.ranker = fs::absolute(*overrides.ranker).lexically_normal();
+    SuccessModel::load(*spec.ranker);
+  }
   if (overrides.protocol)
     spec.protocol = fs::absolute(*overrides.protocol).lexically_normal();
   else
@@ -271,6 +279,7 @@ json spec_to_json(const ExperimentSpec& spec) {
             {"generated", nullptr}};
   // Only when on: runs without it keep the experiment.json they had.
   if (spec.sensing_truth) j["sensing_truth"] = true;
+  if (spec.ranker) j["ranker"] = spec.ranker->string();
   if (spec.generated) {
     const GeneratedScenes& g = *spec.generated;
     j["generated"] = {{"first", g.first},

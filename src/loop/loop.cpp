@@ -262,8 +262,16 @@ class Run {
 
   void plan() {
     check_candidate_limit(*result_.model, in_.grippers.size(), in_.scene.source);
-    result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, in_.plan_params,
+    PlanParams params = in_.plan_params;
+    if (in_.ranker) params.exhaustive = true;  // pruning bounds the weighted sum, not the model
+    result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, params,
                                    approach_path(in_.protocol));
+    if (!in_.ranker) return;
+    std::vector<int> scored;
+    for (const Candidate& c : result_.plan->candidates)
+      if (!c.bound) scored.push_back(c.id);
+    complete_wrench_quality(*result_.plan, *result_.model, in_.grippers, in_.weights, params, scored);
+    rank_by_model(*result_.plan, *in_.ranker);
   }
 
   /// The criteria plan() leaves out unless weighed (wrench_quality), for the

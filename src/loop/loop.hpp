@@ -20,6 +20,7 @@
 #include "physics/physics.hpp"
 #include "physics/verdict.hpp"
 #include "plan/plan.hpp"
+#include "rank/success_model.hpp"
 #include "render/render.hpp"
 #include "scene/gripper.hpp"
 #include "scene/scene.hpp"
@@ -41,6 +42,11 @@ struct LoopInputs {
   PlanParams plan_params;
   LiftProtocol protocol;
   SettleParams settle;
+  /// Rank by this success model instead of the weighted sum (rank_by_model;
+  /// docs/calibration.md, "Fitted ranker"): the plan is then exhaustive and
+  /// wrench_quality is computed for every scored candidate. Eliminations
+  /// still follow `weights`.
+  std::optional<SuccessModel> ranker;
 };
 
 /// The gripper files a scene uses: `overrides` if any, else the scene's

@@ -184,7 +184,8 @@ Result run(const Scene& scene, const std::string& last, const std::vector<fs::pa
                             load_weights(weights_file),
                             load_plan_params(weights_file),
                             load_protocol(protocol_file),
-                            load_settle(protocol_file)};
+                            load_settle(protocol_file),
+                            std::nullopt};
     result = Loop().run(inputs, request);
     specs = inputs.grippers;
   }

@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "experiment/experiment.hpp"
+#include "rank/success_model.hpp"
 #include "scenegen/generate.hpp"
 
 namespace graspcell {
@@ -221,10 +222,10 @@ TEST_F(ExperimentFile, MeshNamesAreCheckedAtLoadAgainstTheMeshDirectoriesOrTheOv
 
   // --mesh-dir replaces the folder and the names are checked against it.
   const fs::path file = write(head + "  mesh_names: [wedge]\n");
-  EXPECT_EQ(load_experiment(file, {dir_ / "other", std::nullopt}).generated->mesh_dirs.at(0),
+  EXPECT_EQ(load_experiment(file, {dir_ / "other", std::nullopt, std::nullopt, std::nullopt}).generated->mesh_dirs.at(0),
             (dir_ / "other").lexically_normal());
   try {
-    load_experiment(write(head + "  mesh_names: [CubeA]\n"), {dir_ / "other", std::nullopt});
+    load_experiment(write(head + "  mesh_names: [CubeA]\n"), {dir_ / "other", std::nullopt, std::nullopt, std::nullopt});
     ADD_FAILURE() << "a name missing from the --mesh-dir folder was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("exp.yaml:4: generated.mesh_names[0]: no mesh named 'CubeA'"),
@@ -267,15 +268,41 @@ TEST_F(ExperimentFile, ProtocolOverrideReplacesTheFilesEntryUnread) {
   const std::string missing = "generated: {count: 1}\nprotocol: no_such_protocol.yaml\n";
   EXPECT_NE(error_of(missing).find("exp.yaml:2: protocol:"), std::string::npos) << error_of(missing);
   const fs::path reference = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/lift_protocol_reference.yaml";
-  const ExperimentSpec spec = load_experiment(write(missing), {std::nullopt, reference});
+  const ExperimentSpec spec = load_experiment(write(missing), {std::nullopt, reference, std::nullopt, std::nullopt});
   EXPECT_EQ(spec.protocol, reference.lexically_normal());
   EXPECT_EQ(spec_to_json(spec)["protocol"], reference.lexically_normal().string());
   std::ofstream(dir_ / "bad_protocol.yaml") << "time_step: 0.004\nsolver_iteration: 20\n";
   try {
-    load_experiment(write(missing), {std::nullopt, dir_ / "bad_protocol.yaml"});
+    load_experiment(write(missing), {std::nullopt, dir_ / "bad_protocol.yaml", std::nullopt, std::nullopt});
     ADD_FAILURE() << "a misspelt key in the override was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad_protocol.yaml:2"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ExperimentFile, WeightsAndRankerOverridesAreReadAndRecorded) {
+  const std::string missing = "generated: {count: 1}\nweights: no_such_weights.yaml\n";
+  EXPECT_NE(error_of(missing).find("exp.yaml:2: weights:"), std::string::npos) << error_of(missing);
+  const fs::path weights = fs::path(GRASPCELL_SOURCE_DIR) / "scenes/config/weights.yaml";
+  const ExperimentSpec spec = load_experiment(write(missing), {std::nullopt, std::nullopt, weights, std::nullopt});
+  EXPECT_EQ(spec.weights, weights.lexically_normal());
+  EXPECT_FALSE(spec.ranker);
+  EXPECT_FALSE(spec_to_json(spec).contains("ranker"));  // runs without one keep their experiment.json
+
+  std::vector<SuccessFeatures> features(4, SuccessFeatures{});
+  features[1][0] = features[3][0] = 1.0;
+  const fs::path model = dir_ / "ranker.yaml";
+  SuccessModel::fit(SuccessModelKind::Logistic, features, {0.0, 1.0, 0.0, 1.0}, {}).save(model);
+  const ExperimentSpec ranked = load_experiment(write(missing), {std::nullopt, std::nullopt, weights, model});
+  ASSERT_TRUE(ranked.ranker);
+  EXPECT_EQ(spec_to_json(ranked)["ranker"], model.lexically_normal().string());
+  std::ofstream(dir_ / "not_a_model.yaml") << "%YAML:1.0\nformat: something\n";
+  try {
+    load_experiment(write(missing), {std::nullopt, std::nullopt, weights, dir_ / "not_a_model.yaml"});
+    ADD_FAILURE() << "a file that is not a success model was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_a_model.yaml"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key(), "format");
   }
 }
 

@@ -2,6 +2,7 @@
 // are, the observer told of each stage, on the real demo scene.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <vector>
@@ -97,6 +98,51 @@ TEST_F(DemoLoop, AGivenModelSkipsRenderAndStereoAndPlansTheSame) {
   ASSERT_EQ(r.plan->candidates.size(), full_->plan->candidates.size());
   for (std::size_t i = 0; i < r.plan->candidates.size(); ++i)
     EXPECT_EQ(r.plan->candidates[i].score, full_->plan->candidates[i].score) << i;
+}
+
+/// A logistic success model that predicts success for side grasps only
+/// (`side` = 1) or top grasps only, whatever the criteria.
+SuccessModel prefers(GraspKind kind) {
+  std::vector<SuccessFeatures> features;
+  std::vector<double> targets;
+  for (int i = 0; i < 40; ++i) {
+    SuccessFeatures f{};
+    f.fill(0.1 * (i % 10));
+    f[kSuccessFeatureCount - 1] = i % 2;
+    features.push_back(f);
+    targets.push_back((i % 2 == 1) == (kind == GraspKind::Side) ? 1.0 : 0.0);
+  }
+  return SuccessModel::fit(SuccessModelKind::Logistic, features, targets, {});
+}
+
+TEST_F(DemoLoop, ARankerChoosesTheCandidateItPredictsBestAndTheWeightsStillEliminate) {
+  LoopRequest request;
+  request.last = Stage::Plan;
+  for (GraspKind kind : {GraspKind::Side, GraspKind::Top}) {
+    LoopInputs in = *inputs_;
+    in.ranker = prefers(kind);
+    const LoopResult r = Loop().run(in, request, sensed());
+    ASSERT_TRUE(r.plan && r.plan->best);
+    ASSERT_EQ(r.plan->candidates.size(), full_->plan->candidates.size());
+    const Candidate& best = r.plan->candidates[static_cast<std::size_t>(*r.plan->best)];
+    EXPECT_EQ(best.kind, kind);
+    EXPECT_FALSE(best.eliminated);
+    for (std::size_t i = 0; i < r.plan->candidates.size(); ++i) {
+      const Candidate& c = r.plan->candidates[i];
+      EXPECT_NE(c.eliminated, Elimination::Pruned) << i;
+      // The weights decide what is eliminated, the model only the order (the
+      // weighted plan prunes, the ranked one cannot).
+      if (full_->plan->candidates[i].eliminated != Elimination::Pruned) {
+        EXPECT_EQ(c.eliminated, full_->plan->candidates[i].eliminated) << i;
+      }
+      if (c.bound) continue;
+      EXPECT_EQ(c.score, in.ranker->predict(success_features(c.scores, c.kind))) << i;
+      if (!c.eliminated) {
+        EXPECT_FALSE(std::isnan(c.values.wrench_quality)) << i;
+        EXPECT_LE(c.score, best.score) << i;
+      }
+    }
+  }
 }
 
 TEST_F(DemoLoop, ThePlanChecksTheLoadedProtocolsPath) {
