@@ -253,6 +253,46 @@ std::string calibration_section(const std::optional<json>& cal) {
   return s + "</section>";
 }
 
+/// The fitted ranker (calibration.json's `ranker`): each success model's
+/// held-out top-1, gain and Brier score, and its reliability diagram.
+std::string reliability_section(const std::optional<json>& cal) {
+  std::string s = "<section id=\"reliability\"><h2>Fitted ranker: success models</h2>";
+  if (!cal || !cal->contains("ranker") || !(*cal)["ranker"].is_object())
+    return s + "<p class=\"note\">No fitted ranker in calibration.json (graspcell calibrate fits one by "
+               "default; docs/calibration.md, Fitted ranker).</p></section>";
+  const json& r = (*cal)["ranker"];
+  const char* colours[] = {"#2e6fd8", "#d8782e", "#2a9d58"};
+  std::vector<svg::Calibration> lines;
+  std::string table = "<table><thead><tr><th>model</th><th>top-1 (held out)</th><th>gain over hand</th>"
+                      "<th>&#961; within scene</th><th>Brier score</th></tr></thead><tbody>";
+  for (const auto& [name, m] : r["models"].items()) {
+    svg::Calibration line{name, colours[lines.size() % 3], {}, {}, {}};
+    for (const json& bin : m["reliability"]) {
+      line.rows.push_back(bin.value("rows", 0));
+      line.predicted.push_back(num_or_nan(bin["predicted"]));
+      line.observed.push_back(num_or_nan(bin["observed"]));
+    }
+    lines.push_back(line);
+    table += "<tr><th>" + escape_html(name) + "</th><td>" + interval_text(m["top1"], true) + "</td><td>" +
+             interval_text(m["gain"], true) + "</td><td>" +
+             (m.contains("spearman_rho_within_scene") ? interval_text(m["spearman_rho_within_scene"], false) : "&#8211;") +
+             "</td><td>" + svg::fixed(num_or_nan(m["brier"]), 4) + "</td></tr>";
+  }
+  table += "<tr><th>per-fold choice</th><td>" + interval_text(r["top1_chosen"], true) + "</td><td>" +
+           interval_text(r["gain_chosen"], true) + "</td><td>" +
+           interval_text(r["spearman_rho_chosen_within_scene"], false) + "</td><td>&#8211;</td></tr></tbody></table>";
+  s += "<figure>" + svg::reliability_diagram("Observed vs predicted success, held out", lines) +
+       "<figcaption>Every choosable row predicted by the model fitted without its scene's fold, in ten bins of "
+       "predicted success; the dashed diagonal is a perfectly calibrated model. Marker area: rows in the bin."
+       "</figcaption></figure>" + table;
+  std::string folds;
+  for (const json& c : r["fold_choice"]) folds += (folds.empty() ? "" : ", ") + escape_html(c.get<std::string>());
+  s += "<p>Per outer fold the inner cross-validation chose: " + folds + ". On all scenes it chooses " +
+       escape_html(r.value("choice", std::string("?"))) + "; the model written by --ranker-out is " +
+       (r["model"].is_string() ? escape_html(r["model"].get<std::string>()) : std::string("none")) + ".</p>";
+  return s + "</section>";
+}
+
 std::string weights_section(const std::optional<json>& cal) {
   std::string s = "<section id=\"weights\"><h2>Criterion weights</h2>";
   if (!cal) return s + "<p class=\"note\">No calibration.json: no weights to compare.</p></section>";
@@ -538,6 +578,7 @@ std::string report_html(const ResultRows& rows, const std::optional<json>& calib
   h += success_sections(trials, scores);
   h += failures_section(trials, scores, data);
   h += calibration_section(calibration) + "\n";
+  h += reliability_section(calibration) + "\n";
   h += rank_vs_lift_section(trials, data, options);
   h += weights_section(calibration) + "\n";
   h += gallery_section(rows, data, scores, options) + "\n";

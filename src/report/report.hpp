@@ -20,8 +20,8 @@ struct ReportOptions {
 
 /// The ids of the page's sections, in order.
 inline constexpr const char* kReportSections[] = {"summary",     "success-by-object-kind", "success-by-gripper",
-                                                  "failures",    "calibration",            "rank-vs-lift",
-                                                  "weights",     "gallery"};
+                                                  "failures",    "calibration",            "reliability",
+                                                  "rank-vs-lift", "weights",               "gallery"};
 
 /// Throws InputError (file, key) unless `calibration` has the fields the
 /// report reads (calibration_to_json's form).

@@ -132,6 +132,50 @@ std::string scatter(const std::string& title, const std::string& x_label, const 
   return s + "</svg>";
 }
 
+std::string reliability_diagram(const std::string& title, const std::vector<Calibration>& lines) {
+  const double left = 52, right = 16, top = 28, bottom = 56, plot = 320;
+  const double w = left + plot + right, h = top + plot + bottom;
+  const auto px = [&](double x) { return left + plot * std::clamp(x, 0.0, 1.0); };
+  const auto py = [&](double y) { return top + plot * (1.0 - std::clamp(y, 0.0, 1.0)); };
+  std::string s = open_svg(w, h, title);
+  for (int t = 0; t <= 4; ++t) {
+    const double v = t / 4.0;
+    s += "<line x1=\"" + n(left) + "\" x2=\"" + n(left + plot) + "\" y1=\"" + n(py(v)) + "\" y2=\"" + n(py(v)) +
+         "\" class=\"grid\"/>";
+    s += text(left - 6, py(v) + 4, fixed(v, 2), "text-anchor=\"end\" class=\"tick\"");
+    s += text(px(v), top + plot + 16, fixed(v, 2), "text-anchor=\"middle\" class=\"tick\"");
+  }
+  s += "<rect x=\"" + n(left) + "\" y=\"" + n(top) + "\" width=\"" + n(plot) + "\" height=\"" + n(plot) +
+       "\" class=\"frame\"/>";
+  s += "<line x1=\"" + n(px(0)) + "\" y1=\"" + n(py(0)) + "\" x2=\"" + n(px(1)) + "\" y2=\"" + n(py(1)) +
+       "\" class=\"axis\" stroke-dasharray=\"4 3\"/>";
+  int most = 1;
+  for (const Calibration& line : lines)
+    for (int r : line.rows) most = std::max(most, r);
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const Calibration& line = lines[l];
+    std::string path;
+    for (std::size_t b = 0; b < line.rows.size(); ++b) {
+      if (line.rows[b] == 0) continue;
+      path += (path.empty() ? "" : " ") + n(px(line.predicted[b])) + "," + n(py(line.observed[b]));
+      const double r = 2.0 + 5.0 * std::sqrt(static_cast<double>(line.rows[b]) / most);
+      s += "<circle cx=\"" + n(px(line.predicted[b])) + "\" cy=\"" + n(py(line.observed[b])) + "\" r=\"" + n(r) +
+           "\" fill=\"" + line.colour + "\" fill-opacity=\"0.6\"><title>" + line.name + ": " +
+           std::to_string(line.rows[b]) + " rows, predicted " + fixed(line.predicted[b], 2) + ", observed " +
+           fixed(line.observed[b], 2) + "</title></circle>";
+    }
+    s += "<polyline points=\"" + path + "\" fill=\"none\" stroke=\"" + line.colour + "\" stroke-width=\"1.5\"/>";
+    const double lx = left + 120.0 * static_cast<double>(l);
+    s += "<rect x=\"" + n(lx) + "\" y=\"" + n(h - 14) + "\" width=\"10\" height=\"10\" fill=\"" + line.colour + "\"/>";
+    s += text(lx + 14, h - 5, line.name, "class=\"label\"");
+  }
+  s += text(left + plot / 2, h - 24, "predicted success (held out)", "text-anchor=\"middle\" class=\"label\"");
+  s += text(14, top + plot / 2, "observed success",
+            "text-anchor=\"middle\" class=\"label\" transform=\"rotate(-90 14 " + n(top + plot / 2) + ")\"");
+  s += text(left, 16, title, "class=\"chart-title\"");
+  return s + "</svg>";
+}
+
 std::string mini_bars(const std::vector<std::string>& names, const std::vector<double>& values) {
   const double label_w = 120, bar_w = 110, row_h = 13;
   const double w = label_w + bar_w + 40, h = row_h * static_cast<double>(names.size()) + 4;

@@ -59,12 +59,20 @@ TEST_F(ReportDir, HasEverySectionImagesAndNoScript) {
   ASSERT_NE(first_success, std::string::npos);
   EXPECT_LT(last_failure, first_success);
   EXPECT_EQ(html, report_html(rows, cal, ReportOptions{}));
+  // The fitted ranker's reliability diagram: a line per success model.
+  const std::size_t reliability = html.find("<section id=\"reliability\"");
+  const std::string section = html.substr(reliability, html.find("</section>", reliability) - reliability);
+  ASSERT_TRUE(cal.contains("ranker"));
+  EXPECT_EQ(count(section, "<polyline"), static_cast<int>(cal["ranker"]["models"].size()));
+  EXPECT_EQ(count(section, "<tr><th>logistic</th>"), 1);
+  EXPECT_EQ(count(section, "<tr><th>forest</th>"), 1);
 }
 
 TEST_F(ReportDir, WithoutCalibrationSaysSo) {
   const std::string html = report_html(read_results({dir_ / "results.jsonl"}), std::nullopt, ReportOptions{});
   for (const char* id : kReportSections) EXPECT_EQ(count(html, std::string("<section id=\"") + id + "\""), 1) << id;
   EXPECT_GE(count(html, "No calibration.json"), 1);
+  EXPECT_EQ(count(html, "No fitted ranker"), 1);
 }
 
 TEST_F(ReportDir, CommandWritesTheFileAndRejectsBadInput) {
