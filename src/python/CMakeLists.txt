@@ -1,10 +1,11 @@
 # The Python module: build/python/graspcell*.so (PYTHONPATH=build/python),
 # installed into P/lib/python3/dist-packages, where Debian's python3 looks.
 # NO_EXTRAS: no link-time optimisation or stripping (the archives it links are not LTO objects).
-pybind11_add_module(graspcell_python MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(graspcell_python MODULE NO_EXTRAS module.cpp views.cpp batch.cpp)
 set_target_properties(graspcell_python PROPERTIES OUTPUT_NAME graspcell
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(graspcell_python PRIVATE graspcell_loop graspcell_parsing graspcell_physics graspcell_records
-                      graspcell_core graspcell_version)
+target_include_directories(graspcell_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(graspcell_python PRIVATE graspcell_cli graspcell_experiment graspcell_loop graspcell_parsing
+                      graspcell_physics graspcell_records graspcell_io graspcell_core graspcell_version CLI11::CLI11)
 graspcell_warnings(graspcell_python)
 install(TARGETS graspcell_python LIBRARY DESTINATION lib/python3/dist-packages)

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,15 +23,30 @@
 #include "loop/loop.hpp"
 #include "parsing/load.hpp"
 #include "physics/lift_failure.hpp"
+#include "python/module.hpp"
+#include "python/views.hpp"
 #include "records/grasps.hpp"
 #include "records/json.hpp"
 
 namespace py = pybind11;
 
 namespace graspcell {
-namespace {
 
 namespace fs = std::filesystem;
+
+py::object from_json(const nlohmann::json& record) {
+  return py::module_::import("json").attr("loads")(record.dump());
+}
+
+LoopInputs loop_inputs(const Scene& scene, const std::vector<GripperArg>& grippers,
+                       const std::optional<WeightsArg>& weights, const std::optional<ProtocolArg>& protocol) {
+  const fs::path data = data_dir();
+  const WeightsView w = as_view(weights.value_or(WeightsArg{data / "scenes/config/weights.yaml"}));
+  const ProtocolView p = as_view(protocol.value_or(ProtocolArg{data / "scenes/config/lift_protocol.yaml"}));
+  return LoopInputs{scene, run_grippers(scene, grippers), w, w.plan, p, p.settle};
+}
+
+namespace {
 
 /// graspcell.InputError (a ValueError): made once at import, lives as long as the interpreter.
 PyObject* input_error_type = nullptr;
@@ -85,6 +101,25 @@ py::object colours_array(const PointCloud& cloud) {
   return std::move(out);
 }
 
+/// A copy of the cloud's left-image pixel indices as an N int32 array; None when it has none.
+py::object pixels_array(const PointCloud& cloud) {
+  if (cloud.pixel.size() != cloud.points_W.size() || cloud.pixel.empty()) return py::none();
+  py::array_t<std::int32_t> out(static_cast<py::ssize_t>(cloud.pixel.size()));
+  std::memcpy(out.mutable_data(), cloud.pixel.data(), sizeof(std::int32_t) * cloud.pixel.size());
+  return std::move(out);
+}
+
+/// An H x W x 3 uint8 RGB array as an 8-bit 3-channel BGR image (a copy).
+cv::Mat bgr_image(const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {
+  if (rgb.ndim() != 3 || rgb.shape(2) != 3) throw InputError("plan_cloud", 0, "left", "expected an H x W x 3 array");
+  cv::Mat bgr(static_cast<int>(rgb.shape(0)), static_cast<int>(rgb.shape(1)), CV_8UC3);
+  auto a = rgb.unchecked<3>();
+  for (int r = 0; r < bgr.rows; ++r)
+    for (int c = 0; c < bgr.cols; ++c)
+      for (int k = 0; k < 3; ++k) bgr.at<cv::Vec3b>(r, c)[k] = a(r, c, 2 - k);
+  return bgr;
+}
+
 /// X_WG as a 4 x 4 float64 array (m).
 py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   py::array_t<double> out({4, 4});
@@ -92,11 +127,6 @@ py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) a(r, c) = X.matrix()(r, c);
   return out;
-}
-
-/// A JSON record as the Python objects json.loads makes of it (dicts, lists, numbers, strings, None).
-py::object from_json(const nlohmann::json& record) {
-  return py::module_::import("json").attr("loads")(record.dump());
 }
 
 /// The plan's best candidate as a dict; None when no candidate was accepted.
@@ -134,13 +164,15 @@ struct Result {
   py::object disparity = py::none();                 ///< H x W float32, px
   py::object points = py::none();                    ///< N x 3 float32, world frame, m
   py::object colours = py::none();                   ///< N x 3 uint8 RGB, or None
+  py::object pixels = py::none();                    ///< N int32: left-image index v * W + u of each point, or None
   py::object model = py::none();                     ///< model.json's record
   py::object plan = py::none();                      ///< grasps.json's record: every candidate and its criteria
   py::object best = py::none();                      ///< dict, or None
   py::list trials;                                   ///< dicts, in request order
 };
 
-Result to_python(const LoopResult& r, const std::vector<GripperSpec>& grippers) {
+/// `cloud`: copy the cloud out too (false: it was given, the caller has it).
+Result to_python(const LoopResult& r, const std::vector<GripperSpec>& grippers, bool cloud = true) {
   Result out;
   if (r.frame) {
     out.left = rgb_array(r.frame->left);
@@ -148,9 +180,10 @@ Result to_python(const LoopResult& r, const std::vector<GripperSpec>& grippers) 
     out.depth = float_array(r.frame->depth);
   }
   out.disparity = float_array(r.disparity);
-  if (r.cloud) {
+  if (r.cloud && cloud) {
     out.points = points_array(*r.cloud);
     out.colours = colours_array(*r.cloud);
+    out.pixels = pixels_array(*r.cloud);
   }
   if (r.model) out.model = from_json(model_to_json(*r.model));
   if (r.plan) {
@@ -168,27 +201,92 @@ Stage stage_named(const std::string& stage) {
 }
 
 /// The loop on a loaded scene, up to `last`, with the GIL released while it runs.
-Result run(const Scene& scene, const std::string& last, const std::vector<fs::path>& grippers,
-           const std::optional<fs::path>& weights, const std::optional<fs::path>& protocol) {
+Result run(const Scene& scene, const std::string& last, const std::vector<GripperArg>& grippers,
+           const std::optional<WeightsArg>& weights, const std::optional<ProtocolArg>& protocol) {
   LoopRequest request;
   request.last = stage_named(last);
   LoopResult result;
   std::vector<GripperSpec> specs;
   {
     py::gil_scoped_release unlocked;
-    const fs::path data = data_dir();
-    const fs::path weights_file = weights.value_or(data / "scenes/config/weights.yaml");
-    const fs::path protocol_file = protocol.value_or(data / "scenes/config/lift_protocol.yaml");
-    const LoopInputs inputs{scene,
-                            load_grippers(gripper_files(scene, grippers)),
-                            load_weights(weights_file),
-                            load_plan_params(weights_file),
-                            load_protocol(protocol_file),
-                            load_settle(protocol_file)};
+    const LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
     result = Loop().run(inputs, request);
     specs = inputs.grippers;
   }
   return to_python(result, specs);
+}
+
+/// The array's rows as a PointCloud's points (world frame, m): one copy, of
+/// 12 bytes a point, out of the array's own buffer (no conversion when it
+/// is already C-contiguous float32). Needs no GIL.
+std::vector<Eigen::Vector3f> cloud_points(const float* xyz, std::size_t n) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points_W is n x 3 contiguous floats");
+  std::vector<Eigen::Vector3f> out(n);
+  std::memcpy(static_cast<void*>(out.data()), xyz, sizeof(float) * 3 * n);
+  return out;
+}
+
+/// N x `columns` rows of `array` (InputError naming `key` otherwise); n < 0: any N.
+void check_rows(const py::array& array, py::ssize_t n, py::ssize_t columns, const char* key) {
+  const bool ok = columns > 0 ? array.ndim() == 2 && array.shape(1) == columns : array.ndim() == 1;
+  if (!ok || (n >= 0 && array.shape(0) != n))
+    throw InputError("plan_cloud", 0, key,
+                     std::string("expected an N") + (columns > 0 ? " x " + std::to_string(columns) : "") + " array" +
+                         (n >= 0 ? " of N = " + std::to_string(n) + " rows" : ""));
+}
+
+template <typename T>
+using InArray = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+/// A given cloud and what goes with it, checked and copied with the GIL held.
+struct GivenCloud {
+  InArray<float> points;
+  std::optional<InArray<std::uint8_t>> colours;
+  std::optional<InArray<std::int32_t>> pixels;
+  cv::Mat left;  ///< BGR, or empty
+};
+
+/// The loop's given cloud (and left image): one copy of each array into the
+/// PointCloud's vectors. Needs no GIL.
+LoopGiven loop_given(const GivenCloud& in) {
+  LoopGiven given;
+  PointCloud& cloud = given.cloud.emplace();
+  cloud.points_W = cloud_points(in.points.data(), static_cast<std::size_t>(in.points.shape(0)));
+  if (in.colours) {
+    cloud.rgb.resize(cloud.points_W.size());
+    std::memcpy(static_cast<void*>(cloud.rgb.data()), in.colours->data(), 3 * cloud.rgb.size());
+  }
+  if (in.pixels) cloud.pixel.assign(in.pixels->data(), in.pixels->data() + cloud.points_W.size());
+  if (!in.left.empty()) given.frame = StereoFrame{in.left, cv::Mat(), cv::Mat(), cv::Mat()};
+  return given;
+}
+
+/// The loop from a given world-frame cloud up to the plan (model, plan), as
+/// `graspcell plan SCENE --cloud FILE` (with `left` and `pixels`: as run()
+/// does after stereo); the GIL is released from the copy on.
+Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std::uint8_t>>& colours,
+                  const std::optional<InArray<std::int32_t>>& pixels,
+                  const std::optional<InArray<std::uint8_t>>& left, const std::variant<Scene, fs::path>& platform,
+                  const std::vector<GripperArg>& grippers, const std::optional<WeightsArg>& weights,
+                  const std::optional<ProtocolArg>& protocol) {
+  check_rows(points, -1, 3, "points");
+  if (colours) check_rows(*colours, points.shape(0), 3, "colours");
+  if (pixels) check_rows(*pixels, points.shape(0), 0, "pixels");
+  if (left && !pixels) throw InputError("plan_cloud", 0, "pixels", "a left image needs each point's pixel");
+  const GivenCloud cloud{points, colours, pixels, left ? bgr_image(*left) : cv::Mat()};
+  LoopRequest request;
+  request.last = Stage::Plan;
+  LoopResult result;
+  std::vector<GripperSpec> specs;
+  {
+    py::gil_scoped_release unlocked;
+    const auto* scene = std::get_if<Scene>(&platform);
+    const LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
+                                          weights, protocol);
+    result = Loop().run(inputs, request, loop_given(cloud));
+    specs = inputs.grippers;
+  }
+  return to_python(result, specs, false);
 }
 
 }  // namespace
@@ -238,16 +336,31 @@ PYBIND11_MODULE(graspcell, m) {
       .def_readonly("disparity", &Result::disparity, "stereo disparity, H x W float32, px")
       .def_readonly("points", &Result::points, "the point cloud, N x 3 float32, world frame, m")
       .def_readonly("colours", &Result::colours, "the cloud's colours, N x 3 uint8 RGB")
+      .def_readonly("pixels", &Result::pixels, "the cloud's left-image pixel per point, N int32 (v * W + u)")
       .def_readonly("model", &Result::model, "the surface model: model.json's record (docs/outputs.md)")
       .def_readonly("plan", &Result::plan,
                     "the plan: grasps.json's record, every candidate with its criteria (docs/outputs.md)")
       .def_readonly("best", &Result::best, "the best grasp: dict of id, gripper, X_WG (4 x 4, m), opening (m), score")
       .def_readonly("trials", &Result::trials, "the lift trials: dicts of success, failure, lift_height (m), ...");
 
+  bind_views(m);
+
   m.def("run", &graspcell::run, py::arg("scene"), py::arg("last") = "execute",
-        py::arg("grippers") = std::vector<std::filesystem::path>{}, py::arg("weights") = py::none(),
+        py::arg("grippers") = std::vector<GripperArg>{}, py::arg("weights") = py::none(),
         py::arg("protocol") = py::none(),
         "Runs the loop on `scene` up to stage `last` (settle, render, stereo, model, plan, execute), as "
-        "`graspcell run` does; grippers, weights and protocol default to the scene's and the shipped ones. The GIL "
-        "is released while it runs. Raises InputError on bad input.");
+        "`graspcell run` does; grippers (Gripper views or files), weights (a Weights view or file) and protocol (a "
+        "Protocol view or file) default to the scene's and the shipped ones. The GIL is released while it runs. "
+        "Raises InputError on bad input.");
+
+  m.def("plan_cloud", &graspcell::plan_cloud, py::arg("points"), py::kw_only(), py::arg("colours") = py::none(),
+        py::arg("pixels") = py::none(), py::arg("left") = py::none(), py::arg("platform"), py::arg("grippers") = std::vector<GripperArg>{}, py::arg("weights") = py::none(),
+        py::arg("protocol") = py::none(),
+        "Models and plans a point cloud, as `graspcell plan SCENE --cloud FILE`: points N x 3 (float32, else "
+        "converted), world frame (platform top at z = 0), m; colours N x 3 uint8 RGB or None; with the left "
+        "image (H x W x 3 uint8 RGB) and each point's pixel (N int32, v * W + u) the model re-draws silhouettes by "
+        "colour as run() does, so run()'s cloud, pixels and left give run()'s plan. `platform`, a Scene or scene file, gives the platform, obstacles, model parameters, seed and default grippers; its objects are "
+        "not used. Returns a Result with model, plan and best (the rest None: the cloud is the caller's). The GIL is released while it runs.");
+
+  bind_batch(m);
 }

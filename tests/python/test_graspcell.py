@@ -1,24 +1,14 @@
-"""The Python module against the command line on the demo scene (docs/python.md).
-
-Run by ctest (`ctest -R python`) with PYTHONPATH=build/python, GRASPCELL_EXE
-(the graspcell program of the same build), GRASPCELL_SOURCE_DIR and
-GRASPCELL_VERSION set.
-"""
+"""The Python module against the command line on the demo scene (docs/python.md)."""
 import json
 import os
 import subprocess
-import sys
-import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import graspcell
-
-SOURCE = Path(os.environ["GRASPCELL_SOURCE_DIR"])
-EXE = os.environ["GRASPCELL_EXE"]
-DEMO = SOURCE / "scenes" / "demo.yaml"
+from conftest import DEMO, EXE, runs_without_the_gil, without_timing
 
 
 def read_pfm(path):
@@ -28,19 +18,6 @@ def read_pfm(path):
     assert header[0] == b"Pf" and float(header[2]) < 0
     width, height = (int(v) for v in header[1].split())
     return np.frombuffer(header[3], dtype="<f4").reshape(height, width)[::-1]
-
-
-@pytest.fixture(scope="module")
-def cli_run(tmp_path_factory):
-    """`graspcell run` on the demo scene: what the module must reproduce."""
-    out = tmp_path_factory.mktemp("cli")
-    subprocess.run([EXE, "run", str(DEMO), "--out", str(out)], check=True, stdout=subprocess.DEVNULL)
-    return out
-
-
-@pytest.fixture(scope="module")
-def result():
-    return graspcell.run(graspcell.load_scene(DEMO))
 
 
 def test_version_is_the_programs():
@@ -140,9 +117,7 @@ def test_best_grasp_and_trial_equal_the_programs(result, cli_run):
 def test_model_and_plan_records_equal_the_programs(result, cli_run):
     grasps = json.loads((cli_run / "grasps.json").read_text())
     assert result.model == json.loads((cli_run / "model.json").read_text())
-    for record in (result.plan, grasps):
-        del record["timing"]["ms"]  # wall time
-    assert result.plan == grasps
+    assert without_timing(result.plan) == without_timing(grasps)
     assert set(result.plan["candidates"][0]["criteria"]) >= {"height", "centroid_distance", "collision"}
 
 
@@ -154,19 +129,7 @@ def test_run_up_to_render_stops_there():
 
 
 def test_the_gil_is_released_while_the_loop_runs():
-    # With a switch interval longer than the run, the worker keeps the GIL
-    # until it releases it: the main thread runs again before the worker is
-    # done only if the loop runs without the GIL.
-    done = []
     scene = graspcell.load_scene(DEMO)
-    worker = threading.Thread(target=lambda: done.append(graspcell.run(scene, last="render")))
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    try:
-        worker.start()
-        ran_meanwhile = not done
-        worker.join()
-    finally:
-        sys.setswitchinterval(interval)
+    ran_meanwhile, early = runs_without_the_gil(lambda: graspcell.run(scene, last="render"))
     assert ran_meanwhile
-    assert done[0].left.shape == (480, 640, 3)
+    assert early.left.shape == (480, 640, 3)

@@ -1,0 +1,102 @@
+"""execute, experiment and calibrate against the program's verbs (docs/python.md)."""
+import json
+import subprocess
+
+import pytest
+
+import graspcell
+from conftest import DEMO, EXE, SOURCE, runs_without_the_gil
+
+
+def read_rows(path):
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def cli(*args):
+    subprocess.run([EXE, *map(str, args)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def test_execute_a_grasps_file_gives_the_programs_rows(cli_run, tmp_path):
+    grasps = cli_run / "grasps.json"
+    cli("execute", DEMO, "--grasps", grasps, "--top", 2, "--no-timing", "--out", tmp_path)
+    rows = graspcell.execute(graspcell.load_scene(DEMO), grasps, top=2)
+    assert rows == read_rows(tmp_path / "trials.jsonl")
+    assert len(rows) == 2 and rows[0]["candidate"] == json.loads(grasps.read_text())["best"]
+
+
+def test_execute_a_list_of_grasp_dicts_runs_them_in_order(result, cli_run, tmp_path):
+    candidates = {c["id"]: c for c in result.plan["candidates"]}
+    second = sorted((c for c in candidates.values() if c["eliminated"] is None), key=lambda c: -c["score"])[1]
+    rows = graspcell.execute(graspcell.load_scene(DEMO), [second, result.best])
+    cli("execute", DEMO, "--grasps", cli_run / "grasps.json", "--top", 2, "--no-timing", "--out", tmp_path)
+    program = read_rows(tmp_path / "trials.jsonl")
+    assert [r["candidate"] for r in rows] == [second["id"], result.best["id"]]
+    assert rows[1]["success"] == result.trials[0]["success"]
+    assert {k: v for k, v in rows[0].items() if k != "index"} == {k: v for k, v in program[1].items() if k != "index"}
+
+
+def test_execute_rejects_a_grasp_of_a_gripper_not_loaded(result):
+    with pytest.raises(graspcell.InputError) as caught:
+        graspcell.execute(graspcell.load_scene(DEMO), [dict(result.best, gripper="two_one_padded")])
+    assert caught.value.key == "gripper"
+
+
+TINY = """name: tiny
+seed: 11
+scenes: [{demo}]
+generated:
+  count: 2
+  objects: [1, 1]
+  kinds: [box, cylinder]
+grippers: [{gripper}]
+execute: {{top: 1, sample: 1}}
+"""
+
+
+@pytest.fixture(scope="module")
+def experiment(tmp_path_factory):
+    """A 3-scene experiment run from Python and by the program, without timing fields."""
+    tmp = tmp_path_factory.mktemp("experiment")
+    spec = tmp / "tiny.yaml"
+    spec.write_text(TINY.format(demo=DEMO, gripper=SOURCE / "grippers" / "two_one_flat.yaml"))
+    ran = graspcell.experiment(spec, tmp / "python", jobs=2, timing=False)
+    cli("experiment", spec, "--out", tmp / "cli", "--jobs", 2, "--no-timing")
+    return tmp, ran
+
+
+def test_experiment_rows_equal_the_programs(experiment):
+    tmp, ran = experiment
+    assert ran["status"] == 0 and ran["out"] == tmp / "python"
+    program = read_rows(tmp / "cli" / "results.jsonl")
+    key = lambda row: json.dumps(row, sort_keys=True)
+    assert sorted(ran["rows"], key=key) == sorted(program, key=key)
+    assert ran["rows"] == read_rows(tmp / "python" / "results.jsonl")
+    assert {r["scene"] for r in ran["rows"]} == {"demo", "gen-000000", "gen-000001"}
+    assert sum(1 for r in ran["rows"] if "selection" in r) == 6  # a top and a sampled candidate per scene
+
+
+def test_calibration_from_python_equals_the_programs(experiment):
+    tmp, ran = experiment
+    results = tmp / "python" / "results.jsonl"
+    fitted = graspcell.calibrate([results], out=tmp / "py_cal" / "weights.yaml", folds=3, bootstrap=20)
+    cli("calibrate", results, "--out", tmp / "cli_cal" / "weights.yaml", "--folds", 3, "--bootstrap", 20)
+    assert fitted["weights"].read_text() == (tmp / "cli_cal" / "weights.yaml").read_text()
+    assert fitted["calibration"] == json.loads((tmp / "cli_cal" / "calibration.json").read_text())
+    assert "top-1 calibrated" in fitted["log"]
+    assert graspcell.load_weights(fitted["weights"]).weights.clearance >= 0
+
+
+def test_experiment_releases_the_gil(experiment):
+    tmp, _ = experiment
+    ran_meanwhile, ran = runs_without_the_gil(
+        lambda: graspcell.experiment(tmp / "tiny.yaml", tmp / "python", resume=True, timing=False))
+    assert ran_meanwhile and ran["status"] == 0
+
+
+def test_plan_cloud_and_execute_release_the_gil(result):
+    scene = graspcell.load_scene(DEMO)
+    ran_meanwhile, planned = runs_without_the_gil(
+        lambda: graspcell.plan_cloud(result.points, colours=result.colours, platform=scene))
+    assert ran_meanwhile and planned.best is not None
+    ran_meanwhile, rows = runs_without_the_gil(lambda: graspcell.execute(scene, [result.best]))
+    assert ran_meanwhile and rows[0]["candidate"] == result.best["id"]
