@@ -7,7 +7,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -35,14 +37,35 @@ namespace graspcell {
 namespace fs = std::filesystem;
 
 py::object from_json(const nlohmann::json& record) {
-  return py::module_::import("json").attr("loads")(record.dump());
+  using Type = nlohmann::json::value_t;
+  switch (record.type()) {
+    case Type::boolean: return py::bool_(record.get<bool>());
+    case Type::number_integer: return py::int_(record.get<std::int64_t>());
+    case Type::number_unsigned: return py::int_(record.get<std::uint64_t>());
+    case Type::number_float: {
+      // As the record's file has it: a non-finite number is written as null.
+      const double x = record.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    case Type::string: return py::str(record.get_ref<const std::string&>());
+    case Type::array: {
+      py::list list(record.size());
+      for (std::size_t i = 0; i < record.size(); ++i) list[i] = from_json(record[i]);
+      return std::move(list);
+    }
+    case Type::object: {
+      py::dict dict;
+      for (auto it = record.begin(); it != record.end(); ++it) dict[py::str(it.key())] = from_json(it.value());
+      return std::move(dict);
+    }
+    default: return py::none();  // null, binary, discarded
+  }
 }
 
 LoopInputs loop_inputs(const Scene& scene, const std::vector<GripperArg>& grippers,
                        const std::optional<WeightsArg>& weights, const std::optional<ProtocolArg>& protocol) {
-  const fs::path data = data_dir();
-  const WeightsView w = as_view(weights.value_or(WeightsArg{data / "scenes/config/weights.yaml"}));
-  const ProtocolView p = as_view(protocol.value_or(ProtocolArg{data / "scenes/config/lift_protocol.yaml"}));
+  const WeightsView w = weights ? as_view(*weights) : weights_view(data_dir() / "scenes/config/weights.yaml");
+  const ProtocolView p = protocol ? as_view(*protocol) : protocol_view(data_dir() / "scenes/config/lift_protocol.yaml");
   return LoopInputs{scene, run_grippers(scene, grippers), w, w.plan, p, p.settle};
 }
 
@@ -221,9 +244,8 @@ Result run(const Scene& scene, const std::string& last, const std::vector<Grippe
 /// is already C-contiguous float32). Needs no GIL.
 std::vector<Eigen::Vector3f> cloud_points(const float* xyz, std::size_t n) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points_W is n x 3 contiguous floats");
-  std::vector<Eigen::Vector3f> out(n);
-  std::memcpy(static_cast<void*>(out.data()), xyz, sizeof(float) * 3 * n);
-  return out;
+  const auto* first = reinterpret_cast<const Eigen::Vector3f*>(xyz);
+  return std::vector<Eigen::Vector3f>(first, first + n);
 }
 
 /// N x `columns` rows of `array` (InputError naming `key` otherwise); n < 0: any N.
@@ -253,8 +275,9 @@ LoopGiven loop_given(const GivenCloud& in) {
   PointCloud& cloud = given.cloud.emplace();
   cloud.points_W = cloud_points(in.points.data(), static_cast<std::size_t>(in.points.shape(0)));
   if (in.colours) {
-    cloud.rgb.resize(cloud.points_W.size());
-    std::memcpy(static_cast<void*>(cloud.rgb.data()), in.colours->data(), 3 * cloud.rgb.size());
+    static_assert(sizeof(cloud.rgb[0]) == 3, "rgb is n x 3 contiguous bytes");
+    const auto* first = reinterpret_cast<const Eigen::Matrix<std::uint8_t, 3, 1>*>(in.colours->data());
+    cloud.rgb.assign(first, first + cloud.points_W.size());
   }
   if (in.pixels) cloud.pixel.assign(in.pixels->data(), in.pixels->data() + cloud.points_W.size());
   if (!in.left.empty()) given.frame = StereoFrame{in.left, cv::Mat(), cv::Mat(), cv::Mat()};

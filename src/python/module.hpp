@@ -12,7 +12,9 @@
 
 namespace graspcell {
 
-/// A JSON record as the Python objects json.loads makes of it (dicts, lists, numbers, strings, None).
+/// A JSON record as the Python objects json.loads makes of its text (dicts,
+/// lists, numbers, strings, None; a non-finite number None, as the text has
+/// it), converted directly.
 pybind11::object from_json(const nlohmann::json& record);
 
 /// The loop's inputs: `scene`, `grippers` (views or files; empty: the
