@@ -44,3 +44,20 @@ target_link_libraries(bench_serve PRIVATE graspcell_serve graspcell_loop graspce
                       opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(bench_serve PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspcell_warnings(bench_serve)
+
+# The Python module's overhead on plan_cloud over the loop called from C++ (an embedded interpreter).
+if(GRASPCELL_PYTHON)
+  add_executable(bench_python bench_python.cpp)
+  target_link_libraries(bench_python PRIVATE graspcell_loop pybind11::embed benchmark::benchmark)
+  target_compile_definitions(bench_python PRIVATE GRASPCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             GRASPCELL_PYTHON_DIR="${PROJECT_BINARY_DIR}/python")
+  add_dependencies(bench_python graspcell_python)
+  graspcell_warnings(bench_python)
+endif()
+
+# Every benchmark records the graspcell version and git revision in its context (context.hpp).
+foreach(bench bench_render bench_stereo bench_model bench_plan bench_physics bench_middlebury bench_serve bench_python)
+  if(TARGET ${bench})
+    target_link_libraries(${bench} PRIVATE graspcell_version)
+  endif()
+endforeach()
