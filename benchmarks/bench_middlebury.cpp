@@ -25,6 +25,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "context.hpp"
 #include "core/params.hpp"
 #include "io/io.hpp"
 #include "stereo/refine.hpp"
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  graspcell::add_build_context();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   print_summary(pairs);

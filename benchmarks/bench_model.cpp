@@ -3,6 +3,8 @@
 // 0.5 mm depth noise, seed 1 (about 230k points).
 #include <benchmark/benchmark.h>
 
+#include "context.hpp"
+
 #include "model/model.hpp"
 
 #include "../tests/model/synthetic_cloud.hpp"
@@ -47,4 +49,4 @@ BENCHMARK(BM_BuildModel)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GRASPCELL_BENCHMARK_MAIN()

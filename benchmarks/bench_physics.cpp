@@ -7,6 +7,8 @@
 // BM_DecomposeHacd exists where Bullet Extras' HACD is installed.
 #include <benchmark/benchmark.h>
 
+#include "context.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -331,4 +333,4 @@ BENCHMARK(BM_SettleDemo)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace graspcell
 
-BENCHMARK_MAIN();
+GRASPCELL_BENCHMARK_MAIN()

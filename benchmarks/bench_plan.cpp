@@ -17,6 +17,7 @@
 
 #include "../tests/plan/fixtures.hpp"
 #include "../tests/plan/real_scenes.hpp"
+#include "context.hpp"
 #include "core/worker_pool.hpp"
 
 namespace graspcell {
@@ -457,6 +458,7 @@ BENCHMARK(BM_NormaliseAndScore);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  graspcell::add_build_context();
   benchmark::AddCustomContext("model", "demo: box 0.06x0.04x0.05 + cylinder r0.03 h0.08 as a 24-gon");
   benchmark::AddCustomContext("gripper", "default (scene/gripper.hpp), 5x7 rays per pad");
   benchmark::AddCustomContext("five_object_model", "tests/plan/fixtures.hpp five_object_model(), seed 5");

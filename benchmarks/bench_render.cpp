@@ -3,6 +3,8 @@
 /// Run: bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "context.hpp"
+
 #include <cmath>
 
 #include "parsing/load.hpp"
@@ -67,4 +69,4 @@ BENCHMARK(BM_RenderMesh100k)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 }  // namespace graspcell
 
-BENCHMARK_MAIN();
+GRASPCELL_BENCHMARK_MAIN()

@@ -9,6 +9,8 @@
 /// server's threads.
 #include <benchmark/benchmark.h>
 
+#include "context.hpp"
+
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -97,4 +99,4 @@ BENCHMARK(BM_PlanOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 }  // namespace graspcell
 
-BENCHMARK_MAIN();
+GRASPCELL_BENCHMARK_MAIN()

@@ -5,6 +5,8 @@
 // sensing-cost ratio).
 #include <benchmark/benchmark.h>
 
+#include "context.hpp"
+
 #include <chrono>
 
 #include <opencv2/calib3d.hpp>
@@ -223,4 +225,4 @@ BENCHMARK(BM_SenseGenerated)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GRASPCELL_BENCHMARK_MAIN()
