@@ -100,7 +100,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
         "504":
-          description: Not answered within the deadline (--deadline)
+          description: Not answered within the deadline (--deadline); its work is cancelled at the loop's next cancellation point
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
@@ -146,7 +146,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
         "504":
-          description: Not answered within the deadline (--deadline)
+          description: Not answered within the deadline (--deadline); its work is cancelled at the loop's next cancellation point
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}

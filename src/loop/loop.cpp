@@ -102,7 +102,7 @@ void check_candidate_limit(const SurfaceModel& model, std::size_t grippers, cons
 std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
                                     const LiftProtocol& protocol, int jobs,
-                                    const std::vector<TrialPerturbation>& perturbations) {
+                                    const std::vector<TrialPerturbation>& perturbations, const CancelToken* cancel) {
   if (jobs < 1) throw std::invalid_argument("run_trials: jobs must be >= 1, got " + std::to_string(jobs));
   if (grippers.size() != grasps.size() || (!perturbations.empty() && perturbations.size() != grasps.size())) {
     throw std::invalid_argument("run_trials: one gripper (and perturbation, if any) per grasp expected");
@@ -115,6 +115,7 @@ std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& sett
   WorkerPool pool(std::min<std::size_t>(static_cast<std::size_t>(jobs), std::max<std::size_t>(n, 1)));
   pool.run(n, [&](std::size_t i) {
     try {
+      check_cancelled(cancel, "before a lift trial");
       outcomes[i] = run_lift_trial(scene, settled, *grippers[i], grasps[i], protocol,
                                    perturbations.empty() ? nullptr : &perturbations[i]);
     } catch (...) {
@@ -135,7 +136,8 @@ std::uint64_t verdict_seed(const Scene& scene, const VerdictParams& params, cons
 
 std::vector<Judgement> judge_grasps(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
-                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs) {
+                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs,
+                                    const CancelToken* cancel) {
   if (seeds.size() != grasps.size()) throw std::invalid_argument("judge_grasps: one seed per grasp expected");
   const VerdictParams& vp = protocol.verdict;
   const std::size_t n = grasps.size();
@@ -162,7 +164,7 @@ std::vector<Judgement> judge_grasps(const Scene& scene, const SettledScene& sett
                                    : sample_perturbation(vp, seeds[i], j, scene.objects.size()));
     }
     const std::vector<LiftOutcome> outcomes =
-        run_trials(scene, settled, round_grippers, round_grasps, protocol, jobs, round_errors);
+        run_trials(scene, settled, round_grippers, round_grasps, protocol, jobs, round_errors, cancel);
     for (std::size_t k = 0; k < round.size(); ++k) {
       const auto [i, j] = round[k];
       if (j < 0) {
@@ -285,7 +287,8 @@ class Run {
       seeds.push_back(verdict_seed(in_.scene, in_.protocol.verdict, t, seeds.size()));
     }
     const std::vector<Judgement> judged =
-        judge_grasps(in_.scene, *result_.settled, grippers, grasps, seeds, in_.protocol, request_.trial_jobs);
+        judge_grasps(in_.scene, *result_.settled, grippers, grasps, seeds, in_.protocol, request_.trial_jobs,
+                     request_.cancel.get());
     for (std::size_t i = 0; i < trials.size(); ++i)
       result_.trials.push_back({trials[i], judged[i].nominal, judged[i].verdict});
   }
@@ -331,8 +334,14 @@ LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopG
   Run run(inputs, request, observer);
   LoopResult& r = run.result();
   auto start = std::chrono::steady_clock::now();
+  // The cancellation point before a stage that computes.
+  const auto check = [&](Stage s, bool compute) {
+    if (compute && request.cancel && request.cancel->cancelled())
+      throw Cancelled(std::string("before the ") + stage_name(s) + " stage");
+  };
   // Each stage: take the given output or compute it, then report it.
   const auto stage = [&](Stage s, bool compute, bool is_given, auto&& work) {
+    check(s, compute);
     start = std::chrono::steady_clock::now();
     if (compute) work();
     if (compute || is_given) run.done(s, compute, start);
@@ -345,6 +354,7 @@ LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopG
   r.cloud = std::move(given.cloud);
   stage(Stage::Stereo, p.stereo, r.cloud.has_value(), [&] { run.stereo(); });
   r.model = std::move(given.model);
+  check(Stage::Model, p.model);
   start = std::chrono::steady_clock::now();
   if (p.model) {
     run.model();

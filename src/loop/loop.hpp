@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/cancel.hpp"
 #include "core/errors.hpp"
 #include "core/params.hpp"
 #include "model/model.hpp"
@@ -109,6 +110,10 @@ struct LoopRequest {
   std::optional<ExecuteSelection> selection;
   std::uint64_t selection_seed = 0;
   int trial_jobs = 1;               ///< execute: trial worker threads, >= 1 (outcomes never depend on it)
+  /// Set from another thread to stop the run: checked before each stage and
+  /// before each lift trial (Loop::run throws Cancelled there). Unset or
+  /// absent, it changes nothing.
+  std::shared_ptr<const CancelToken> cancel;
 };
 
 /// Stage outputs given instead of computed (`--from`, `--cloud`, `--grasps`).
@@ -194,7 +199,8 @@ class Loop {
   /// they are. Deterministic in the inputs (timing aside). Throws
   /// LostObjectsError when the settle it runs loses an object, InputError
   /// when the model exceeds the candidate limit or a given grasp names a
-  /// gripper that `inputs` does not hold; other failures of a stage propagate.
+  /// gripper that `inputs` does not hold, Cancelled at the first check of
+  /// request.cancel after it is set; other failures of a stage propagate.
   LoopResult run(const LoopInputs& inputs, const LoopRequest& request, LoopGiven given = {},
                  LoopObserver* observer = nullptr);
 
@@ -208,12 +214,14 @@ class Loop {
 /// protocol) for every i on `jobs` threads (each trial its own world) and
 /// returns the outcomes in input order; they do not depend on `jobs` (except
 /// wall_ms). Rethrows the exception of the lowest-index trial that threw,
-/// after every trial has returned. Throws std::invalid_argument if jobs < 1
+/// after every trial has returned. With `cancel` set, a trial not yet begun
+/// is not run but throws Cancelled. Throws std::invalid_argument if jobs < 1
 /// or the sizes differ.
 std::vector<LiftOutcome> run_trials(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
                                     const LiftProtocol& protocol, int jobs,
-                                    const std::vector<TrialPerturbation>& perturbations = {});
+                                    const std::vector<TrialPerturbation>& perturbations = {},
+                                    const CancelToken* cancel = nullptr);
 
 /// A grasp's nominal trial and its robust verdict.
 struct Judgement {
@@ -232,9 +240,10 @@ std::uint64_t verdict_seed(const Scene& scene, const VerdictParams& params, cons
 /// verdict_settled. Trials run in rounds (every grasp's nominal and first
 /// min_trials, then next_batch more for each unsettled grasp), each round on
 /// `jobs` threads; outcomes do not depend on jobs (wall times aside).
-/// Rethrows as run_trials does.
+/// Rethrows as run_trials does (given `cancel` for every round).
 std::vector<Judgement> judge_grasps(const Scene& scene, const SettledScene& settled,
                                     const std::vector<const GripperSpec*>& grippers, const std::vector<Grasp>& grasps,
-                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs);
+                                    const std::vector<std::uint64_t>& seeds, const LiftProtocol& protocol, int jobs,
+                                    const CancelToken* cancel = nullptr);
 
 }  // namespace graspcell

@@ -74,6 +74,9 @@ cv::Mat decode_image(const std::string& png, const std::string& field) {
   return bgr;
 }
 
+/// The answer of a job cancelled at its deadline (the client was sent a 504 already).
+Answer cancelled_answer(const Cancelled& e) { return {504, error_body(std::string("past the deadline: ") + e.what())}; }
+
 /// The grippers of `cell` that `names` asks for (all when empty), in the order asked.
 std::vector<GripperSpec> chosen_grippers(const std::vector<GripperSpec>& loaded, const std::vector<std::string>& names) {
   if (names.empty()) return loaded;
@@ -131,15 +134,19 @@ Answer input_error_answer(const InputError& e) {
   return {dynamic_cast<const RequestTooLarge*>(&e) ? 413 : 400, error_body(e.what(), e.key(), e.line())};
 }
 
-Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop) {
+Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop,
+                std::shared_ptr<const CancelToken> cancel) {
   try {
     PlanInputs in = plan_inputs(request, cell);
     LoopRequest loop_request;
     loop_request.last = Stage::Plan;
+    loop_request.cancel = std::move(cancel);
     const LoopResult result = loop.run(in.inputs, loop_request, std::move(in.given));
     return {200, plan_response(result, in.inputs.grippers, request.top_k, request.cloud.has_value())};
   } catch (const InputError& e) {
     return input_error_answer(e);
+  } catch (const Cancelled& e) {
+    return cancelled_answer(e);
   } catch (const std::exception& e) {
     return {500, error_body(std::string("internal failure: ") + e.what())};
   }
@@ -180,7 +187,8 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
           {"timing_ms", timing}};
 }
 
-Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop) {
+Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop,
+                   std::shared_ptr<const CancelToken> cancel) {
   try {
     LoopInputs in = cell;
     LoopGiven given;
@@ -195,6 +203,7 @@ Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& 
     }
     LoopRequest loop_request;
     loop_request.last = Stage::Execute;
+    loop_request.cancel = std::move(cancel);
     const LoopResult result = loop.run(in, loop_request, std::move(given));
     json trials = json::array();
     int lifted = 0;
@@ -206,6 +215,8 @@ Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& 
     return {200, {{"trials", trials}, {"lifted", lifted}, {"timing_ms", timing}}};
   } catch (const InputError& e) {
     return input_error_answer(e);
+  } catch (const Cancelled& e) {
+    return cancelled_answer(e);
   } catch (const std::exception& e) {
     return {500, error_body(std::string("internal failure: ") + e.what())};
   }

@@ -3,7 +3,11 @@
 /// files read by the command line's loaders, the loop run (from the given
 /// stereo pair to the plan; or the settle and the given grasps' lift trials),
 /// the answer as JSON (docs/serve.md).
+#include <memory>
+
 #include <nlohmann/json.hpp>
+
+#include "core/cancel.hpp"
 
 #include "loop/loop.hpp"
 #include "serve/request.hpp"
@@ -37,9 +41,11 @@ struct Answer {
 Answer input_error_answer(const InputError& e);
 
 /// Runs POST /v1/plan's work on `loop`: plan_inputs, the loop from the
-/// given pair or cloud to the plan, plan_response. Never throws: bad input is
-/// input_error_answer, any other failure a 500.
-Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop);
+/// given pair or cloud to the plan, plan_response. The loop stops at its
+/// next cancellation point once `cancel` is set (a 504 answer). Never
+/// throws: bad input is input_error_answer, any other failure a 500.
+Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop,
+                std::shared_ptr<const CancelToken> cancel = nullptr);
 
 /// The answer to a plan: the top_k accepted candidates ranked by score (as
 /// select_candidates ranks them), each as grasps.json writes a candidate
@@ -53,7 +59,9 @@ nlohmann::json plan_response(const LoopResult& result, const std::vector<Gripper
 /// lifted as `graspcell execute --grasps` does (robustly when the protocol
 /// says so). 200 with {`trials`: trials.jsonl's rows, `lifted`, `timing_ms`
 /// {settle, execute}}; bad input (a scene whose settle loses an object
-/// included) is input_error_answer, any other failure a 500. Never throws.
-Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop);
+/// included) is input_error_answer, cancelled (as run_plan) a 504, any other
+/// failure a 500. Never throws.
+Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop,
+                   std::shared_ptr<const CancelToken> cancel = nullptr);
 
 }  // namespace graspcell

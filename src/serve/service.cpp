@@ -108,11 +108,13 @@ struct Service::Impl {
   void routes();
   bool authorised(const httplib::Request& req) const;
   void log(const httplib::Request& req, const httplib::Response& res);
-  /// The work of one POST: run on a worker's loop, it gives the answer.
-  using Job = std::function<Answer(Loop&)>;
+  /// The work of one POST: run on a worker's loop, it gives the answer; it
+  /// stops early (Cancelled) once its token is set.
+  using Job = std::function<Answer(Loop&, std::shared_ptr<const CancelToken>)>;
   /// A POST of multipart parts: authorised, admitted (429 when full), its
   /// parts read (413 over max_body_bytes), made into a job by `decode`
-  /// (InputError: 400 or 413), run on a worker within the deadline (504).
+  /// (InputError: 400 or 413), run on a worker within the deadline (504,
+  /// and the job cancelled).
   void post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
             const std::function<Job(std::vector<FormPart>)>& decode);
   /// The multipart parts of a body, reading at most max_body_bytes.
@@ -220,12 +222,15 @@ void Service::Impl::post(const httplib::Request& req, httplib::Response& res, co
   }
   const auto deadline = admitted + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                        std::chrono::duration<double>(options.deadline_s));
-  // The job owns what it touches (the request and its answer; the cell
-  // outlives the queue): past the deadline it may run on after this returns.
+  // The job owns what it touches (the request, its answer and its token;
+  // the cell outlives the queue): past the deadline it runs on after this
+  // returns, until its next cancellation point.
   auto done = std::make_shared<Answer>();
-  const bool answered =
-      queue.run(std::move(ticket), [job = std::move(job), done](Loop& loop) { *done = job(loop); }, deadline);
+  auto cancel = std::make_shared<CancelToken>();
+  const bool answered = queue.run(
+      std::move(ticket), [job = std::move(job), done, cancel](Loop& loop) { *done = job(loop, cancel); }, deadline);
   if (!answered) {
+    cancel->cancel();
     answer(res, 504, error_body("not answered within the deadline of " + detail::fmt(options.deadline_s) + " s"));
     return;
   }
@@ -282,14 +287,18 @@ void Service::Impl::routes() {
                                                const httplib::ContentReader& reader) {
     post(req, res, reader, [&](std::vector<FormPart> parts) -> Job {
       auto request = std::make_shared<const PlanRequest>(decode_plan_request(std::move(parts), options.limits));
-      return [request, &cell_inputs](Loop& loop) { return run_plan(*request, cell_inputs, loop); };
+      return [request, &cell_inputs](Loop& loop, std::shared_ptr<const CancelToken> cancel) {
+        return run_plan(*request, cell_inputs, loop, std::move(cancel));
+      };
     });
   });
   server.Post("/v1/execute", [this, &cell_inputs](const httplib::Request& req, httplib::Response& res,
                                                   const httplib::ContentReader& reader) {
     post(req, res, reader, [&](std::vector<FormPart> parts) -> Job {
       auto request = std::make_shared<const ExecuteRequest>(decode_execute_request(std::move(parts), options.limits));
-      return [request, &cell_inputs](Loop& loop) { return run_execute(*request, cell_inputs, loop); };
+      return [request, &cell_inputs](Loop& loop, std::shared_ptr<const CancelToken> cancel) {
+        return run_execute(*request, cell_inputs, loop, std::move(cancel));
+      };
     });
   });
 }

@@ -42,9 +42,10 @@ class WorkQueue {
 
   /// Runs job(loop) on the next free worker, in submission order, and waits
   /// until it has returned (true) or `deadline` has passed (false): then a
-  /// job not started yet never starts, and a running one runs to its end
-  /// unobserved (the loop has no cancellation point) keeping its ticket.
-  /// The job must catch its own exceptions and own what it touches.
+  /// job not started yet never starts, and a running one runs on unobserved,
+  /// keeping its ticket, until it returns (the caller cancels it: the
+  /// service's jobs stop at the loop's next cancellation point). The job
+  /// must catch its own exceptions and own what it touches.
   bool run(std::shared_ptr<Ticket> ticket, std::function<void(Loop&)> job,
            std::chrono::steady_clock::time_point deadline);
 

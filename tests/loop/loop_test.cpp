@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -197,6 +198,59 @@ TEST_F(DemoLoop, AGraspForAGripperNotLoadedIsAnInputError) {
   t.grasp.gripper = "no_such_gripper";
   given.grasps = std::vector<TrialRequest>{t};
   EXPECT_THROW(Loop().run(*inputs_, LoopRequest{}, given), InputError);
+}
+
+/// Sets its token when the stage it watches ends (a deadline passing then).
+struct CancelAfter : StageLog {
+  CancelAfter(Stage s, std::shared_ptr<CancelToken> t) : stage(s), token(std::move(t)) {}
+  void stage_done(Stage s, bool computed, const LoopResult& result) override {
+    StageLog::stage_done(s, computed, result);
+    if (s == stage) token->cancel();
+  }
+  Stage stage;
+  std::shared_ptr<CancelToken> token;
+};
+
+TEST_F(DemoLoop, ACancelledRunStopsAtTheNextStage) {
+  const auto token = std::make_shared<CancelToken>();
+  LoopRequest request;
+  request.cancel = token;
+  token->cancel();
+  StageLog none;
+  EXPECT_THROW(Loop().run(*inputs_, request, {}, &none), Cancelled);
+  EXPECT_TRUE(none.seen.empty()) << "a token set before the run: no stage runs";
+  // Set when the settle ends: the given grasps' trials never run.
+  const auto late = std::make_shared<CancelToken>();
+  request.cancel = late;
+  CancelAfter settle(Stage::Settle, late);
+  LoopGiven given;
+  given.grasps = std::vector<TrialRequest>{full_->trials[0].request};
+  EXPECT_THROW(Loop().run(*inputs_, request, given, &settle), Cancelled);
+  const std::vector<std::pair<Stage, bool>> settled_only{{Stage::Settle, true}};
+  EXPECT_EQ(settle.seen, settled_only);
+}
+
+TEST_F(DemoLoop, ACancelledTrialRunRunsNoTrial) {
+  const GripperSpec& g = inputs_->grippers[0];
+  const Grasp grasp = full_->trials[0].request.grasp;
+  CancelToken token;
+  token.cancel();
+  EXPECT_THROW(run_trials(inputs_->scene, *full_->settled, {&g, &g}, {grasp, grasp}, inputs_->protocol, 2, {}, &token),
+               Cancelled);
+  EXPECT_THROW(judge_grasps(inputs_->scene, *full_->settled, {&g}, {grasp}, {1}, inputs_->protocol, 1, &token),
+               Cancelled);
+}
+
+TEST_F(DemoLoop, AnUnsetTokenChangesNothing) {
+  LoopRequest request;
+  request.cancel = std::make_shared<CancelToken>();
+  const LoopResult r = Loop().run(*inputs_, request, sensed());
+  ASSERT_EQ(r.trials.size(), 1u);
+  EXPECT_EQ(r.plan->best, full_->plan->best);
+  EXPECT_EQ(r.trials[0].outcome.slip_mm, full_->trials[0].outcome.slip_mm) << "bit for bit";
+  EXPECT_EQ(r.trials[0].outcome.lift_height, full_->trials[0].outcome.lift_height);
+  EXPECT_EQ(r.trials[0].verdict->sim_s, full_->trials[0].verdict->sim_s);
+  EXPECT_EQ(r.trials[0].verdict->successes, full_->trials[0].verdict->successes);
 }
 
 // A settle that loses an object stops the loop at the settle stage with an

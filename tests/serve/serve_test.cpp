@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -425,6 +426,37 @@ TEST(Serve, PastTheDeadlineIs504) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 504);
   documented("post", "/v1/plan", *res);
+}
+
+TEST(Serve, PastTheDeadlineTheRunningWorkIsCancelled) {
+  // One worker and one place in the queue. A lifts every accepted grasp of
+  // the demo plan with robust verdicts: many times the deadline of work.
+  // Past its deadline it is cancelled, so B, a plan posted after A's 504,
+  // runs at once and is answered within its own deadline; without the
+  // cancellation B would wait for all of A's trials and get a 504 too.
+  const DemoPair& pair = demo_pair();
+  const fs::path grasps = pair.dir / "all_grasps.json";
+  std::ofstream(grasps) << to_json(grasps_record(pair.plan, demo_inputs().grippers)).dump();
+  ServeOptions options;
+  options.queue = 1;
+  options.deadline_s = 4;
+  TestServer server(options);
+  const httplib::MultipartFormDataItems form = {
+      {"scene", testing::slurp(kSource / "scenes/demo.yaml"), "demo.yaml", "application/x-yaml"},
+      {"grasps", testing::slurp(grasps), "grasps.json", "application/json"}};
+  std::optional<httplib::Response> a;
+  std::thread client_a([&] {
+    if (const auto res = server.client().Post("/v1/execute", form)) a = *res;
+  });
+  EXPECT_TRUE(server.wait_for("running", 1)) << "A runs on the worker before its deadline";
+  client_a.join();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->status, 504);
+  documented("post", "/v1/execute", *a);
+  const auto b = server.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->status, 200) << b->body.substr(0, 300);
+  EXPECT_TRUE(server.wait_for("admitted", 0));
 }
 
 TEST(Serve, ExecuteLiftsTheGivenGraspsAsTheLoopDoes) {
