@@ -118,7 +118,11 @@ paths:
                 scene:
                   type: string
                   format: binary
-                  description: "A scene file (docs/formats.md); its grippers are the server's, and mesh paths resolve against a private temporary folder, so mesh objects need absolute paths"
+                  description: "A scene file (docs/formats.md): its relative paths resolve as if it lay in the server's scenes/ folder, and its trials use the server's grippers. With `experiment`: a scene id of that experiment (a scene file's stem, or gen-NNNNNN for a generated scene) or its 0-based index in experiment order, resolved as `graspcell experiment` resolves it"
+                experiment:
+                  type: string
+                  pattern: "^[^/].*\\.yaml$"
+                  description: "An experiment file of the server's scenes/experiments/ folder, relative to it, without `..` (e.g. smoke.yaml): then `scene` names one of its scenes"
                 grasps:
                   type: string
                   format: binary

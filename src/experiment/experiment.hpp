@@ -108,6 +108,19 @@ struct SceneJob {
 /// scene seed; 1-3 draw its object count, pile flag and mesh folder).
 std::uint64_t scene_draw_seed(std::uint64_t scene_seed, int draw);
 
+/// The scene file text of draw `draw` of the generated scene `job` of
+/// `spec`, as `graspcell experiment` writes DIR/scenes/<id>.yaml for that
+/// draw: generate_scene_yaml with the seed scene_draw_seed(job.seed, draw),
+/// the job's drawn object count, pile flag and mesh folder, and the spec's
+/// generated settings and grippers. Throws LayoutDoesNotFit
+/// (scenegen/generate.hpp) when that draw's objects do not fit apart.
+std::string generated_scene_yaml(const ExperimentSpec& spec, const SceneJob& job, int draw);
+
+/// True for the errors of a draw that an experiment draws again (at most
+/// ExperimentLimits::max_scene_draws draws): LayoutDoesNotFit, and
+/// LostObjectsError from its settle.
+bool is_redrawn(const InputError& error);
+
 /// Every scene of the experiment, ids unique. Scene files keep their own
 /// seed (filled in when run). Generated files go to `out_dir`/scenes/.
 std::vector<SceneJob> experiment_scenes(const ExperimentSpec& spec, const std::filesystem::path& out_dir);

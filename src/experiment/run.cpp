@@ -94,27 +94,10 @@ class SceneRowObserver : public LoopObserver {
   std::map<std::string, double>& timing_;
 };
 
-/// Writes a generated scene's file (job.file) from the draw seed `seed` and
-/// records its origin in the scene row.
-void write_generated_scene(const SceneJob& job, std::uint64_t seed, const GeneratedScenes& generated,
-                           const std::vector<fs::path>& grippers, SceneRecord& summary) {
-  GenerateOptions options;
-  options.seed = seed;
-  options.objects = job.objects;
-  options.pile = job.pile;
-  options.bagged_fraction = generated.bagged_fraction;
-  options.kinds = generated.kinds;
-  options.mesh_dir = job.mesh_dir;
-  options.mesh_names = generated.mesh_names;
-  options.mesh_fraction = generated.mesh_fraction;
-  options.projector = generated.projector;
-  options.focal_length = generated.focal_length;
-  options.baseline = generated.baseline;
-  options.scale_min = generated.scale_min;
-  options.scale_max = generated.scale_max;
-  options.thin_fraction = generated.thin_fraction;
-  options.grippers = grippers;
-  write_text(job.file, generate_scene_yaml(options));
+/// Writes a generated scene's file (job.file) of draw `draw` and records
+/// its origin in the scene row.
+void write_generated_scene(const ExperimentSpec& spec, const SceneJob& job, int draw, SceneRecord& summary) {
+  write_text(job.file, generated_scene_yaml(spec, job, draw));
   summary.generation_index = job.generation_index;
   if (!job.mesh_dir.empty()) summary.mesh_dir = job.mesh_dir.string();
 }
@@ -169,7 +152,7 @@ SceneRun run_drawn_scene(const SceneJob& job, const RunInputs& in, Loop& loop, c
     try {
       if (job.generated) {
         summary.draws = draw + 1;
-        write_generated_scene(job, scene_draw_seed(job.seed, draw), *in.spec.generated, in.spec.grippers, summary);
+        write_generated_scene(in.spec, job, draw, summary);
       }
       SceneRun run{scene_inputs(job, in), {}};
       timing["load"] += ms_since(t);  // generation, scene file, meshes, grippers
@@ -177,8 +160,7 @@ SceneRun run_drawn_scene(const SceneJob& job, const RunInputs& in, Loop& loop, c
       run.result = loop.run(run.inputs, request, {}, &observer);
       return run;
     } catch (const InputError& e) {
-      const bool redraw = dynamic_cast<const LayoutDoesNotFit*>(&e) || dynamic_cast<const LostObjectsError*>(&e);
-      if (!job.generated || !redraw) throw;
+      if (!job.generated || !is_redrawn(e)) throw;
       if (draw + 1 == ExperimentLimits::max_scene_draws)
         throw std::runtime_error("no draw of " + std::to_string(draw + 1) + " gave a scene; the last: " + e.what());
     }
@@ -534,6 +516,31 @@ std::string finish_results(const ExperimentRequest& request, const RunInputs& in
 }
 
 }  // namespace
+
+std::string generated_scene_yaml(const ExperimentSpec& spec, const SceneJob& job, int draw) {
+  const GeneratedScenes& generated = *spec.generated;
+  GenerateOptions options;
+  options.seed = scene_draw_seed(job.seed, draw);
+  options.objects = job.objects;
+  options.pile = job.pile;
+  options.bagged_fraction = generated.bagged_fraction;
+  options.kinds = generated.kinds;
+  options.mesh_dir = job.mesh_dir;
+  options.mesh_names = generated.mesh_names;
+  options.mesh_fraction = generated.mesh_fraction;
+  options.projector = generated.projector;
+  options.focal_length = generated.focal_length;
+  options.baseline = generated.baseline;
+  options.scale_min = generated.scale_min;
+  options.scale_max = generated.scale_max;
+  options.thin_fraction = generated.thin_fraction;
+  options.grippers = spec.grippers;
+  return generate_scene_yaml(options);
+}
+
+bool is_redrawn(const InputError& error) {
+  return dynamic_cast<const LayoutDoesNotFit*>(&error) || dynamic_cast<const LostObjectsError*>(&error);
+}
 
 int run_experiment(const ExperimentRequest& request, std::ostream& out, std::ostream& log) {
   const auto start = std::chrono::steady_clock::now();

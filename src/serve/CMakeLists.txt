@@ -7,6 +7,6 @@ target_include_directories(graspcell_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(graspcell_serve
   PUBLIC graspcell_loop graspcell_core
   PRIVATE graspcell_version
-  PRIVATE graspcell_io graspcell_parsing graspcell_records PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  PRIVATE graspcell_experiment graspcell_io graspcell_parsing graspcell_records PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
           opencv_imgcodecs opencv_imgproc Threads::Threads)
 graspcell_warnings(graspcell_serve)

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/data_dir.hpp"
+#include "experiment/experiment.hpp"
 #include "io/io.hpp"
 #include "loop/given_grasps.hpp"
 #include "parsing/load.hpp"
@@ -76,6 +77,55 @@ cv::Mat decode_image(const std::string& png, const std::string& field) {
 
 /// The answer of a job cancelled at its deadline (the client was sent a 504 already).
 Answer cancelled_answer(const Cancelled& e) { return {504, error_body(std::string("past the deadline: ") + e.what())}; }
+
+/// The loop given `grasps` to execute.
+LoopGiven given_grasps(std::vector<TrialRequest> grasps) {
+  LoopGiven given;
+  given.grasps = std::move(grasps);
+  return given;
+}
+
+/// The scene `ref.scene` of the shipped experiment `ref.experiment`, or InputError naming the field.
+SceneJob experiment_scene_job(const ExperimentSpec& spec, const ExperimentScene& ref) {
+  const std::vector<SceneJob> jobs = experiment_scenes(spec, fs::path());
+  const bool index = !ref.scene.empty() && ref.scene.size() < 10 &&
+                     ref.scene.find_first_not_of("0123456789") == std::string::npos;
+  for (const SceneJob& job : jobs)
+    if (job.id == ref.scene || (index && job.index == std::stoi(ref.scene))) return job;
+  if (jobs.empty()) throw InputError("", 0, "scene", "experiment '" + ref.experiment + "' has no scenes");
+  throw InputError("", 0, "scene",
+                   "experiment '" + ref.experiment + "' has no scene '" + ref.scene + "' (ids: " + jobs.front().id +
+                       " .. " + jobs.back().id + ", or indices 0 .. " + std::to_string(jobs.size() - 1) + ")");
+}
+
+/// Executes `grasps` in the scene `ref` names, resolved as `graspcell
+/// experiment` resolves it: a scene file is loaded as it is; a generated
+/// scene is drawn from its first draw seed, and drawn again from the next
+/// (up to ExperimentLimits::max_scene_draws) when its objects do not fit
+/// apart or its settle (with the parameters of `in`) loses one.
+LoopResult run_experiment_scene(const ExperimentScene& ref, LoopInputs& in, std::vector<TrialRequest> grasps,
+                                const LoopRequest& request, Loop& loop) {
+  const fs::path file = data_dir() / "scenes/experiments" / ref.experiment;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError("", 0, "experiment", "the server has no experiment '" + ref.experiment + "' in scenes/experiments/");
+  const ExperimentSpec spec = load_experiment(file);
+  const SceneJob job = experiment_scene_job(spec, ref);
+  if (!job.generated) {
+    in.scene = load_scene(job.file);
+    return loop.run(in, request, given_grasps(std::move(grasps)));
+  }
+  const RequestFolder folder;
+  for (int draw = 0;; ++draw) {
+    try {
+      const RequestFile scene{generated_scene_yaml(spec, job, draw), ref.experiment + ":" + job.id};
+      in.scene = load_part(folder, job.id + ".yaml", scene, [](const fs::path& f) { return load_scene(f); });
+      return loop.run(in, request, given_grasps(grasps));
+    } catch (const InputError& e) {
+      if (!is_redrawn(e) || draw + 1 == ExperimentLimits::max_scene_draws) throw;
+    }
+  }
+}
 
 /// The grippers of `cell` that `names` asks for (all when empty), in the order asked.
 std::vector<GripperSpec> chosen_grippers(const std::vector<GripperSpec>& loaded, const std::vector<std::string>& names) {
@@ -191,20 +241,23 @@ Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& 
                    std::shared_ptr<const CancelToken> cancel) {
   try {
     LoopInputs in = cell;
-    LoopGiven given;
+    std::vector<TrialRequest> grasps;
     {
       const RequestFolder folder;
       // Its relative paths (grippers, meshes) resolve as from the shipped scenes folder.
       const fs::path scenes = data_dir() / "scenes";
-      in.scene = load_part(folder, "scene.yaml", request.scene,
-                           [&](const fs::path& file) { return load_scene(file, scenes); });
-      given.grasps = load_part(folder, request.grasps_are_json ? "grasps.json" : "grasps.csv", request.grasps,
-                               [&](const fs::path& file) { return read_given_grasps(file, in.grippers, request.top); });
+      if (!request.experiment)
+        in.scene = load_part(folder, "scene.yaml", request.scene,
+                             [&](const fs::path& file) { return load_scene(file, scenes); });
+      grasps = load_part(folder, request.grasps_are_json ? "grasps.json" : "grasps.csv", request.grasps,
+                         [&](const fs::path& file) { return read_given_grasps(file, in.grippers, request.top); });
     }
     LoopRequest loop_request;
     loop_request.last = Stage::Execute;
     loop_request.cancel = std::move(cancel);
-    const LoopResult result = loop.run(in, loop_request, std::move(given));
+    const LoopResult result = request.experiment
+                                  ? run_experiment_scene(*request.experiment, in, std::move(grasps), loop_request, loop)
+                                  : loop.run(in, loop_request, given_grasps(std::move(grasps)));
     json trials = json::array();
     int lifted = 0;
     for (std::size_t i = 0; i < result.trials.size(); ++i) {

@@ -12,7 +12,7 @@ namespace {
 
 /// The fields of POST /v1/plan and of POST /v1/execute.
 const std::vector<std::string> kPlanFields = {"left", "right", "camera", "cloud", "weights", "grippers", "top_k"};
-const std::vector<std::string> kExecuteFields = {"scene", "grasps", "top"};
+const std::vector<std::string> kExecuteFields = {"scene", "grasps", "top", "experiment"};
 
 /// The parts by name: each one of `fields`, given once and not empty.
 std::map<std::string, FormPart*> parts_by_name(std::vector<FormPart>& parts, const std::vector<std::string>& fields) {
@@ -108,6 +108,24 @@ bool named_first(const FormPart& part, const std::string& first, const std::stri
   return ext == first;
 }
 
+/// The `experiment` part's path: relative, ending .yaml, without `..` or empty components.
+std::string experiment_path(const FormPart& part) {
+  const std::string& path = part.content;
+  const std::string message = "expected an experiment file under the server's scenes/experiments/, e.g. smoke.yaml";
+  const bool yaml = path.size() > 5 && path.compare(path.size() - 5, 5, ".yaml") == 0;
+  if (!yaml || path.front() == '/' || path.find('\0') != std::string::npos)
+    throw InputError(part.filename, 0, part.name, message);
+  for (std::size_t start = 0; start <= path.size();) {
+    std::size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    const std::string component = path.substr(start, end - start);
+    if (component.empty() || component == "." || component == "..")
+      throw InputError(part.filename, 0, part.name, message);
+    start = end + 1;
+  }
+  return path;
+}
+
 }  // namespace
 
 PngSize png_size(const std::string& bytes, const std::string& field) {
@@ -148,7 +166,10 @@ ExecuteRequest decode_execute_request(std::vector<FormPart> parts, const Request
     if (by_name.count(name) == 0) throw InputError("", 0, name, "missing (execute needs scene and grasps)");
   ExecuteRequest request;
   request.grasps_are_json = named_first(*by_name.at("grasps"), "json", "csv");
-  request.scene = file_of(*by_name.at("scene"));
+  if (by_name.count("experiment") > 0)
+    request.experiment = ExperimentScene{experiment_path(*by_name.at("experiment")), by_name.at("scene")->content};
+  else
+    request.scene = file_of(*by_name.at("scene"));
   request.grasps = file_of(*by_name.at("grasps"));
   if (by_name.count("top") > 0) request.top = top_k(*by_name.at("top"), limits);
   return request;

@@ -57,9 +57,16 @@ struct PlanRequest {
   int top_k = 5;                        ///< ranked grasps to return, in [1, RequestLimits::max_top_k]
 };
 
+/// A scene of an experiment file the server ships, by its id.
+struct ExperimentScene {
+  std::string experiment;  ///< the file, relative to the server's scenes/experiments/ (no `..`), e.g. "smoke.yaml"
+  std::string scene;       ///< its scene id ("demo", "gen-000001") or its 0-based index in experiment order
+};
+
 /// POST /v1/execute, decoded: a scene to settle and the grasps to lift in it.
 struct ExecuteRequest {
-  RequestFile scene;          ///< a scene file (docs/formats.md); its grippers are the server's
+  RequestFile scene;          ///< a scene file (docs/formats.md); its grippers are the server's (unset with experiment)
+  std::optional<ExperimentScene> experiment;  ///< instead of a scene file: that experiment's scene
   RequestFile grasps;         ///< grasps.json or another planner's CSV (docs/physics.md, "Batch execution")
   bool grasps_are_json = false;  ///< the grasps part is named *.json, else *.csv
   std::optional<int> top;     ///< only the first K grasps, in [1, RequestLimits::max_top_k]
@@ -85,9 +92,11 @@ PngSize png_size(const std::string& bytes, const std::string& field);
 PlanRequest decode_plan_request(std::vector<FormPart> parts, const RequestLimits& limits);
 
 /// Decodes the parts of a POST /v1/execute body: `scene` and `grasps` (a
-/// file named *.json or *.csv), optional `top` (a decimal integer). Unknown,
-/// repeated, missing or empty parts and malformed values throw InputError
-/// whose key is the part's name. Pure; the parts' bytes are moved, not copied.
+/// file named *.json or *.csv), optional `top` (a decimal integer). With
+/// `experiment` (a relative path ending .yaml, no `..`), `scene` is a scene
+/// id or index of that experiment instead of a file. Unknown, repeated,
+/// missing or empty parts and malformed values throw InputError whose key is
+/// the part's name. Pure; the parts' bytes are moved, not copied.
 ExecuteRequest decode_execute_request(std::vector<FormPart> parts, const RequestLimits& limits);
 
 }  // namespace graspcell

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "../cli/cli_harness.hpp"
 #include "openapi_check.hpp"
@@ -83,7 +84,8 @@ const DemoPair& demo_pair() {
 /// A Service serving on its own thread until the test ends.
 class TestServer {
  public:
-  explicit TestServer(ServeOptions options = {}) : service_(with_port_zero(options), demo_inputs(), log_) {
+  explicit TestServer(ServeOptions options = {}, LoopInputs cell = demo_inputs())
+      : service_(with_port_zero(options), std::move(cell), log_) {
     port_ = service_.bind();
     thread_ = std::thread([this] { service_.serve(); });
   }
@@ -491,6 +493,56 @@ TEST(Serve, ExecuteLiftsTheGivenGraspsAsTheLoopDoes) {
   EXPECT_EQ(body["lifted"], lifted);
   EXPECT_EQ(body["trials"][0]["candidate"], *pair.plan.best);
   EXPECT_GT(lifted, 0);  // the demo's best grasp lifts its box
+}
+
+TEST(Serve, ExecuteOfAnExperimentsSceneIsThatOfItsWrittenSceneFile) {
+  // The scene files `graspcell experiment` writes for smoke.yaml's generated
+  // scenes: run on a copy of it without its scene file, executing one
+  // candidate (what it generates depends only on its seed, `generated:` and
+  // grippers, all kept). Each written file posted, and the scene posted by
+  // id (and by index): the same trial rows.
+  const fs::path dir = testing::make_temp_dir("serve_experiment");
+  YAML::Node smoke = YAML::LoadFile((kSource / "scenes/experiments/smoke.yaml").string());
+  smoke.remove("scenes");
+  smoke["grippers"][0] = (kSource / "scenes/experiments" / smoke["grippers"][0].as<std::string>()).string();
+  smoke["execute"]["top"] = 1;
+  smoke["execute"]["sample"] = 0;
+  std::ofstream(dir / "generated_only.yaml") << YAML::Dump(smoke);
+  const testing::Result run =
+      testing::run_graspcell("experiment " + (dir / "generated_only.yaml").string() + " --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  LoopInputs cell = demo_inputs();
+  cell.protocol.verdict.max_trials = 0;  // the nominal trials suffice to compare
+  TestServer server({}, cell);
+  const std::string grasps = "px,py,pz,ax,ay,az,bx,by,bz,width,gripper\n"
+                             "0,0,0.03,0,0,-1,0,1,0,0.08,two_one_flat\n0.05,-0.04,0.02,0,0,-1,1,0,0,0.06,two_one_flat\n";
+  const auto execute = [&](const httplib::MultipartFormDataItems& scene) {
+    httplib::MultipartFormDataItems form = scene;
+    form.push_back({"grasps", grasps, "grasps.csv", "text/csv"});
+    const auto res = server.client().Post("/v1/execute", form);
+    EXPECT_TRUE(res);
+    if (!res) return json();
+    EXPECT_EQ(res->status, 200) << res->body.substr(0, 300);
+    return documented("post", "/v1/execute", *res)["trials"];
+  };
+  const json zero = execute({{"scene", testing::slurp(dir / "run/scenes/gen-000000.yaml"), "gen-000000.yaml", ""}});
+  const json one = execute({{"scene", testing::slurp(dir / "run/scenes/gen-000001.yaml"), "gen-000001.yaml", ""}});
+  ASSERT_EQ(zero.size(), 2u);
+  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000000", "", ""}}), zero);
+  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000001", "", ""}}), one);
+  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "2", "", ""}}), one)
+      << "smoke.yaml's scenes in order: demo, gen-000000, gen-000001";
+  const auto bad = [&](const std::string& experiment, const std::string& scene) {
+    const auto res = server.client().Post(
+        "/v1/execute", {{"experiment", experiment, "", ""}, {"scene", scene, "", ""}, {"grasps", grasps, "g.csv", ""}});
+    EXPECT_TRUE(res);
+    EXPECT_EQ(res ? res->status : 0, 400);
+    return res ? documented("post", "/v1/execute", *res)["field"] : json();
+  };
+  EXPECT_EQ(bad("smoke.yaml", "gen-000002"), "scene");
+  EXPECT_EQ(bad("../demo.yaml", "demo"), "experiment");
+  EXPECT_EQ(bad("no_such.yaml", "demo"), "experiment");
+  fs::remove_all(dir);
 }
 
 TEST(Serve, ExecuteBadInputIs400NamingThePartLineAndKey) {
