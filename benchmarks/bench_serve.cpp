@@ -1,12 +1,19 @@
 /// graspcell serve's overhead over calling the loop in process, on the demo
 /// scene's stereo pair (rendered once, outside the timed loops):
-/// BM_PlanInProcess runs the loop from the decoded frame to the plan, as a
-/// front end in the same process would; BM_PlanOverHttp posts the pair's
-/// PNGs and camera file to a Service on 127.0.0.1 (port chosen by the OS,
-/// one worker) and reads the answer. Their difference is what the service
-/// adds: the HTTP exchange, the multipart body, the PNG decoding, the camera
-/// file, the answer's JSON. Wall time (UseRealTime): the work runs on the
-/// server's threads.
+/// BM_PlanInProcessFromFiles reads the pair's PNGs and camera file from disk
+/// and runs the loop to the plan, as `graspcell plan` does from the files a
+/// render wrote (the like-for-like baseline: the service decodes the same
+/// PNGs and reads the same camera file); BM_PlanInProcess runs the loop from
+/// the decoded frame alone; BM_PlanOverHttp posts the PNGs and camera file
+/// to a Service on 127.0.0.1 (port chosen by the OS, one worker) and reads
+/// the answer; BM_ExchangeOverHttp posts the same body refused once read
+/// (the HTTP exchange and multipart parsing alone, client side included).
+/// BM_PlanOverHttp minus BM_PlanInProcessFromFiles is what the service
+/// adds: the exchange, the temporary camera file, the answer's JSON. Time
+/// is wall time (UseRealTime: the work runs on the server's threads), CPU
+/// the whole process's (MeasureProcessCPUTime: client, server and loop
+/// threads), which depends far less on other load of the machine. Every
+/// benchmark runs with the service's allocator setting (keep_freed_memory).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -31,11 +38,14 @@ LoopInputs demo_inputs() {
                           kSource / "scenes/config/lift_protocol.yaml");
 }
 
-/// The demo scene's rendered pair, as frames and as the files a client posts.
+/// The demo scene's rendered pair, as frames, as the files a client posts
+/// and as files on disk (removed at exit).
 struct Pair {
   LoopInputs inputs = demo_inputs();
   StereoFrame frame;
   std::string left_png, right_png, camera_yaml;
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspcell_bench_serve";
+  ~Pair() { std::filesystem::remove_all(dir); }
 };
 
 const Pair& pair() {
@@ -45,16 +55,17 @@ const Pair& pair() {
     request.last = Stage::Render;
     request.ground_truth = false;
     q.frame = *Loop().run(q.inputs, request).frame;
-    std::vector<uchar> bytes;
-    cv::imencode(".png", q.frame.left, bytes);
-    q.left_png.assign(bytes.begin(), bytes.end());
-    cv::imencode(".png", q.frame.right, bytes);
-    q.right_png.assign(bytes.begin(), bytes.end());
-    const std::filesystem::path camera = std::filesystem::temp_directory_path() / "graspcell_bench_serve_camera.yaml";
-    write_camera(camera, q.inputs.scene.rig);
-    std::ifstream in(camera, std::ios::binary);
-    q.camera_yaml.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    std::filesystem::remove(camera);
+    std::filesystem::create_directories(q.dir);
+    write_image(q.dir / "left.png", q.frame.left);
+    write_image(q.dir / "right.png", q.frame.right);
+    write_camera(q.dir / "camera.yaml", q.inputs.scene.rig);
+    const auto slurp = [](const std::filesystem::path& file) {
+      std::ifstream in(file, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    q.left_png = slurp(q.dir / "left.png");
+    q.right_png = slurp(q.dir / "right.png");
+    q.camera_yaml = slurp(q.dir / "camera.yaml");
     return q;
   }();
   return p;
@@ -71,9 +82,28 @@ void BM_PlanInProcess(benchmark::State& state) {
     benchmark::DoNotOptimize(loop.run(p.inputs, request, std::move(given)).plan->best);
   }
 }
-BENCHMARK(BM_PlanInProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-void BM_PlanOverHttp(benchmark::State& state) {
+void BM_PlanInProcessFromFiles(benchmark::State& state) {
+  const Pair& p = pair();
+  Loop loop;
+  LoopRequest request;
+  request.last = Stage::Plan;
+  LoopInputs inputs = p.inputs;
+  for (auto _ : state) {
+    inputs.scene.rig = read_camera(p.dir / "camera.yaml");
+    LoopGiven given;
+    given.frame = StereoFrame{};
+    given.frame->left = read_image(p.dir / "left.png");
+    given.frame->right = read_image(p.dir / "right.png");
+    benchmark::DoNotOptimize(loop.run(inputs, request, std::move(given)).plan->best);
+  }
+}
+BENCHMARK(BM_PlanInProcessFromFiles)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+/// Posts the pair (and `extra` parts) to a Service on loopback for every
+/// iteration; each answer must have `status`.
+void post_pair(benchmark::State& state, const httplib::MultipartFormDataItems& extra, int status) {
   const Pair& p = pair();
   ServeOptions options;
   options.port = 0;
@@ -82,19 +112,36 @@ void BM_PlanOverHttp(benchmark::State& state) {
   const int port = service.bind();
   std::thread server([&] { service.serve(); });
   httplib::Client client("127.0.0.1", port);
-  const httplib::MultipartFormDataItems form = {{"left", p.left_png, "left.png", "image/png"},
-                                                {"right", p.right_png, "right.png", "image/png"},
-                                                {"camera", p.camera_yaml, "camera.yaml", ""}};
+  httplib::MultipartFormDataItems form = {{"left", p.left_png, "left.png", "image/png"},
+                                          {"right", p.right_png, "right.png", "image/png"},
+                                          {"camera", p.camera_yaml, "camera.yaml", ""}};
+  form.insert(form.end(), extra.begin(), extra.end());
   for (auto _ : state) {
     const auto res = client.Post("/v1/plan", form);
-    if (!res || res->status != 200) state.SkipWithError("POST /v1/plan failed");
+    if (!res || res->status != status) state.SkipWithError("POST /v1/plan: unexpected answer");
   }
   service.stop();
   server.join();
 }
-BENCHMARK(BM_PlanOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PlanOverHttp(benchmark::State& state) { post_pair(state, {}, 200); }
+BENCHMARK(BM_PlanOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+/// The exchange alone: the same body with `top_k=0`, refused (400) once read
+/// and decoded, before any image decoding, camera file or loop.
+void BM_ExchangeOverHttp(benchmark::State& state) { post_pair(state, {{"top_k", "0", "", ""}}, 400); }
+BENCHMARK(BM_ExchangeOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace graspcell
 
-BENCHMARK_MAIN();
+// Every benchmark runs with the allocator setting the service makes
+// (keep_freed_memory), in process too, so that they compare like for like.
+int main(int argc, char** argv) {
+  graspcell::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,6 +1,7 @@
 #include "serve/service.hpp"
 
 #include <arpa/inet.h>
+#include <malloc.h>
 
 #include <atomic>
 #include <chrono>
@@ -303,8 +304,14 @@ void Service::Impl::routes() {
   });
 }
 
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);   // bytes, glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);  // bytes
+}
+
 Service::Service(ServeOptions options, LoopInputs cell, std::ostream& access_log) {
   validate(options);
+  keep_freed_memory();
   // What lies on the platform now is what a request's images show.
   cell.scene.objects.clear();
   impl_ = std::make_unique<Impl>(std::move(options), std::move(cell), access_log);

@@ -40,6 +40,15 @@ bool is_loopback(const std::string& host);
 /// token file. Throws InputError naming the option.
 void validate(const ServeOptions& options);
 
+/// Makes the process's allocator (glibc malloc) keep the memory a request
+/// frees for the next one: blocks up to 32 MB come from the heap (mmap
+/// threshold) and the heap is not trimmed below 256 MB of free space. By
+/// default glibc returns the images and buffers of each plan to the system
+/// and faults them back in on the next, which costs about a third of a
+/// plan's CPU on the development VM (docs/serve.md, "Overhead"). The price:
+/// the process keeps its peak memory. Process-wide; the Service calls it.
+void keep_freed_memory();
+
 /// The service: an HTTP server over `cell`, the workcell's inputs. Its
 /// scene gives the platform, obstacles, sensor and model settings (its
 /// objects are not used: a plan request's images show what lies on the
@@ -48,7 +57,8 @@ void validate(const ServeOptions& options);
 class Service {
  public:
   /// Validates `options` and reads the token file (InputError). Access-log
-  /// lines go to `access_log` (one JSON object per line, flushed).
+  /// lines go to `access_log` (one JSON object per line, flushed). Calls
+  /// keep_freed_memory().
   Service(ServeOptions options, LoopInputs cell, std::ostream& access_log);
   ~Service();
   Service(const Service&) = delete;
