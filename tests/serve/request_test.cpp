@@ -1,8 +1,10 @@
-// decode_plan_request and png_size on hand-made parts, and WorkQueue's
-// admission with jobs that wait for the test (no clock in any assertion).
+// decode_plan_request, decode_execute_request and png_size on hand-made
+// parts, and WorkQueue's admission with jobs that wait for the test (no
+// clock in any assertion).
 #include <future>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -104,6 +106,28 @@ TEST(DecodePlanRequest, ImagesOverThePixelLimitAreTooLarge) {
   EXPECT_THROW(decode_plan_request(pair_parts(), limits), RequestTooLarge);
   limits.max_image_pixels = 640 * 480;
   EXPECT_NO_THROW(decode_plan_request(pair_parts(), limits));
+}
+
+TEST(DecodeExecuteRequest, AnExperimentMakesTheSceneAnIdAndMustStayInItsFolder) {
+  const auto parts = [](const std::string& experiment) {
+    return std::vector<FormPart>{{"experiment", "", experiment}, {"scene", "", "gen-000001"},
+                                 {"grasps", "g.csv", "px\n"}};
+  };
+  const ExecuteRequest r = decode_execute_request(parts("sub/smoke.yaml"), {});
+  ASSERT_TRUE(r.experiment.has_value());
+  EXPECT_EQ(r.experiment->experiment, "sub/smoke.yaml");
+  EXPECT_EQ(r.experiment->scene, "gen-000001");
+  EXPECT_TRUE(r.scene.content.empty());
+  const std::vector<std::string> outside = {"../demo.yaml", "/etc/smoke.yaml", "a/../../x.yaml", "a//b.yaml",
+                                            "./x.yaml",     "smoke.yml",       std::string("a\0b.yaml", 8)};
+  for (const std::string& bad : outside) {
+    try {
+      decode_execute_request(parts(bad), {});
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "experiment") << bad;
+    }
+  }
 }
 
 TEST(WorkQueue, AdmitsWorkersPlusQueueThenRefuses) {

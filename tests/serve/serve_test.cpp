@@ -514,24 +514,39 @@ TEST(Serve, ExecuteOfAnExperimentsSceneIsThatOfItsWrittenSceneFile) {
   LoopInputs cell = demo_inputs();
   cell.protocol.verdict.max_trials = 0;  // the nominal trials suffice to compare
   TestServer server({}, cell);
-  const std::string grasps = "px,py,pz,ax,ay,az,bx,by,bz,width,gripper\n"
-                             "0,0,0.03,0,0,-1,0,1,0,0.08,two_one_flat\n0.05,-0.04,0.02,0,0,-1,1,0,0,0.06,two_one_flat\n";
-  const auto execute = [&](const httplib::MultipartFormDataItems& scene) {
+  // Each written scene's own plan (in process), its best two grasps posted.
+  const auto planned = [&](const std::string& id) {
+    const LoopInputs in = load_loop_inputs(dir / "run/scenes" / (id + ".yaml"), {}, kSource / "scenes/config/weights.yaml",
+                                           kSource / "scenes/config/lift_protocol.yaml");
+    LoopRequest request;
+    request.last = Stage::Plan;
+    return to_json(grasps_record(*Loop().run(in, request).plan, in.grippers)).dump();
+  };
+  const auto execute = [&](const httplib::MultipartFormDataItems& scene, const std::string& grasps) {
     httplib::MultipartFormDataItems form = scene;
-    form.push_back({"grasps", grasps, "grasps.csv", "text/csv"});
+    form.push_back({"grasps", grasps, "grasps.json", "application/json"});
+    form.push_back({"top", "2", "", ""});
     const auto res = server.client().Post("/v1/execute", form);
     EXPECT_TRUE(res);
     if (!res) return json();
     EXPECT_EQ(res->status, 200) << res->body.substr(0, 300);
-    return documented("post", "/v1/execute", *res)["trials"];
+    return documented("post", "/v1/execute", *res);
   };
-  const json zero = execute({{"scene", testing::slurp(dir / "run/scenes/gen-000000.yaml"), "gen-000000.yaml", ""}});
-  const json one = execute({{"scene", testing::slurp(dir / "run/scenes/gen-000001.yaml"), "gen-000001.yaml", ""}});
-  ASSERT_EQ(zero.size(), 2u);
-  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000000", "", ""}}), zero);
-  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000001", "", ""}}), one);
-  EXPECT_EQ(execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "2", "", ""}}), one)
-      << "smoke.yaml's scenes in order: demo, gen-000000, gen-000001";
+  const std::string grasps_zero = planned("gen-000000"), grasps_one = planned("gen-000001");
+  const json zero =
+      execute({{"scene", testing::slurp(dir / "run/scenes/gen-000000.yaml"), "gen-000000.yaml", ""}}, grasps_zero);
+  const json one =
+      execute({{"scene", testing::slurp(dir / "run/scenes/gen-000001.yaml"), "gen-000001.yaml", ""}}, grasps_one);
+  ASSERT_EQ(zero["trials"].size(), 2u);
+  ASSERT_EQ(one["trials"].size(), 2u);
+  EXPECT_GT(zero["lifted"].get<int>() + one["lifted"].get<int>(), 0) << "planned grasps lift in those scenes";
+  const json by_id_zero = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000000", "", ""}}, grasps_zero);
+  const json by_id_one = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000001", "", ""}}, grasps_one);
+  const json by_index = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "2", "", ""}}, grasps_one);
+  EXPECT_EQ(by_id_zero["trials"], zero["trials"]);
+  EXPECT_EQ(by_id_one["trials"], one["trials"]);
+  EXPECT_EQ(by_index["trials"], one["trials"]) << "smoke.yaml's scenes in order: demo, gen-000000, gen-000001";
+  const std::string grasps = "px,py,pz,ax,ay,az,bx,by,bz,width,gripper\n0,0,0.03,0,0,-1,0,1,0,0.08,two_one_flat\n";
   const auto bad = [&](const std::string& experiment, const std::string& scene) {
     const auto res = server.client().Post(
         "/v1/execute", {{"experiment", experiment, "", ""}, {"scene", scene, "", ""}, {"grasps", grasps, "g.csv", ""}});
