@@ -432,17 +432,20 @@ TEST(Serve, PastTheDeadlineIs504) {
 
 TEST(Serve, PastTheDeadlineTheRunningWorkIsCancelled) {
   // One worker and one place in the queue. A lifts every accepted grasp of
-  // the demo plan with robust verdicts: many times the deadline of work.
-  // Past its deadline it is cancelled, so B, a plan posted after A's 504,
-  // runs at once and is answered within its own deadline; without the
-  // cancellation B would wait for all of A's trials and get a 504 too.
+  // the demo plan, each judged on 200 perturbed trials: minutes of work,
+  // many times the deadline. Past its deadline it is cancelled, so B, a
+  // plan posted after A's 504, runs at once and is answered within its own
+  // deadline; without the cancellation B would wait for all of A's trials
+  // and get a 504 too.
   const DemoPair& pair = demo_pair();
   const fs::path grasps = pair.dir / "all_grasps.json";
   std::ofstream(grasps) << to_json(grasps_record(pair.plan, demo_inputs().grippers)).dump();
   ServeOptions options;
   options.queue = 1;
   options.deadline_s = 4;
-  TestServer server(options);
+  LoopInputs cell = demo_inputs();
+  cell.protocol.verdict.min_trials = cell.protocol.verdict.max_trials = 200;
+  TestServer server(options, cell);
   const httplib::MultipartFormDataItems form = {
       {"scene", testing::slurp(kSource / "scenes/demo.yaml"), "demo.yaml", "application/x-yaml"},
       {"grasps", testing::slurp(grasps), "grasps.json", "application/json"}};
