@@ -10,11 +10,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "../cli/cli_harness.hpp"
 #include "openapi_check.hpp"
@@ -82,7 +84,8 @@ const DemoPair& demo_pair() {
 /// A Service serving on its own thread until the test ends.
 class TestServer {
  public:
-  explicit TestServer(ServeOptions options = {}) : service_(with_port_zero(options), demo_inputs(), log_) {
+  explicit TestServer(ServeOptions options = {}, LoopInputs cell = demo_inputs())
+      : service_(with_port_zero(options), std::move(cell), log_) {
     port_ = service_.bind();
     thread_ = std::thread([this] { service_.serve(); });
   }
@@ -427,6 +430,40 @@ TEST(Serve, PastTheDeadlineIs504) {
   documented("post", "/v1/plan", *res);
 }
 
+TEST(Serve, PastTheDeadlineTheRunningWorkIsCancelled) {
+  // One worker and one place in the queue. A lifts every accepted grasp of
+  // the demo plan, each judged on 200 perturbed trials: minutes of work,
+  // many times the deadline. Past its deadline it is cancelled, so B, a
+  // plan posted after A's 504, runs at once and is answered within its own
+  // deadline; without the cancellation B would wait for all of A's trials
+  // and get a 504 too.
+  const DemoPair& pair = demo_pair();
+  const fs::path grasps = pair.dir / "all_grasps.json";
+  std::ofstream(grasps) << to_json(grasps_record(pair.plan, demo_inputs().grippers)).dump();
+  ServeOptions options;
+  options.queue = 1;
+  options.deadline_s = 4;
+  LoopInputs cell = demo_inputs();
+  cell.protocol.verdict.min_trials = cell.protocol.verdict.max_trials = 200;
+  TestServer server(options, cell);
+  const httplib::MultipartFormDataItems form = {
+      {"scene", testing::slurp(kSource / "scenes/demo.yaml"), "demo.yaml", "application/x-yaml"},
+      {"grasps", testing::slurp(grasps), "grasps.json", "application/json"}};
+  std::optional<httplib::Response> a;
+  std::thread client_a([&] {
+    if (const auto res = server.client().Post("/v1/execute", form)) a = *res;
+  });
+  EXPECT_TRUE(server.wait_for("running", 1)) << "A runs on the worker before its deadline";
+  client_a.join();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->status, 504);
+  documented("post", "/v1/execute", *a);
+  const auto b = server.client().Post("/v1/plan", demo_form());
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->status, 200) << b->body.substr(0, 300);
+  EXPECT_TRUE(server.wait_for("admitted", 0));
+}
+
 TEST(Serve, ExecuteLiftsTheGivenGraspsAsTheLoopDoes) {
   // The demo plan's grasps.json and the demo scene file, posted; the same
   // grasps lifted in process (what `graspcell execute --grasps` runs).
@@ -459,6 +496,71 @@ TEST(Serve, ExecuteLiftsTheGivenGraspsAsTheLoopDoes) {
   EXPECT_EQ(body["lifted"], lifted);
   EXPECT_EQ(body["trials"][0]["candidate"], *pair.plan.best);
   EXPECT_GT(lifted, 0);  // the demo's best grasp lifts its box
+}
+
+TEST(Serve, ExecuteOfAnExperimentsSceneIsThatOfItsWrittenSceneFile) {
+  // The scene files `graspcell experiment` writes for smoke.yaml's generated
+  // scenes: run on a copy of it without its scene file, executing one
+  // candidate (what it generates depends only on its seed, `generated:` and
+  // grippers, all kept). Each written file posted, and the scene posted by
+  // id (and by index): the same trial rows.
+  const fs::path dir = testing::make_temp_dir("serve_experiment");
+  YAML::Node smoke = YAML::LoadFile((kSource / "scenes/experiments/smoke.yaml").string());
+  smoke.remove("scenes");
+  smoke["grippers"][0] = (kSource / "scenes/experiments" / smoke["grippers"][0].as<std::string>()).string();
+  smoke["execute"]["top"] = 1;
+  smoke["execute"]["sample"] = 0;
+  std::ofstream(dir / "generated_only.yaml") << YAML::Dump(smoke);
+  const testing::Result run =
+      testing::run_graspcell("experiment " + (dir / "generated_only.yaml").string() + " --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  LoopInputs cell = demo_inputs();
+  cell.protocol.verdict.max_trials = 0;  // the nominal trials suffice to compare
+  TestServer server({}, cell);
+  // Each written scene's own plan (in process), its best two grasps posted.
+  const auto planned = [&](const std::string& id) {
+    const LoopInputs in = load_loop_inputs(dir / "run/scenes" / (id + ".yaml"), {}, kSource / "scenes/config/weights.yaml",
+                                           kSource / "scenes/config/lift_protocol.yaml");
+    LoopRequest request;
+    request.last = Stage::Plan;
+    return to_json(grasps_record(*Loop().run(in, request).plan, in.grippers)).dump();
+  };
+  const auto execute = [&](const httplib::MultipartFormDataItems& scene, const std::string& grasps) {
+    httplib::MultipartFormDataItems form = scene;
+    form.push_back({"grasps", grasps, "grasps.json", "application/json"});
+    form.push_back({"top", "2", "", ""});
+    const auto res = server.client().Post("/v1/execute", form);
+    EXPECT_TRUE(res);
+    if (!res) return json();
+    EXPECT_EQ(res->status, 200) << res->body.substr(0, 300);
+    return documented("post", "/v1/execute", *res);
+  };
+  const std::string grasps_zero = planned("gen-000000"), grasps_one = planned("gen-000001");
+  const json zero =
+      execute({{"scene", testing::slurp(dir / "run/scenes/gen-000000.yaml"), "gen-000000.yaml", ""}}, grasps_zero);
+  const json one =
+      execute({{"scene", testing::slurp(dir / "run/scenes/gen-000001.yaml"), "gen-000001.yaml", ""}}, grasps_one);
+  ASSERT_EQ(zero["trials"].size(), 2u);
+  ASSERT_EQ(one["trials"].size(), 2u);
+  EXPECT_GT(zero["lifted"].get<int>() + one["lifted"].get<int>(), 0) << "planned grasps lift in those scenes";
+  const json by_id_zero = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000000", "", ""}}, grasps_zero);
+  const json by_id_one = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "gen-000001", "", ""}}, grasps_one);
+  const json by_index = execute({{"experiment", "smoke.yaml", "", ""}, {"scene", "2", "", ""}}, grasps_one);
+  EXPECT_EQ(by_id_zero["trials"], zero["trials"]);
+  EXPECT_EQ(by_id_one["trials"], one["trials"]);
+  EXPECT_EQ(by_index["trials"], one["trials"]) << "smoke.yaml's scenes in order: demo, gen-000000, gen-000001";
+  const std::string grasps = "px,py,pz,ax,ay,az,bx,by,bz,width,gripper\n0,0,0.03,0,0,-1,0,1,0,0.08,two_one_flat\n";
+  const auto bad = [&](const std::string& experiment, const std::string& scene) {
+    const auto res = server.client().Post(
+        "/v1/execute", {{"experiment", experiment, "", ""}, {"scene", scene, "", ""}, {"grasps", grasps, "g.csv", ""}});
+    EXPECT_TRUE(res);
+    EXPECT_EQ(res ? res->status : 0, 400);
+    return res ? documented("post", "/v1/execute", *res)["field"] : json();
+  };
+  EXPECT_EQ(bad("smoke.yaml", "gen-000002"), "scene");
+  EXPECT_EQ(bad("../demo.yaml", "demo"), "experiment");
+  EXPECT_EQ(bad("no_such.yaml", "demo"), "experiment");
+  fs::remove_all(dir);
 }
 
 TEST(Serve, ExecuteBadInputIs400NamingThePartLineAndKey) {
