@@ -1,4 +1,4 @@
-add_library(graspcell_calibrate rows.cpp evaluate.cpp fit.cpp calibrate.cpp ranker.cpp compare.cpp)
+add_library(graspcell_calibrate rows.cpp evaluate.cpp fit.cpp calibrate.cpp ranker.cpp compare.cpp files.cpp)
 graspcell_library(graspcell_calibrate)
-target_link_libraries(graspcell_calibrate PUBLIC graspcell_records graspcell_scene graspcell_rank nlohmann_json::nlohmann_json PRIVATE graspcell_plan graspcell_io)
+target_link_libraries(graspcell_calibrate PUBLIC graspcell_records graspcell_scene graspcell_rank nlohmann_json::nlohmann_json PRIVATE graspcell_plan graspcell_io graspcell_parsing)
 graspcell_warnings(graspcell_calibrate)

@@ -14,8 +14,6 @@ target_link_libraries(graspcell_cli PUBLIC graspcell_loop graspcell_records gras
                       graspcell_plan graspcell_physics graspcell_calibrate graspcell_report graspcell_experiment graspcell_evaluate nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                       PRIVATE graspcell_core graspcell_parsing graspcell_scenegen graspcell_serve)
 graspcell_warnings(graspcell_cli)
-# Position-independent: the Python module links it (run_calibrate for graspcell.calibrate).
-set_target_properties(graspcell_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(graspcell main.cpp)
 target_link_libraries(graspcell PRIVATE graspcell_cli CLI11::CLI11)

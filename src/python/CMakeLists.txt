@@ -5,7 +5,7 @@ pybind11_add_module(graspcell_python MODULE NO_EXTRAS module.cpp views.cpp batch
 set_target_properties(graspcell_python PROPERTIES OUTPUT_NAME graspcell
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_include_directories(graspcell_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(graspcell_python PRIVATE graspcell_cli graspcell_experiment graspcell_loop graspcell_parsing
-                      graspcell_physics graspcell_records graspcell_io graspcell_core graspcell_version CLI11::CLI11)
+target_link_libraries(graspcell_python PRIVATE graspcell_calibrate graspcell_experiment graspcell_loop graspcell_parsing
+                      graspcell_physics graspcell_records graspcell_io graspcell_core graspcell_version)
 graspcell_warnings(graspcell_python)
 install(TARGETS graspcell_python LIBRARY DESTINATION lib/python3/dist-packages)

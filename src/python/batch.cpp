@@ -17,7 +17,7 @@
 #include <variant>
 #include <vector>
 
-#include "cli/calibrate_command.hpp"
+#include "calibrate/files.hpp"
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
 #include "experiment/experiment.hpp"
@@ -144,7 +144,8 @@ py::dict experiment(const fs::path& path, const fs::path& out, int jobs, bool ti
 
 /// `graspcell calibrate RESULTS... --out OUT`: the fitted weights file, its report and the log.
 py::dict calibrate(const std::vector<fs::path>& results, const fs::path& out, const std::optional<fs::path>& weights,
-                   int folds, std::uint64_t seed, int bootstrap, const std::vector<std::string>& criteria) {
+                   int folds, std::uint64_t seed, int bootstrap, const std::vector<std::string>& criteria,
+                   const std::optional<fs::path>& ranker_out) {
   if (folds < 2 || bootstrap < 1) throw py::value_error("folds must be >= 2 and bootstrap >= 1");
   CalibrateRequest request;
   request.results = results;
@@ -154,6 +155,7 @@ py::dict calibrate(const std::vector<fs::path>& results, const fs::path& out, co
   request.seed = seed;
   request.bootstrap = bootstrap;
   request.criteria = criteria;
+  request.ranker_out = ranker_out;
   std::ostringstream log;
   nlohmann::json report;
   {
@@ -188,10 +190,11 @@ void bind_batch(py::module_& m) {
         "rows) and log (the progress lines). The GIL is released while it runs.");
   m.def("calibrate", &calibrate, py::arg("results"), py::kw_only(), py::arg("out"), py::arg("weights") = py::none(),
         py::arg("folds") = 5, py::arg("seed") = 1, py::arg("bootstrap") = 1000,
-        py::arg("criteria") = std::vector<std::string>{},
+        py::arg("criteria") = std::vector<std::string>{}, py::arg("ranker_out") = py::none(),
         "Fits the criteria weights to experiments' results.jsonl files, as `graspcell calibrate RESULTS... --out "
-        "OUT`: writes the weights file `out` and calibration.json beside it. Returns a dict: weights (the file), "
-        "calibration (calibration.json's record) and log. The GIL is released while it runs.");
+        "OUT`: writes the weights file `out` and calibration.json beside it (and with ranker_out the success model, "
+        "as --ranker-out). Returns a dict: weights (the file), calibration (calibration.json's record) and log. The "
+        "GIL is released while it runs.");
 }
 
 }  // namespace graspcell

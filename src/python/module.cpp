@@ -23,6 +23,7 @@
 #include "core/errors.hpp"
 #include "core/version.hpp"
 #include "loop/loop.hpp"
+#include "rank/success_model.hpp"
 #include "parsing/load.hpp"
 #include "physics/lift_failure.hpp"
 #include "python/module.hpp"
@@ -225,14 +226,16 @@ Stage stage_named(const std::string& stage) {
 
 /// The loop on a loaded scene, up to `last`, with the GIL released while it runs.
 Result run(const Scene& scene, const std::string& last, const std::vector<GripperArg>& grippers,
-           const std::optional<WeightsArg>& weights, const std::optional<ProtocolArg>& protocol) {
+           const std::optional<WeightsArg>& weights, const std::optional<ProtocolArg>& protocol,
+           const std::optional<fs::path>& ranker) {
   LoopRequest request;
   request.last = stage_named(last);
   LoopResult result;
   std::vector<GripperSpec> specs;
   {
     py::gil_scoped_release unlocked;
-    const LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
+    LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
+    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
     result = Loop().run(inputs, request);
     specs = inputs.grippers;
   }
@@ -291,7 +294,7 @@ Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std:
                   const std::optional<InArray<std::int32_t>>& pixels,
                   const std::optional<InArray<std::uint8_t>>& left, const std::variant<Scene, fs::path>& platform,
                   const std::vector<GripperArg>& grippers, const std::optional<WeightsArg>& weights,
-                  const std::optional<ProtocolArg>& protocol) {
+                  const std::optional<ProtocolArg>& protocol, const std::optional<fs::path>& ranker) {
   check_rows(points, -1, 3, "points");
   if (colours) check_rows(*colours, points.shape(0), 3, "colours");
   if (pixels) check_rows(*pixels, points.shape(0), 0, "pixels");
@@ -304,8 +307,9 @@ Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std:
   {
     py::gil_scoped_release unlocked;
     const auto* scene = std::get_if<Scene>(&platform);
-    const LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
-                                          weights, protocol);
+    LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
+                                    weights, protocol);
+    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
     result = Loop().run(inputs, request, loop_given(cloud));
     specs = inputs.grippers;
   }
@@ -370,20 +374,22 @@ PYBIND11_MODULE(graspcell, m) {
 
   m.def("run", &graspcell::run, py::arg("scene"), py::arg("last") = "execute",
         py::arg("grippers") = std::vector<GripperArg>{}, py::arg("weights") = py::none(),
-        py::arg("protocol") = py::none(),
+        py::arg("protocol") = py::none(), py::arg("ranker") = py::none(),
         "Runs the loop on `scene` up to stage `last` (settle, render, stereo, model, plan, execute), as "
         "`graspcell run` does; grippers (Gripper views or files), weights (a Weights view or file) and protocol (a "
-        "Protocol view or file) default to the scene's and the shipped ones. The GIL is released while it runs. "
+        "Protocol view or file) default to the scene's and the shipped ones; ranker, a success model file "
+        "(calibrate's ranker_out), ranks as `--ranker` does. The GIL is released while it runs. "
         "Raises InputError on bad input.");
 
   m.def("plan_cloud", &graspcell::plan_cloud, py::arg("points"), py::kw_only(), py::arg("colours") = py::none(),
-        py::arg("pixels") = py::none(), py::arg("left") = py::none(), py::arg("platform"), py::arg("grippers") = std::vector<GripperArg>{}, py::arg("weights") = py::none(),
-        py::arg("protocol") = py::none(),
+        py::arg("pixels") = py::none(), py::arg("left") = py::none(), py::arg("platform"),
+        py::arg("grippers") = std::vector<GripperArg>{}, py::arg("weights") = py::none(),
+        py::arg("protocol") = py::none(), py::arg("ranker") = py::none(),
         "Models and plans a point cloud, as `graspcell plan SCENE --cloud FILE`: points N x 3 (float32, else "
         "converted), world frame (platform top at z = 0), m; colours N x 3 uint8 RGB or None; with the left "
         "image (H x W x 3 uint8 RGB) and each point's pixel (N int32, v * W + u) the model re-draws silhouettes by "
         "colour as run() does, so run()'s cloud, pixels and left give run()'s plan. `platform`, a Scene or scene file, gives the platform, obstacles, model parameters, seed and default grippers; its objects are "
-        "not used. Returns a Result with model, plan and best (the rest None: the cloud is the caller's). The GIL is released while it runs.");
+        "not used; ranker as in run(). Returns a Result with model, plan and best (the rest None: the cloud is the caller's). The GIL is released while it runs.");
 
   bind_batch(m);
 }

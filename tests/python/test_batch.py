@@ -86,6 +86,29 @@ def test_calibration_from_python_equals_the_programs(experiment):
     assert graspcell.load_weights(fitted["weights"]).weights.clearance >= 0
 
 
+def test_a_ranker_from_python_ranks_as_the_program_does(experiment, tmp_path):
+    tmp, _ = experiment
+    # The tiny run's chosen grasps all lift: fail one candidate by hand, so there is something to learn.
+    rows = read_rows(tmp / "python" / "results.jsonl")
+    failed = next(r for r in rows if r.get("type") == "trial" and r.get("lift") and r["eliminated"] is None)
+    failed["lift"].update(success=False, failure="missed")
+    failed["verdict"] = None  # its expected success is then the single trial's: 0
+    results = tmp_path / "results.jsonl"
+    results.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    model = tmp_path / "ranker.yaml"
+    fitted = graspcell.calibrate([results], out=tmp_path / "weights.yaml", folds=3, bootstrap=20, ranker_out=model)
+    assert fitted["calibration"]["ranker"]["model"] in ("logistic", "forest")
+    ranked = graspcell.run(graspcell.load_scene(DEMO), last="plan", ranker=model)
+    cli("plan", DEMO, "--ranker", model, "--out", tmp_path / "plan")
+    program = json.loads((tmp_path / "plan" / "grasps.json").read_text())
+    assert ranked.best["id"] == program["best"]
+    scores = {c["id"]: c["score"] for c in program["candidates"]}
+    assert all(c["score"] == scores[c["id"]] for c in ranked.plan["candidates"])
+    with pytest.raises(graspcell.InputError) as caught:
+        graspcell.run(graspcell.load_scene(DEMO), last="plan", ranker=tmp_path / "weights.yaml")
+    assert caught.value.file == str(tmp_path / "weights.yaml")
+
+
 def test_experiment_releases_the_gil(experiment):
     tmp, _ = experiment
     ran_meanwhile, ran = runs_without_the_gil(
