@@ -126,10 +126,5 @@ BENCHMARK(BM_PlanCloudCpp)->Name("BM_PlanCloudCpp/after_python")->Unit(benchmark
 
 int main(int argc, char** argv) {
   py::scoped_interpreter python;
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  graspcell::add_build_context();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return graspcell::run_benchmarks(argc, argv);
 }

@@ -141,10 +141,5 @@ BENCHMARK(BM_ExchangeOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime()->Me
 // (keep_freed_memory), in process too, so that they compare like for like.
 int main(int argc, char** argv) {
   graspcell::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  graspcell::add_build_context();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return graspcell::run_benchmarks(argc, argv);
 }

@@ -14,15 +14,19 @@ inline void add_build_context() {
   benchmark::AddCustomContext("graspcell_git_revision", git_revision());
 }
 
+/// BENCHMARK_MAIN()'s body with add_build_context(), for a main that sets
+/// something up first; returns main's exit status.
+inline int run_benchmarks(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  add_build_context();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 }  // namespace graspcell
 
 /// BENCHMARK_MAIN() with add_build_context().
-#define GRASPCELL_BENCHMARK_MAIN()                                       \
-  int main(int argc, char** argv) {                                      \
-    benchmark::Initialize(&argc, argv);                                  \
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;    \
-    graspcell::add_build_context();                                      \
-    benchmark::RunSpecifiedBenchmarks();                                 \
-    benchmark::Shutdown();                                               \
-    return 0;                                                            \
-  }
+#define GRASPCELL_BENCHMARK_MAIN() \
+  int main(int argc, char** argv) { return graspcell::run_benchmarks(argc, argv); }
