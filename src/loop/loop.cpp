@@ -370,17 +370,18 @@ LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopG
     run.evaluate();
   }
   if (p.model || r.model) run.done(Stage::Model, p.model, start);
-  std::vector<TrialRequest> trials;
+  // Chosen once the plan is known, so the plan stage can complete their criteria before it reports.
+  std::optional<std::vector<TrialRequest>> trials;
   stage(Stage::Plan, p.plan, false, [&] {
     run.plan();
-    if (p.execute && !given.grasps) {
+    if (p.execute) {
       trials = trials_to_run(request, given, &*r.plan);
-      run.complete_executed(trials);
+      run.complete_executed(*trials);
     }
   });
   if (p.execute) {
-    if (trials.empty()) trials = trials_to_run(request, given, r.plan ? &*r.plan : nullptr);
-    stage(Stage::Execute, true, false, [&] { run.execute(trials); });
+    if (!trials) trials = trials_to_run(request, given, r.plan ? &*r.plan : nullptr);
+    stage(Stage::Execute, true, false, [&] { run.execute(*trials); });
   }
   return std::move(r);
 }
