@@ -184,15 +184,12 @@ Answer input_error_answer(const InputError& e) {
   return {dynamic_cast<const RequestTooLarge*>(&e) ? 413 : 400, error_body(e.what(), e.key(), e.line())};
 }
 
-Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop,
-                std::shared_ptr<const CancelToken> cancel) {
+/// `work()`'s answer, or the answer to what it threw: 400/413 for bad
+/// input, 504 when cancelled at the deadline, 500 for anything else.
+template <typename Work>
+Answer answer_of(Work&& work) {
   try {
-    PlanInputs in = plan_inputs(request, cell);
-    LoopRequest loop_request;
-    loop_request.last = Stage::Plan;
-    loop_request.cancel = std::move(cancel);
-    const LoopResult result = loop.run(in.inputs, loop_request, std::move(in.given));
-    return {200, plan_response(result, in.inputs.grippers, request.top_k, request.cloud.has_value())};
+    return work();
   } catch (const InputError& e) {
     return input_error_answer(e);
   } catch (const Cancelled& e) {
@@ -200,6 +197,18 @@ Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop,
   } catch (const std::exception& e) {
     return {500, error_body(std::string("internal failure: ") + e.what())};
   }
+}
+
+Answer run_plan(const PlanRequest& request, const LoopInputs& cell, Loop& loop,
+                std::shared_ptr<const CancelToken> cancel) {
+  return answer_of([&]() -> Answer {
+    PlanInputs in = plan_inputs(request, cell);
+    LoopRequest loop_request;
+    loop_request.last = Stage::Plan;
+    loop_request.cancel = std::move(cancel);
+    const LoopResult result = loop.run(in.inputs, loop_request, std::move(in.given));
+    return {200, plan_response(result, in.inputs.grippers, request.top_k, request.cloud.has_value())};
+  });
 }
 
 json plan_response(const LoopResult& result, const std::vector<GripperSpec>& grippers, int top_k,
@@ -239,7 +248,7 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
 
 Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& loop,
                    std::shared_ptr<const CancelToken> cancel) {
-  try {
+  return answer_of([&]() -> Answer {
     LoopInputs in = cell;
     std::vector<TrialRequest> grasps;
     {
@@ -266,13 +275,7 @@ Answer run_execute(const ExecuteRequest& request, const LoopInputs& cell, Loop& 
     }
     const json timing = {{"settle", result.timing_ms[Stage::Settle]}, {"execute", result.timing_ms[Stage::Execute]}};
     return {200, {{"trials", trials}, {"lifted", lifted}, {"timing_ms", timing}}};
-  } catch (const InputError& e) {
-    return input_error_answer(e);
-  } catch (const Cancelled& e) {
-    return cancelled_answer(e);
-  } catch (const std::exception& e) {
-    return {500, error_body(std::string("internal failure: ") + e.what())};
-  }
+  });
 }
 
 }  // namespace graspcell
