@@ -1,9 +1,10 @@
 /// The Python module's overhead on plan_cloud (docs/python.md), in one
 /// process: the demo scene's stereo cloud (sensed once, outside the timed
 /// loops) modelled and planned by the loop called from C++ (BM_PlanCloudCpp:
-/// the cloud copied into LoopGiven, Loop::run up to the plan), and the same
+/// the cloud lent to LoopGiven, or copied into it: borrowed:0, Loop::run up
+/// to the plan), and the same
 /// through graspcell.plan_cloud from an embedded interpreter
-/// (BM_PlanCloudPython: the numpy array in, the plan record out as Python
+/// (BM_PlanCloudPython: the numpy arrays read in place, the plan record out as Python
 /// objects) with the same inputs given as views, or as files loaded at each
 /// call (files:1), then the C++ call again in the state the module's calls
 /// left the process in (after_python). The ratio of BM_PlanCloudPython to
@@ -47,26 +48,33 @@ const Demo& demo() {
   return d;
 }
 
-LoopResult plan_cloud_cpp(const Demo& d) {
+/// `borrowed`: the cloud lent to the loop (LoopGiven::borrowed_cloud), as the
+/// module does; else copied into LoopGiven::cloud.
+LoopResult plan_cloud_cpp(const Demo& d, bool borrowed) {
   LoopRequest request;
   request.last = Stage::Plan;
   LoopGiven given;
-  given.cloud = d.cloud;
+  if (borrowed) {
+    given.borrowed_cloud = PointCloudView(d.cloud);
+  } else {
+    given.cloud = d.cloud;
+  }
   return Loop().run(d.inputs, request, std::move(given));
 }
 
+/// borrowed 1: the cloud read in place; 0: copied in first (a baseline for what zero copy saves).
 void BM_PlanCloudCpp(benchmark::State& state) {
   const Demo& d = demo();
   std::size_t candidates = 0;
   for (auto _ : state) {
-    const LoopResult r = plan_cloud_cpp(d);
+    const LoopResult r = plan_cloud_cpp(d, state.range(0) != 0);
     candidates = r.plan->candidates.size();
     benchmark::DoNotOptimize(r.plan->best);
   }
   state.counters["points"] = static_cast<double>(d.cloud.points_W.size());
   state.counters["candidates"] = static_cast<double>(candidates);
 }
-BENCHMARK(BM_PlanCloudCpp)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanCloudCpp)->Arg(1)->Arg(0)->ArgName("borrowed")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The module, its arguments as numpy arrays and views, made once (and never
 /// destroyed: Python objects must not outlive the interpreter's teardown).
@@ -119,7 +127,7 @@ BENCHMARK(BM_PlanCloudPython)->Arg(0)->Arg(1)->ArgName("files")->Unit(benchmark:
 // Again after the module's calls: the process's heap is then as the module
 // leaves it (glibc hands the model's large buffers back to the kernel at
 // each call from then on), and the C++ call pays the same page faults.
-BENCHMARK(BM_PlanCloudCpp)->Name("BM_PlanCloudCpp/after_python")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanCloudCpp)->Name("BM_PlanCloudCpp/after_python")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace graspcell

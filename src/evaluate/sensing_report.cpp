@@ -323,7 +323,7 @@ LabelMatch match_labels(const cv::Mat& labels, const cv::Mat& gt_mask, size_t n_
 
 }  // namespace
 
-json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, const CameraRig& rig,
+json segmentation_report(const SurfaceModel& model, const PointCloudView& cloud, const CameraRig& rig,
                          const cv::Mat& gt_mask, const std::vector<std::string>& object_names) {
   const cv::Mat projected = project_model_labels(model, rig);
   if (projected.size() != gt_mask.size()) throw std::invalid_argument("segmentation_report: mask and rig sizes differ");
@@ -388,7 +388,7 @@ json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, con
 }
 
 
-cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloud& cloud, cv::Size size) {
+cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloudView& cloud, cv::Size size) {
   constexpr int kNoPoint = -2;
   const cv::Mat labels = point_label_image(model.point_object, cloud, size, kNoPoint);
   cv::Mat mask(size, CV_16U);

@@ -64,7 +64,7 @@ inline constexpr int kMinSegmentationPixels = 200;
 /// instance id first_object + i. Throws std::invalid_argument if the mask is
 /// not the rig's size, the cloud has no pixel per point, or
 /// `model.point_object` is not one per cloud point.
-nlohmann::json segmentation_report(const SurfaceModel& model, const PointCloud& cloud, const CameraRig& rig,
+nlohmann::json segmentation_report(const SurfaceModel& model, const PointCloudView& cloud, const CameraRig& rig,
                                    const cv::Mat& gt_mask, const std::vector<std::string>& object_names);
 
 /// The segmentation as a left-image instance mask in mask_gt.png's
@@ -73,7 +73,7 @@ nlohmann::json segmentation_report(const SurfaceModel& model, const PointCloud& 
 /// (SurfaceModel::point_object). Throws std::invalid_argument if the cloud
 /// has no pixel per point, a pixel lies outside `size`, or
 /// `model.point_object` is not one per cloud point.
-cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloud& cloud, cv::Size size);
+cv::Mat segmentation_mask(const SurfaceModel& model, const PointCloudView& cloud, cv::Size size);
 
 /// The left image with the model's extrusion outlines (at their tops), the
 /// best `top_k` accepted candidates' finger footprints (yellow) and the chosen

@@ -7,6 +7,7 @@
 /// of the platform's top surface), O object, C camera (OpenCV: x right, y down,
 /// z forward), G gripper (see docs/grippers.md). Units are SI (m, rad).
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -50,6 +51,37 @@ struct PointCloud {
   std::vector<Eigen::Vector3f> points_W;            ///< m
   std::vector<Eigen::Matrix<std::uint8_t, 3, 1>> rgb; ///< per point, or empty
   std::vector<std::int32_t> pixel;                  ///< left-image index (row * width + col) per point, or empty
+};
+
+/// `size` values that someone else owns, read-only (C++17's stand-in for
+/// std::span<const T>): valid while the owner keeps them unchanged.
+template <typename T>
+class ConstSpan {
+ public:
+  ConstSpan() = default;
+  ConstSpan(const T* data, std::size_t size) : data_(data), size_(size) {}
+  ConstSpan(const std::vector<T>& values) : data_(values.data()), size_(values.size()) {}
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+
+ private:
+  const T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/// A world-frame point cloud read in place: PointCloud's fields, same
+/// meaning and units, borrowed from a PointCloud or from a caller's buffers
+/// (e.g. a numpy array) that outlive it.
+struct PointCloudView {
+  ConstSpan<Eigen::Vector3f> points_W;             ///< m
+  ConstSpan<Eigen::Matrix<std::uint8_t, 3, 1>> rgb; ///< per point, or empty
+  ConstSpan<std::int32_t> pixel;                   ///< left-image index per point, or empty
+  PointCloudView() = default;
+  PointCloudView(const PointCloud& cloud) : points_W(cloud.points_W), rgb(cloud.rgb), pixel(cloud.pixel) {}
 };
 
 /// Index of the pose whose origin is nearest the point p_W (both in the same

@@ -193,7 +193,8 @@ StagePlan stages_to_run(const LoopRequest& request, const LoopGiven& given) {
   p.execute = request.last == Stage::Execute;
   p.plan = upto(Stage::Plan) && !given.grasps;
   p.model = upto(Stage::Model) && !given.model && (p.plan || !upto(Stage::Plan));
-  p.stereo = upto(Stage::Stereo) && !given.cloud && !given.model && (p.model || request.last == Stage::Stereo);
+  const bool cloud_given = given.cloud || given.borrowed_cloud;
+  p.stereo = upto(Stage::Stereo) && !cloud_given && !given.model && (p.model || request.last == Stage::Stereo);
   p.render = !given.frame && (p.stereo || request.last == Stage::Render);
   p.settle = !given.settled && (p.render || p.execute || request.last == Stage::Settle);
   return p;
@@ -219,8 +220,9 @@ std::vector<TrialRequest> trials_to_run(const LoopRequest& request, const LoopGi
 /// One run of the stages: the inputs, the result so far and the observer.
 class Run {
  public:
-  Run(const LoopInputs& in, const LoopRequest& request, LoopObserver* observer)
-      : in_(in), request_(request), observer_(observer) {}
+  Run(const LoopInputs& in, const LoopRequest& request, std::optional<PointCloudView> borrowed_cloud,
+      LoopObserver* observer)
+      : in_(in), request_(request), borrowed_cloud_(borrowed_cloud), observer_(observer) {}
 
   LoopResult& result() { return result_; }
 
@@ -249,7 +251,7 @@ class Run {
     const Scene& scene = in_.scene;
     // Without colour_refit the colour step changes only the point labels.
     const bool colour = result_.frame && (request_.label_by_colour || scene.model.colour_refit);
-    result_.model = build_model(*result_.cloud, scene.platform, scene.obstacles, scene.model, scene.seed,
+    result_.model = build_model(cloud(), scene.platform, scene.obstacles, scene.model, scene.seed,
                                 colour ? result_.frame->left : cv::Mat());
   }
 
@@ -302,6 +304,9 @@ class Run {
   }
 
  private:
+  /// The cloud the model is built from: stereo's, given or borrowed.
+  PointCloudView cloud() const { return result_.cloud ? PointCloudView(*result_.cloud) : *borrowed_cloud_; }
+
   void evaluate_sensing() {
     const Scene& scene = in_.scene;
     const StereoFrame& frame = *result_.frame;
@@ -310,12 +315,13 @@ class Run {
     SensingEvaluation e;
     e.depth_error = depth_error_report(depth_from_disparity(result_.disparity, scene.rig), frame.depth, frame.mask,
                                        scene.rig.fx * scene.rig.baseline);
-    e.segmentation = segmentation_report(*result_.model, *result_.cloud, scene.rig, frame.mask, names);
+    e.segmentation = segmentation_report(*result_.model, cloud(), scene.rig, frame.mask, names);
     result_.sensing = std::move(e);
   }
 
   const LoopInputs& in_;
   const LoopRequest& request_;
+  std::optional<PointCloudView> borrowed_cloud_;
   LoopObserver* observer_;
   LoopResult result_;
 };
@@ -339,7 +345,7 @@ Renderer& Loop::renderer(int width, int height) {
 LoopResult Loop::run(const LoopInputs& inputs, const LoopRequest& request, LoopGiven given, LoopObserver* observer) {
   if (request.trial_jobs < 1) throw std::invalid_argument("Loop::run: trial_jobs must be >= 1");
   const StagePlan p = stages_to_run(request, given);
-  Run run(inputs, request, observer);
+  Run run(inputs, request, given.borrowed_cloud, observer);
   LoopResult& r = run.result();
   auto start = std::chrono::steady_clock::now();
   // The cancellation point before a stage that computes.

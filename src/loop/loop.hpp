@@ -129,6 +129,10 @@ struct LoopGiven {
   std::optional<SettledScene> settled;
   std::optional<StereoFrame> frame;   ///< the images (ground truth may be empty; right may be empty if stereo is not run)
   std::optional<PointCloud> cloud;    ///< a world-frame point cloud: stereo is not run
+  /// A world-frame point cloud read in place, not copied (instead of
+  /// `cloud`): its owner keeps it alive and unchanged for the run. Stereo is
+  /// not run; LoopResult::cloud stays empty and observers are not told of it.
+  std::optional<PointCloudView> borrowed_cloud;
   std::optional<SurfaceModel> model;
   std::optional<std::vector<TrialRequest>> grasps;  ///< execute these: plan is not run
 };

@@ -89,7 +89,7 @@ std::vector<int> heirs(const std::vector<int>& refined, size_t first_objects, co
 
 }  // namespace
 
-SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
+SurfaceModel build_model(const PointCloudView& cloud, const Platform& platform,
                          const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,
                          std::uint64_t seed, const cv::Mat& left) {
   validate(params);

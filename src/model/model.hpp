@@ -53,7 +53,7 @@ cv::Mat project_model_labels(const SurfaceModel& model, const CameraRig& rig);
 /// pixel (PointCloud::pixel), `none` where no point falls. Throws
 /// std::invalid_argument if the cloud has no pixel per point, `labels` is not
 /// one per point, or a pixel lies outside `size`.
-cv::Mat point_label_image(const std::vector<int>& labels, const PointCloud& cloud, cv::Size size, int none);
+cv::Mat point_label_image(const std::vector<int>& labels, const PointCloudView& cloud, cv::Size size, int none);
 
 /// The paper's surface count of an object: per extrusion its polygon's sides
 /// plus top and bottom.
@@ -110,7 +110,7 @@ int surface_count(const ModelObject& object);
 ///    of its top layer's cells; the lowest extrusion reaches down to the base.
 /// Throws std::invalid_argument on non-positive sizes in `params`, or a
 /// `left` the cloud's pixel indices do not fit.
-SurfaceModel build_model(const PointCloud& cloud, const Platform& platform,
+SurfaceModel build_model(const PointCloudView& cloud, const Platform& platform,
                          const std::vector<ObstacleSpec>& obstacles, const ModelParams& params,
                          std::uint64_t seed, const cv::Mat& left = cv::Mat());
 

@@ -63,7 +63,7 @@ struct HeightMap {
 /// hypotheses drawn from `seed`) over an evenly strided subset of the points
 /// with |z_W| < params.plane_search_band inside `workspace`, refined by two
 /// rounds of least squares; the plane z_W = 0 if the data give none.
-Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, const ModelParams& params,
+Plane fit_platform_plane(const PointCloudView& cloud, const Workspace& workspace, const ModelParams& params,
                          std::uint64_t seed);
 
 /// True if p_W (world, m) lies inside one of `obstacles` grown by `grow` (m)
@@ -108,7 +108,7 @@ struct KeptPoints {
 /// params.platform_tolerance above `plane` or inside an obstacle grown by
 /// platform_tolerance, and bins the rest on a params.cell_size grid over
 /// `workspace`.
-KeptPoints keep_points(const PointCloud& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
+KeptPoints keep_points(const PointCloudView& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
                        const Workspace& workspace, const ModelParams& params);
 
 /// Step 3: rasterises `kept` (per cell the median of its top cluster,
@@ -144,7 +144,7 @@ ModelObject extrude_object(const std::vector<cv::Point>& cells, const HeightMap&
 /// cut would keep less than half, is left as it was. Returns the new label
 /// per cloud point. Throws
 /// std::invalid_argument if the cloud's pixels do not index `left`.
-std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left, const std::vector<int>& point_object,
+std::vector<int> refine_silhouettes(const PointCloudView& cloud, const cv::Mat& left, const std::vector<int>& point_object,
                                     int objects, const ModelParams& params);
 
 }  // namespace graspcell::model_detail

@@ -125,7 +125,7 @@ bool inside_obstacle(const ObstacleSpec& obstacle, const Eigen::Vector3d& p_W, d
 
 }  // namespace
 
-Plane fit_platform_plane(const PointCloud& cloud, const Workspace& workspace, const ModelParams& params,
+Plane fit_platform_plane(const PointCloudView& cloud, const Workspace& workspace, const ModelParams& params,
                          std::uint64_t seed) {
   const auto is_candidate = [&](const Eigen::Vector3f& p) {
     return std::abs(p.z()) < params.plane_search_band && workspace.contains(p.cast<double>());

@@ -10,7 +10,7 @@
 
 namespace graspcell {
 
-cv::Mat point_label_image(const std::vector<int>& labels, const PointCloud& cloud, cv::Size size, int none) {
+cv::Mat point_label_image(const std::vector<int>& labels, const PointCloudView& cloud, cv::Size size, int none) {
   const size_t n = cloud.points_W.size();
   if (cloud.pixel.size() != n)
     throw std::invalid_argument("point labels: the cloud has " + std::to_string(cloud.pixel.size()) +

@@ -361,7 +361,7 @@ void merge_walls(const HeightMap& map, const ModelParams& params, Segments* segm
 
 }  // namespace
 
-KeptPoints keep_points(const PointCloud& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
+KeptPoints keep_points(const PointCloudView& cloud, const Plane& plane, const std::vector<ObstacleSpec>& obstacles,
                        const Workspace& workspace, const ModelParams& params) {
   KeptPoints kept;
   Grid& grid = kept.grid;

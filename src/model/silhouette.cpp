@@ -279,7 +279,7 @@ cv::Mat cut_object(const cv::Mat& labels, const cv::Mat& left, cv::Rect roi, int
 
 }  // namespace
 
-std::vector<int> refine_silhouettes(const PointCloud& cloud, const cv::Mat& left, const std::vector<int>& point_object,
+std::vector<int> refine_silhouettes(const PointCloudView& cloud, const cv::Mat& left, const std::vector<int>& point_object,
                                     int objects, const ModelParams& params) {
   if (left.type() != CV_8UC3) throw std::invalid_argument("build_model: the left image must be CV_8UC3 (BGR)");
   const cv::Mat labels = point_label_image(point_object, cloud, left.size(), kNoPoint);

@@ -9,7 +9,10 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -95,11 +98,11 @@ py::list execute(const Scene& scene, const std::variant<fs::path, py::list>& gra
     given.grasps = given_grasps(std::get<py::list>(grasps), inputs.grippers);
   LoopRequest request;
   request.trial_jobs = jobs;
+  const auto cancel = std::make_shared<CancelToken>();
+  request.cancel = cancel;
   LoopResult result;
-  {
-    py::gil_scoped_release unlocked;
-    result = Loop().run(inputs, request, std::move(given));
-  }
+  run_interruptibly([&] { result = Loop().run(inputs, request, std::move(given)); },
+                    cancel.get(), nullptr);
   py::list rows;
   for (std::size_t i = 0; i < result.trials.size(); ++i)
     rows.append(from_json(to_json(trial_row(static_cast<int>(i), result.trials[i], timing))));
@@ -123,17 +126,21 @@ py::dict experiment(const fs::path& path, const fs::path& out, int jobs, bool ti
   request.mesh_dir = mesh_dir;
   request.protocol = protocol;
   request.progress_tty = 0;
+  std::atomic<int> stop_signal{0};
+  request.stop_signal = &stop_signal;
   std::ostringstream said, log;
   int status = 0;
   std::vector<nlohmann::json> rows;
-  {
-    py::gil_scoped_release unlocked;
-    // As the program: each scene runs single-threaded, `jobs` is the parallelism
-    // (llvmpipe reads it when its first context is made; a user's value is kept).
-    setenv("LP_NUM_THREADS", "1", 0);
-    status = run_experiment(request, said, log);
-    for (const StoredRow& r : read_result_rows(out / "results.jsonl", log)) rows.push_back(r.row);
-  }
+  // Ctrl-C: the scenes under way finish and are kept (resume=True runs the rest).
+  run_interruptibly(
+      [&] {
+        // As the program: each scene runs single-threaded, `jobs` is the parallelism
+        // (llvmpipe reads it when its first context is made; a user's value is kept).
+        setenv("LP_NUM_THREADS", "1", 0);
+        status = run_experiment(request, said, log);
+        for (const StoredRow& r : read_result_rows(out / "results.jsonl", log)) rows.push_back(r.row);
+      },
+      nullptr, &stop_signal);
   py::dict d;
   d["status"] = status;
   d["out"] = out;

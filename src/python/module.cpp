@@ -7,11 +7,15 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -68,6 +72,59 @@ LoopInputs loop_inputs(const Scene& scene, const std::vector<GripperArg>& grippe
   const WeightsView w = weights ? as_view(*weights) : weights_view(data_dir() / "scenes/config/weights.yaml");
   const ProtocolView p = protocol ? as_view(*protocol) : protocol_view(data_dir() / "scenes/config/lift_protocol.yaml");
   return LoopInputs{scene, run_grippers(scene, grippers), w, w.plan, p, p.settle, std::nullopt};
+}
+
+namespace {
+
+/// Where a SIGINT during run_interruptibly goes (lock-free atomics: set from the handler).
+std::atomic<bool> sigint_came{false};
+std::atomic<CancelToken*> sigint_cancel{nullptr};
+std::atomic<std::atomic<int>*> sigint_stop_signal{nullptr};
+
+extern "C" void stop_on_sigint(int) {
+  sigint_came.store(true);
+  if (CancelToken* cancel = sigint_cancel.load()) cancel->cancel();
+  if (std::atomic<int>* stop = sigint_stop_signal.load()) stop->store(SIGINT);
+}
+
+/// True on the interpreter's main thread, the only one Python runs signal handlers on.
+bool on_python_main_thread() {
+  const py::module_ threading = py::module_::import("threading");
+  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
+}  // namespace
+
+void run_interruptibly(const std::function<void()>& work, CancelToken* cancel, std::atomic<int>* stop_signal) {
+  struct sigaction previous {};
+  const bool take_sigint = on_python_main_thread() && sigaction(SIGINT, nullptr, &previous) == 0 &&
+                           previous.sa_handler != SIG_DFL && previous.sa_handler != SIG_IGN;
+  if (take_sigint) {
+    sigint_came = false;
+    sigint_cancel = cancel;
+    sigint_stop_signal = stop_signal;
+    struct sigaction stop {};
+    stop.sa_handler = stop_on_sigint;
+    sigemptyset(&stop.sa_mask);
+    sigaction(SIGINT, &stop, nullptr);
+  }
+  std::exception_ptr failed;
+  {
+    py::gil_scoped_release unlocked;
+    try {
+      work();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  }
+  if (take_sigint) {
+    sigaction(SIGINT, &previous, nullptr);
+    sigint_cancel = nullptr;
+    sigint_stop_signal = nullptr;
+    // Python's handler (KeyboardInterrupt by default) runs now, as if the signal came now.
+    if (sigint_came && PyErr_SetInterruptEx(SIGINT) == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  if (failed) std::rethrow_exception(failed);
 }
 
 namespace {
@@ -230,25 +287,19 @@ Result run(const Scene& scene, const std::string& last, const std::vector<Grippe
            const std::optional<fs::path>& ranker) {
   LoopRequest request;
   request.last = stage_named(last);
+  const auto cancel = std::make_shared<CancelToken>();
+  request.cancel = cancel;
   LoopResult result;
   std::vector<GripperSpec> specs;
-  {
-    py::gil_scoped_release unlocked;
-    LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
-    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
-    result = Loop().run(inputs, request);
-    specs = inputs.grippers;
-  }
+  run_interruptibly(
+      [&] {
+        LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
+        if (ranker) inputs.ranker = SuccessModel::load(*ranker);
+        result = Loop().run(inputs, request);
+        specs = inputs.grippers;
+      },
+      cancel.get(), nullptr);
   return to_python(result, specs);
-}
-
-/// The array's rows as a PointCloud's points (world frame, m): one copy, of
-/// 12 bytes a point, out of the array's own buffer (no conversion when it
-/// is already C-contiguous float32). Needs no GIL.
-std::vector<Eigen::Vector3f> cloud_points(const float* xyz, std::size_t n) {
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points_W is n x 3 contiguous floats");
-  const auto* first = reinterpret_cast<const Eigen::Vector3f*>(xyz);
-  return std::vector<Eigen::Vector3f>(first, first + n);
 }
 
 /// N x `columns` rows of `array` (InputError naming `key` otherwise); n < 0: any N.
@@ -263,7 +314,8 @@ void check_rows(const py::array& array, py::ssize_t n, py::ssize_t columns, cons
 template <typename T>
 using InArray = py::array_t<T, py::array::c_style | py::array::forcecast>;
 
-/// A given cloud and what goes with it, checked and copied with the GIL held.
+/// A given cloud and what goes with it, checked with the GIL held (a C-contiguous
+/// array of the right dtype is taken as it is; any other is converted once).
 struct GivenCloud {
   InArray<float> points;
   std::optional<InArray<std::uint8_t>> colours;
@@ -271,25 +323,25 @@ struct GivenCloud {
   cv::Mat left;  ///< BGR, or empty
 };
 
-/// The loop's given cloud (and left image): one copy of each array into the
-/// PointCloud's vectors. Needs no GIL.
+/// The loop's given cloud (and left image): the arrays' buffers read in
+/// place, no copy (`in` keeps them alive for the run). Needs no GIL.
 LoopGiven loop_given(const GivenCloud& in) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points_W is n x 3 contiguous floats");
+  static_assert(sizeof(Eigen::Matrix<std::uint8_t, 3, 1>) == 3, "rgb is n x 3 contiguous bytes");
   LoopGiven given;
-  PointCloud& cloud = given.cloud.emplace();
-  cloud.points_W = cloud_points(in.points.data(), static_cast<std::size_t>(in.points.shape(0)));
-  if (in.colours) {
-    static_assert(sizeof(cloud.rgb[0]) == 3, "rgb is n x 3 contiguous bytes");
-    const auto* first = reinterpret_cast<const Eigen::Matrix<std::uint8_t, 3, 1>*>(in.colours->data());
-    cloud.rgb.assign(first, first + cloud.points_W.size());
-  }
-  if (in.pixels) cloud.pixel.assign(in.pixels->data(), in.pixels->data() + cloud.points_W.size());
+  PointCloudView& cloud = given.borrowed_cloud.emplace();
+  const auto n = static_cast<std::size_t>(in.points.shape(0));
+  cloud.points_W = {reinterpret_cast<const Eigen::Vector3f*>(in.points.data()), n};
+  if (in.colours) cloud.rgb = {reinterpret_cast<const Eigen::Matrix<std::uint8_t, 3, 1>*>(in.colours->data()), n};
+  if (in.pixels) cloud.pixel = {in.pixels->data(), n};
   if (!in.left.empty()) given.frame = StereoFrame{in.left, cv::Mat(), cv::Mat(), cv::Mat()};
   return given;
 }
 
 /// The loop from a given world-frame cloud up to the plan (model, plan), as
 /// `graspcell plan SCENE --cloud FILE` (with `left` and `pixels`: as run()
-/// does after stereo); the GIL is released from the copy on.
+/// does after stereo); the GIL is released for the loop, which reads the
+/// arrays in place.
 Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std::uint8_t>>& colours,
                   const std::optional<InArray<std::int32_t>>& pixels,
                   const std::optional<InArray<std::uint8_t>>& left, const std::variant<Scene, fs::path>& platform,
@@ -302,17 +354,20 @@ Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std:
   const GivenCloud cloud{points, colours, pixels, left ? bgr_image(*left) : cv::Mat()};
   LoopRequest request;
   request.last = Stage::Plan;
+  const auto cancel = std::make_shared<CancelToken>();
+  request.cancel = cancel;
   LoopResult result;
   std::vector<GripperSpec> specs;
-  {
-    py::gil_scoped_release unlocked;
-    const auto* scene = std::get_if<Scene>(&platform);
-    LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
-                                    weights, protocol);
-    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
-    result = Loop().run(inputs, request, loop_given(cloud));
-    specs = inputs.grippers;
-  }
+  run_interruptibly(
+      [&] {
+        const auto* scene = std::get_if<Scene>(&platform);
+        LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
+                                        weights, protocol);
+        if (ranker) inputs.ranker = SuccessModel::load(*ranker);
+        result = Loop().run(inputs, request, loop_given(cloud));
+        specs = inputs.grippers;
+      },
+      cancel.get(), nullptr);
   return to_python(result, specs, false);
 }
 

@@ -101,6 +101,34 @@ TEST_F(DemoLoop, AGivenModelSkipsRenderAndStereoAndPlansTheSame) {
     EXPECT_EQ(r.plan->candidates[i].score, full_->plan->candidates[i].score) << i;
 }
 
+TEST_F(DemoLoop, ABorrowedCloudIsModelledAndPlannedAsTheSameCloudGiven) {
+  LoopRequest request;
+  request.last = Stage::Plan;
+  request.ground_truth = false;
+  LoopGiven owned;
+  owned.settled = full_->settled;
+  owned.frame = full_->frame;
+  owned.cloud = full_->cloud;
+  const LoopResult a = Loop().run(*inputs_, request, owned);
+  StageLog log;
+  LoopGiven borrowed;
+  borrowed.settled = full_->settled;
+  borrowed.frame = full_->frame;
+  borrowed.borrowed_cloud = PointCloudView(*full_->cloud);
+  const LoopResult b = Loop().run(*inputs_, request, borrowed, &log);
+  EXPECT_FALSE(b.cloud) << "a borrowed cloud is not copied into the result";
+  const std::vector<std::pair<Stage, bool>> expected{
+      {Stage::Settle, false}, {Stage::Render, false}, {Stage::Model, true}, {Stage::Plan, true}};
+  EXPECT_EQ(log.seen, expected);
+  ASSERT_TRUE(a.model && b.model && a.plan && b.plan);
+  EXPECT_EQ(b.model->point_object, a.model->point_object);
+  EXPECT_EQ(b.model->point_object, full_->model->point_object) << "the full run's model, from its own stereo cloud";
+  EXPECT_EQ(b.plan->best, a.plan->best);
+  ASSERT_EQ(b.plan->candidates.size(), a.plan->candidates.size());
+  for (std::size_t i = 0; i < b.plan->candidates.size(); ++i)
+    EXPECT_EQ(b.plan->candidates[i].score, a.plan->candidates[i].score) << i;
+}
+
 /// A logistic success model that predicts success for side grasps only
 /// (`side` = 1) or top grasps only, whatever the criteria.
 SuccessModel prefers(GraspKind kind) {

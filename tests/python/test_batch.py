@@ -1,6 +1,10 @@
 """execute, experiment and calibrate against the program's verbs (docs/python.md)."""
 import json
+import os
+import signal
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -123,3 +127,38 @@ def test_plan_cloud_and_execute_release_the_gil(result):
     assert ran_meanwhile and planned.best is not None
     ran_meanwhile, rows = runs_without_the_gil(lambda: graspcell.execute(scene, [result.best]))
     assert ran_meanwhile and rows[0]["candidate"] == result.best["id"]
+
+
+def interrupt_when(condition):
+    """A thread that sends this process SIGINT (Ctrl-C) once condition() holds."""
+    def watch():
+        while not condition():
+            time.sleep(0.01)
+        os.kill(os.getpid(), signal.SIGINT)
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
+    return watcher
+
+
+def test_ctrl_c_stops_an_experiment_keeping_finished_scenes_and_resume_finishes_it(experiment, tmp_path):
+    tmp, _ = experiment
+    out = tmp_path / "interrupted"
+    results = out / "results.jsonl"
+    watcher = interrupt_when(lambda: results.exists() and results.read_text().count("\n") > 0)
+    with pytest.raises(KeyboardInterrupt):
+        graspcell.experiment(tmp / "tiny.yaml", out, jobs=1, timing=False)
+    watcher.join()
+    kept = {r["scene"] for r in read_rows(results)}
+    assert kept and kept < {"demo", "gen-000000", "gen-000001"}, "the scene under way finishes, the rest waits"
+    resumed = graspcell.experiment(tmp / "tiny.yaml", out, jobs=1, timing=False, resume=True)
+    assert resumed["status"] == 0
+    key = lambda row: json.dumps(row, sort_keys=True)
+    assert sorted(resumed["rows"], key=key) == sorted(read_rows(tmp / "cli" / "results.jsonl"), key=key)
+
+
+def test_ctrl_c_stops_a_run_at_its_next_stage():
+    started = time.monotonic()
+    watcher = interrupt_when(lambda: time.monotonic() - started > 0.2)
+    with pytest.raises(KeyboardInterrupt):
+        graspcell.run(graspcell.load_scene(DEMO))  # settle, render, stereo, model, plan and trials: seconds
+    watcher.join()
