@@ -5,8 +5,8 @@
 /// to the plan), and the same
 /// through graspcell.plan_cloud from an embedded interpreter
 /// (BM_PlanCloudPython: the numpy arrays read in place, the plan record out as Python
-/// objects) with the same inputs given as views, or as files loaded at each
-/// call (files:1), then the C++ call again in the state the module's calls
+/// objects, or the best grasp only: plan:0) with the same inputs given as
+/// views, or as files loaded at each call (files:1), then the C++ call again in the state the module's calls
 /// left the process in (after_python). The ratio of BM_PlanCloudPython to
 /// the C++ call in the same state is what the module adds (docs/python.md,
 /// "Overhead"). The module is imported from the build's python/ folder.
@@ -105,10 +105,13 @@ const Module& module() {
   return *m;
 }
 
-/// files 0: the gripper, weights and protocol as views; 1: as files, loaded at each call.
+/// files 0: the gripper, weights and protocol as views; 1: as files, loaded
+/// at each call. plan 1: the plan record read (made on first access); 0: the
+/// best grasp only.
 void BM_PlanCloudPython(benchmark::State& state) {
   const Module& m = module();
   const bool files = state.range(0) != 0;
+  const bool read_plan = state.range(1) != 0;
   py::list grippers;
   grippers.append(files ? py::str(demo().inputs.scene.grippers.front().string()) : m.gripper);
   const py::object weights = files ? py::object(py::str(kWeights.string())) : m.weights;
@@ -119,11 +122,18 @@ void BM_PlanCloudPython(benchmark::State& state) {
     const py::object r = plan_cloud(m.points, py::arg("colours") = m.colours, py::arg("platform") = m.scene,
                                     py::arg("grippers") = grippers, py::arg("weights") = weights,
                                     py::arg("protocol") = protocol);
-    candidates = py::len(r.attr("plan")["candidates"]);
+    benchmark::DoNotOptimize(r.attr("best")["id"].ptr());
+    if (read_plan) candidates = py::len(r.attr("plan")["candidates"]);
   }
   state.counters["candidates"] = static_cast<double>(candidates);
 }
-BENCHMARK(BM_PlanCloudPython)->Arg(0)->Arg(1)->ArgName("files")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanCloudPython)
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->ArgNames({"files", "plan"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // Again after the module's calls: the process's heap is then as the module
 // leaves it (glibc hands the model's large buffers back to the kernel at
 // each call from then on), and the C++ call pays the same page faults.

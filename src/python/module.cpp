@@ -238,42 +238,62 @@ py::dict trial_dict(const TrialResult& trial) {
   return d;
 }
 
-/// What run() returns: every stage's output that was reached, copied out of the LoopResult.
-struct Result {
+/// What run() returns: every stage's output that was reached, copied out of
+/// the LoopResult; the model and plan records are made on first access.
+class Result {
+ public:
   py::object left = py::none(), right = py::none();  ///< H x W x 3 uint8 RGB
   py::object depth = py::none();                     ///< H x W float32, ground truth, m along the optical axis
   py::object disparity = py::none();                 ///< H x W float32, px
   py::object points = py::none();                    ///< N x 3 float32, world frame, m
   py::object colours = py::none();                   ///< N x 3 uint8 RGB, or None
   py::object pixels = py::none();                    ///< N int32: left-image index v * W + u of each point, or None
-  py::object model = py::none();                     ///< model.json's record
-  py::object plan = py::none();                      ///< grasps.json's record: every candidate and its criteria
   py::object best = py::none();                      ///< dict, or None
   py::list trials;                                   ///< dicts, in request order
-};
 
-/// `cloud`: copy the cloud out too (false: it was given, the caller has it).
-Result to_python(const LoopResult& r, const std::vector<GripperSpec>& grippers, bool cloud = true) {
-  Result out;
-  if (r.frame) {
-    out.left = rgb_array(r.frame->left);
-    if (!r.frame->right.empty()) out.right = rgb_array(r.frame->right);
-    out.depth = float_array(r.frame->depth);
+  /// `cloud`: copy the cloud out too (false: it was given, the caller has it).
+  Result(LoopResult&& r, std::vector<GripperSpec> grippers, bool cloud) : grippers_(std::move(grippers)) {
+    if (r.frame) {
+      left = rgb_array(r.frame->left);
+      if (!r.frame->right.empty()) right = rgb_array(r.frame->right);
+      depth = float_array(r.frame->depth);
+    }
+    disparity = float_array(r.disparity);
+    if (r.cloud && cloud) {
+      points = points_array(*r.cloud);
+      colours = colours_array(*r.cloud);
+      pixels = pixels_array(*r.cloud);
+    }
+    if (r.plan) best = best_grasp(*r.plan);
+    for (const TrialResult& t : r.trials) trials.append(trial_dict(t));
+    model_source_ = std::move(r.model);
+    plan_source_ = std::move(r.plan);
   }
-  out.disparity = float_array(r.disparity);
-  if (r.cloud && cloud) {
-    out.points = points_array(*r.cloud);
-    out.colours = colours_array(*r.cloud);
-    out.pixels = pixels_array(*r.cloud);
+
+  /// model.json's record, or None.
+  py::object model() {
+    if (model_source_) {
+      model_ = from_json(model_to_json(*model_source_));
+      model_source_.reset();
+    }
+    return model_;
   }
-  if (r.model) out.model = from_json(model_to_json(*r.model));
-  if (r.plan) {
-    out.plan = from_json(to_json(grasps_record(*r.plan, grippers)));
-    out.best = best_grasp(*r.plan);
+
+  /// grasps.json's record (every candidate and its criteria), or None.
+  py::object plan() {
+    if (plan_source_) {
+      plan_ = from_json(to_json(grasps_record(*plan_source_, grippers_)));
+      plan_source_.reset();
+    }
+    return plan_;
   }
-  for (const TrialResult& t : r.trials) out.trials.append(trial_dict(t));
-  return out;
-}
+
+ private:
+  std::vector<GripperSpec> grippers_;
+  std::optional<SurfaceModel> model_source_;
+  std::optional<PlanResult> plan_source_;
+  py::object model_ = py::none(), plan_ = py::none();
+};
 
 Stage stage_named(const std::string& stage) {
   for (int s = 0; s <= static_cast<int>(Stage::Execute); ++s)
@@ -299,7 +319,7 @@ Result run(const Scene& scene, const std::string& last, const std::vector<Grippe
         specs = inputs.grippers;
       },
       cancel.get(), nullptr);
-  return to_python(result, specs);
+  return Result(std::move(result), std::move(specs), true);
 }
 
 /// N x `columns` rows of `array` (InputError naming `key` otherwise); n < 0: any N.
@@ -368,7 +388,7 @@ Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std:
         specs = inputs.grippers;
       },
       cancel.get(), nullptr);
-  return to_python(result, specs, false);
+  return Result(std::move(result), std::move(specs), false);
 }
 
 }  // namespace
@@ -419,9 +439,11 @@ PYBIND11_MODULE(graspcell, m) {
       .def_readonly("points", &Result::points, "the point cloud, N x 3 float32, world frame, m")
       .def_readonly("colours", &Result::colours, "the cloud's colours, N x 3 uint8 RGB")
       .def_readonly("pixels", &Result::pixels, "the cloud's left-image pixel per point, N int32 (v * W + u)")
-      .def_readonly("model", &Result::model, "the surface model: model.json's record (docs/outputs.md)")
-      .def_readonly("plan", &Result::plan,
-                    "the plan: grasps.json's record, every candidate with its criteria (docs/outputs.md)")
+      .def_property_readonly("model", &Result::model,
+                             "the surface model: model.json's record (docs/outputs.md), made on first access")
+      .def_property_readonly("plan", &Result::plan,
+                             "the plan: grasps.json's record, every candidate with its criteria (docs/outputs.md), "
+                             "made on first access")
       .def_readonly("best", &Result::best, "the best grasp: dict of id, gripper, X_WG (4 x 4, m), opening (m), score")
       .def_readonly("trials", &Result::trials, "the lift trials: dicts of success, failure, lift_height (m), ...");
 
