@@ -269,12 +269,13 @@ class Run {
     PlanParams params = in_.plan_params;
     if (in_.ranker) params.exhaustive = true;  // pruning bounds the weighted sum, not the model
     result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, params,
-                                   approach_path(in_.protocol));
+                                   approach_path(in_.protocol), request_.cancel.get());
     if (!in_.ranker) return;
     std::vector<int> scored;
     for (const Candidate& c : result_.plan->candidates)
       if (!c.bound) scored.push_back(c.id);
-    complete_wrench_quality(*result_.plan, *result_.model, in_.grippers, in_.weights, params, scored);
+    complete_wrench_quality(*result_.plan, *result_.model, in_.grippers, in_.weights, params, scored,
+                            request_.cancel.get());
     rank_by_model(*result_.plan, *in_.ranker);
   }
 

@@ -21,6 +21,9 @@ namespace {
 /// never depends on the threads; the bests do not depend on it at all.
 constexpr size_t kPruneBatch = 16;
 
+/// Candidates evaluated together between two cancellation points of an exhaustive plan.
+constexpr size_t kExhaustiveBatch = 64;
+
 /// True if candidate `id` with score `score` ranks above `best` (higher
 /// score, ties to the lower id); anything ranks above no best.
 bool ranks_above(const std::vector<Candidate>& candidates, int id, double score, const std::optional<int>& best) {
@@ -58,13 +61,15 @@ class Refinement {
  public:
   Refinement(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
              const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights, const PlanParams& params,
-             const ApproachPath& path, std::vector<Candidate>& candidates, PlanTiming& timing)
+             const ApproachPath& path, const CancelToken* cancel, std::vector<Candidate>& candidates,
+             PlanTiming& timing)
       : model_(model),
         grippers_(grippers),
         obstacles_(obstacles),
         weights_(weights),
         params_(params),
         path_(path),
+        cancel_(cancel),
         candidates_(candidates),
         timing_(timing),
         bounds_(plan_detail::model_bounds(model)),
@@ -74,7 +79,11 @@ class Refinement {
   /// Fully evaluates every candidate not already eliminated.
   void run_exhaustive() {
     const std::vector<int> live = live_candidates();
-    pool_.run(live.size(), [&](size_t i) { evaluate(live[i]); });
+    for (size_t first = 0; first < live.size(); first += kExhaustiveBatch) {
+      check_cancelled(cancel_, "in the plan stage");
+      const size_t count = std::min(kExhaustiveBatch, live.size() - first);
+      pool_.run(count, [&](size_t i) { evaluate(live[first + i]); });
+    }
     timing_.candidates_evaluated = timing_.candidates_coarse = static_cast<int>(live.size());
   }
 
@@ -92,6 +101,7 @@ class Refinement {
     std::vector<std::optional<int>> best_gripper(grippers_.size());
     std::vector<int> batch;
     while (!queue.empty()) {
+      check_cancelled(cancel_, "in the plan stage");
       next_batch(queue, best_gripper, batch);
       refine_batch(batch, queue, best_gripper);
     }
@@ -242,6 +252,7 @@ class Refinement {
   const CriteriaWeights& weights_;
   const PlanParams& params_;
   const ApproachPath& path_;
+  const CancelToken* cancel_;
   std::vector<Candidate>& candidates_;
   PlanTiming& timing_;
   const plan_detail::ModelBounds bounds_;
@@ -295,13 +306,14 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
 
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
-                const PlanParams& params, const ApproachPath& path) {
+                const PlanParams& params, const ApproachPath& path, const CancelToken* cancel) {
   const auto start = std::chrono::steady_clock::now();
   validate(weights, params, path);
   PlanResult result;
   result.candidates = plan_detail::generate_candidates(model, grippers, params);
   {
-    Refinement refinement(model, grippers, obstacles, weights, params, path, result.candidates, result.timing);
+    Refinement refinement(model, grippers, obstacles, weights, params, path, cancel, result.candidates,
+                          result.timing);
     if (params.exhaustive) {
       refinement.run_exhaustive();
     } else {
@@ -314,8 +326,10 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
 }
 
 void complete_wrench_quality(PlanResult& result, const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
-                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids) {
+                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids,
+                             const CancelToken* cancel) {
   for (const int id : ids) {
+    check_cancelled(cancel, "in the plan stage");
     Candidate& c = result.candidates.at(static_cast<std::size_t>(id));
     const bool scored = !c.eliminated || *c.eliminated == Elimination::BelowMinScore;
     if (c.bound || !scored || !std::isnan(c.values.wrench_quality)) continue;

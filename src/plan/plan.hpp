@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cancel.hpp"
 #include "core/grasp.hpp"
 #include "core/params.hpp"
 #include "model/model.hpp"
@@ -135,10 +136,13 @@ PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& gripp
 /// grasps: approach_path(protocol)). Results are identical for any
 /// `params.threads`. Throws std::invalid_argument if the criterion weights
 /// sum to <= 0, a ray count is < 1, threads < 0, tip_clearance < 0, or a
-/// path length is < 0.
+/// path length is < 0. With `cancel` set, throws Cancelled at the next of
+/// its cancellation points: before each batch of candidates refined
+/// together (16 when pruning, 64 when exhaustive). Unset or null, it changes
+/// nothing.
 PlanResult plan(const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
                 const std::vector<ObstacleSpec>& obstacles, const CriteriaWeights& weights,
-                const PlanParams& params, const ApproachPath& path);
+                const PlanParams& params, const ApproachPath& path, const CancelToken* cancel = nullptr);
 
 /// Normalised criterion scores for flat fingers (pure; docs/criteria.md).
 CriteriaScores normalise(const CriteriaValues& values, const CriteriaWeights& weights);
@@ -157,7 +161,9 @@ double weighted_score(const CriteriaScores& scores, const CriterionWeights& weig
 /// that it scored (fully evaluated; not eliminated, or only below min_score).
 /// plan() leaves it NaN only where its weight is 0, so no score or choice
 /// changes: it is for the record, e.g. of the candidates an experiment executes.
+/// With `cancel` set, throws Cancelled before the next of `ids`.
 void complete_wrench_quality(PlanResult& result, const SurfaceModel& model, const std::vector<GripperSpec>& grippers,
-                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids);
+                             const CriteriaWeights& weights, const PlanParams& params, const std::vector<int>& ids,
+                             const CancelToken* cancel = nullptr);
 
 }  // namespace graspcell

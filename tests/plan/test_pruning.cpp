@@ -238,5 +238,29 @@ TEST(Bounds, NeverBelowTheFullEvaluation) {
   EXPECT_GT(tighter, checked / 2);  // the coarse stage does tighten
 }
 
+TEST(Cancel, ASetTokenStopsThePlanPrunedOrExhaustiveAnUnsetOneChangesNothing) {
+  const SurfaceModel m = test::five_object_model();
+  const auto grippers = shipped_grippers();
+  for (const bool exhaustive : {false, true}) {
+    PlanParams params;
+    params.exhaustive = exhaustive;
+    const PlanResult plain = plan(m, grippers, {}, CriteriaWeights{}, params, approach_path(LiftProtocol{}));
+    CancelToken token;
+    const PlanResult unset = plan(m, grippers, {}, CriteriaWeights{}, params, approach_path(LiftProtocol{}), &token);
+    EXPECT_EQ(unset.best, plain.best);
+    ASSERT_EQ(unset.candidates.size(), plain.candidates.size());
+    for (size_t i = 0; i < plain.candidates.size(); ++i) {
+      EXPECT_EQ(unset.candidates[i].eliminated, plain.candidates[i].eliminated) << i;
+      EXPECT_EQ(unset.candidates[i].score, plain.candidates[i].score) << i;
+    }
+    token.cancel();
+    EXPECT_THROW(plan(m, grippers, {}, CriteriaWeights{}, params, approach_path(LiftProtocol{}), &token), Cancelled)
+        << (exhaustive ? "exhaustive" : "pruned");
+    PlanResult copy = plain;
+    EXPECT_THROW(complete_wrench_quality(copy, m, grippers, CriteriaWeights{}, params, {*plain.best}, &token),
+                 Cancelled);
+  }
+}
+
 }  // namespace
 }  // namespace graspcell::plan_detail
