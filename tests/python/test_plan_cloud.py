@@ -28,6 +28,7 @@ def test_plan_cloud_equals_the_programs_plan_of_that_cloud(planned, cli_cloud_pl
     assert planned.best["id"] == cli_cloud_plan["best"]
     assert planned.model is not None
     assert planned.left is None and planned.points is None and planned.trials == []
+    assert planned.plan is planned.plan and planned.model is planned.model, "made once, on first access"
 
 
 def test_plan_cloud_with_pixels_and_left_image_equals_runs_plan(result_plan):
