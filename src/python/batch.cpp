@@ -12,7 +12,6 @@
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -98,11 +97,8 @@ py::list execute(const Scene& scene, const std::variant<fs::path, py::list>& gra
     given.grasps = given_grasps(std::get<py::list>(grasps), inputs.grippers);
   LoopRequest request;
   request.trial_jobs = jobs;
-  const auto cancel = std::make_shared<CancelToken>();
-  request.cancel = cancel;
   LoopResult result;
-  run_interruptibly([&] { result = Loop().run(inputs, request, std::move(given)); },
-                    cancel.get(), nullptr);
+  run_loop_interruptibly(request, [&] { result = Loop().run(inputs, request, std::move(given)); });
   py::list rows;
   for (std::size_t i = 0; i < result.trials.size(); ++i)
     rows.append(from_json(to_json(trial_row(static_cast<int>(i), result.trials[i], timing))));

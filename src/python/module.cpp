@@ -127,6 +127,12 @@ void run_interruptibly(const std::function<void()>& work, CancelToken* cancel, s
   if (failed) std::rethrow_exception(failed);
 }
 
+void run_loop_interruptibly(LoopRequest& request, const std::function<void()>& work) {
+  const auto cancel = std::make_shared<CancelToken>();
+  request.cancel = cancel;
+  run_interruptibly(work, cancel.get(), nullptr);
+}
+
 namespace {
 
 /// graspcell.InputError (a ValueError): made once at import, lives as long as the interpreter.
@@ -307,18 +313,14 @@ Result run(const Scene& scene, const std::string& last, const std::vector<Grippe
            const std::optional<fs::path>& ranker) {
   LoopRequest request;
   request.last = stage_named(last);
-  const auto cancel = std::make_shared<CancelToken>();
-  request.cancel = cancel;
   LoopResult result;
   std::vector<GripperSpec> specs;
-  run_interruptibly(
-      [&] {
-        LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
-        if (ranker) inputs.ranker = SuccessModel::load(*ranker);
-        result = Loop().run(inputs, request);
-        specs = inputs.grippers;
-      },
-      cancel.get(), nullptr);
+  run_loop_interruptibly(request, [&] {
+    LoopInputs inputs = loop_inputs(scene, grippers, weights, protocol);
+    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
+    result = Loop().run(inputs, request);
+    specs = inputs.grippers;
+  });
   return Result(std::move(result), std::move(specs), true);
 }
 
@@ -374,20 +376,16 @@ Result plan_cloud(const InArray<float>& points, const std::optional<InArray<std:
   const GivenCloud cloud{points, colours, pixels, left ? bgr_image(*left) : cv::Mat()};
   LoopRequest request;
   request.last = Stage::Plan;
-  const auto cancel = std::make_shared<CancelToken>();
-  request.cancel = cancel;
   LoopResult result;
   std::vector<GripperSpec> specs;
-  run_interruptibly(
-      [&] {
-        const auto* scene = std::get_if<Scene>(&platform);
-        LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
-                                        weights, protocol);
-        if (ranker) inputs.ranker = SuccessModel::load(*ranker);
-        result = Loop().run(inputs, request, loop_given(cloud));
-        specs = inputs.grippers;
-      },
-      cancel.get(), nullptr);
+  run_loop_interruptibly(request, [&] {
+    const auto* scene = std::get_if<Scene>(&platform);
+    LoopInputs inputs = loop_inputs(scene ? *scene : load_scene(std::get<fs::path>(platform)), grippers,
+                                    weights, protocol);
+    if (ranker) inputs.ranker = SuccessModel::load(*ranker);
+    result = Loop().run(inputs, request, loop_given(cloud));
+    specs = inputs.grippers;
+  });
   return Result(std::move(result), std::move(specs), false);
 }
 

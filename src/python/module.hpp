@@ -34,6 +34,10 @@ LoopInputs loop_inputs(const Scene& scene, const std::vector<GripperArg>& grippe
 /// with the GIL held.
 void run_interruptibly(const std::function<void()>& work, CancelToken* cancel, std::atomic<int>* stop_signal);
 
+/// run_interruptibly for a loop run: `request` gets a fresh cancel token,
+/// the one a SIGINT sets.
+void run_loop_interruptibly(LoopRequest& request, const std::function<void()>& work);
+
 /// Binds execute, experiment and calibrate (python/batch.cpp).
 void bind_batch(pybind11::module_& m);
 
