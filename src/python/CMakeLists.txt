@@ -8,4 +8,7 @@ target_include_directories(graspcell_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(graspcell_python PRIVATE graspcell_calibrate graspcell_experiment graspcell_loop graspcell_parsing
                       graspcell_physics graspcell_records graspcell_io graspcell_core graspcell_version)
 graspcell_warnings(graspcell_python)
+# graspcell's archives bound inside the module: direct calls, not through the PLT, and
+# none of their symbols exported (only PyInit_graspcell is).
+target_link_options(graspcell_python PRIVATE -Wl,--exclude-libs,ALL)
 install(TARGETS graspcell_python LIBRARY DESTINATION lib/python3/dist-packages)
