@@ -49,6 +49,8 @@ struct ModelParams {
                                         ///< this far inside and out (docs/sensing.md, "Silhouettes by colour"); 0 = off
   bool colour_refit = true;             ///< re-build the extrusions without the points the colour step moved off
                                         ///< their object (tighter footprints; docs/sensing.md, "Silhouettes by colour")
+  bool unseen_space = true;             ///< add the space the rig's cameras could not see (SurfaceModel::unseen), which the
+                                        ///< planner treats as occupied on the approach (docs/sensing.md, "Unseen space")
 };
 
 /// One weight per criterion (dimensionless, >= 0) of the weighted rank.

@@ -253,6 +253,17 @@ class Run {
     const bool colour = result_.frame && (request_.label_by_colour || scene.model.colour_refit);
     result_.model = build_model(cloud(), scene.platform, scene.obstacles, scene.model, scene.seed,
                                 colour ? result_.frame->left : cv::Mat());
+    add_unseen_space();
+  }
+
+  /// The model's unseen space (ModelParams::unseen_space), from the rig's
+  /// cameras; also for a model given from an earlier run (model.json does
+  /// not hold it).
+  void add_unseen_space() {
+    const Scene& scene = in_.scene;
+    if (!scene.model.unseen_space || !result_.model->unseen.empty()) return;
+    result_.model->unseen = unseen_space(*result_.model, {scene.rig.X_WL.translation(), scene.rig.X_WR().translation()},
+                                         scene.model.cell_size);
   }
 
   /// With ground truth and stereo run: the sensing figures (timed apart from the model).
@@ -266,6 +277,7 @@ class Run {
 
   void plan() {
     check_candidate_limit(*result_.model, in_.grippers.size(), in_.scene.source);
+    add_unseen_space();
     PlanParams params = in_.plan_params;
     if (in_.ranker) params.exhaustive = true;  // pruning bounds the weighted sum, not the model
     result_.plan = graspcell::plan(*result_.model, in_.grippers, in_.scene.obstacles, in_.weights, params,

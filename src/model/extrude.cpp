@@ -20,6 +20,8 @@ constexpr double kLevelFraction = 0.75;
 /// params.min_object_area, are dropped (raster debris, stereo outlier patches).
 constexpr double kMinPolygonCells = 4.0;
 constexpr double kMinPolygonObjectFraction = 0.25;
+/// ModelObject::z_peak is the height of the object's kPeakCells-th highest cell.
+constexpr std::size_t kPeakCells = 4;
 /// Outward shift (cells) of a polygon edge from the centres of its boundary
 /// cells. A boundary cell is in when a point of its central square
 /// (kCentreFraction, segment.cpp) is on the surface: with dense points its centre would lie
@@ -492,7 +494,10 @@ ModelObject extrude_object(const std::vector<cv::Point>& cells, const HeightMap&
     run_bottom = base;
     emit_run();
   }
-  if (!object.extrusions.empty()) set_centroid_and_top(&object);
+  if (!object.extrusions.empty()) {
+    set_centroid_and_top(&object);
+    object.z_peak = std::max(object.z_top, sorted[std::min(sorted.size(), kPeakCells) - 1]);
+  }
   return object;
 }
 

@@ -26,7 +26,33 @@ struct ModelObject {
   std::vector<Extrusion> extrusions;
   Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero(); ///< volume centroid of the extrusions (m)
   double z_top = 0.0;                 ///< highest extrusion top (m)
+  /// m: the highest surface seen on it, its kPeakCells-th highest height-map
+  /// cell (stray cells above are ignored); >= z_top, whose top layer ends at
+  /// the layer's median (a jagged or domed top reaches above that). The
+  /// planner keeps the palm above it (docs/criteria.md, Candidates).
+  double z_peak = 0.0;
   int point_count = 0;                ///< cloud points assigned to it
+};
+
+/// Space above the platform that the cameras could not see into, beyond the
+/// model (docs/sensing.md, "Unseen space"): on a world-xy grid, per cell a
+/// column from the model's top there (`floor`, 0 off the model) up to `top`,
+/// in the shadow of the model's extrusions from at least one camera. What
+/// lies there may be anything (a bottle's lower body, a neighbour), so the
+/// planner treats it as occupied on the approach (Elimination::UnseenApproach).
+struct UnseenSpace {
+  double cell_size = 0.0;                            ///< m, > 0 unless empty()
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< world xy of cell (0, 0)'s lower corner (m)
+  int cols = 0;                                      ///< cells along x_W
+  int rows = 0;                                      ///< cells along y_W
+  std::vector<float> floor;  ///< per cell (row-major, y then x): where the unseen column starts (m, world z)
+  std::vector<float> top;    ///< per cell: where it ends (m, world z); top <= floor: the column is seen
+  /// Per block of kBlock x kBlock cells (row-major): the highest top of a
+  /// column with top > floor in it, or 0 (a pre-test: blocks below a box are skipped).
+  std::vector<float> block_top;
+  static constexpr int kBlock = 8;
+  int block_cols = 0;
+  bool empty() const { return cols == 0 || rows == 0; }
 };
 
 /// The fitted platform plane n·p + d = 0 (n unit, pointing up) and the model.
@@ -38,6 +64,9 @@ struct SurfaceModel {
   /// whose height-map cells it fell in, or -1 (platform, dropped, noise).
   /// Not written to model.json (segmentation.json uses it).
   std::vector<int> point_object;
+  /// What the cameras could not see (unseen_space()); empty unless the loop
+  /// added it (ModelParams::unseen_space). Not written to model.json.
+  UnseenSpace unseen;
 };
 
 /// The model seen by the rig's left camera: CV_32S, rig.height x rig.width,
@@ -54,6 +83,20 @@ cv::Mat project_model_labels(const SurfaceModel& model, const CameraRig& rig);
 /// std::invalid_argument if the cloud has no pixel per point, `labels` is not
 /// one per point, or a pixel lies outside `size`.
 cv::Mat point_label_image(const std::vector<int>& labels, const PointCloudView& cloud, cv::Size size, int none);
+
+/// The space the cameras at `camera_centres_W` (world, m) could not see into,
+/// given the model: the extrusions' tops are painted on a grid of
+/// `cell_size` (m, > 0) cells (the highest top whose polygon holds a cell's
+/// centre: `floor`), then every cell on an outline (a lower 8-neighbour)
+/// casts its column's shadow away from each camera above it: the line from
+/// the camera through the cell's top, stepped by half a cell until it meets
+/// the platform (z = 0), raises `top` of each cell it crosses to its height
+/// there. A column is unseen where top > floor (the union over cameras: a
+/// stereo point needs both). The grid covers the model's extrusions and
+/// their longest shadow. Empty for a model without extrusions. Throws
+/// std::invalid_argument on a non-positive cell_size.
+UnseenSpace unseen_space(const SurfaceModel& model, const std::vector<Eigen::Vector3d>& camera_centres_W,
+                         double cell_size);
 
 /// The paper's surface count of an object: per extrusion its polygon's sides
 /// plus top and bottom.

@@ -462,7 +462,7 @@ ModelParams read_model(const std::optional<Reader>& r) {
   if (!r) return m;
   r->keys({"cell_size", "platform_tolerance", "discontinuity", "layer_height", "polygon_tolerance", "min_object_area",
            "workspace_margin", "plane_search_band", "ransac_iterations", "max_platform_tilt", "layer_merge_tolerance",
-           "colour_band", "colour_refit"});
+           "colour_band", "colour_refit", "unseen_space"});
   m.cell_size = r->number("cell_size", m.cell_size, Range::positive(1.0));
   m.platform_tolerance = r->number("platform_tolerance", m.platform_tolerance, Range::positive(1.0));
   m.discontinuity = r->number("discontinuity", m.discontinuity, Range::positive(1.0));
@@ -476,6 +476,7 @@ ModelParams read_model(const std::optional<Reader>& r) {
   m.layer_merge_tolerance = r->number("layer_merge_tolerance", m.layer_merge_tolerance, Range::non_negative(1.0));
   m.colour_band = r->integer("colour_band", m.colour_band, 0, 16);
   m.colour_refit = r->boolean("colour_refit", m.colour_refit);
+  m.unseen_space = r->boolean("unseen_space", m.unseen_space);
   return m;
 }
 

@@ -1,4 +1,4 @@
-add_library(graspcell_plan plan.cpp candidates.cpp criteria.cpp collision.cpp approach.cpp elimination.cpp wrench.cpp)
+add_library(graspcell_plan plan.cpp candidates.cpp criteria.cpp collision.cpp approach.cpp elimination.cpp wrench.cpp unseen.cpp)
 graspcell_library(graspcell_plan)
 # plan.hpp includes model/model.hpp, which includes OpenCV's core header
 # (declarations only: no OpenCV symbol is used here, so none is linked).

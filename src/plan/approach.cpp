@@ -18,6 +18,7 @@ Elimination collision_elimination(CollisionPhase phase) {
   switch (phase) {
     case CollisionPhase::Grasp: return Elimination::Collision;
     case CollisionPhase::Approach: return Elimination::ApproachCollision;
+    case CollisionPhase::UnseenApproach: return Elimination::UnseenApproach;
     case CollisionPhase::Lift: return Elimination::LiftCollision;
     case CollisionPhase::None: break;
   }
@@ -49,6 +50,10 @@ CollisionPhase approach_phase(const SurfaceModel& model, const ModelBounds& boun
   // A zero offset sweeps nothing beyond the grasp pose.
   if (path.pregrasp_offset > 0.0 && approach_collision(model, bounds, obstacles, gripper, X_WG, opening, path))
     return CollisionPhase::Approach;
+  if (!model.unseen.empty() &&
+      swept_gripper_unseen(model.unseen, gripper_boxes_W(gripper, pregrasp_pose(X_WG, path.pregrasp_offset), opening),
+                           path.pregrasp_offset * X_WG.linear().col(2)))
+    return CollisionPhase::UnseenApproach;
   return CollisionPhase::None;
 }
 

@@ -88,12 +88,20 @@ bool swept_gripper_collision(const SurfaceModel& model, const ModelBounds& bound
                              const std::vector<ObstacleSpec>& obstacles, const std::vector<GripperBox>& boxes_W,
                              const Eigen::Vector3d& sweep, const std::vector<char>& skip);
 
+/// True if any of `boxes_W` (gripper boxes in world), each swept by `sweep`
+/// (m, world), reaches into `unseen`: an unseen column (at its cell's centre,
+/// from floor to top) runs through the swept box's hull (the box at every
+/// point of the sweep) deeper than kTouchTolerance. False for empty `unseen`.
+bool swept_gripper_unseen(const UnseenSpace& unseen, const std::vector<GripperBox>& boxes_W,
+                          const Eigen::Vector3d& sweep);
+
 /// Where along the lift trial's path (docs/criteria.md, Collision along the
 /// path) criterion 1 first finds an overlap.
 enum class CollisionPhase {
   None,      ///< no overlap anywhere on the path
   Grasp,     ///< at the grasp pose (collision())
   Approach,  ///< on the approach from the pre-grasp pose, fingers at the planned opening
+  UnseenApproach,  ///< the same approach (or the grasp pose) reaches into the model's unseen space
   Lift,      ///< on the lift, fingers at the closed opening, against the other objects and obstacles
 };
 
@@ -120,7 +128,9 @@ bool lift_collision(const SurfaceModel& model, const ModelBounds& bounds, const 
                     const Eigen::Isometry3d& X_WG, double opening, double closed_opening, const ApproachPath& path);
 
 /// Criterion 1 without the lift: Grasp if collision(), else Approach if
-/// approach_collision(), else None.
+/// approach_collision(), else UnseenApproach if the same approach (the grasp
+/// pose with a zero pregrasp_offset) reaches into model.unseen
+/// (swept_gripper_unseen), else None.
 CollisionPhase approach_phase(const SurfaceModel& model, const ModelBounds& bounds,
                               const std::vector<ObstacleSpec>& obstacles, const GripperSpec& gripper,
                               const Eigen::Isometry3d& X_WG, double opening, const ApproachPath& path);

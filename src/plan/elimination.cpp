@@ -7,10 +7,11 @@ namespace graspcell {
 namespace {
 
 /// Every reason with its name, in enumerator order.
-constexpr std::array<std::pair<Elimination, const char*>, 8> kEliminationNames = {{
+constexpr std::array<std::pair<Elimination, const char*>, 9> kEliminationNames = {{
     {Elimination::DegenerateSegment, "degenerate_segment"},
     {Elimination::Collision, "collision"},
     {Elimination::ApproachCollision, "approach_collision"},
+    {Elimination::UnseenApproach, "unseen_approach"},
     {Elimination::LiftCollision, "lift_collision"},
     {Elimination::NoContact, "no_contact"},
     {Elimination::Clearance, "clearance"},

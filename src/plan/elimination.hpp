@@ -11,6 +11,7 @@ enum class Elimination {
   DegenerateSegment,  ///< "degenerate_segment": its segment gives no usable extrusion
   Collision,          ///< "collision": the gripper at the grasp intersects the scene
   ApproachCollision,  ///< "approach_collision": the open gripper's approach from the pre-grasp pose does
+  UnseenApproach,     ///< "unseen_approach": the open gripper's approach reaches into space the cameras could not see (SurfaceModel::unseen)
   LiftCollision,      ///< "lift_collision": the closed gripper's lift meets another object, an obstacle or the platform
   NoContact,          ///< "no_contact": the closed fingers touch no object
   Clearance,          ///< "clearance": the clearance is below the gripper's minimum

@@ -85,6 +85,7 @@ json model_to_json(const SurfaceModel& model) {
     objects.push_back({{"id", o.id},
                        {"centroid", vec(o.centroid_W)},
                        {"z_top", o.z_top},
+                       {"z_peak", o.z_peak},
                        {"point_count", o.point_count},
                        {"surfaces", surface_count(o)},
                        {"extrusions", extrusions}});
@@ -107,6 +108,7 @@ SurfaceModel model_from_json(const json& j, const fs::path& file) {
     o.id = static_cast<int>(i);
     o.centroid_W = vector_of<3>(field(objects[i], "centroid", file, key), file, key + ".centroid");
     o.z_top = number(field(objects[i], "z_top", file, key), file, key + ".z_top");
+    o.z_peak = objects[i].contains("z_peak") ? number(objects[i]["z_peak"], file, key + ".z_peak") : o.z_top;
     o.point_count = objects[i].value("point_count", 0);
     const json& extrusions = field(objects[i], "extrusions", file, key);
     if (!extrusions.is_array()) throw InputError(file, 0, key + ".extrusions", "expected a list");

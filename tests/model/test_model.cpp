@@ -211,6 +211,27 @@ TEST(BuildModel, SmallStepIsOneObjectWithExtrusionsAtTwoHeights) {
   EXPECT_LT((model.objects[0].centroid_W - c).norm(), 0.003);
 }
 
+TEST(BuildModel, PeakIsTheHighestSurfaceSeenNotTheTopLayersMedian) {
+  SceneSpec spec = with_offset();
+  // A 6 mm spike of 8 x 8 mm on a 40 mm box: too small to start a layer
+  // (under the smallest polygon's 25 cells), so the top extrusion ends at the
+  // box's top; z_peak is the spike's.
+  const Box body{{0.0, 0.0}, {0.06, 0.04, 0.04}, 0.0, kOffset};
+  const Box spike{{0.01, 0.0}, {0.008, 0.008, 0.006}, 0.0, kOffset + 0.04};
+  spec.boxes = {body, spike};
+  const SurfaceModel model = build(spec);
+  ASSERT_EQ(model.objects.size(), 1u);
+  const ModelObject& object = model.objects[0];
+  EXPECT_NEAR(object.z_top, 0.04, 0.003);
+  EXPECT_NEAR(object.z_peak, 0.046, 0.002);
+  // A plain box's peak is its top.
+  spec.boxes = {body};
+  const SurfaceModel plain = build(spec);
+  ASSERT_EQ(plain.objects.size(), 1u);
+  EXPECT_NEAR(plain.objects[0].z_peak, plain.objects[0].z_top, 0.002);
+  EXPECT_GE(plain.objects[0].z_peak, plain.objects[0].z_top);
+}
+
 TEST(BuildModel, ThinWalledTubeIsOneObjectWithItsBoreOpen) {
   SceneSpec spec = with_offset();
   // A 4 mm wall (2 cells) seen from 0.14 m off axis: its boundary cells mix

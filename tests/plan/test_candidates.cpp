@@ -97,6 +97,19 @@ TEST(CandidatePose, TopGraspIsCentredOnTheBox) {
   EXPECT_NEAR(flush->translation().z(), 0.05 + 0.035, kTol);
 }
 
+TEST(CandidatePose, ThePalmStaysAboveThePeakNotJustTheTopLayer) {
+  // The same tall box with a peak seen 8 mm above its top extrusion's 0.12:
+  // the tips stop at 0.128 + 0.005 - 0.07 = 0.063; a side grasp is unchanged.
+  const GripperSpec g = test::default_gripper();
+  ModelObject peaked = box_object(0, 0, 0, 0.04, 0.04, 0.12);
+  const auto side = candidate_pose(peaked, 0, 0, GraspKind::Side, g, PlanParams{});
+  peaked.z_peak = 0.128;
+  const auto top = candidate_pose(peaked, 0, 0, GraspKind::Top, g, PlanParams{});
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->translation().z(), 0.063 + 0.035, kTol);
+  EXPECT_TRUE(candidate_pose(peaked, 0, 0, GraspKind::Side, g, PlanParams{})->isApprox(*side));
+}
+
 TEST(CandidatePose, SideGraspOnTheSegment) {
   const GripperSpec g = test::default_gripper();
   // Segment 0 of a box at the origin runs along +x with inward normal +y:

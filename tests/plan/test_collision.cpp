@@ -370,6 +370,67 @@ TEST_F(ApproachCollision, ClosedOpeningFromThePadRays) {
             gripper.opening_min);
 }
 
+/// An unseen space of 2 mm cells over x, y in [-0.1, 0.1] with the columns
+/// whose centres lie in [x0, x1] x [y0, y1] unseen from `floor` to `top`.
+UnseenSpace unseen_block(double x0, double x1, double y0, double y1, float floor, float top) {
+  UnseenSpace u;
+  u.cell_size = 0.002;
+  u.origin = {-0.1, -0.1};
+  u.cols = u.rows = 100;
+  u.floor.assign(10000, 0.0f);
+  u.top.assign(10000, 0.0f);
+  u.block_cols = (u.cols + UnseenSpace::kBlock - 1) / UnseenSpace::kBlock;
+  u.block_top.assign(static_cast<size_t>(u.block_cols) * u.block_cols, 0.0f);
+  for (int row = 0; row < u.rows; ++row)
+    for (int col = 0; col < u.cols; ++col) {
+      const double x = -0.1 + (col + 0.5) * 0.002, y = -0.1 + (row + 0.5) * 0.002;
+      if (x < x0 || x > x1 || y < y0 || y > y1) continue;
+      const size_t i = static_cast<size_t>(row) * u.cols + col;
+      u.floor[i] = floor;
+      u.top[i] = top;
+      float& b = u.block_top[static_cast<size_t>(row / UnseenSpace::kBlock) * u.block_cols + col / UnseenSpace::kBlock];
+      b = std::max(b, top);
+    }
+  return u;
+}
+
+TEST(SweptGripperUnseen, AColumnCountsWhereItRunsThroughTheSweptBox) {
+  // A box over z [0.04, 0.06] around (0, 0): the column at the origin's cell.
+  const std::vector<GripperBox> boxes = {{GripperPart::Palm, box_at({0, 0, 0.05}, {0.01, 0.01, 0.01})}};
+  const Vector3d still = Vector3d::Zero();
+  EXPECT_TRUE(swept_gripper_unseen(unseen_block(-0.0015, 0.0015, -0.0015, 0.0015, 0.0f, 0.045f), boxes, still));
+  EXPECT_FALSE(swept_gripper_unseen(unseen_block(-0.0015, 0.0015, -0.0015, 0.0015, 0.0f, 0.039f), boxes, still));
+  EXPECT_FALSE(swept_gripper_unseen(unseen_block(-0.0015, 0.0015, -0.0015, 0.0015, 0.07f, 0.1f), boxes, still));
+  // Beside the box, then in its sweep along +x (to x 0.06).
+  const UnseenSpace beside = unseen_block(0.0285, 0.0315, -0.0015, 0.0015, 0.0f, 0.05f);
+  EXPECT_FALSE(swept_gripper_unseen(beside, boxes, still));
+  EXPECT_TRUE(swept_gripper_unseen(beside, boxes, {0.05, 0, 0}));
+  EXPECT_FALSE(swept_gripper_unseen(beside, boxes, {0.0, 0.05, 0}));
+  // A sweep that descends onto the column from above reaches it only at its low end.
+  const std::vector<GripperBox> high = {{GripperPart::Palm, box_at({0.03, 0, 0.10}, {0.01, 0.01, 0.01})}};
+  EXPECT_FALSE(swept_gripper_unseen(beside, high, {0, 0, -0.035}));  // bottom stops at 0.055
+  EXPECT_TRUE(swept_gripper_unseen(beside, high, {0, 0, -0.045}));   // bottom reaches 0.045
+  EXPECT_FALSE(swept_gripper_unseen(UnseenSpace{}, boxes, still));
+}
+
+TEST_F(ApproachCollision, UnseenSpaceInTheFingersPathIsOccupied) {
+  // Unseen columns 10 mm high beside the box where the fingers come down
+  // (x = +-[0.05, 0.058]), and the same columns 4 mm high, under the tips (0.005).
+  EXPECT_EQ(phase(), CollisionPhase::None);
+  for (double sign : {-1.0, 1.0}) {
+    model.unseen = unseen_block(sign > 0 ? 0.051 : -0.057, sign > 0 ? 0.057 : -0.051, -0.04, 0.04, 0.0f, 0.01f);
+    EXPECT_EQ(phase(), CollisionPhase::UnseenApproach) << sign;
+    EXPECT_EQ(collision_elimination(phase()), Elimination::UnseenApproach);
+    model.unseen = unseen_block(sign > 0 ? 0.051 : -0.057, sign > 0 ? 0.057 : -0.051, -0.04, 0.04, 0.0f, 0.004f);
+    EXPECT_EQ(phase(), CollisionPhase::None) << sign;
+  }
+  // Unseen space between the fingers but below the palm (0.075): clear; up to 0.08: the palm's.
+  model.unseen = unseen_block(0.025, 0.035, -0.005, 0.005, 0.0f, 0.07f);
+  EXPECT_EQ(phase(), CollisionPhase::None);
+  model.unseen = unseen_block(0.025, 0.035, -0.005, 0.005, 0.0f, 0.08f);
+  EXPECT_EQ(phase(), CollisionPhase::UnseenApproach);
+}
+
 TEST(ConvexHull, DropsInnerAndCollinearPoints) {
   const Polygon2 hull = convex_hull({{0, 0}, {1, 0}, {0.5, 0}, {1, 1}, {0, 1}, {0.5, 0.5}});
   ASSERT_EQ(hull.size(), 4u);

@@ -15,6 +15,7 @@ const std::vector<std::pair<Elimination, std::string>> kExpected = {
     {Elimination::DegenerateSegment, "degenerate_segment"},
     {Elimination::Collision, "collision"},
     {Elimination::ApproachCollision, "approach_collision"},
+    {Elimination::UnseenApproach, "unseen_approach"},
     {Elimination::LiftCollision, "lift_collision"},
     {Elimination::NoContact, "no_contact"},
     {Elimination::Clearance, "clearance"},
