@@ -405,6 +405,40 @@ void BM_Real_PlanPath(benchmark::State& state) {
 }
 BENCHMARK(BM_Real_PlanPath)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// The pruned plan() on the real model with its unseen space (the loop's
+/// default, model: unseen_space) and with none, timed in the same
+/// iteration, and unseen_space() itself (for both cameras of the rig):
+/// counters free_ms, unseen_ms, unseen_ratio and space_ms.
+void BM_Real_PlanUnseen(benchmark::State& state) {
+  const RealFive& r = real_five();
+  SurfaceModel free_model = r.sensed.model;
+  free_model.unseen = UnseenSpace{};
+  const CameraRig& rig = r.sensed.scene.rig;
+  const std::vector<Eigen::Vector3d> cameras = {rig.X_WL.translation(), rig.X_WR().translation()};
+  PlanParams p;
+  p.threads = static_cast<int>(state.range(0));
+  double free_s = 0.0, unseen_s = 0.0, space_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(free_model, r.grippers, {}, CriteriaWeights{}, p, kPath).best);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(r.sensed.model, r.grippers, {}, CriteriaWeights{}, p, kPath).best);
+    const auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(unseen_space(r.sensed.model, cameras, r.sensed.scene.model.cell_size).cols);
+    const auto t3 = std::chrono::steady_clock::now();
+    free_s += std::chrono::duration<double>(t1 - t0).count();
+    unseen_s += std::chrono::duration<double>(t2 - t1).count();
+    space_s += std::chrono::duration<double>(t3 - t2).count();
+  }
+  const double k = static_cast<double>(state.iterations());
+  state.counters["free_ms"] = 1e3 * free_s / k;
+  state.counters["unseen_ms"] = 1e3 * unseen_s / k;
+  state.counters["unseen_ratio"] = unseen_s / free_s;
+  state.counters["space_ms"] = 1e3 * space_s / k;
+  state.counters["has_unseen"] = r.sensed.model.unseen.empty() ? 0.0 : 1.0;
+}
+BENCHMARK(BM_Real_PlanUnseen)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
 /// The stereo stage on the same frame (compute_disparity + triangulate, as
 /// summary.json's timing_ms.stereo), for the plan / stereo ratio.
 void BM_Real_Stereo(benchmark::State& state) {
