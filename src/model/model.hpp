@@ -93,7 +93,7 @@ cv::Mat point_label_image(const std::vector<int>& labels, const PointCloudView& 
 /// the platform (z = 0), raises `top` of each cell it crosses to its height
 /// there. A column is unseen where top > floor (the union over cameras: a
 /// stereo point needs both). The grid covers the model's extrusions and
-/// their longest shadow. Empty for a model without extrusions. Throws
+/// their longest shadow, at most 0.5 m beyond them. Empty for a model without extrusions. Throws
 /// std::invalid_argument on a non-positive cell_size.
 UnseenSpace unseen_space(const SurfaceModel& model, const std::vector<Eigen::Vector3d>& camera_centres_W,
                          double cell_size);

@@ -11,6 +11,9 @@ namespace {
 
 /// Cameras at or below this height above a top cast no shadow of it (m).
 constexpr double kMinCameraHeight = 1e-3;
+/// The grid reaches at most this far beyond the extrusions (m): a camera
+/// barely above a top would cast a shadow of any length.
+constexpr double kMaxReach = 0.5;
 
 }  // namespace
 
@@ -36,7 +39,7 @@ UnseenSpace unseen_space(const SurfaceModel& model, const std::vector<Eigen::Vec
       r = std::max(r, (footprint.corner(static_cast<Eigen::AlignedBox2d::CornerType>(k)) - c.head<2>()).norm());
     reach = std::max(reach, highest * r / (c.z() - highest));
   }
-  const double margin = reach + 2.0 * cell_size;
+  const double margin = std::min(reach, kMaxReach) + 2.0 * cell_size;
   space.cell_size = cell_size;
   space.origin = footprint.min() - Eigen::Vector2d::Constant(margin);
   const Eigen::Vector2d size = footprint.sizes() + Eigen::Vector2d::Constant(2.0 * margin);
