@@ -281,6 +281,8 @@ std::vector<BadCase> catalogue() {
        "projector.brightness", "unknown key"},
       {"colour band too wide", Loader::Scene, kScene + "model: {colour_band: 17}\n", {}, 15,
        "model.colour_band", "must be in [0, 16]"},
+      {"unseen space not a bool", Loader::Scene, kScene + "model: {unseen_space: 2}\n", {}, 15,
+       "model.unseen_space", "true or false"},
       {"zero RANSAC iterations", Loader::Scene, kScene + "model: {ransac_iterations: 0}\n", {}, 15,
        "model.ransac_iterations", "must be in [1, 1000000]"},
       {"negative cell size", Loader::Scene, kScene + "model:\n  cell_size: -0.002\n", {}, 16, "model.cell_size",
