@@ -61,7 +61,7 @@ std::optional<Eigen::Isometry3d> candidate_pose(const ModelObject& object, int e
   const Vector2d centre = chord_midpoint(object, 0.5 * (a + b), inward);
 
   double z_support = std::numeric_limits<double>::infinity();
-  double z_top = std::max(-z_support, object.z_peak);  // the palm stays above the highest surface seen
+  double z_top = object.z_peak;  // the palm stays above the highest surface seen (and every extrusion top)
   for (const auto& x : object.extrusions) {
     z_support = std::min(z_support, x.z_bottom);
     z_top = std::max(z_top, x.z_top);
