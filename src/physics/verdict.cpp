@@ -62,12 +62,14 @@ int next_batch(const VerdictParams& params, int successes, int trials) {
 LiftVerdict summarize_verdict(const VerdictParams& params, const std::vector<LiftOutcome>& outcomes) {
   LiftVerdict v;
   v.trials = static_cast<int>(outcomes.size());
-  for (const LiftOutcome& o : outcomes) {
+  for (std::size_t j = 0; j < outcomes.size(); ++j) {
+    const LiftOutcome& o = outcomes[j];
     if (o.success) {
       ++v.successes;
     } else if (o.failure) {
       ++v.failures[*o.failure];
     }
+    if (o.instability) v.unstable.push_back({static_cast<int>(j), *o.instability});
     v.sim_s += o.sim_s;
     v.wall_ms += o.wall_ms;
   }

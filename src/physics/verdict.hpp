@@ -27,6 +27,12 @@ bool verdict_settled(const VerdictParams& params, int successes, int trials);
 /// past max_trials); 0 once verdict_settled.
 int next_batch(const VerdictParams& params, int successes, int trials);
 
+/// A perturbed trial that ended as an unstable simulation: which, and why.
+struct UnstableTrial {
+  int trial = 0;            ///< index in the ensemble (its perturbation is sample_perturbation(.., trial, ..))
+  Instability instability;  ///< phase, bodies and condition
+};
+
 /// The robust verdict of one grasp.
 struct LiftVerdict {
   double p_success = 0.0;  ///< successes / trials
@@ -34,6 +40,7 @@ struct LiftVerdict {
   int trials = 0;          ///< perturbed trials run
   int successes = 0;
   std::map<LiftFailure, int> failures;  ///< trials by failure reason
+  std::vector<UnstableTrial> unstable;  ///< the unstable-simulation trials, in trial order
   double sim_s = 0.0;      ///< simulated time over the trials (s)
   double wall_ms = 0.0;    ///< wall time over the trials (ms)
 };

@@ -21,6 +21,15 @@ std::optional<std::vector<std::string>> optional_strings(const Fields& f, const 
   return f.strings(object, key, key);
 }
 
+json to_json(const Instability& u) {
+  return {{"phase", u.phase}, {"bodies", u.bodies}, {"condition", u.condition}};
+}
+
+Instability instability_from_json(const Fields& f, const json& u, const std::string& p) {
+  return Instability{f.string(u, "phase", p + "phase"), f.strings(u, "bodies", p + "bodies"),
+                     f.string(u, "condition", p + "condition")};
+}
+
 }  // namespace
 
 std::string row_type(const json& row, const RecordSource& source) {
@@ -56,11 +65,7 @@ json to_json(const LiftRecord& r) {
             {"score", r.score},
             {"sim_s", r.sim_s}};
   if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
-  if (r.instability) {
-    j["instability"] = {{"phase", r.instability->phase},
-                        {"bodies", r.instability->bodies},
-                        {"condition", r.instability->condition}};
-  }
+  if (r.instability) j["instability"] = to_json(*r.instability);
   return j;
 }
 
@@ -82,9 +87,7 @@ LiftRecord lift_record_from_json(const json& j, const RecordSource& source, cons
   l.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
   l.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
   if (const json* u = f.find(j, "instability"); u != nullptr && !u->is_null()) {
-    l.instability = Instability{f.string(*u, "phase", p + "instability.phase"),
-                                f.strings(*u, "bodies", p + "instability.bodies"),
-                                f.string(*u, "condition", p + "instability.condition")};
+    l.instability = instability_from_json(f, *u, p + "instability.");
   }
   return l;
 }
@@ -97,6 +100,7 @@ VerdictRecord verdict_record(const LiftVerdict& v, bool timing) {
   r.trials = v.trials;
   r.successes = v.successes;
   for (const auto& [failure, count] : v.failures) r.failures[name(failure)] = count;
+  r.unstable = v.unstable;
   r.sim_s = v.sim_s;
   if (timing) r.wall_ms = v.wall_ms;
   return r;
@@ -106,6 +110,15 @@ json to_json(const VerdictRecord& r) {
   json j = {{"p_success", r.p_success}, {"lo", r.lo},         {"hi", r.hi},
             {"trials", r.trials},       {"successes", r.successes}, {"failures", r.failures},
             {"sim_s", r.sim_s}};
+  if (!r.unstable.empty()) {
+    json unstable = json::array();
+    for (const UnstableTrial& u : r.unstable) {
+      json e = to_json(u.instability);
+      e["trial"] = u.trial;
+      unstable.push_back(std::move(e));
+    }
+    j["unstable"] = std::move(unstable);
+  }
   if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
   return j;
 }
@@ -156,6 +169,20 @@ VerdictRecord verdict_record_from_json(const json& j, const RecordSource& source
     if (failed > v.trials - v.successes) {
       f.fail(p + "failures", std::to_string(failed) + " failures in " + std::to_string(v.trials - v.successes) +
                                  " failed trials");
+    }
+  }
+  if (const json* unstable = f.find(j, "unstable"); unstable != nullptr && !unstable->is_null()) {
+    if (!unstable->is_array()) f.fail(p + "unstable", "expected a list of unstable trials, got " + unstable->dump());
+    for (std::size_t i = 0; i < unstable->size(); ++i) {
+      const std::string entry = p + "unstable[" + std::to_string(i) + "]";
+      const std::string path = entry + ".";
+      const json& e = (*unstable)[i];
+      if (!e.is_object()) f.fail(entry, "expected an object, got " + e.dump());
+      const long long trial = f.integer(e, "trial", path + "trial", std::nullopt);
+      if (trial < 0 || trial >= v.trials) {
+        f.fail(path + "trial", "trial " + std::to_string(trial) + " is not in [0, " + std::to_string(v.trials) + ")");
+      }
+      v.unstable.push_back({static_cast<int>(trial), instability_from_json(f, e, path)});
     }
   }
   v.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);

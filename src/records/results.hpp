@@ -65,6 +65,7 @@ struct VerdictRecord {
   std::map<std::string, int> failures;  ///< failure name -> trials
   double sim_s = 0.0;             ///< simulated s over the trials
   std::optional<double> wall_ms;  ///< ms over the trials; absent with --no-timing
+  std::vector<UnstableTrial> unstable;  ///< the unstable-simulation trials ("unstable"; absent when none)
 };
 
 VerdictRecord verdict_record(const LiftVerdict& verdict, bool timing);
@@ -73,7 +74,8 @@ nlohmann::json to_json(const VerdictRecord& verdict);
 /// (1 to 1e6) and successes (in [0, trials]) are required; lo, hi default to
 /// the 95 % Wilson interval and must hold p_success within [0, 1]; failure
 /// names must be known, their counts in [0, trials] and summing to at most
-/// the failed trials (`key` prefixes field names).
+/// the failed trials; each "unstable" entry names a trial in [0, trials)
+/// (`key` prefixes field names).
 VerdictRecord verdict_record_from_json(const nlohmann::json& j, const RecordSource& source, const std::string& key);
 
 /// A candidate's raw criteria as written (units as CriteriaValues): null

@@ -87,6 +87,25 @@ TEST(Verdict, SummaryCountsSuccessesAndFailuresByReason) {
   const auto [lo, hi] = wilson_interval(3, 5, VerdictParams{}.z);
   EXPECT_DOUBLE_EQ(v.lo, lo);
   EXPECT_DOUBLE_EQ(v.hi, hi);
+  EXPECT_TRUE(v.unstable.empty());
+}
+
+TEST(Verdict, SummaryNamesEachUnstableTrialWithItsPhaseBodiesAndCondition) {
+  std::vector<LiftOutcome> o(4);
+  o[0].success = o[2].success = true;
+  for (const int j : {1, 3}) {
+    o[j].failure = LiftFailure::UnstableSimulation;
+    o[j].instability = Instability{j == 1 ? "close" : "shake", {"paired finger 2", "object 0 (box_0)"},
+                                   "penetration 11.2 mm > max_penetration 10.0 mm"};
+  }
+  const LiftVerdict v = summarize_verdict(VerdictParams{}, o);
+  EXPECT_EQ(v.failures.at(LiftFailure::UnstableSimulation), 2);
+  ASSERT_EQ(v.unstable.size(), 2u);
+  EXPECT_EQ(v.unstable[0].trial, 1);
+  EXPECT_EQ(v.unstable[0].instability.phase, "close");
+  EXPECT_EQ(v.unstable[1].trial, 3);
+  EXPECT_EQ(v.unstable[1].instability.phase, "shake");
+  EXPECT_EQ(v.unstable[1].instability.bodies, o[3].instability->bodies);
 }
 
 Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }

@@ -178,6 +178,22 @@ TEST(VerdictRecord, RoundTripsInATrialRow) {
   ASSERT_TRUE(back.verdict);
   EXPECT_EQ(back.verdict->failures, (std::map<std::string, int>{{"missed", 2}}));
   EXPECT_TRUE(to_json(trial())["verdict"].is_null());
+  EXPECT_FALSE(to_json(verdict()).contains("unstable"));
+}
+
+TEST(VerdictRecord, UnstableTrialsRoundTripWithTheirIndexPhaseBodiesAndCondition) {
+  VerdictRecord v = verdict();
+  v.failures = {{"missed", 1}, {"unstable simulation", 1}};
+  v.unstable = {{5, Instability{"close", {"single finger", "object 1 (tube_1)"}, "penetration 10.4 mm > max_penetration 10.0 mm"}}};
+  const json j = json::parse(to_json(v).dump());
+  EXPECT_EQ(j["unstable"][0]["trial"], 5);
+  const VerdictRecord back = verdict_record_from_json(j, kSource, "verdict");
+  ASSERT_EQ(back.unstable.size(), 1u);
+  EXPECT_EQ(back.unstable[0].trial, 5);
+  EXPECT_EQ(back.unstable[0].instability.phase, "close");
+  EXPECT_EQ(back.unstable[0].instability.bodies, v.unstable[0].instability.bodies);
+  EXPECT_EQ(back.unstable[0].instability.condition, v.unstable[0].instability.condition);
+  EXPECT_EQ(to_json(back), to_json(v));
 }
 
 TEST(VerdictRecord, IntervalDefaultsToWilsonAndOtherFieldsAreOptional) {
@@ -232,6 +248,12 @@ TEST(VerdictRecord, BadFieldsNameFileLineAndField) {
       {with("failures", json{{"missed", 2}, {"unstable simulation", 1}}), "verdict.failures"},  // 3 of 2 failed
       {with("sim_s", "long"), "verdict.sim_s"},
       {with("wall_ms", "slow"), "verdict.wall_ms"},
+      {with("unstable", "close"), "verdict.unstable"},
+      {with("unstable", json::array({3})), "verdict.unstable[0]"},
+      {with("unstable", json::array({{{"trial", 8}, {"phase", "close"}, {"bodies", json::array()}, {"condition", "x"}}})),
+       "verdict.unstable[0].trial"},  // 8 trials: indices 0 to 7
+      {with("unstable", json::array({{{"trial", 1}, {"bodies", json::array()}, {"condition", "x"}}})),
+       "verdict.unstable[0].phase"},
   };
   for (const auto& [row, key] : cases) {
     const InputError e = trial_error(row);
