@@ -254,9 +254,10 @@ Grasp ycb_grasp(const Scene& scene, const SettledScene& st, const GripperSpec& g
 }
 
 /// Args: scan (index into kYcbScans), hulls (0 shipped V-HACD, 1
-/// decompose_mesh), sat (LiftProtocol::gripper_sat: the SAT narrow phase for
-/// gripper pairs, the default, or GJK/EPA). Default protocol otherwise (240
-/// Hz, shake on). Compare its real_time_factor with BM_LiftTrial's in the same run.
+/// decompose_mesh), sat (1: LiftProtocol::gripper_sat with
+/// gripper_sat_fallback and taking_part_sat, the default; 2: without
+/// taking_part_sat; 3: without either, SAT for gripper pairs alone; 0:
+/// GJK/EPA). Default protocol otherwise (240 Hz, shake on). Compare its real_time_factor with BM_LiftTrial's in the same run.
 void BM_LiftTrialYcb(benchmark::State& state) {
   const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
   if (!fs::is_directory(dir)) {
@@ -268,13 +269,15 @@ void BM_LiftTrialYcb(benchmark::State& state) {
   const GripperSpec g;
   LiftProtocol p;
   p.gripper_sat = state.range(2) != 0;
+  p.gripper_sat_fallback = state.range(2) == 1 || state.range(2) == 2;
+  p.taking_part_sat = state.range(2) == 1;
   const Grasp grasp = ycb_grasp(scene, st, g);
   time_trials(state, scene, st, g, grasp, p);
   state.counters["pieces"] = static_cast<double>(scene.objects[0].shape.pieces.size());
 }
 BENCHMARK(BM_LiftTrialYcb)
     ->ArgNames({"scan", "own_hulls", "sat"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {1, 0}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {1, 2, 3, 0}})
     ->Unit(benchmark::kMillisecond);
 
 /// `decompose` on a full YCB scan (15 728 triangles) per iteration; counters:

@@ -36,6 +36,8 @@ pad_stiffness: 20000.0          # N/m, contact stiffness of padded fingers (inte
 pad_damping: 100.0              # N s/m, contact damping of padded fingers
 pad_friction_scale: 1.5         # padded pads' friction = gripper friction x this
 gripper_sat: true               # SAT narrow phase for pairs with a palm or finger (docs/physics.md, Narrow phase)
+gripper_sat_fallback: true      # GJK/EPA's point for a hull pair SAT's clipping left without one while they penetrate
+taking_part_sat: true           # pairs with an object taking part in the grasp go through SAT too
 gripper_margin: 0.001           # m, collision margin of palm and fingers, inside their envelope
 cylinder_sides: 32              # cylinders as 32-sided prisms with features, so SAT applies (0: implicit cylinder)
 verdict:                        # a grasp's robust verdict: seeded perturbed trials (docs/physics.md, Robust verdict)

@@ -156,6 +156,15 @@ struct LiftProtocol {
   /// narrow phase (false: GJK/EPA, whose contacts come late and deep;
   /// docs/physics.md, "Narrow phase").
   bool gripper_sat = true;
+  /// With gripper_sat: a hull pair whose SAT pass finds no contact point
+  /// while GJK/EPA finds the two penetrating gets GJK/EPA's deepest point
+  /// (Bullet's face clipping can miss a contact; docs/physics.md, "Narrow phase").
+  bool gripper_sat_fallback = true;
+  /// With gripper_sat: pairs with an object taking part in the grasp (one
+  /// touched by the gripper or by an object taking part) go through SAT too,
+  /// not GJK/EPA: every pair the instability check watches (docs/physics.md,
+  /// "Narrow phase").
+  bool taking_part_sat = true;
   /// m, > 0: collision margin of the palm and finger shapes, inside their
   /// envelope (at most 80 % of a box's smallest half extent).
   double gripper_margin = 0.001;

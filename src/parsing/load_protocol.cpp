@@ -47,7 +47,7 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
           "pad_rolling_friction", "freeze_until_reached", "wake_distance", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
           "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
-          "pad_stiffness", "pad_damping", "pad_friction_scale", "gripper_sat", "gripper_margin", "cylinder_sides", "verdict", "settle"});
+          "pad_stiffness", "pad_damping", "pad_friction_scale", "gripper_sat", "gripper_sat_fallback", "taking_part_sat", "gripper_margin", "cylinder_sides", "verdict", "settle"});
   LiftProtocol p;
   p.time_step = r.number("time_step", p.time_step, Range::positive(0.1));
   p.solver_iterations = r.integer("solver_iterations", p.solver_iterations, 1, 10000);
@@ -96,6 +96,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
   p.pad_damping = r.number("pad_damping", p.pad_damping, Range::non_negative());
   p.pad_friction_scale = r.number("pad_friction_scale", p.pad_friction_scale, Range::positive(10.0));
   p.gripper_sat = r.boolean("gripper_sat", p.gripper_sat);
+  p.gripper_sat_fallback = r.boolean("gripper_sat_fallback", p.gripper_sat_fallback);
+  p.taking_part_sat = r.boolean("taking_part_sat", p.taking_part_sat);
   p.gripper_margin = r.number("gripper_margin", p.gripper_margin, Range::positive(0.05));
   p.cylinder_sides = r.integer("cylinder_sides", p.cylinder_sides, 0, 256);
   if (p.cylinder_sides > 0 && p.cylinder_sides < 8) {

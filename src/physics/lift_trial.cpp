@@ -327,6 +327,7 @@ physics::WorldSettings world_settings(const LiftProtocol& p) {
   ws.spinning_friction = p.spinning_friction;
   ws.gripper_rolling_friction = p.pad_rolling_friction;
   ws.gripper_sat = p.gripper_sat;
+  ws.gripper_sat_fallback = p.gripper_sat_fallback;
   ws.gripper_margin = p.gripper_margin;
   ws.cylinder_sides = p.cylinder_sides;
   return ws;
@@ -356,6 +357,7 @@ class LiftTrial {
     start_.resize(n_);
     max_disp_.assign(n_, 0.0);
     taking_part_.assign(n_, 0);
+    sat_marked_.assign(n_, 0);
     for (std::size_t i = 0; i < n_; ++i) {
       mass_.push_back(scene.objects[i].mass *
                       (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
@@ -544,6 +546,13 @@ class LiftTrial {
       max_disp_[i] = std::max(max_disp_[i], (objects_[i].X_WO().translation() - start_[i]).norm());
     }
     last_ = contacts(world_.dynamics(), n_, p_.touch_distance, taking_part_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!p_.gripper_sat || !p_.taking_part_sat || taking_part_[i] == 0 || sat_marked_[i] != 0) continue;
+      sat_marked_[i] = 1;
+      for (btRigidBody* b : {objects_[i].body, objects_[i].bag}) {
+        if (b != nullptr) physics::mark_taking_part(*b);
+      }
+    }
     return stable();
   }
 
@@ -649,6 +658,7 @@ class LiftTrial {
   std::vector<double> max_disp_;        ///< objects' largest displacement so far (m)
   std::vector<double> mass_;            ///< objects' masses in this trial (kg)
   std::vector<char> taking_part_;       ///< per object: it touched the gripper or an object taking part
+  std::vector<char> sat_marked_;        ///< per object: its bodies are marked taking part in the world
   const char* phase_ = "approach";      ///< the phase running
   Instability instability_;             ///< why the last unstable step was unstable
   std::array<double, 3> slide_{};       ///< slider positions = y_G of each finger's centre (m), after the last step

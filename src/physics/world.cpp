@@ -5,6 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 #include <Eigen/Eigenvalues>
 
 #include "physics/mass_properties.hpp"
@@ -15,15 +20,25 @@ namespace graspcell::physics {
 
 namespace {
 
+constexpr int kTakingPart = 1;  ///< btCollisionObject user index 3 of a body marked taking part
+
 bool gripper_body(const void* proxy_client) {
   const auto* object = static_cast<const btCollisionObject*>(proxy_client);
   return is_gripper(static_cast<BodyKind>(object->getUserIndex2()));
 }
 
+bool marked_taking_part(const void* proxy_client) {
+  return static_cast<const btCollisionObject*>(proxy_client)->getUserIndex3() == kTakingPart;
+}
+
+/// A palm or finger, or a body marked taking part in the grasp.
+bool sat_body(const void* proxy_client) { return gripper_body(proxy_client) || marked_taking_part(proxy_client); }
+
 /// The dispatcher's near callback with SAT switched on for pairs that hold a
-/// palm or finger body (btConvexConvexAlgorithm reads the flag per call).
+/// palm or finger body, or a body marked taking part (btConvexConvexAlgorithm
+/// reads the flag per call).
 void sat_for_gripper_pairs(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
-  if (gripper_body(pair.m_pProxy0->m_clientObject) || gripper_body(pair.m_pProxy1->m_clientObject)) {
+  if (sat_body(pair.m_pProxy0->m_clientObject) || sat_body(pair.m_pProxy1->m_clientObject)) {
     btDispatcherInfo sat = info;
     sat.m_enableSatConvex = true;
     btCollisionDispatcher::defaultNearCallback(pair, dispatcher, sat);
@@ -31,6 +46,57 @@ void sat_for_gripper_pairs(btBroadphasePair& pair, btCollisionDispatcher& dispat
   }
   btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
 }
+
+/// Bullet's convex-convex algorithm, with GJK/EPA behind SAT: when the SAT
+/// pass (`m_enableSatConvex`: gripper pairs, and pairs of bodies taking part)
+/// leaves the manifold empty but the two polyhedra penetrate, the pair gets
+/// GJK/EPA's deepest point. Bullet's face clipping can return no point for a
+/// pair that SAT itself found overlapping; a finger then sinks into a hull
+/// unopposed until the clipping recovers, 10-25 mm deep (docs/physics.md,
+/// "Narrow phase").
+class SatWithFallback final : public btConvexConvexAlgorithm {
+ public:
+  using btConvexConvexAlgorithm::btConvexConvexAlgorithm;
+
+  void processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
+                        const btDispatcherInfo& info, btManifoldResult* out) override {
+    btConvexConvexAlgorithm::processCollision(a, b, info, out);
+    const btPersistentManifold* manifold = getManifold();
+    if (!info.m_enableSatConvex || manifold == nullptr || manifold->getNumContacts() > 0) return;
+    const auto* shape_a = static_cast<const btConvexShape*>(a->getCollisionShape());
+    const auto* shape_b = static_cast<const btConvexShape*>(b->getCollisionShape());
+    if (!polyhedral(shape_a) || !polyhedral(shape_b)) return;  // not the SAT path
+    btVoronoiSimplexSolver simplex;
+    btGjkEpaPenetrationDepthSolver epa;
+    btGjkPairDetector gjk(shape_a, shape_b, &simplex, &epa);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = a->getWorldTransform();
+    input.m_transformB = b->getWorldTransform();
+    btPointCollector closest;
+    gjk.getClosestPoints(input, closest, nullptr);
+    if (!closest.m_hasResult || !(closest.m_distance < 0)) return;
+    out->addContactPoint(closest.m_normalOnBInWorld, closest.m_pointInWorld, closest.m_distance);
+    out->refreshContactPoints();
+  }
+
+  struct CreateFunc final : btConvexConvexAlgorithm::CreateFunc {
+    using btConvexConvexAlgorithm::CreateFunc::CreateFunc;
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper* a,
+                                                   const btCollisionObjectWrapper* b) override {
+      // The dispatcher's pool holds elements sized for Bullet's own algorithms.
+      static_assert(sizeof(SatWithFallback) == sizeof(btConvexConvexAlgorithm));
+      void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(SatWithFallback));
+      return new (mem) SatWithFallback(ci.m_manifold, ci, a, b, m_pdSolver, m_numPerturbationIterations,
+                                       m_minimumPointsPerturbationThreshold);
+    }
+  };
+
+ private:
+  static bool polyhedral(const btConvexShape* s) {
+    return s->isPolyhedral() && static_cast<const btPolyhedralConvexShape*>(s)->getConvexPolyhedron() != nullptr;
+  }
+};
 
 btDefaultCollisionConstructionInfo collision_construction_info(const WorldSettings& settings) {
   btDefaultCollisionConstructionInfo info;
@@ -51,6 +117,15 @@ World::World(const WorldSettings& settings)
                                                         config_.get())) {
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
   if (settings.gripper_sat) dispatcher_->setNearCallback(sat_for_gripper_pairs);
+  if (settings.gripper_sat && settings.gripper_sat_fallback) {
+    depth_solver_ = std::make_unique<btGjkEpaPenetrationDepthSolver>();
+    sat_fallback_ = std::make_unique<SatWithFallback::CreateFunc>(depth_solver_.get());
+    // Box-box pairs keep btBoxBoxCollisionAlgorithm, which is not SAT's clipping.
+    for (const int x : {BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}) {
+      dispatcher_->registerCollisionCreateFunc(x, CONVEX_HULL_SHAPE_PROXYTYPE, sat_fallback_.get());
+      dispatcher_->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, x, sat_fallback_.get());
+    }
+  }
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
   info.m_erp = btScalar(settings.joint_erp);
@@ -350,6 +425,8 @@ bool unstable(const btDiscreteDynamicsWorld& world, double max_speed, double max
 }
 
 bool is_gripper(BodyKind k) { return k == BodyKind::Palm || k == BodyKind::SingleFinger || k == BodyKind::PairFinger; }
+
+void mark_taking_part(btCollisionObject& body) { body.setUserIndex3(kTakingPart); }
 
 FrozenUntilReached::FrozenUntilReached(const std::vector<ObjectBody>& objects, double wake_distance)
     : bodies_(objects.size()),

@@ -37,6 +37,11 @@ struct WorldSettings {
   /// sliding box appears late and already millimetres deep (docs/physics.md,
   /// "Narrow phase").
   bool gripper_sat = true;
+  /// With gripper_sat: a polyhedral pair whose SAT pass leaves its manifold
+  /// empty (Bullet's face clipping can find no point for a pair SAT found
+  /// overlapping) gets GJK/EPA's deepest point when GJK/EPA finds the two
+  /// penetrating (docs/physics.md, "Narrow phase").
+  bool gripper_sat_fallback = true;
   /// Collision margin of the palm and finger shapes (m), inside their
   /// envelope (rounded edges of this radius): GJK then resolves contacts up
   /// to this deep on the shapes' cores, without EPA (docs/physics.md, "Narrow phase").
@@ -102,6 +107,8 @@ class World {
  private:
   WorldSettings settings_;
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btConvexPenetrationDepthSolver> depth_solver_;         ///< for sat_fallback_
+  std::unique_ptr<btCollisionAlgorithmCreateFunc> sat_fallback_;         ///< hull pairs' algorithm (gripper_sat_fallback)
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
@@ -189,6 +196,11 @@ class FrozenUntilReached {
 
 /// True for the palm and the fingers.
 bool is_gripper(BodyKind kind);
+
+/// Marks `body` as taking part in the grasp: with gripper_sat, its pairs go
+/// through the SAT narrow phase as the gripper's do (a lift trial marks the
+/// objects it watches for instability; docs/physics.md, "Narrow phase").
+void mark_taking_part(btCollisionObject& body);
 
 /// A body past the stability limits: which, and how.
 struct Runaway {

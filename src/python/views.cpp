@@ -205,6 +205,8 @@ void bind_protocol(py::module_& m) {
       .def_readonly("pad_damping", &ProtocolView::pad_damping, "N s/m, contact damping of a padded finger")
       .def_readonly("pad_friction_scale", &ProtocolView::pad_friction_scale, "padded pads' friction = gripper friction × this (rubber), > 0")
       .def_readonly("gripper_sat", &ProtocolView::gripper_sat, "Pairs with a palm or finger body go through Bullet's SAT polyhedral narrow phase (false: GJK/EPA, whose contacts come late and deep; docs/physics.md, \"Narrow phase\").")
+      .def_readonly("gripper_sat_fallback", &ProtocolView::gripper_sat_fallback, "With gripper_sat: a hull pair whose SAT pass finds no contact point while GJK/EPA finds the two penetrating gets GJK/EPA's deepest point (Bullet's face clipping can miss a contact; docs/physics.md, \"Narrow phase\").")
+      .def_readonly("taking_part_sat", &ProtocolView::taking_part_sat, "With gripper_sat: pairs with an object taking part in the grasp (one touched by the gripper or by an object taking part) go through SAT too, not GJK/EPA: every pair the instability check watches (docs/physics.md, \"Narrow phase\").")
       .def_readonly("gripper_margin", &ProtocolView::gripper_margin, "m, > 0: collision margin of the palm and finger shapes, inside their envelope (at most 80 % of a box's smallest half extent).")
       .def_readonly("cylinder_sides", &ProtocolView::cylinder_sides, "Sides of the right prism a cylinder object is simulated as in the trial (a hull with polyhedral features, so the gripper's SAT narrow phase applies; same area and inertia), >= 8; 0: Bullet's implicit cylinder (GJK/EPA; docs/physics.md, \"Narrow phase\").")
       .def("__repr__", [](const ProtocolView& p) { return "<graspcell.Protocol from " + p.source.string() + ">"; });

@@ -1,3 +1,3 @@
-graspcell_test(test_physics SOURCES test_physics.cpp lift_failure_test.cpp verdict_test.cpp LIBS graspcell_physics graspcell_parsing graspcell_shapes)
+graspcell_test(test_physics SOURCES test_physics.cpp lift_failure_test.cpp narrow_phase_test.cpp verdict_test.cpp LIBS graspcell_physics graspcell_parsing graspcell_shapes)
 graspcell_test(test_bag_physics SOURCES bag_physics_test.cpp LIBS graspcell_physics graspcell_parsing graspcell_shapes)
 graspcell_test(test_frozen SOURCES frozen_test.cpp LIBS graspcell_physics graspcell_parsing graspcell_shapes)

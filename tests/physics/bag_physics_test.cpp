@@ -38,9 +38,9 @@ Scene box_scene(double mass, std::optional<double> bag_friction, std::uint64_t s
 }
 
 /// A centred top grasp closing across the box's 0.04 m side (y_W), finger
-/// tips 5 mm above the platform.
-Grasp centred_top_grasp(const Eigen::Vector3d& c, const GripperSpec& g) {
-  return test::top_grasp(Eigen::Vector3d(c.x(), c.y(), test::top_height(g, 0.005)), 0.07);
+/// tips 5 mm above the platform, opened `opening` (m).
+Grasp centred_top_grasp(const Eigen::Vector3d& c, const GripperSpec& g, double opening = 0.07) {
+  return test::top_grasp(Eigen::Vector3d(c.x(), c.y(), test::top_height(g, 0.005)), opening);
 }
 
 struct Trial {
@@ -48,11 +48,11 @@ struct Trial {
   LiftOutcome out;
 };
 
-Trial lift(const Scene& s, const LiftProtocol& p = {}) {
+Trial lift(const Scene& s, const LiftProtocol& p = {}, double opening = 0.07) {
   Trial t;
   t.settled = settle(s, SettleParams{});
   const GripperSpec g;
-  t.out = run_lift_trial(s, t.settled, g, centred_top_grasp(t.settled.X_WO[0].translation(), g), p);
+  t.out = run_lift_trial(s, t.settled, g, centred_top_grasp(t.settled.X_WO[0].translation(), g, opening), p);
   return t;
 }
 
@@ -125,9 +125,10 @@ TEST(BagPhysics, CentredTopGraspLiftsABaggedBoxWithMoreSlipThanBare) {
 TEST(BagPhysics, LowFrictionBagOnAHeavyItemSlipsMoreOrDrops) {
   // 0.6 kg: bare, pad-item mu 0.8 x 0.6 holds with 28.8 N of friction
   // available; in a friction-0.1 bag (mu 0.08) only 4.8 N, less than its
-  // 5.9 N weight: Coulomb says it drops during the lift.
-  const Trial bare = lift(box_scene(0.6, std::nullopt));
-  const Trial slick = lift(box_scene(0.6, 0.1));
+  // 5.9 N weight: Coulomb says it drops during the lift. Opened 0.08 m: at
+  // 0.07 the fingers come down on this bag's folds (collision during approach).
+  const Trial bare = lift(box_scene(0.6, std::nullopt), {}, 0.08);
+  const Trial slick = lift(box_scene(0.6, 0.1), {}, 0.08);
   std::cout << "0.6 kg bare: success " << bare.out.success << " slip " << bare.out.slip_mm << " mm; bag mu 0.1: "
             << (slick.out.failure ? name(*slick.out.failure) : "success") << " slip " << slick.out.slip_mm << " mm\n";
   ASSERT_TRUE(bare.out.success) << (bare.out.failure ? name(*bare.out.failure) : "");

@@ -247,6 +247,8 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.pad_damping, d.pad_damping);
   EXPECT_EQ(p.pad_friction_scale, d.pad_friction_scale);
   EXPECT_EQ(p.gripper_sat, d.gripper_sat);
+  EXPECT_EQ(p.gripper_sat_fallback, d.gripper_sat_fallback);
+  EXPECT_EQ(p.taking_part_sat, d.taking_part_sat);
   EXPECT_EQ(p.gripper_margin, d.gripper_margin);
   EXPECT_EQ(p.cylinder_sides, d.cylinder_sides);
   EXPECT_EQ(p.verdict.min_trials, d.verdict.min_trials);
@@ -286,8 +288,10 @@ TEST(LoadProtocol, ValuesAreRead) {
 TEST(LoadProtocol, VerdictValuesAreReadAndChecked) {
   TempDir dir;
   const LiftProtocol p = load_protocol(dir.write(
-      "p.yaml", "gripper_sat: false\nverdict:\n  max_trials: 8\n  min_trials: 2\n  threshold: 0.7\n  seed: 5\n"));
+      "p.yaml", "gripper_sat: false\ngripper_sat_fallback: false\ntaking_part_sat: false\nverdict:\n  max_trials: 8\n  min_trials: 2\n  threshold: 0.7\n  seed: 5\n"));
   EXPECT_FALSE(p.gripper_sat);
+  EXPECT_FALSE(p.gripper_sat_fallback);
+  EXPECT_FALSE(p.taking_part_sat);
   EXPECT_EQ(p.verdict.max_trials, 8);
   EXPECT_EQ(p.verdict.min_trials, 2);
   EXPECT_EQ(p.verdict.threshold, 0.7);
