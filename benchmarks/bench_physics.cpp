@@ -257,7 +257,8 @@ Grasp ycb_grasp(const Scene& scene, const SettledScene& st, const GripperSpec& g
 /// decompose_mesh), sat (1: LiftProtocol::gripper_sat with
 /// gripper_sat_fallback and taking_part_sat, the default; 2: without
 /// taking_part_sat; 3: without either, SAT for gripper pairs alone; 0:
-/// GJK/EPA). Default protocol otherwise (240 Hz, shake on). Compare its real_time_factor with BM_LiftTrial's in the same run.
+/// GJK/EPA). Default protocol otherwise (240 Hz, shake on). Compare its
+/// real_time_factor with BM_LiftTrial's in the same run.
 void BM_LiftTrialYcb(benchmark::State& state) {
   const fs::path dir = ycb_dir() / kYcbScans[state.range(0)];
   if (!fs::is_directory(dir)) {

@@ -199,6 +199,7 @@ struct Contacts {
   std::vector<int> single;  ///< per object: touching points with the single finger
   std::vector<int> pair;    ///< per object: touching points with the paired fingers
   std::vector<char> touched;  ///< per object: touched by any gripper body (palm or finger)
+  std::vector<std::size_t> joined;  ///< objects that began taking part in this step
   bool gripper_static = false;  ///< a gripper body penetrates the platform or an obstacle
   double deepest = 0.0;     ///< most negative contact distance of a pair with a body taking part (m)
   const btCollisionObject* deepest_a = nullptr;  ///< that pair's bodies
@@ -212,7 +213,8 @@ using physics::is_gripper;
 bool is_object(BodyKind k) { return k == BodyKind::Object || k == BodyKind::Bag; }
 
 /// The contacts of the last step. `taking_part[i]` (per object) is set once
-/// object i touches the gripper or an object taking part.
+/// object i touches the gripper or an object taking part; `joined` lists the
+/// objects it was set for in this step.
 Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double touch_distance,
                   std::vector<char>& taking_part) {
   Contacts c;
@@ -243,8 +245,13 @@ Contacts contacts(btDiscreteDynamicsWorld& world, std::size_t n_objects, double 
       return is_gripper(k) || (is_object(k) && taking_part[static_cast<std::size_t>(o->getUserIndex())] != 0);
     };
     const bool part_a = part(ka, a), part_b = part(kb, b);
-    if (touching > 0 && part_b && is_object(ka)) taking_part[static_cast<std::size_t>(a->getUserIndex())] = 1;
-    if (touching > 0 && part_a && is_object(kb)) taking_part[static_cast<std::size_t>(b->getUserIndex())] = 1;
+    const auto join = [&](const btCollisionObject* o) {
+      char& flag = taking_part[static_cast<std::size_t>(o->getUserIndex())];
+      if (flag == 0) c.joined.push_back(static_cast<std::size_t>(o->getUserIndex()));
+      flag = 1;
+    };
+    if (touching > 0 && part_b && is_object(ka)) join(a);
+    if (touching > 0 && part_a && is_object(kb)) join(b);
     if ((part_a || part_b) && pair_deepest < c.deepest) {
       c.deepest = pair_deepest;
       c.deepest_a = a;
@@ -357,7 +364,6 @@ class LiftTrial {
     start_.resize(n_);
     max_disp_.assign(n_, 0.0);
     taking_part_.assign(n_, 0);
-    sat_marked_.assign(n_, 0);
     for (std::size_t i = 0; i < n_; ++i) {
       mass_.push_back(scene.objects[i].mass *
                       (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
@@ -546,9 +552,8 @@ class LiftTrial {
       max_disp_[i] = std::max(max_disp_[i], (objects_[i].X_WO().translation() - start_[i]).norm());
     }
     last_ = contacts(world_.dynamics(), n_, p_.touch_distance, taking_part_);
-    for (std::size_t i = 0; i < n_; ++i) {
-      if (!p_.gripper_sat || !p_.taking_part_sat || taking_part_[i] == 0 || sat_marked_[i] != 0) continue;
-      sat_marked_[i] = 1;
+    for (const std::size_t i : last_.joined) {
+      if (!p_.gripper_sat || !p_.taking_part_sat) break;
       for (btRigidBody* b : {objects_[i].body, objects_[i].bag}) {
         if (b != nullptr) physics::mark_taking_part(*b);
       }
@@ -658,7 +663,6 @@ class LiftTrial {
   std::vector<double> max_disp_;        ///< objects' largest displacement so far (m)
   std::vector<double> mass_;            ///< objects' masses in this trial (kg)
   std::vector<char> taking_part_;       ///< per object: it touched the gripper or an object taking part
-  std::vector<char> sat_marked_;        ///< per object: its bodies are marked taking part in the world
   const char* phase_ = "approach";      ///< the phase running
   Instability instability_;             ///< why the last unstable step was unstable
   std::array<double, 3> slide_{};       ///< slider positions = y_G of each finger's centre (m), after the last step

@@ -184,6 +184,13 @@ VerdictRecord verdict_record_from_json(const json& j, const RecordSource& source
       }
       v.unstable.push_back({static_cast<int>(trial), instability_from_json(f, e, path)});
     }
+    // Rows written before the list existed have the count alone.
+    const auto counted = v.failures.find(name(LiftFailure::UnstableSimulation));
+    const int unstable_failures = counted == v.failures.end() ? 0 : counted->second;
+    if (static_cast<int>(v.unstable.size()) != unstable_failures) {
+      f.fail(p + "unstable", std::to_string(v.unstable.size()) + " unstable trials named, but failures counts " +
+                                 std::to_string(unstable_failures));
+    }
   }
   v.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
   v.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");

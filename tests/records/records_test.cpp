@@ -168,7 +168,7 @@ TEST(TrialRecord, MalformedRowsNameFileLineAndField) {
   EXPECT_EQ(trial_error(no_key).key(), "key");
 }
 
-VerdictRecord verdict() { return VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0}; }
+VerdictRecord verdict() { return VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0, {}}; }
 
 TEST(VerdictRecord, RoundTripsInATrialRow) {
   TrialRecord t = trial();
@@ -254,6 +254,9 @@ TEST(VerdictRecord, BadFieldsNameFileLineAndField) {
        "verdict.unstable[0].trial"},  // 8 trials: indices 0 to 7
       {with("unstable", json::array({{{"trial", 1}, {"bodies", json::array()}, {"condition", "x"}}})),
        "verdict.unstable[0].phase"},
+      // A well-formed entry, but failures counts no unstable simulation.
+      {with("unstable", json::array({{{"trial", 1}, {"phase", "close"}, {"bodies", json::array()}, {"condition", "x"}}})),
+       "verdict.unstable"},
   };
   for (const auto& [row, key] : cases) {
     const InputError e = trial_error(row);
@@ -261,6 +264,9 @@ TEST(VerdictRecord, BadFieldsNameFileLineAndField) {
     EXPECT_EQ(e.line(), 7) << row["verdict"].dump();
     EXPECT_EQ(e.key(), key) << row["verdict"].dump() << ": " << e.what();
   }
+  json fewer_named = with("failures", json{{"missed", 1}, {"unstable simulation", 1}});
+  fewer_named["verdict"]["unstable"] = json::array();
+  EXPECT_EQ(trial_error(fewer_named).key(), "verdict.unstable");
   json not_object = to_json(trial());
   not_object["verdict"] = 3;
   EXPECT_EQ(trial_error(not_object).key(), "verdict");
@@ -325,7 +331,7 @@ TEST(SceneRecord, MalformedRowsNameFileLineAndField) {
 TEST(RunTrialRecord, RoundTripsThroughItsText) {
   RunTrialRecord t{lifted(), 12, std::nullopt};
   EXPECT_EQ(to_json(through_text(t, run_trial_record_from_json)), to_json(t));
-  t.verdict = VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0};
+  t.verdict = VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0, {}};
   EXPECT_EQ(to_json(through_text(t, run_trial_record_from_json)), to_json(t));
   RunTrialRecord none;
   none.lift.failure = LiftFailure::NoGrasp;
