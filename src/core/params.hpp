@@ -173,6 +173,14 @@ struct LiftProtocol {
   /// phase applies; same area and inertia), >= 8; 0: Bullet's implicit
   /// cylinder (GJK/EPA; docs/physics.md, "Narrow phase").
   int cylinder_sides = 32;
+  /// >= 0 (dimensionless): each finger is simulated with at most this ×
+  /// the mass of the grasp's target (the object whose bounding box is
+  /// nearest the point between the pads at the grasp pose), never more than
+  /// the gripper's finger_mass. The finger drives are force-limited, so the
+  /// finger's own mass barely enters a grasp, but a light object squeezed
+  /// between heavy fingers is beyond the solver's iterations (docs/physics.md,
+  /// "Finger mass"). 0: always finger_mass.
+  double finger_mass_ratio = 1.0;
   VerdictParams verdict;           ///< the robust verdict's ensemble (`verdict:` in the protocol file)
 };
 

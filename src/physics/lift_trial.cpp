@@ -370,6 +370,7 @@ class LiftTrial {
     }
     for (std::size_t i = 0; i < n_; ++i) start_[i] = objects_[i].X_WO().translation();
     for (int f = 0; f < 3; ++f) slide_[f] = -gb_.sign[f] * hold_target_;
+    lighten_fingers();
   }
 
   /// Pre-grasp to grasp along +z_G. Only objects the gripper has touched
@@ -523,6 +524,35 @@ class LiftTrial {
       hi.setMax(hi0 + physics::to_bt(d));
     }
     frozen_->release_within(lo, hi);
+  }
+
+  /// Simulates each finger with at most finger_mass_ratio × the mass of the
+  /// grasp's target: the object whose bounding box is nearest the point
+  /// between the pads at the grasp pose.
+  void lighten_fingers() {
+    if (p_.finger_mass_ratio <= 0.0 || n_ == 0) return;
+    const btVector3 p = physics::to_bt(Eigen::Vector3d(X_WG_grasp_.translation()));
+    std::size_t target = 0;
+    double nearest = INFINITY;
+    for (std::size_t i = 0; i < n_; ++i) {
+      btVector3 lo, hi;
+      objects_[i].body->getAabb(lo, hi);
+      btVector3 q = p;  // the box's point nearest p
+      q.setMax(lo);
+      q.setMin(hi);
+      const double d = (p - q).length();
+      if (d < nearest) {
+        nearest = d;
+        target = i;
+      }
+    }
+    const double mass = p_.finger_mass_ratio * mass_[target];
+    if (!(mass < gripper_.finger_mass)) return;
+    for (btRigidBody* finger : gb_.fingers) {
+      const btVector3 inertia = btScalar(mass / gripper_.finger_mass) * finger->getLocalInertia();
+      finger->setMassProps(btScalar(mass), inertia);
+      finger->updateInertiaTensor();
+    }
   }
 
   /// Moves the palm to X_target, commands the fingers (closing, or holding

@@ -209,6 +209,7 @@ void bind_protocol(py::module_& m) {
       .def_readonly("taking_part_sat", &ProtocolView::taking_part_sat, "With gripper_sat: pairs with an object taking part in the grasp (one touched by the gripper or by an object taking part) go through SAT too, not GJK/EPA: every pair the instability check watches (docs/physics.md, \"Narrow phase\").")
       .def_readonly("gripper_margin", &ProtocolView::gripper_margin, "m, > 0: collision margin of the palm and finger shapes, inside their envelope (at most 80 % of a box's smallest half extent).")
       .def_readonly("cylinder_sides", &ProtocolView::cylinder_sides, "Sides of the right prism a cylinder object is simulated as in the trial (a hull with polyhedral features, so the gripper's SAT narrow phase applies; same area and inertia), >= 8; 0: Bullet's implicit cylinder (GJK/EPA; docs/physics.md, \"Narrow phase\").")
+      .def_readonly("finger_mass_ratio", &ProtocolView::finger_mass_ratio, "Each finger is simulated with at most this x the mass of the grasp target (the object whose bounding box is nearest the point between the pads at the grasp pose), never more than the gripper's finger_mass; 0: always finger_mass (docs/physics.md, \"Finger mass\").")
       .def("__repr__", [](const ProtocolView& p) { return "<graspcell.Protocol from " + p.source.string() + ">"; });
 }
 

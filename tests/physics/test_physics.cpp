@@ -552,6 +552,51 @@ TEST(Lift, BadInputThrows) {
 // A compound (the shattered cylinder's base disc and broken wedges) dropped
 // 3 cm onto the platform comes to rest upright on its flat bottom: lowest
 // surface point one margin (1 mm) above z = 0 at most, axis vertical.
+TEST(Lift, ALightThinTubeInHeavyFingersStaysWithinThePenetrationLimit) {
+  // A standing tube of 1 mm wall, 2.5 g, squeezed across by the default
+  // gripper's 50 g fingers from six top grasps. With the fingers simulated
+  // at the gripper's mass (finger_mass_ratio 0) the solver's 20 iterations
+  // cannot stop them on so light a body: they sink through its wall until a
+  // contact passes max_penetration. Simulated at the tube's mass (the
+  // default ratio, 1) no trial ends unstable.
+  TubeParams t;
+  t.radius = 0.0165;
+  t.height = 0.058;
+  t.wall = 0.001;
+  ObjectSpec o;
+  o.name = "tube";
+  o.shape = make_tube(t);
+  o.mass = 0.0025;
+  o.friction = 0.6;
+  o.X_WO = at(0.0, 0.0, t.height / 2 + 0.0005);
+  Scene s;
+  s.objects.push_back(o);
+  const SettledScene st = settled(s);
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  const GripperSpec g;
+  ASSERT_GT(g.finger_mass, 10 * o.mass);
+  std::vector<Grasp> grasps;
+  for (const double deg : {0.0, 30.0, 60.0, 90.0}) {
+    Grasp gr = top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.1);
+    gr.X_WG.linear() = Eigen::AngleAxisd(deg * kPi / 180, Eigen::Vector3d::UnitZ()) * gr.X_WG.linear();
+    grasps.push_back(gr);
+  }
+  grasps.push_back(top_grasp({c.x() + 0.005, c.y(), top_height(g, 0.005)}, 0.1));
+  grasps.push_back(top_grasp({c.x(), c.y() + 0.005, top_height(g, 0.025)}, 0.08));
+  LiftProtocol heavy;
+  heavy.finger_mass_ratio = 0.0;
+  int unstable_heavy = 0, lifted = 0;
+  for (std::size_t k = 0; k < grasps.size(); ++k) {
+    const LiftOutcome light = run_lift_trial(s, st, g, grasps[k], LiftProtocol{});
+    EXPECT_NE(light.failure, LiftFailure::UnstableSimulation)
+        << "grasp " << k << ": " << (light.instability ? light.instability->condition : std::string());
+    lifted += light.success ? 1 : 0;
+    unstable_heavy += run_lift_trial(s, st, g, grasps[k], heavy).failure == LiftFailure::UnstableSimulation ? 1 : 0;
+  }
+  EXPECT_GE(lifted, 4);
+  EXPECT_GE(unstable_heavy, 3);
+}
+
 TEST(Compound, ShatteredCylinderDroppedOnThePlatformComesToRestOnItsBase) {
   ShatteredCylinderParams p;
   p.seed = 3;

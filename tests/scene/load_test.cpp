@@ -251,6 +251,7 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.taking_part_sat, d.taking_part_sat);
   EXPECT_EQ(p.gripper_margin, d.gripper_margin);
   EXPECT_EQ(p.cylinder_sides, d.cylinder_sides);
+  EXPECT_EQ(p.finger_mass_ratio, d.finger_mass_ratio);
   EXPECT_EQ(p.verdict.min_trials, d.verdict.min_trials);
   EXPECT_EQ(p.verdict.max_trials, d.verdict.max_trials);
   EXPECT_EQ(p.verdict.batch, d.verdict.batch);
@@ -333,6 +334,20 @@ TEST(LoadProtocol, FreezeUntilReachedAndItsWakeDistance) {
     ADD_FAILURE() << "a zero wake distance was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("w.yaml:2: wake_distance"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadProtocol, FingerMassRatioIsZeroOrPositive) {
+  TempDir dir;
+  EXPECT_EQ(load_protocol(dir.write("a.yaml", "finger_mass_ratio: 0\n")).finger_mass_ratio, 0.0);
+  EXPECT_EQ(load_protocol(dir.write("b.yaml", "finger_mass_ratio: 2.5\n")).finger_mass_ratio, 2.5);
+  for (const char* bad : {"finger_mass_ratio: -1\n", "finger_mass_ratio: heavy\n"}) {
+    try {
+      load_protocol(dir.write("c.yaml", std::string("time_step: 0.004\n") + bad));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml:2: finger_mass_ratio"), std::string::npos) << e.what();
+    }
   }
 }
 
