@@ -136,10 +136,13 @@ Plane fit_platform_plane(const PointCloudView& cloud, const Workspace& workspace
   const size_t n = cloud.points_W.size();
   const auto stripe_begin = [&](int s) { return n * static_cast<size_t>(s) / kStripes; };
   std::vector<size_t> stripe_count(kStripes, 0);
+  // Counted in a local: the stripes' counters share a cache line.
   cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
-    for (int s = range.start; s < range.end; ++s)
-      for (size_t i = stripe_begin(s); i < stripe_begin(s + 1); ++i)
-        stripe_count[static_cast<size_t>(s)] += is_candidate(cloud.points_W[i]) ? 1 : 0;
+    for (int s = range.start; s < range.end; ++s) {
+      size_t count = 0;
+      for (size_t i = stripe_begin(s); i < stripe_begin(s + 1); ++i) count += is_candidate(cloud.points_W[i]) ? 1 : 0;
+      stripe_count[static_cast<size_t>(s)] = count;
+    }
   });
   std::vector<size_t> seen_before(kStripes + 1, 0);  // candidates in the stripes before s
   for (int s = 0; s < kStripes; ++s) seen_before[s + 1] = seen_before[s] + stripe_count[static_cast<size_t>(s)];

@@ -376,7 +376,8 @@ KeptPoints keep_points(const PointCloudView& cloud, const Plane& plane, const st
   std::vector<KeptPoints> stripe(kStripes);
   cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
     for (int s = range.start; s < range.end; ++s) {
-      KeptPoints& out = stripe[static_cast<size_t>(s)];
+      // Filled in a local, then moved: the stripes' vector headers share cache lines.
+      KeptPoints out;
       const size_t begin = n * static_cast<size_t>(s) / kStripes, end = n * static_cast<size_t>(s + 1) / kStripes;
       for (size_t index = begin; index < end; ++index) {
         const Eigen::Vector3d p = cloud.points_W[index].cast<double>();
@@ -390,6 +391,7 @@ KeptPoints keep_points(const PointCloudView& cloud, const Plane& plane, const st
         out.push_back(static_cast<int>(index), row * grid.cols + col, static_cast<float>(h),
                       std::max(std::abs(fx - col - 0.5), std::abs(fy - row - 0.5)) <= kCentreFraction);
       }
+      stripe[static_cast<size_t>(s)] = std::move(out);
     }
   });
   for (const KeptPoints& s : stripe) kept.append(s);
