@@ -14,9 +14,11 @@
 #include <pybind11/embed.h>
 #include <pybind11/numpy.h>
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <random>
 
 #include "context.hpp"
 #include "loop/loop.hpp"
@@ -134,6 +136,46 @@ BENCHMARK(BM_PlanCloudPython)
     ->ArgNames({"files", "plan"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+/// The C++ call and the module's call (files:0/plan:0) alternated within one
+/// timed loop, in an order drawn per pair (seeded), so that a slow spell of
+/// the host falls on both alike: counters give each call's mean wall time
+/// (ms) and the module's overhead, 100 x (sum Python / sum C++ - 1) %; the
+/// repetitions' spread of it is its interval.
+void BM_PlanCloudPaired(benchmark::State& state) {
+  const Demo& d = demo();
+  const Module& m = module();
+  py::list grippers;
+  grippers.append(m.gripper);
+  const py::object plan_cloud = m.graspcell.attr("plan_cloud");
+  const auto python_call = [&] {
+    const py::object r = plan_cloud(m.points, py::arg("colours") = m.colours, py::arg("platform") = m.scene,
+                                    py::arg("grippers") = grippers, py::arg("weights") = m.weights,
+                                    py::arg("protocol") = m.protocol);
+    benchmark::DoNotOptimize(r.attr("best")["id"].ptr());
+  };
+  const auto cpp_call = [&] { benchmark::DoNotOptimize(plan_cloud_cpp(d, true).plan->best); };
+  const auto timed = [](const auto& call) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::mt19937 order(7);
+  double cpp_ms = 0, python_ms = 0;
+  for (auto _ : state) {
+    if (order() % 2 == 0) {
+      cpp_ms += timed(cpp_call);
+      python_ms += timed(python_call);
+    } else {
+      python_ms += timed(python_call);
+      cpp_ms += timed(cpp_call);
+    }
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["cpp_ms"] = cpp_ms / n;
+  state.counters["python_ms"] = python_ms / n;
+  state.counters["overhead_pct"] = 100.0 * (python_ms / cpp_ms - 1.0);
+}
+BENCHMARK(BM_PlanCloudPaired)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Again after the module's calls: the process's heap is then as the module
 // leaves it (glibc hands the model's large buffers back to the kernel at
 // each call from then on), and the C++ call pays the same page faults.
