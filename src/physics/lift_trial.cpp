@@ -124,8 +124,44 @@ btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& hal
   return world.own_shape(std::move(compound));
 }
 
+/// Each object's mass in a trial (kg): the scene's, times the perturbation's scale.
+std::vector<double> trial_masses(const Scene& scene, const TrialPerturbation& perturbation) {
+  std::vector<double> mass;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    mass.push_back(scene.objects[i].mass * (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
+  return mass;
+}
+
+/// The mass (kg) each finger is simulated with: finger_mass_ratio × the mass
+/// of the grasp's target when that is below the gripper's finger_mass, else
+/// finger_mass. The target is the object whose bounding box is nearest p_W,
+/// the point between the pads at the grasp pose (world frame, m); `mass` is
+/// each object's mass in this trial (kg).
+double simulated_finger_mass(const std::vector<physics::ObjectBody>& objects, const std::vector<double>& mass,
+                             const Eigen::Vector3d& p_W, const GripperSpec& g, const LiftProtocol& p) {
+  if (p.finger_mass_ratio <= 0.0 || objects.empty()) return g.finger_mass;
+  const btVector3 at = physics::to_bt(p_W);
+  std::size_t target = 0;
+  double nearest = INFINITY;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    btVector3 lo, hi;
+    objects[i].body->getAabb(lo, hi);
+    btVector3 q = at;  // the box's point nearest p_W
+    q.setMax(lo);
+    q.setMin(hi);
+    const double d = (at - q).length();
+    if (d < nearest) {
+      nearest = d;
+      target = i;
+    }
+  }
+  return std::min(g.finger_mass, p.finger_mass_ratio * mass[target]);
+}
+
+/// The palm (kinematic) and three fingers (dynamic, `finger_mass` kg each, on
+/// slider joints) of `g` at X_WG with the fingers at `opening` (m).
 GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const Eigen::Isometry3d& X_WG,
-                            double opening, const LiftProtocol& p) {
+                            double opening, double finger_mass, const LiftProtocol& p) {
   GripperBodies gb;
   const Eigen::Isometry3d slide_R(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));  // x -> +y_G
   int next_pair = 1;  // the single finger is index 0, the pair 1 and 2
@@ -152,13 +188,13 @@ GripperBodies build_gripper(physics::World& world, const GripperSpec& g, const E
       continue;
     }
     btVector3 inertia(0, 0, 0);
-    s->calculateLocalInertia(btScalar(g.finger_mass), inertia);
+    s->calculateLocalInertia(btScalar(finger_mass), inertia);
     const bool single = b.part == GripperPart::SingleFinger;
     const int f = single ? 0 : next_pair++;
     if (gb.palm == nullptr || f > 2 || gb.fingers[f] != nullptr) {
       throw std::logic_error("gripper_boxes() must give a palm, one single and two paired fingers");
     }
-    btRigidBody* finger = world.add_body(s, g.finger_mass, inertia, physics::to_bt(X_WG * X_GB),
+    btRigidBody* finger = world.add_body(s, finger_mass, inertia, physics::to_bt(X_WG * X_GB),
                                          single ? BodyKind::SingleFinger : BodyKind::PairFinger, f, pad_friction);
     if (padded) finger->setContactStiffnessAndDamping(btScalar(p.pad_stiffness), btScalar(p.pad_damping));
     // Slider frame A on the palm at the finger's (x, z) with its x axis along
@@ -355,22 +391,20 @@ class LiftTrial {
         world_(world_settings(protocol)),
         objects_(physics::add_scene(world_, scene, settled.X_WO, perturbation.mass_scale, perturbation.friction_scale)),
         n_(objects_.size()),
+        mass_(trial_masses(scene, perturbation)),
         X_WG_grasp_(grasp.X_WG * perturbation.X_GG),
         X_WG_(pregrasp_pose(X_WG_grasp_, protocol.pregrasp_offset)),
-        gb_(build_gripper(world_, gripper, X_WG_, grasp.opening, protocol)),
+        gb_(build_gripper(world_, gripper, X_WG_, grasp.opening,
+                          simulated_finger_mass(objects_, mass_, X_WG_grasp_.translation(), gripper, protocol),
+                          protocol)),
         palm_state_(gb_.palm->getMotionState()),
         hold_target_(grasp.opening / 2 + gripper.finger_thickness / 2) {
     if (p_.freeze_until_reached && settled.at_rest) freeze_objects_off_the_path();
     start_.resize(n_);
     max_disp_.assign(n_, 0.0);
     taking_part_.assign(n_, 0);
-    for (std::size_t i = 0; i < n_; ++i) {
-      mass_.push_back(scene.objects[i].mass *
-                      (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
-    }
     for (std::size_t i = 0; i < n_; ++i) start_[i] = objects_[i].X_WO().translation();
     for (int f = 0; f < 3; ++f) slide_[f] = -gb_.sign[f] * hold_target_;
-    lighten_fingers();
   }
 
   /// Pre-grasp to grasp along +z_G. Only objects the gripper has touched
@@ -526,35 +560,6 @@ class LiftTrial {
     frozen_->release_within(lo, hi);
   }
 
-  /// Simulates each finger with at most finger_mass_ratio × the mass of the
-  /// grasp's target: the object whose bounding box is nearest the point
-  /// between the pads at the grasp pose.
-  void lighten_fingers() {
-    if (p_.finger_mass_ratio <= 0.0 || n_ == 0) return;
-    const btVector3 p = physics::to_bt(Eigen::Vector3d(X_WG_grasp_.translation()));
-    std::size_t target = 0;
-    double nearest = INFINITY;
-    for (std::size_t i = 0; i < n_; ++i) {
-      btVector3 lo, hi;
-      objects_[i].body->getAabb(lo, hi);
-      btVector3 q = p;  // the box's point nearest p
-      q.setMax(lo);
-      q.setMin(hi);
-      const double d = (p - q).length();
-      if (d < nearest) {
-        nearest = d;
-        target = i;
-      }
-    }
-    const double mass = p_.finger_mass_ratio * mass_[target];
-    if (!(mass < gripper_.finger_mass)) return;
-    for (btRigidBody* finger : gb_.fingers) {
-      const btVector3 inertia = btScalar(mass / gripper_.finger_mass) * finger->getLocalInertia();
-      finger->setMassProps(btScalar(mass), inertia);
-      finger->updateInertiaTensor();
-    }
-  }
-
   /// Moves the palm to X_target, commands the fingers (closing, or holding
   /// open with the position servo), applies the tug, steps once and
   /// measures. Returns false on an unstable simulation.
@@ -582,10 +587,11 @@ class LiftTrial {
       max_disp_[i] = std::max(max_disp_[i], (objects_[i].X_WO().translation() - start_[i]).norm());
     }
     last_ = contacts(world_.dynamics(), n_, p_.touch_distance, taking_part_);
-    for (const std::size_t i : last_.joined) {
-      if (!p_.gripper_sat || !p_.taking_part_sat) break;
-      for (btRigidBody* b : {objects_[i].body, objects_[i].bag}) {
-        if (b != nullptr) physics::mark_taking_part(*b);
+    if (p_.gripper_sat && p_.taking_part_sat) {
+      for (const std::size_t i : last_.joined) {
+        for (btRigidBody* b : {objects_[i].body, objects_[i].bag}) {
+          if (b != nullptr) physics::mark_taking_part(*b);
+        }
       }
     }
     return stable();
@@ -683,6 +689,7 @@ class LiftTrial {
   physics::World world_;
   const std::vector<physics::ObjectBody> objects_;
   const std::size_t n_;
+  const std::vector<double> mass_;  ///< objects' masses in this trial (kg)
   const Eigen::Isometry3d X_WG_grasp_;
   Eigen::Isometry3d X_WG_;  ///< the gripper's pose commanded in the last step
   GripperBodies gb_;
@@ -691,7 +698,6 @@ class LiftTrial {
   std::optional<physics::FrozenUntilReached> frozen_;  ///< objects frozen until reached, if any
   std::vector<Eigen::Vector3d> start_;  ///< objects' initial positions (m, frame W)
   std::vector<double> max_disp_;        ///< objects' largest displacement so far (m)
-  std::vector<double> mass_;            ///< objects' masses in this trial (kg)
   std::vector<char> taking_part_;       ///< per object: it touched the gripper or an object taking part
   const char* phase_ = "approach";      ///< the phase running
   Instability instability_;             ///< why the last unstable step was unstable
