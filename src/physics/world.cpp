@@ -66,6 +66,8 @@ class SatWithFallback final : public btConvexConvexAlgorithm {
     const auto* shape_a = static_cast<const btConvexShape*>(a->getCollisionShape());
     const auto* shape_b = static_cast<const btConvexShape*>(b->getCollisionShape());
     if (!polyhedral(shape_a) || !polyhedral(shape_b)) return;  // not the SAT path
+    // A solver of its own (stateless): the base's m_pdSolver is private, and
+    // the pool's element size leaves no room for a pointer here.
     btVoronoiSimplexSolver simplex;
     btGjkEpaPenetrationDepthSolver epa;
     btGjkPairDetector gjk(shape_a, shape_b, &simplex, &epa);
