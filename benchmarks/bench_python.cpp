@@ -107,6 +107,14 @@ const Module& module() {
   return *m;
 }
 
+/// graspcell.plan_cloud on the demo cloud, the platform from the demo scene.
+py::object call_plan_cloud(const Module& m, const py::list& grippers, const py::object& weights,
+                           const py::object& protocol) {
+  return m.graspcell.attr("plan_cloud")(m.points, py::arg("colours") = m.colours, py::arg("platform") = m.scene,
+                                        py::arg("grippers") = grippers, py::arg("weights") = weights,
+                                        py::arg("protocol") = protocol);
+}
+
 /// files 0: the gripper, weights and protocol as views; 1: as files, loaded
 /// at each call. plan 1: the plan record read (made on first access); 0: the
 /// best grasp only.
@@ -118,12 +126,9 @@ void BM_PlanCloudPython(benchmark::State& state) {
   grippers.append(files ? py::str(demo().inputs.scene.grippers.front().string()) : m.gripper);
   const py::object weights = files ? py::object(py::str(kWeights.string())) : m.weights;
   const py::object protocol = files ? py::object(py::str(kProtocol.string())) : m.protocol;
-  const py::object plan_cloud = m.graspcell.attr("plan_cloud");
   std::size_t candidates = 0;
   for (auto _ : state) {
-    const py::object r = plan_cloud(m.points, py::arg("colours") = m.colours, py::arg("platform") = m.scene,
-                                    py::arg("grippers") = grippers, py::arg("weights") = weights,
-                                    py::arg("protocol") = protocol);
+    const py::object r = call_plan_cloud(m, grippers, weights, protocol);
     benchmark::DoNotOptimize(r.attr("best")["id"].ptr());
     if (read_plan) candidates = py::len(r.attr("plan")["candidates"]);
   }
@@ -146,12 +151,8 @@ void BM_PlanCloudPaired(benchmark::State& state) {
   const Module& m = module();
   py::list grippers;
   grippers.append(m.gripper);
-  const py::object plan_cloud = m.graspcell.attr("plan_cloud");
   const auto python_call = [&] {
-    const py::object r = plan_cloud(m.points, py::arg("colours") = m.colours, py::arg("platform") = m.scene,
-                                    py::arg("grippers") = grippers, py::arg("weights") = m.weights,
-                                    py::arg("protocol") = m.protocol);
-    benchmark::DoNotOptimize(r.attr("best")["id"].ptr());
+    benchmark::DoNotOptimize(call_plan_cloud(m, grippers, m.weights, m.protocol).attr("best")["id"].ptr());
   };
   const auto cpp_call = [&] { benchmark::DoNotOptimize(plan_cloud_cpp(d, true).plan->best); };
   const auto timed = [](const auto& call) {

@@ -124,21 +124,11 @@ btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& hal
   return world.own_shape(std::move(compound));
 }
 
-/// Each object's mass in a trial (kg): the scene's, times the perturbation's scale.
-std::vector<double> trial_masses(const Scene& scene, const TrialPerturbation& perturbation) {
-  std::vector<double> mass;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    mass.push_back(scene.objects[i].mass * (perturbation.mass_scale.empty() ? 1.0 : perturbation.mass_scale[i]));
-  return mass;
-}
-
 /// The mass (kg) each finger is simulated with: finger_mass_ratio × the mass
 /// of the grasp's target when that is below the gripper's finger_mass, else
 /// finger_mass. The target is the object whose bounding box is nearest p_W,
-/// the point between the pads at the grasp pose (world frame, m); `mass` is
-/// each object's mass in this trial (kg).
-double simulated_finger_mass(const std::vector<physics::ObjectBody>& objects, const std::vector<double>& mass,
-                             const Eigen::Vector3d& p_W, const GripperSpec& g, const LiftProtocol& p) {
+/// the point between the pads at the grasp pose (world frame, m).
+double simulated_finger_mass(const std::vector<physics::ObjectBody>& objects, const Eigen::Vector3d& p_W, const GripperSpec& g, const LiftProtocol& p) {
   if (p.finger_mass_ratio <= 0.0 || objects.empty()) return g.finger_mass;
   const btVector3 at = physics::to_bt(p_W);
   std::size_t target = 0;
@@ -155,7 +145,7 @@ double simulated_finger_mass(const std::vector<physics::ObjectBody>& objects, co
       target = i;
     }
   }
-  return std::min(g.finger_mass, p.finger_mass_ratio * mass[target]);
+  return std::min(g.finger_mass, p.finger_mass_ratio * objects[target].mass);
 }
 
 /// The palm (kinematic) and three fingers (dynamic, `finger_mass` kg each, on
@@ -391,11 +381,10 @@ class LiftTrial {
         world_(world_settings(protocol)),
         objects_(physics::add_scene(world_, scene, settled.X_WO, perturbation.mass_scale, perturbation.friction_scale)),
         n_(objects_.size()),
-        mass_(trial_masses(scene, perturbation)),
         X_WG_grasp_(grasp.X_WG * perturbation.X_GG),
         X_WG_(pregrasp_pose(X_WG_grasp_, protocol.pregrasp_offset)),
         gb_(build_gripper(world_, gripper, X_WG_, grasp.opening,
-                          simulated_finger_mass(objects_, mass_, X_WG_grasp_.translation(), gripper, protocol),
+                          simulated_finger_mass(objects_, X_WG_grasp_.translation(), gripper, protocol),
                           protocol)),
         palm_state_(gb_.palm->getMotionState()),
         hold_target_(grasp.opening / 2 + gripper.finger_thickness / 2) {
@@ -495,7 +484,7 @@ class LiftTrial {
   /// peak shake_force_g × m g with minimum-jerk ramps at both ends.
   std::optional<LiftFailure> shake() {
     phase_ = "shake";
-    const double peak = p_.shake_force_g * mass_[held_] * physics::kGravity;
+    const double peak = p_.shake_force_g * objects_[held_].mass * physics::kGravity;
     const double L = p_.shake_lateral;
     const std::array<Eigen::Vector3d, 5> tugs_G = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, L, 1),
                                                    Eigen::Vector3d(0, -L, 1), Eigen::Vector3d(L, 0, 1),
@@ -689,7 +678,6 @@ class LiftTrial {
   physics::World world_;
   const std::vector<physics::ObjectBody> objects_;
   const std::size_t n_;
-  const std::vector<double> mass_;  ///< objects' masses in this trial (kg)
   const Eigen::Isometry3d X_WG_grasp_;
   Eigen::Isometry3d X_WG_;  ///< the gripper's pose commanded in the last step
   GripperBodies gb_;

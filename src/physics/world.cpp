@@ -413,6 +413,7 @@ std::vector<ObjectBody> add_scene(World& world, const Scene& scene, const std::v
     const BuiltShape s = build_shape(world, ob.shape, mass, "object " + ob.name);
     const Eigen::Isometry3d& X = X_WO.empty() ? ob.X_WO : X_WO[i];
     ObjectBody b;
+    b.mass = mass;
     b.X_OC = s.X_OC;
     b.body = world.add_body(s.shape, mass, s.inertia, to_bt(X * s.X_OC), BodyKind::Object, static_cast<int>(i),
                             friction);

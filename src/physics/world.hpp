@@ -129,6 +129,7 @@ Eigen::Isometry3d to_eigen(const btTransform& X);
 /// axes); X_OC maps it back to the object's frame O (X_WO = X_WC * X_OC^-1).
 struct ObjectBody {
   btRigidBody* body = nullptr;
+  double mass = 0.0;  ///< kg, as simulated: the scene's mass times the trial's scale
   Eigen::Isometry3d X_OC = Eigen::Isometry3d::Identity();
   btRigidBody* bag = nullptr;  ///< the object's bag shell (BodyKind::Bag), if it is bagged
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< the bag body's frame at rest, in O
