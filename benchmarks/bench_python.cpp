@@ -20,6 +20,8 @@
 #include <optional>
 #include <random>
 
+#include <time.h>
+
 #include "context.hpp"
 #include "loop/loop.hpp"
 
@@ -145,7 +147,9 @@ BENCHMARK(BM_PlanCloudPython)
 /// timed loop, in an order drawn per pair (seeded), so that a slow spell of
 /// the host falls on both alike: counters give each call's mean wall time
 /// (ms) and the module's overhead, 100 x (sum Python / sum C++ - 1) %; the
-/// repetitions' spread of it is its interval.
+/// repetitions' spread of it is its interval. The same from the process's
+/// CPU time (all its threads: the loop's and the interpreter's), which waits
+/// for no scheduler: cpu_overhead_pct.
 void BM_PlanCloudPaired(benchmark::State& state) {
   const Demo& d = demo();
   const Module& m = module();
@@ -155,26 +159,37 @@ void BM_PlanCloudPaired(benchmark::State& state) {
     benchmark::DoNotOptimize(call_plan_cloud(m, grippers, m.weights, m.protocol).attr("best")["id"].ptr());
   };
   const auto cpp_call = [&] { benchmark::DoNotOptimize(plan_cloud_cpp(d, true).plan->best); };
-  const auto timed = [](const auto& call) {
+  struct Spent {
+    double wall_ms = 0, cpu_ms = 0;
+  };
+  const auto cpu_now_ms = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+  };
+  const auto timed = [&](const auto& call, Spent& spent) {
+    const double cpu_start = cpu_now_ms();
     const auto start = std::chrono::steady_clock::now();
     call();
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    spent.wall_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    spent.cpu_ms += cpu_now_ms() - cpu_start;
   };
   std::mt19937 order(7);
-  double cpp_ms = 0, python_ms = 0;
+  Spent cpp, python;
   for (auto _ : state) {
     if (order() % 2 == 0) {
-      cpp_ms += timed(cpp_call);
-      python_ms += timed(python_call);
+      timed(cpp_call, cpp);
+      timed(python_call, python);
     } else {
-      python_ms += timed(python_call);
-      cpp_ms += timed(cpp_call);
+      timed(python_call, python);
+      timed(cpp_call, cpp);
     }
   }
   const auto n = static_cast<double>(state.iterations());
-  state.counters["cpp_ms"] = cpp_ms / n;
-  state.counters["python_ms"] = python_ms / n;
-  state.counters["overhead_pct"] = 100.0 * (python_ms / cpp_ms - 1.0);
+  state.counters["cpp_ms"] = cpp.wall_ms / n;
+  state.counters["python_ms"] = python.wall_ms / n;
+  state.counters["overhead_pct"] = 100.0 * (python.wall_ms / cpp.wall_ms - 1.0);
+  state.counters["cpu_overhead_pct"] = 100.0 * (python.cpu_ms / cpp.cpu_ms - 1.0);
 }
 BENCHMARK(BM_PlanCloudPaired)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Again after the module's calls: the process's heap is then as the module
