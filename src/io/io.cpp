@@ -207,15 +207,10 @@ void write_camera(const fs::path& target, const CameraRig& rig) {
   });
 }
 
-CameraRig read_camera(const fs::path& file) {
-  if (!fs::exists(file)) throw InputError(file, 0, "", "file does not exist");
-  cv::FileStorage fs_in;
-  try {
-    fs_in.open(file.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(file, 0, "", std::string("not an OpenCV FileStorage file: ") + e.what());
-  }
-  if (!fs_in.isOpened()) throw InputError(file, 0, "", "not an OpenCV FileStorage file");
+namespace {
+
+/// The rig in an opened FileStorage; errors name `file`.
+CameraRig camera_in(const cv::FileStorage& fs_in, const fs::path& file) {
   CameraRig rig;
   cv::Mat K, T;
   if (fs_in["image_width"].empty() || fs_in["image_height"].empty())
@@ -243,6 +238,30 @@ CameraRig read_camera(const fs::path& file) {
   if (rig.width <= 0 || rig.height <= 0 || rig.fx <= 0 || rig.fy <= 0 || !(rig.baseline > 0))
     throw InputError(file, 0, "camera_matrix", "non-positive image size, focal length or baseline");
   return rig;
+}
+
+/// `source` opened with `flags`, or InputError naming `file`.
+cv::FileStorage opened_storage(const std::string& source, int flags, const fs::path& file) {
+  cv::FileStorage fs_in;
+  try {
+    fs_in.open(source, flags);
+  } catch (const cv::Exception& e) {
+    throw InputError(file, 0, "", std::string("not an OpenCV FileStorage file: ") + e.what());
+  }
+  if (!fs_in.isOpened()) throw InputError(file, 0, "", "not an OpenCV FileStorage file");
+  return fs_in;
+}
+
+}  // namespace
+
+CameraRig read_camera(const fs::path& file) {
+  if (!fs::exists(file)) throw InputError(file, 0, "", "file does not exist");
+  return camera_in(opened_storage(file.string(), cv::FileStorage::READ, file), file);
+}
+
+CameraRig parse_camera(const std::string& text, const fs::path& name) {
+  if (text.empty()) throw InputError(name, 0, "", "not an OpenCV FileStorage file: it is empty");
+  return camera_in(opened_storage(text, cv::FileStorage::READ | cv::FileStorage::MEMORY, name), name);
 }
 
 }  // namespace graspcell

@@ -97,4 +97,8 @@ void write_camera(const std::filesystem::path& target, const CameraRig& rig);
 /// T_world_left; identity pose if absent). Throws InputError.
 CameraRig read_camera(const std::filesystem::path& file);
 
+/// The same from the text of such a file (YAML, XML or JSON, told by its
+/// first characters), as a request carries it; InputErrors name `name`.
+CameraRig parse_camera(const std::string& text, const std::filesystem::path& name);
+
 }  // namespace graspcell

@@ -136,7 +136,8 @@ TEST_F(IoTest, MalformedPlyIsAnInputError) {
   }
 }
 
-TEST_F(IoTest, CameraRoundTripThroughOpenCvFileStorage) {
+/// A rig with distinct, non-round values in every field.
+CameraRig sample_rig() {
   CameraRig rig;
   rig.width = 320;
   rig.height = 200;
@@ -146,6 +147,11 @@ TEST_F(IoTest, CameraRoundTripThroughOpenCvFileStorage) {
   rig.cy = 99.75;
   rig.baseline = 0.075;
   rig.X_WL = make_pose({0.1, -0.2, 0.9}, {1, 0, 0, 0});
+  return rig;
+}
+
+TEST_F(IoTest, CameraRoundTripThroughOpenCvFileStorage) {
+  const CameraRig rig = sample_rig();
   write_camera(dir_ / "camera.yaml", rig);
   const CameraRig back = read_camera(dir_ / "camera.yaml");
   EXPECT_EQ(back.width, 320);
@@ -159,6 +165,30 @@ TEST_F(IoTest, CameraRoundTripThroughOpenCvFileStorage) {
   cv::Mat P2;
   fs_in["projection_right"] >> P2;
   EXPECT_DOUBLE_EQ(P2.at<double>(0, 3), -410.5 * 0.075);
+}
+
+TEST_F(IoTest, CameraFromTextIsTheCameraFromItsFile) {
+  const CameraRig rig = sample_rig();
+  write_camera(dir_ / "camera.yaml", rig);
+  std::ifstream in(dir_ / "camera.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const CameraRig from_file = read_camera(dir_ / "camera.yaml");
+  const CameraRig from_text = parse_camera(text, "posted.yaml");
+  EXPECT_EQ(from_text.width, from_file.width);
+  EXPECT_EQ(from_text.height, from_file.height);
+  EXPECT_EQ(from_text.fx, from_file.fx);
+  EXPECT_EQ(from_text.cy, from_file.cy);
+  EXPECT_EQ(from_text.baseline, from_file.baseline);
+  EXPECT_TRUE(from_text.X_WL.isApprox(from_file.X_WL, 0.0));
+  for (const std::string& bad : {std::string(), std::string("not: [a camera"), std::string("%YAML:1.0\nimage_width: 3\n"),
+                                 text.substr(0, text.find("baseline"))}) {
+    try {
+      parse_camera(bad, "posted.yaml");
+      ADD_FAILURE() << "taken: " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), fs::path("posted.yaml")) << bad;
+    }
+  }
 }
 
 TEST_F(IoTest, FailedWriteLeavesThePreviousFileAndNoTemporary) {
