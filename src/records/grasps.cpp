@@ -88,23 +88,25 @@ GraspsRecord grasps_record(const PlanResult& result, const std::vector<GripperSp
   return g;
 }
 
+json to_json(const CandidateRecord& c) {
+  return {{"id", c.id},
+          {"gripper", c.gripper},
+          {"kind", c.kind},
+          {"object", c.object},
+          {"extrusion", c.extrusion},
+          {"segment", c.segment},
+          {"pose", pose_to_json(c.X_WG)},
+          {"opening", c.opening},
+          {"criteria", to_json(c.criteria)},
+          {"normalised", to_json(c.normalised)},
+          {"score", c.score},
+          {"bound", c.bound},
+          {"eliminated", records::name_or_null(c.eliminated)}};
+}
+
 json to_json(const GraspsRecord& g) {
   json candidates = json::array();
-  for (const CandidateRecord& c : g.candidates) {
-    candidates.push_back({{"id", c.id},
-                          {"gripper", c.gripper},
-                          {"kind", c.kind},
-                          {"object", c.object},
-                          {"extrusion", c.extrusion},
-                          {"segment", c.segment},
-                          {"pose", pose_to_json(c.X_WG)},
-                          {"opening", c.opening},
-                          {"criteria", to_json(c.criteria)},
-                          {"normalised", to_json(c.normalised)},
-                          {"score", c.score},
-                          {"bound", c.bound},
-                          {"eliminated", records::name_or_null(c.eliminated)}});
-  }
+  for (const CandidateRecord& c : g.candidates) candidates.push_back(to_json(c));
   json per_gripper = json::object();
   for (const auto& [name, id] : g.best_per_gripper) per_gripper[name] = or_null(id);
   json per_object = json::object();

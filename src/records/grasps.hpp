@@ -45,6 +45,8 @@ struct GraspsRecord {
 /// The record of a plan over `grippers` (those given to plan()).
 GraspsRecord grasps_record(const PlanResult& result, const std::vector<GripperSpec>& grippers);
 nlohmann::json to_json(const GraspsRecord& grasps);
+/// One candidate as grasps.json writes it.
+nlohmann::json to_json(const CandidateRecord& candidate);
 /// Reads a whole grasps.json (InputError naming the file and the field).
 GraspsRecord grasps_record_from_json(const nlohmann::json& j, const RecordSource& source);
 
