@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
@@ -149,19 +150,20 @@ PlanInputs plan_inputs(const PlanRequest& request, const LoopInputs& cell) {
   PlanInputs plan{cell, {}};
   LoopInputs& in = plan.inputs;
   in.grippers = chosen_grippers(cell.grippers, request.grippers);
-  const RequestFolder folder;
+  std::optional<RequestFolder> folder;  // for the loaders that read files only
+  if (request.weights || request.cloud) folder.emplace();
   if (request.weights) {
     const RequestFile& w = *request.weights;
-    in.weights = load_part(folder, "weights.yaml", w, load_weights);
-    in.plan_params = load_part(folder, "weights.yaml", w, load_plan_params);
+    in.weights = load_part(*folder, "weights.yaml", w, load_weights);
+    in.plan_params = load_part(*folder, "weights.yaml", w, load_plan_params);
   }
   if (request.cloud) {
-    plan.given.cloud = request.cloud_is_ply ? load_part(folder, "cloud.ply", *request.cloud, read_ply)
-                                            : load_part(folder, "cloud.pcd", *request.cloud, read_pcd);
+    plan.given.cloud = request.cloud_is_ply ? load_part(*folder, "cloud.ply", *request.cloud, read_ply)
+                                            : load_part(*folder, "cloud.pcd", *request.cloud, read_pcd);
     return plan;
   }
   const StereoPairFiles& pair = *request.pair;
-  in.scene.rig = load_part(folder, "camera.yaml", pair.camera, read_camera);
+  in.scene.rig = parse_camera(pair.camera.content, pair.camera.name);
   if (in.scene.rig.width != pair.width || in.scene.rig.height != pair.height)
     throw InputError(pair.camera.name, 0, "image_width",
                      "camera size " + std::to_string(in.scene.rig.width) + "x" + std::to_string(in.scene.rig.height) +
@@ -215,10 +217,10 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
                    bool given_cloud) {
   const PlanResult& plan = *result.plan;
   // grasps.json's candidates, ranked as the execute stage ranks its top K.
-  const json record = to_json(grasps_record(plan, grippers));
+  const GraspsRecord record = grasps_record(plan, grippers);
   json grasps = json::array();
   for (const auto& [id, why] : select_candidates(plan, ExecuteSelection{top_k, 0, false}, 0)) {
-    json c = record.at("candidates").at(static_cast<std::size_t>(id));
+    json c = to_json(record.candidates.at(static_cast<std::size_t>(id)));
     c["rank"] = grasps.size() + 1;
     grasps.push_back(std::move(c));
   }
@@ -237,9 +239,9 @@ json plan_response(const LoopResult& result, const std::vector<GripperSpec>& gri
   for (const Stage s : {Stage::Stereo, Stage::Model, Stage::Plan})
     if (result.timing_ms[s] >= 0 && !(given_cloud && s == Stage::Stereo)) timing[stage_name(s)] = result.timing_ms[s];
   return {{"frame", "world"},
-          {"grippers", record.at("grippers")},
+          {"grippers", record.grippers},
           {"grasps", grasps},
-          {"best", record.at("best")},
+          {"best", record.best ? json(*record.best) : json(nullptr)},
           {"candidates", plan.candidates.size()},
           {"accepted", accepted},
           {"model", summary},

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <string_view>
 #include <utility>
 
 namespace graspcell {
@@ -173,6 +175,127 @@ ExecuteRequest decode_execute_request(std::vector<FormPart> parts, const Request
   request.grasps = file_of(*by_name.at("grasps"));
   if (by_name.count("top") > 0) request.top = top_k(*by_name.at("top"), limits);
   return request;
+}
+
+namespace {
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+std::string_view trimmed(std::string_view s) {
+  const std::size_t first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+/// The parameters of a header value `type; key=value; key="quoted value"`
+/// after its first item, keys lower-cased; a quoted value may escape with a
+/// backslash. False if a parameter is malformed.
+bool header_parameters(std::string_view value, std::map<std::string, std::string>& params) {
+  std::size_t i = value.find(';');
+  while (i != std::string_view::npos && i < value.size()) {
+    ++i;  // past ';'
+    while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
+    if (i == value.size()) break;
+    const std::size_t eq = value.find('=', i);
+    if (eq == std::string_view::npos) return false;
+    std::string key(trimmed(value.substr(i, eq - i)));
+    if (key.empty()) return false;
+    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+    i = eq + 1;
+    while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
+    std::string text;
+    if (i < value.size() && value[i] == '"') {
+      for (++i;; ++i) {
+        if (i >= value.size()) return false;  // unterminated
+        if (value[i] == '"') break;
+        if (value[i] == '\\' && i + 1 < value.size()) ++i;
+        text += value[i];
+      }
+      i = value.find(';', i + 1);
+    } else {
+      const std::size_t end = value.find(';', i);
+      text = std::string(trimmed(value.substr(i, end == std::string_view::npos ? std::string_view::npos : end - i)));
+      i = end;
+    }
+    params[key] = std::move(text);
+  }
+  return true;
+}
+
+[[noreturn]] void malformed(const std::string& message) { throw InputError("", 0, "body", message); }
+
+}  // namespace
+
+std::optional<std::string> form_data_boundary(const std::string& content_type) {
+  const std::string_view type = trimmed(std::string_view(content_type).substr(0, content_type.find(';')));
+  if (!iequals(type, "multipart/form-data")) return std::nullopt;
+  std::map<std::string, std::string> params;
+  if (!header_parameters(content_type, params)) return std::nullopt;
+  const auto b = params.find("boundary");
+  if (b == params.end() || b->second.empty() || b->second.size() > 70) return std::nullopt;
+  return b->second;
+}
+
+std::vector<FormPart> parse_form_data(const std::string& body, const std::string& boundary, int max_parts) {
+  const std::string_view all(body);
+  const std::string dash = "--" + boundary;
+  const std::string delimiter = "\r\n" + dash;
+  const std::boyer_moore_horspool_searcher<std::string::const_iterator> next_delimiter(delimiter.begin(),
+                                                                                        delimiter.end());
+  // The first boundary opens the body, or ends a preamble.
+  std::size_t pos = 0;
+  if (all.substr(0, dash.size()) == dash) {
+    pos = dash.size();
+  } else {
+    const auto found = std::search(body.begin(), body.end(), next_delimiter);
+    if (found == body.end()) malformed("no boundary '" + boundary + "' in the multipart/form-data body");
+    pos = static_cast<std::size_t>(found - body.begin()) + delimiter.size();
+  }
+  std::vector<FormPart> parts;
+  for (;;) {
+    // After a boundary: "--" closes the body; else padding, CRLF, a part.
+    if (all.substr(pos, 2) == "--") return parts;
+    while (pos < all.size() && (all[pos] == ' ' || all[pos] == '\t')) ++pos;
+    if (all.substr(pos, 2) != "\r\n") malformed("a boundary line does not end in CRLF");
+    pos += 2;
+    if (static_cast<int>(parts.size()) == max_parts)
+      malformed("more than " + std::to_string(max_parts) + " parts in the multipart/form-data body");
+    const std::size_t headers_end = all.substr(pos, 2) == "\r\n" ? pos : all.find("\r\n\r\n", pos);
+    if (headers_end == std::string_view::npos) malformed("part " + std::to_string(parts.size() + 1) + " has no end of its headers");
+    FormPart part;
+    bool disposition = false;
+    for (std::size_t line = pos; line < headers_end;) {
+      std::size_t eol = all.find("\r\n", line);
+      if (eol == std::string_view::npos || eol > headers_end) eol = headers_end;
+      const std::string_view header = all.substr(line, eol - line);
+      const std::size_t colon = header.find(':');
+      if (colon == std::string_view::npos) malformed("part " + std::to_string(parts.size() + 1) + " has a header line without ':'");
+      if (iequals(trimmed(header.substr(0, colon)), "Content-Disposition")) {
+        const std::string value(trimmed(header.substr(colon + 1)));
+        std::map<std::string, std::string> params;
+        if (!iequals(trimmed(std::string_view(value).substr(0, value.find(';'))), "form-data") ||
+            !header_parameters(value, params) || params.count("name") == 0)
+          malformed("part " + std::to_string(parts.size() + 1) + ": expected Content-Disposition: form-data; name=\"...\"");
+        part.name = params["name"];
+        if (params.count("filename") > 0) part.filename = params["filename"];
+        disposition = true;
+      }
+      line = eol + 2;
+    }
+    if (!disposition) malformed("part " + std::to_string(parts.size() + 1) + " has no Content-Disposition header");
+    const std::size_t content = headers_end + (headers_end == pos ? 2 : 4);
+    const auto found = std::search(body.begin() + static_cast<std::ptrdiff_t>(std::min(content, body.size())),
+                                   body.end(), next_delimiter);
+    if (found == body.end()) malformed("the multipart/form-data body has no closing boundary");
+    const auto end = static_cast<std::size_t>(found - body.begin());
+    part.content.assign(body, content, end - content);
+    parts.push_back(std::move(part));
+    pos = end + delimiter.size();
+  }
 }
 
 }  // namespace graspcell

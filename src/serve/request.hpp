@@ -20,6 +20,20 @@ struct FormPart {
   std::string content;   ///< its bytes
 };
 
+/// The boundary of a `multipart/form-data; boundary=B` Content-Type (B
+/// quoted or not, 1-70 characters, RFC 2046); nullopt if `content_type` is
+/// not multipart/form-data or names no valid boundary. Case-insensitive.
+std::optional<std::string> form_data_boundary(const std::string& content_type);
+
+/// Cuts a multipart/form-data body (RFC 7578) at `boundary` into its parts:
+/// each part's name and filename from its Content-Disposition header, its
+/// bytes copied out. A preamble before the first boundary and an epilogue
+/// after the closing one are ignored. A missing first or closing boundary, a
+/// part without `Content-Disposition: form-data; name=...`, malformed
+/// header lines and more than `max_parts` parts throw InputError (key
+/// "body"). Pure.
+std::vector<FormPart> parse_form_data(const std::string& body, const std::string& boundary, int max_parts = 64);
+
 /// Bounds a request is checked against before any of its work starts.
 struct RequestLimits {
   long max_image_pixels = 2048L * 2048;  ///< width x height of each image, at most Limits::max_image_pixels

@@ -100,6 +100,12 @@ void unauthorised(httplib::Response& res) {
 /// request's routing and its logger on one thread.
 thread_local std::chrono::steady_clock::time_point request_start;
 
+/// This thread's request's Content-Type, taken out of its headers before
+/// routing: httplib 0.11.4 cuts a multipart/form-data body a byte at a time
+/// (about a third of the exchange), so the service reads the body as bytes
+/// and cuts it itself (parse_form_data).
+thread_local std::string request_content_type;
+
 }  // namespace
 
 struct Service::Impl {
@@ -118,8 +124,9 @@ struct Service::Impl {
   /// and the job cancelled).
   void post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
             const std::function<Job(std::vector<FormPart>)>& decode);
-  /// The multipart parts of a body, reading at most max_body_bytes.
-  bool read_parts(const httplib::ContentReader& reader, std::vector<FormPart>& parts, bool& too_large) const;
+  /// The body, reading at most max_body_bytes (too_large: it had more).
+  bool read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body,
+                 bool& too_large) const;
 
   const ServeOptions options;
   LoopInputs cell;
@@ -154,23 +161,21 @@ void Service::Impl::log(const httplib::Request& req, const httplib::Response& re
   access_log << line.dump() << std::endl;
 }
 
-bool Service::Impl::read_parts(const httplib::ContentReader& reader, std::vector<FormPart>& parts,
-                               bool& too_large) const {
-  std::size_t bytes = 0;
-  return reader(
-      [&](const httplib::MultipartFormData& header) {
-        parts.push_back({header.name, header.filename, {}});
-        return true;
-      },
-      [&](const char* data, std::size_t length) {
-        bytes += length;
-        if (bytes > static_cast<std::size_t>(options.max_body_bytes) || parts.empty()) {
-          too_large = !parts.empty();
-          return false;
-        }
-        parts.back().content.append(data, length);
-        return true;
-      });
+bool Service::Impl::read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::string& body,
+                              bool& too_large) const {
+  const auto limit = static_cast<std::size_t>(options.max_body_bytes);
+  // httplib has refused a Content-Length over the limit already.
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty() && length.size() < 20 && length.find_first_not_of("0123456789") == std::string::npos)
+    body.reserve(std::min<std::size_t>(std::stoull(length), limit));
+  return reader([&](const char* data, std::size_t length) {
+    if (body.size() + length > limit) {
+      too_large = true;
+      return false;
+    }
+    body.append(data, length);
+    return true;
+  });
 }
 
 void Service::Impl::post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
@@ -180,11 +185,7 @@ void Service::Impl::post(const httplib::Request& req, httplib::Response& res, co
   // A refused request's body is read and dropped (no memory kept): a client
   // still sending cannot read an answer from a connection closed under it.
   const auto refuse = [&] {
-    const auto drop = [](const char*, std::size_t) { return true; };
-    if (req.is_multipart_form_data())
-      reader([](const httplib::MultipartFormData&) { return true; }, drop);
-    else
-      reader(drop);
+    reader([](const char*, std::size_t) { return true; });
     res.set_header("Connection", "close");
   };
   if (!authorised(req)) {
@@ -199,20 +200,30 @@ void Service::Impl::post(const httplib::Request& req, httplib::Response& res, co
                                 " requests are admitted already; retry later"));
     return;
   }
-  if (!req.is_multipart_form_data()) {
+  const std::optional<std::string> boundary = form_data_boundary(request_content_type);
+  if (!boundary) {
     refuse();
-    answer(res, 400, error_body("expected a multipart/form-data body", "Content-Type"));
+    answer(res, 400, error_body("expected a multipart/form-data body with a boundary", "Content-Type"));
     return;
   }
   std::vector<FormPart> parts;
-  bool too_large = false;
-  if (!read_parts(reader, parts, too_large)) {
-    res.set_header("Connection", "close");
-    if (too_large || res.status == 413)
-      answer(res, 413, error_body("body larger than " + std::to_string(options.max_body_bytes) + " bytes"));
-    else
-      answer(res, 400, error_body("malformed multipart/form-data body"));
-    return;
+  {
+    std::string body;  // freed once cut into parts
+    bool too_large = false;
+    if (!read_body(req, reader, body, too_large)) {
+      res.set_header("Connection", "close");
+      if (too_large || res.status == 413)
+        answer(res, 413, error_body("body larger than " + std::to_string(options.max_body_bytes) + " bytes"));
+      else
+        answer(res, 400, error_body("the body was cut short or could not be read"));
+      return;
+    }
+    try {
+      parts = parse_form_data(body, *boundary);
+    } catch (const InputError& e) {
+      answer(res, input_error_answer(e));
+      return;
+    }
   }
   Job job;
   try {
@@ -242,6 +253,11 @@ void Service::Impl::routes() {
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     request_start = std::chrono::steady_clock::now();
     res.set_header("X-Request-Id", std::to_string(next_id++));
+    // The Request is httplib's own, non-const, and its ContentReader reads
+    // the header when called: without it, the body comes as plain bytes.
+    auto& headers = const_cast<httplib::Headers&>(req.headers);
+    request_content_type = req.get_header_value("Content-Type");
+    headers.erase("Content-Type");
     // A POST checks the token itself, once it can drop the body.
     if (authorised(req) || (req.method == "POST" && (req.path == "/v1/plan" || req.path == "/v1/execute")))
       return httplib::Server::HandlerResponse::Unhandled;
@@ -327,6 +343,15 @@ Service::Service(ServeOptions options, LoopInputs cell, std::ostream& access_log
   // An answer's headers and body go out in separate writes: without this,
   // Nagle's algorithm holds the body for the client's delayed ACK (~40 ms).
   s.set_tcp_nodelay(true);
+  // A receive buffer that holds a whole stereo pair (4 MB; the kernel caps it
+  // at net.core.rmem_max): the client hands the body over at once instead
+  // of in turns with httplib's 4 KB reads, which halves the exchange on
+  // loopback (docs/serve.md, "Overhead"). Accepted sockets inherit it.
+  s.set_socket_options([](socket_t sock) {
+    httplib::default_socket_options(sock);
+    const int bytes = 4 << 20;
+    setsockopt(sock, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof(bytes));
+  });
   impl_->routes();
 }
 

@@ -17,3 +17,9 @@ add_executable(fuzz_plan_request fuzz_plan_request.cpp)
 target_compile_options(fuzz_plan_request PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_plan_request PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_plan_request PRIVATE graspcell_serve)
+
+# Its multipart/form-data parser, and the decoders after it (tests/fuzz/fuzz_form_data.cpp).
+add_executable(fuzz_form_data fuzz_form_data.cpp)
+target_compile_options(fuzz_form_data PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_form_data PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_form_data PRIVATE graspcell_serve)

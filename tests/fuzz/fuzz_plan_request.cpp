@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "serve/request.hpp"
+#include "fuzz_requests.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
@@ -27,15 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     parts.push_back(std::move(part));
     start = end + 4;
   }
-  graspcell::RequestLimits limits;
-  limits.max_top_k = 100;
-  try {
-    graspcell::decode_plan_request(parts, limits);
-  } catch (const graspcell::InputError&) {
-  }
-  try {
-    graspcell::decode_execute_request(parts, limits);
-  } catch (const graspcell::InputError&) {
-  }
+  graspcell::fuzz::decode_requests(parts);
   return 0;
 }

@@ -1,5 +1,5 @@
-// decode_plan_request, decode_execute_request and png_size on hand-made
-// parts, and WorkQueue's admission with jobs that wait for the test (no
+// decode_plan_request, decode_execute_request, png_size and the
+// multipart/form-data parser on hand-made parts and bodies, and WorkQueue's admission with jobs that wait for the test (no
 // clock in any assertion).
 #include <future>
 #include <string>
@@ -127,6 +127,83 @@ TEST(DecodeExecuteRequest, AnExperimentMakesTheSceneAnIdAndMustStayInItsFolder) 
     } catch (const InputError& e) {
       EXPECT_EQ(e.key(), "experiment") << bad;
     }
+  }
+}
+
+TEST(FormDataBoundary, TakesQuotedAndPlainBoundariesOfFormDataOnly) {
+  EXPECT_EQ(form_data_boundary("multipart/form-data; boundary=abc"), "abc");
+  EXPECT_EQ(form_data_boundary("Multipart/Form-Data;boundary=\"a b;c\""), "a b;c");
+  EXPECT_EQ(form_data_boundary("multipart/form-data; charset=utf-8; BOUNDARY=x"), "x");
+  EXPECT_FALSE(form_data_boundary("multipart/mixed; boundary=abc"));
+  EXPECT_FALSE(form_data_boundary("multipart/form-data"));
+  EXPECT_FALSE(form_data_boundary("multipart/form-data; boundary="));
+  EXPECT_FALSE(form_data_boundary("multipart/form-data; boundary=\"unterminated"));
+  EXPECT_FALSE(form_data_boundary("multipart/form-data; boundary=" + std::string(71, 'b')));
+  EXPECT_FALSE(form_data_boundary(""));
+}
+
+/// The InputError's message from parse_form_data, or "" if it parsed.
+std::string form_data_error(const std::string& body) {
+  try {
+    parse_form_data(body, "XyZ");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "body");
+    return e.message();
+  }
+  return "";
+}
+
+TEST(ParseFormData, CutsPartsWithBinaryContentPreambleAndEpilogue) {
+  // Content with CR, LF, NUL and the boundary's text not after CRLF "--".
+  const std::string png = std::string("\x89PNG\r\n\x1a\n\0\0XyZ--XyZ\r\n-XyZ", 22);
+  const std::string body = "preamble\r\n--XyZ\r\n"
+                           "Content-Disposition: form-data; name=\"left\"; filename=\"l e\\\"ft.png\"\r\n"
+                           "Content-Type: image/png\r\n\r\n" +
+                           png +
+                           "\r\n--XyZ  \r\n"
+                           "content-disposition: FORM-DATA; name=top_k\r\n\r\n"
+                           "5\r\n--XyZ\r\n"
+                           "Content-Disposition: form-data; name=\"empty\"\r\n\r\n"
+                           "\r\n--XyZ--\r\nepilogue --XyZ\r\n";
+  const std::vector<FormPart> parts = parse_form_data(body, "XyZ");
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].name, "left");
+  EXPECT_EQ(parts[0].filename, "l e\"ft.png");
+  EXPECT_EQ(parts[0].content, png);
+  EXPECT_EQ(parts[1].name, "top_k");
+  EXPECT_EQ(parts[1].filename, "");
+  EXPECT_EQ(parts[1].content, "5");
+  EXPECT_EQ(parts[2].name, "empty");
+  EXPECT_EQ(parts[2].content, "");
+  // The first boundary may open the body; a body of no parts is one.
+  EXPECT_EQ(parse_form_data("--XyZ\r\nContent-Disposition: form-data; name=a\r\n\r\nx\r\n--XyZ--", "XyZ").size(), 1u);
+  EXPECT_TRUE(parse_form_data("--XyZ--\r\n", "XyZ").empty());
+}
+
+TEST(ParseFormData, NamesWhatIsWrongWithAMalformedBody) {
+  const std::string part = "Content-Disposition: form-data; name=a\r\n\r\nx";
+  EXPECT_NE(form_data_error("no boundary here").find("no boundary"), std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\n" + part).find("no closing boundary"), std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\n" + part + "\r\n--XyZ").find("CRLF"), std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ garbage\r\n" + part + "\r\n--XyZ--").find("CRLF"), std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\nContent-Disposition: form-data; name=a").find("no end of its headers"),
+            std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\nno colon\r\n\r\nx\r\n--XyZ--").find("without ':'"), std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\nContent-Type: text/plain\r\n\r\nx\r\n--XyZ--").find("no Content-Disposition"),
+            std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\nContent-Disposition: attachment; name=a\r\n\r\nx\r\n--XyZ--").find("form-data"),
+            std::string::npos);
+  EXPECT_NE(form_data_error("--XyZ\r\nContent-Disposition: form-data; filename=a\r\n\r\nx\r\n--XyZ--").find("name="),
+            std::string::npos);
+  std::string many;
+  for (int i = 0; i < 3; ++i) many += "--XyZ\r\n" + part + "\r\n";
+  many += "--XyZ--";
+  EXPECT_EQ(parse_form_data(many, "XyZ", 3).size(), 3u);
+  try {
+    parse_form_data(many, "XyZ", 2);
+    ADD_FAILURE() << "a third part was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.message().find("more than 2 parts"), std::string::npos);
   }
 }
 
