@@ -14,15 +14,12 @@
 #include <pybind11/embed.h>
 #include <pybind11/numpy.h>
 
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <optional>
-#include <random>
-
-#include <time.h>
 
 #include "context.hpp"
+#include "paired.hpp"
 #include "loop/loop.hpp"
 
 namespace py = pybind11;
@@ -144,52 +141,19 @@ BENCHMARK(BM_PlanCloudPython)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 /// The C++ call and the module's call (files:0/plan:0) alternated within one
-/// timed loop, in an order drawn per pair (seeded), so that a slow spell of
-/// the host falls on both alike: counters give each call's mean wall time
-/// (ms) and the module's overhead, 100 x (sum Python / sum C++ - 1) %; the
-/// repetitions' spread of it is its interval. The same from the process's
-/// CPU time (all its threads: the loop's and the interpreter's), which waits
-/// for no scheduler: cpu_overhead_pct.
+/// timed loop (paired.hpp): counters cpp_ms, python_ms, overhead_pct (wall)
+/// and cpu_overhead_pct (the process's CPU time: the loop's threads and the
+/// interpreter's). The repetitions' spread is their interval.
 void BM_PlanCloudPaired(benchmark::State& state) {
   const Demo& d = demo();
   const Module& m = module();
   py::list grippers;
   grippers.append(m.gripper);
-  const auto python_call = [&] {
-    benchmark::DoNotOptimize(call_plan_cloud(m, grippers, m.weights, m.protocol).attr("best")["id"].ptr());
-  };
-  const auto cpp_call = [&] { benchmark::DoNotOptimize(plan_cloud_cpp(d, true).plan->best); };
-  struct Spent {
-    double wall_ms = 0, cpu_ms = 0;
-  };
-  const auto cpu_now_ms = [] {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-  };
-  const auto timed = [&](const auto& call, Spent& spent) {
-    const double cpu_start = cpu_now_ms();
-    const auto start = std::chrono::steady_clock::now();
-    call();
-    spent.wall_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    spent.cpu_ms += cpu_now_ms() - cpu_start;
-  };
-  std::mt19937 order(7);
-  Spent cpp, python;
-  for (auto _ : state) {
-    if (order() % 2 == 0) {
-      timed(cpp_call, cpp);
-      timed(python_call, python);
-    } else {
-      timed(python_call, python);
-      timed(cpp_call, cpp);
-    }
-  }
-  const auto n = static_cast<double>(state.iterations());
-  state.counters["cpp_ms"] = cpp.wall_ms / n;
-  state.counters["python_ms"] = python.wall_ms / n;
-  state.counters["overhead_pct"] = 100.0 * (python.wall_ms / cpp.wall_ms - 1.0);
-  state.counters["cpu_overhead_pct"] = 100.0 * (python.cpu_ms / cpp.cpu_ms - 1.0);
+  run_paired(
+      state, "cpp", [&] { benchmark::DoNotOptimize(plan_cloud_cpp(d, true).plan->best); }, "python",
+      [&] {
+        benchmark::DoNotOptimize(call_plan_cloud(m, grippers, m.weights, m.protocol).attr("best")["id"].ptr());
+      });
 }
 BENCHMARK(BM_PlanCloudPaired)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Again after the module's calls: the process's heap is then as the module

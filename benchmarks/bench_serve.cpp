@@ -9,7 +9,9 @@
 /// the answer; BM_ExchangeOverHttp posts the same body refused once read
 /// (the HTTP exchange and multipart parsing alone, client side included).
 /// BM_PlanOverHttp minus BM_PlanInProcessFromFiles is what the service
-/// adds: the exchange, the temporary camera file, the answer's JSON. Time
+/// adds: the exchange, the camera file parsed, the answer's JSON;
+/// BM_PlanPaired alternates the two in one loop, so that the host's drift
+/// falls on both (docs/serve.md, "Paired"). Time
 /// is wall time (UseRealTime: the work runs on the server's threads), CPU
 /// the whole process's (MeasureProcessCPUTime: client, server and loop
 /// threads), which depends far less on other load of the machine. Every
@@ -17,6 +19,7 @@
 #include <benchmark/benchmark.h>
 
 #include "context.hpp"
+#include "paired.hpp"
 
 #include <fstream>
 #include <iterator>
@@ -86,44 +89,67 @@ void BM_PlanInProcess(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-void BM_PlanInProcessFromFiles(benchmark::State& state) {
+/// The loop to the plan from the pair's files on disk, as `graspcell plan`
+/// runs it from what a render wrote (`inputs`' rig is read from camera.yaml).
+LoopResult plan_from_files(Loop& loop, LoopInputs& inputs) {
   const Pair& p = pair();
-  Loop loop;
   LoopRequest request;
   request.last = Stage::Plan;
-  LoopInputs inputs = p.inputs;
-  for (auto _ : state) {
-    inputs.scene.rig = read_camera(p.dir / "camera.yaml");
-    LoopGiven given;
-    given.frame = StereoFrame{};
-    given.frame->left = read_image(p.dir / "left.png");
-    given.frame->right = read_image(p.dir / "right.png");
-    benchmark::DoNotOptimize(loop.run(inputs, request, std::move(given)).plan->best);
-  }
+  inputs.scene.rig = read_camera(p.dir / "camera.yaml");
+  LoopGiven given;
+  given.frame = StereoFrame{};
+  given.frame->left = read_image(p.dir / "left.png");
+  given.frame->right = read_image(p.dir / "right.png");
+  return loop.run(inputs, request, std::move(given));
+}
+
+void BM_PlanInProcessFromFiles(benchmark::State& state) {
+  Loop loop;
+  LoopInputs inputs = pair().inputs;
+  for (auto _ : state) benchmark::DoNotOptimize(plan_from_files(loop, inputs).plan->best);
 }
 BENCHMARK(BM_PlanInProcessFromFiles)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-/// Posts the pair (and `extra` parts) to a Service on loopback for every
-/// iteration; each answer must have `status`.
-void post_pair(benchmark::State& state, const httplib::MultipartFormDataItems& extra, int status) {
-  const Pair& p = pair();
-  ServeOptions options;
-  options.port = 0;
+/// A Service on loopback (port chosen by the OS, one worker) serving on its
+/// own thread for as long as it lives, and a client of it.
+struct LiveService {
   std::ostringstream log;
-  Service service(options, demo_inputs(), log);
-  const int port = service.bind();
-  std::thread server([&] { service.serve(); });
-  httplib::Client client("127.0.0.1", port);
+  Service service;
+  httplib::Client client;
+  std::thread server;
+  LiveService() : service(options(), demo_inputs(), log), client("127.0.0.1", service.bind()) {
+    server = std::thread([this] { service.serve(); });
+  }
+  ~LiveService() {
+    service.stop();
+    server.join();
+  }
+  static ServeOptions options() {
+    ServeOptions o;
+    o.port = 0;
+    return o;
+  }
+};
+
+/// The pair's parts as a client posts them, and `extra` parts.
+httplib::MultipartFormDataItems pair_form(const httplib::MultipartFormDataItems& extra = {}) {
+  const Pair& p = pair();
   httplib::MultipartFormDataItems form = {{"left", p.left_png, "left.png", "image/png"},
                                           {"right", p.right_png, "right.png", "image/png"},
                                           {"camera", p.camera_yaml, "camera.yaml", ""}};
   form.insert(form.end(), extra.begin(), extra.end());
+  return form;
+}
+
+/// Posts the pair (and `extra` parts) to a Service on loopback for every
+/// iteration; each answer must have `status`.
+void post_pair(benchmark::State& state, const httplib::MultipartFormDataItems& extra, int status) {
+  LiveService live;
+  const httplib::MultipartFormDataItems form = pair_form(extra);
   for (auto _ : state) {
-    const auto res = client.Post("/v1/plan", form);
+    const auto res = live.client.Post("/v1/plan", form);
     if (!res || res->status != status) state.SkipWithError("POST /v1/plan: unexpected answer");
   }
-  service.stop();
-  server.join();
 }
 
 void BM_PlanOverHttp(benchmark::State& state) { post_pair(state, {}, 200); }
@@ -133,6 +159,25 @@ BENCHMARK(BM_PlanOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime()->Measur
 /// and decoded, before any image decoding, camera file or loop.
 void BM_ExchangeOverHttp(benchmark::State& state) { post_pair(state, {{"top_k", "0", "", ""}}, 400); }
 BENCHMARK(BM_ExchangeOverHttp)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+/// BM_PlanInProcessFromFiles's call and BM_PlanOverHttp's request alternated
+/// within one timed loop (paired.hpp): counters in_process_ms, http_ms,
+/// overhead_pct (wall) and cpu_overhead_pct (the process's CPU time: client,
+/// server and loop threads). The repetitions' spread is their interval.
+void BM_PlanPaired(benchmark::State& state) {
+  const Pair& p = pair();
+  LiveService live;
+  const httplib::MultipartFormDataItems form = pair_form();
+  Loop loop;
+  LoopInputs inputs = p.inputs;
+  run_paired(
+      state, "in_process", [&] { benchmark::DoNotOptimize(plan_from_files(loop, inputs).plan->best); }, "http",
+      [&] {
+        const auto res = live.client.Post("/v1/plan", form);
+        if (!res || res->status != 200) state.SkipWithError("POST /v1/plan: unexpected answer");
+      });
+}
+BENCHMARK(BM_PlanPaired)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace graspcell
