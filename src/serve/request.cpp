@@ -265,7 +265,9 @@ std::vector<FormPart> parse_form_data(const std::string& body, const std::string
     if (static_cast<int>(parts.size()) == max_parts)
       malformed("more than " + std::to_string(max_parts) + " parts in the multipart/form-data body");
     const std::size_t headers_end = all.substr(pos, 2) == "\r\n" ? pos : all.find("\r\n\r\n", pos);
-    if (headers_end == std::string_view::npos) malformed("part " + std::to_string(parts.size() + 1) + " has no end of its headers");
+    // Messages name the part by its place in the body, from 1.
+    const std::string part_label = "part " + std::to_string(parts.size() + 1);
+    if (headers_end == std::string_view::npos) malformed(part_label + " has no end of its headers");
     FormPart part;
     bool disposition = false;
     for (std::size_t line = pos; line < headers_end;) {
@@ -273,20 +275,20 @@ std::vector<FormPart> parse_form_data(const std::string& body, const std::string
       if (eol == std::string_view::npos || eol > headers_end) eol = headers_end;
       const std::string_view header = all.substr(line, eol - line);
       const std::size_t colon = header.find(':');
-      if (colon == std::string_view::npos) malformed("part " + std::to_string(parts.size() + 1) + " has a header line without ':'");
+      if (colon == std::string_view::npos) malformed(part_label + " has a header line without ':'");
       if (iequals(trimmed(header.substr(0, colon)), "Content-Disposition")) {
         const std::string value(trimmed(header.substr(colon + 1)));
         std::map<std::string, std::string> params;
         if (!iequals(trimmed(std::string_view(value).substr(0, value.find(';'))), "form-data") ||
             !header_parameters(value, params) || params.count("name") == 0)
-          malformed("part " + std::to_string(parts.size() + 1) + ": expected Content-Disposition: form-data; name=\"...\"");
+          malformed(part_label + ": expected Content-Disposition: form-data; name=\"...\"");
         part.name = params["name"];
         if (params.count("filename") > 0) part.filename = params["filename"];
         disposition = true;
       }
       line = eol + 2;
     }
-    if (!disposition) malformed("part " + std::to_string(parts.size() + 1) + " has no Content-Disposition header");
+    if (!disposition) malformed(part_label + " has no Content-Disposition header");
     const std::size_t content = headers_end + (headers_end == pos ? 2 : 4);
     const auto found = std::search(body.begin() + static_cast<std::ptrdiff_t>(std::min(content, body.size())),
                                    body.end(), next_delimiter);

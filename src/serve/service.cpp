@@ -165,9 +165,9 @@ bool Service::Impl::read_body(const httplib::Request& req, const httplib::Conten
                               bool& too_large) const {
   const auto limit = static_cast<std::size_t>(options.max_body_bytes);
   // httplib has refused a Content-Length over the limit already.
-  const std::string length = req.get_header_value("Content-Length");
-  if (!length.empty() && length.size() < 20 && length.find_first_not_of("0123456789") == std::string::npos)
-    body.reserve(std::min<std::size_t>(std::stoull(length), limit));
+  const std::string declared = req.get_header_value("Content-Length");
+  if (!declared.empty() && declared.size() < 20 && declared.find_first_not_of("0123456789") == std::string::npos)
+    body.reserve(std::min<std::size_t>(std::stoull(declared), limit));
   return reader([&](const char* data, std::size_t length) {
     if (body.size() + length > limit) {
       too_large = true;
