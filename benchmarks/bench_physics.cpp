@@ -21,6 +21,7 @@
 #include "parsing/load.hpp"
 #include "physics/physics.hpp"
 #include "shapes/convex.hpp"
+#include "shapes/generators.hpp"
 #include "shapes/mesh.hpp"
 #ifdef GRASPCELL_HACD
 #include "hacd.hpp"
@@ -133,6 +134,56 @@ BENCHMARK(BM_LiftTrial)
     ->Args({240, 10, 1, 1, 1, 1, 32})
     ->Args({240, 20, 1, 1, 1, 1, 16})
     ->Args({240, 20, 1, 1, 1, 1, 0})
+    ->Unit(benchmark::kMillisecond);
+
+/// A part twenty times lighter than the fingers: a standing tube of 1 mm
+/// wall, 2.5 g, r 16.5 mm, squeezed across by the default gripper's 50 g
+/// fingers from a top grasp 5 mm off its axis (the case of docs/physics.md,
+/// "Finger mass" and "Refinement"). Args: finger_mass_ratio x 10 (10: the
+/// default 1, the fingers at the tube's mass; 0: at the gripper's), and
+/// refine_attempts. Counters: unstable (1 if the trial ended as an unstable
+/// simulation), refinements, success.
+void BM_LiftTrialLightTube(benchmark::State& state) {
+  TubeParams t;
+  t.radius = 0.0165;
+  t.height = 0.058;
+  t.wall = 0.001;
+  ObjectSpec o;
+  o.name = "tube";
+  o.shape = make_tube(t);
+  o.mass = 0.0025;
+  o.friction = 0.6;
+  o.X_WO = Eigen::Isometry3d::Identity();
+  o.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, t.height / 2 + 0.0005);
+  Scene scene;
+  scene.objects.push_back(o);
+  const SettledScene st = settle(scene, SettleParams{});
+  const GripperSpec g;
+  LiftProtocol p;
+  p.finger_mass_ratio = static_cast<double>(state.range(0)) / 10.0;
+  p.refine_attempts = static_cast<int>(state.range(1));
+  Grasp grasp;
+  grasp.X_WG = Eigen::Isometry3d::Identity();
+  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
+  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
+  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  grasp.X_WG.translation() = Eigen::Vector3d(c.x() + 0.005, c.y(), g.finger_length / 2 + 0.005);
+  grasp.opening = 0.1;
+  LiftOutcome out;
+  for (auto _ : state) {
+    out = run_lift_trial(scene, st, g, grasp, p);
+    benchmark::DoNotOptimize(out.slip_mm);
+  }
+  state.counters["unstable"] = out.failure == LiftFailure::UnstableSimulation ? 1.0 : 0.0;
+  state.counters["refinements"] = out.refinements;
+  state.counters["success"] = out.success ? 1.0 : 0.0;
+}
+BENCHMARK(BM_LiftTrialLightTube)
+    ->ArgNames({"ratio_x10", "refine"})
+    ->Args({10, 2})
+    ->Args({0, 0})
+    ->Args({0, 2})
     ->Unit(benchmark::kMillisecond);
 
 /// The demo box trial with `n` more objects on the platform, a ring of

@@ -41,6 +41,9 @@ taking_part_sat: true           # pairs with an object taking part in the grasp 
 gripper_margin: 0.001           # m, collision margin of palm and fingers, inside their envelope
 cylinder_sides: 32              # cylinders as 32-sided prisms with features, so SAT applies (0: implicit cylinder)
 finger_mass_ratio: 1.0          # fingers simulated at most this x the grasp target's mass (0: the gripper's finger_mass)
+refine_attempts: 2              # an unstable trial is run again from the start, up to this many times, at finer steps (docs/physics.md, Refinement)
+refine_step_divisor: 2          # each refinement divides the step by this
+refine_solver_iterations: 100   # solver iterations of a refined run, at least
 verdict:                        # a grasp's robust verdict: seeded perturbed trials (docs/physics.md, Robust verdict)
   min_trials: 4                 # perturbed trials before the first stop test
   max_trials: 16                # at most (0: no verdict, the nominal trial only)

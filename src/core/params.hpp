@@ -181,6 +181,13 @@ struct LiftProtocol {
   /// between heavy fingers is beyond the solver's iterations (docs/physics.md,
   /// "Finger mass"). 0: always finger_mass.
   double finger_mass_ratio = 1.0;
+  /// A trial that ends as an unstable simulation is run again from the
+  /// start, up to this many times, each time with steps refine_step_divisor
+  /// times shorter and at least refine_solver_iterations iterations; the last
+  /// run is the outcome (docs/physics.md, "Refinement"). 0: never, in [0, 4].
+  int refine_attempts = 2;
+  int refine_step_divisor = 2;         ///< each refinement divides the step by this, in [1, 16]
+  int refine_solver_iterations = 100;  ///< solver iterations of a refined run, at least, in [1, 10000]
   VerdictParams verdict;           ///< the robust verdict's ensemble (`verdict:` in the protocol file)
 };
 

@@ -47,7 +47,8 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
           "pad_rolling_friction", "freeze_until_reached", "wake_distance", "max_body_speed",
           "max_angular_speed", "max_penetration", "score_slip_scale", "score_tilt_scale", "approach_max_penetration",
           "shake_enabled", "shake_force_g", "shake_lateral", "shake_tug_time", "shake_ramp_time", "groove_depth",
-          "pad_stiffness", "pad_damping", "pad_friction_scale", "gripper_sat", "gripper_sat_fallback", "taking_part_sat", "gripper_margin", "cylinder_sides", "finger_mass_ratio", "verdict", "settle"});
+          "pad_stiffness", "pad_damping", "pad_friction_scale", "gripper_sat", "gripper_sat_fallback", "taking_part_sat", "gripper_margin", "cylinder_sides", "finger_mass_ratio",
+          "refine_attempts", "refine_step_divisor", "refine_solver_iterations", "verdict", "settle"});
   LiftProtocol p;
   p.time_step = r.number("time_step", p.time_step, Range::positive(0.1));
   p.solver_iterations = r.integer("solver_iterations", p.solver_iterations, 1, 10000);
@@ -105,6 +106,9 @@ std::pair<LiftProtocol, SettleParams> read_protocol_file(const std::filesystem::
                                     ") must be 0 (Bullet's implicit cylinder) or >= 8");
   }
   p.finger_mass_ratio = r.number("finger_mass_ratio", p.finger_mass_ratio, Range::non_negative(1000.0));
+  p.refine_attempts = r.integer("refine_attempts", p.refine_attempts, 0, 4);
+  p.refine_step_divisor = r.integer("refine_step_divisor", p.refine_step_divisor, 1, 16);
+  p.refine_solver_iterations = r.integer("refine_solver_iterations", p.refine_solver_iterations, 1, 10000);
   if (const auto v = r.find("verdict")) p.verdict = read_verdict(*v);
   SettleParams s;
   if (const auto st = r.find("settle")) {

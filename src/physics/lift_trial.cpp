@@ -303,6 +303,9 @@ void validate(const Scene& scene, const SettledScene& settled, const GripperSpec
   auto fail = [](const std::string& what) { throw std::invalid_argument("run_lift_trial: " + what); };
   if (settled.X_WO.size() != scene.objects.size()) fail("settled poses do not match the scene's objects");
   if (!(p.time_step > 0.0) || p.solver_iterations < 1) fail("time_step must be > 0, solver_iterations >= 1");
+  if (p.refine_attempts < 0 || p.refine_step_divisor < 1 || p.refine_solver_iterations < 1) {
+    fail("refine_attempts must be >= 0, refine_step_divisor and refine_solver_iterations >= 1");
+  }
   if (!(p.approach_speed > 0.0 && p.close_speed > 0.0 && p.lift_speed > 0.0)) fail("speeds must be > 0");
   if (!(p.pregrasp_offset >= 0.0 && p.lift_height >= 0.0 && p.hold_time >= 0.0 && p.close_timeout >= 0.0)) {
     fail("offsets and durations must be >= 0");
@@ -705,12 +708,27 @@ LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, cons
                            const Grasp& grasp, const LiftProtocol& protocol, const TrialPerturbation* perturbation) {
   const auto wall_start = std::chrono::steady_clock::now();
   validate(scene, settled, gripper, grasp, protocol);
-  LiftTrial trial(scene, settled, gripper, grasp, protocol, perturbation ? *perturbation : TrialPerturbation{});
-  std::optional<LiftFailure> failure = trial.approach();
-  if (!failure) failure = trial.close();
-  if (!failure) failure = trial.lift_and_hold();
-  if (!failure && protocol.shake_enabled) failure = trial.shake();
-  return trial.finish(failure, wall_start);
+  const TrialPerturbation none;
+  const TrialPerturbation& errors = perturbation ? *perturbation : none;
+  auto run = [&](const LiftProtocol& p) {
+    LiftTrial trial(scene, settled, gripper, grasp, p, errors);
+    std::optional<LiftFailure> failure = trial.approach();
+    if (!failure) failure = trial.close();
+    if (!failure) failure = trial.lift_and_hold();
+    if (!failure && p.shake_enabled) failure = trial.shake();
+    return trial.finish(failure, wall_start);
+  };
+  LiftOutcome out = run(protocol);
+  std::optional<Instability> first = out.instability;
+  LiftProtocol refined = protocol;
+  for (int k = 1; k <= protocol.refine_attempts && out.failure == LiftFailure::UnstableSimulation; ++k) {
+    refined.time_step /= protocol.refine_step_divisor;
+    refined.solver_iterations = std::max(refined.solver_iterations, protocol.refine_solver_iterations);
+    out = run(refined);
+    out.refinements = k;
+    out.refined_from = first;
+  }
+  return out;
 }
 
 }  // namespace graspcell

@@ -61,6 +61,10 @@ struct LiftOutcome {
   double sim_s = 0.0;            ///< simulated time (s)
   double wall_ms = 0.0;          ///< wall-clock time (ms)
   std::optional<Instability> instability;  ///< set when failure is UnstableSimulation
+  /// Times the trial was run again at finer steps after ending as an unstable
+  /// simulation (LiftProtocol::refine_attempts); the fields above are the last run's.
+  int refinements = 0;
+  std::optional<Instability> refined_from;  ///< the first run's instability, when refinements > 0
 };
 
 /// The errors of one perturbed trial: the gripper's pose error (applied in
@@ -75,7 +79,9 @@ struct TrialPerturbation {
 /// its settled poses, with the errors of `perturbation` if given. Never
 /// throws on a simulation blow-up: that is a failure. The stability limits
 /// apply to the bodies taking part in the grasp: the gripper, the objects it
-/// touched, and the objects those touched in turn.
+/// touched, and the objects those touched in turn. A run that ends unstable
+/// is refined (LiftProtocol::refine_attempts): run again from the start at
+/// finer steps; wall_ms covers every run, sim_s the last.
 LiftOutcome run_lift_trial(const Scene& scene, const SettledScene& settled, const GripperSpec& gripper,
                            const Grasp& grasp, const LiftProtocol& protocol,
                            const TrialPerturbation* perturbation = nullptr);

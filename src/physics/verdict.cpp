@@ -70,6 +70,7 @@ LiftVerdict summarize_verdict(const VerdictParams& params, const std::vector<Lif
       ++v.failures[*o.failure];
     }
     if (o.instability) v.unstable.push_back({static_cast<int>(j), *o.instability});
+    if (o.refinements > 0) ++v.refined;
     v.sim_s += o.sim_s;
     v.wall_ms += o.wall_ms;
   }

@@ -41,6 +41,7 @@ struct LiftVerdict {
   int successes = 0;
   std::map<LiftFailure, int> failures;  ///< trials by failure reason
   std::vector<UnstableTrial> unstable;  ///< the unstable-simulation trials, in trial order
+  int refined = 0;         ///< trials run again at finer steps after an unstable run (LiftOutcome::refinements > 0)
   double sim_s = 0.0;      ///< simulated time over the trials (s)
   double wall_ms = 0.0;    ///< wall time over the trials (ms)
 };

@@ -210,6 +210,9 @@ void bind_protocol(py::module_& m) {
       .def_readonly("gripper_margin", &ProtocolView::gripper_margin, "m, > 0: collision margin of the palm and finger shapes, inside their envelope (at most 80 % of a box's smallest half extent).")
       .def_readonly("cylinder_sides", &ProtocolView::cylinder_sides, "Sides of the right prism a cylinder object is simulated as in the trial (a hull with polyhedral features, so the gripper's SAT narrow phase applies; same area and inertia), >= 8; 0: Bullet's implicit cylinder (GJK/EPA; docs/physics.md, \"Narrow phase\").")
       .def_readonly("finger_mass_ratio", &ProtocolView::finger_mass_ratio, "Each finger is simulated with at most this x the mass of the grasp target (the object whose bounding box is nearest the point between the pads at the grasp pose), never more than the gripper's finger_mass; 0: always finger_mass (docs/physics.md, \"Finger mass\").")
+      .def_readonly("refine_attempts", &ProtocolView::refine_attempts, "A trial that ends as an unstable simulation is run again from the start, up to this many times, each time with steps refine_step_divisor times shorter and at least refine_solver_iterations iterations; the last run is the outcome (docs/physics.md, \"Refinement\"). 0: never.")
+      .def_readonly("refine_step_divisor", &ProtocolView::refine_step_divisor, "each refinement divides the step by this, in [1, 16]")
+      .def_readonly("refine_solver_iterations", &ProtocolView::refine_solver_iterations, "solver iterations of a refined run, at least")
       .def("__repr__", [](const ProtocolView& p) { return "<graspcell.Protocol from " + p.source.string() + ">"; });
 }
 

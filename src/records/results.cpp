@@ -50,6 +50,8 @@ LiftRecord lift_record(const LiftOutcome& o, bool timing) {
   r.sim_s = o.sim_s;
   if (timing) r.wall_ms = o.wall_ms;
   r.instability = o.instability;
+  r.refinements = o.refinements;
+  r.refined_from = o.refined_from;
   return r;
 }
 
@@ -66,6 +68,8 @@ json to_json(const LiftRecord& r) {
             {"sim_s", r.sim_s}};
   if (r.wall_ms) j["wall_ms"] = *r.wall_ms;
   if (r.instability) j["instability"] = to_json(*r.instability);
+  j["refinements"] = r.refinements;
+  if (r.refined_from) j["refined_from"] = to_json(*r.refined_from);
   return j;
 }
 
@@ -89,6 +93,15 @@ LiftRecord lift_record_from_json(const json& j, const RecordSource& source, cons
   if (const json* u = f.find(j, "instability"); u != nullptr && !u->is_null()) {
     l.instability = instability_from_json(f, *u, p + "instability.");
   }
+  const long long refinements = f.integer(j, "refinements", p + "refinements", 0);
+  if (refinements < 0 || refinements > 16) {
+    f.fail(p + "refinements", std::to_string(refinements) + " refinements is not in [0, 16]");
+  }
+  l.refinements = static_cast<int>(refinements);
+  if (const json* u = f.find(j, "refined_from"); u != nullptr && !u->is_null()) {
+    if (l.refinements == 0) f.fail(p + "refined_from", "a refined_from instability with 0 refinements");
+    l.refined_from = instability_from_json(f, *u, p + "refined_from.");
+  }
   return l;
 }
 
@@ -101,6 +114,7 @@ VerdictRecord verdict_record(const LiftVerdict& v, bool timing) {
   r.successes = v.successes;
   for (const auto& [failure, count] : v.failures) r.failures[name(failure)] = count;
   r.unstable = v.unstable;
+  r.refined = v.refined;
   r.sim_s = v.sim_s;
   if (timing) r.wall_ms = v.wall_ms;
   return r;
@@ -109,7 +123,7 @@ VerdictRecord verdict_record(const LiftVerdict& v, bool timing) {
 json to_json(const VerdictRecord& r) {
   json j = {{"p_success", r.p_success}, {"lo", r.lo},         {"hi", r.hi},
             {"trials", r.trials},       {"successes", r.successes}, {"failures", r.failures},
-            {"sim_s", r.sim_s}};
+            {"sim_s", r.sim_s},         {"refined", r.refined}};
   if (!r.unstable.empty()) {
     json unstable = json::array();
     for (const UnstableTrial& u : r.unstable) {
@@ -192,6 +206,11 @@ VerdictRecord verdict_record_from_json(const json& j, const RecordSource& source
                                  std::to_string(unstable_failures));
     }
   }
+  const long long refined = f.integer(j, "refined", p + "refined", 0);
+  if (refined < 0 || refined > v.trials) {
+    f.fail(p + "refined", std::to_string(refined) + " refined trials of " + std::to_string(v.trials));
+  }
+  v.refined = static_cast<int>(refined);
   v.sim_s = f.number(j, "sim_s", p + "sim_s", 0.0, NAN);
   v.wall_ms = f.optional_number(j, "wall_ms", p + "wall_ms");
   return v;

@@ -46,6 +46,8 @@ struct LiftRecord {
   double sim_s = 0.0;                  ///< simulated time (s)
   std::optional<double> wall_ms;       ///< wall-clock time (ms); absent with --no-timing
   std::optional<Instability> instability;  ///< an unstable simulation's phase, bodies and condition
+  int refinements = 0;                     ///< runs again at finer steps after an unstable one (LiftOutcome::refinements)
+  std::optional<Instability> refined_from; ///< the first run's instability, when refinements > 0
 };
 
 /// The record of `outcome`; wall_ms kept only if `timing`.
@@ -66,6 +68,7 @@ struct VerdictRecord {
   double sim_s = 0.0;             ///< simulated s over the trials
   std::optional<double> wall_ms;  ///< ms over the trials; absent with --no-timing
   std::vector<UnstableTrial> unstable;  ///< the unstable-simulation trials ("unstable"; absent when none)
+  int refined = 0;                      ///< trials refined after an unstable run (LiftVerdict::refined)
 };
 
 VerdictRecord verdict_record(const LiftVerdict& verdict, bool timing);

@@ -440,15 +440,20 @@ std::string summary_section(const std::vector<TrialRow>& trials, const std::vect
                             const Dataset& data, const std::optional<json>& calibration) {
   std::set<std::string> scenes;
   int executed = 0, lifted = 0, judged = 0, verdict_trials = 0, verdict_successes = 0;
+  int refined = 0, unstable = 0;  // nominal and perturbed trials
   for (const TrialRow& t : trials) {
     scenes.insert(t.scene);
     if (!t.lift) continue;
     ++executed;
     lifted += t.lift->success ? 1 : 0;
+    refined += t.lift->refinements > 0 ? 1 : 0;
+    unstable += t.lift->failure == LiftFailure::UnstableSimulation ? 1 : 0;
     if (!t.verdict) continue;
     ++judged;
     verdict_trials += t.verdict->trials;
     verdict_successes += t.verdict->successes;
+    refined += t.verdict->refined;
+    unstable += static_cast<int>(t.verdict->unstable.size());
   }
   const GroupStats all = group_stats("all", trials, scores, [](const TrialRow&) { return true; });
   std::string h = "<section id=\"summary\"><h2>Summary</h2><table><tbody>";
@@ -463,6 +468,8 @@ std::string summary_section(const std::vector<TrialRow>& trials, const std::vect
          std::to_string(verdict_trials) + " perturbed trials (" +
          pct(static_cast<double>(verdict_successes) / verdict_trials) + " lifted)</td></tr>";
   }
+  h += "<tr><th>trials refined at finer steps after an unstable run / still unstable</th><td>" +
+       std::to_string(refined) + " / " + std::to_string(unstable) + "</td></tr>";
   h += std::string("<tr><th>top-1 success of the experiment's ranking") + (judged > 0 ? " (mean p_success)" : "") +
        "</th><td>" + pct(all.chosen) + " [" + pct(all.chosen_lo) + ", " + pct(all.chosen_hi) + "]</td></tr>";
   h += "<tr><th>random candidate / oracle</th><td>" + pct(all.random) + " / " + pct(all.oracle) + "</td></tr>";

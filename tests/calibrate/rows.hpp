@@ -26,10 +26,11 @@ struct RowSpec {
   int rank = 0;            ///< 1-based rank among the accepted; 0 = null
   int verdict_trials = 0;  ///< > 0: a robust verdict of verdict_successes in verdict_trials (failed ones dropped during lift)
   int verdict_successes = 0;
+  int verdict_refined = 0;  ///< perturbed trials refined after an unstable run
 };
 
 /// A row's "verdict" object: p_success = successes / trials with its 95 % Wilson interval.
-inline nlohmann::json verdict_json(int trials, int successes) {
+inline nlohmann::json verdict_json(int trials, int successes, int refined = 0) {
   const auto [lo, hi] = wilson_interval(successes, trials);
   nlohmann::json failures = nlohmann::json::object();
   if (successes < trials) failures["dropped during lift"] = trials - successes;
@@ -39,7 +40,8 @@ inline nlohmann::json verdict_json(int trials, int successes) {
           {"trials", trials},
           {"successes", successes},
           {"failures", failures},
-          {"sim_s", 3.0 * trials}};
+          {"sim_s", 3.0 * trials},
+          {"refined", refined}};
 }
 
 inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experiment = {}) {
@@ -82,7 +84,8 @@ inline nlohmann::json row_json(const RowSpec& r, const CriterionWeights& experim
           {"score", num / den},
           {"rank", r.rank > 0 ? nlohmann::json(r.rank) : nlohmann::json(nullptr)},
           {"lift", lift},
-          {"verdict", r.verdict_trials > 0 ? verdict_json(r.verdict_trials, r.verdict_successes) : nlohmann::json(nullptr)}};
+          {"verdict", r.verdict_trials > 0 ? verdict_json(r.verdict_trials, r.verdict_successes, r.verdict_refined)
+                                           : nlohmann::json(nullptr)}};
 }
 
 inline void write_rows(const std::filesystem::path& file, const std::vector<RowSpec>& rows,

@@ -555,10 +555,11 @@ TEST(Lift, BadInputThrows) {
 TEST(Lift, ALightThinTubeInHeavyFingersStaysWithinThePenetrationLimit) {
   // A standing tube of 1 mm wall, 2.5 g, squeezed across by the default
   // gripper's 50 g fingers from six top grasps. With the fingers simulated
-  // at the gripper's mass (finger_mass_ratio 0) the solver's 20 iterations
-  // cannot stop them on so light a body: they sink through its wall until a
-  // contact passes max_penetration. Simulated at the tube's mass (the
-  // default ratio, 1) no trial ends unstable.
+  // at the gripper's mass (finger_mass_ratio 0) and no refinement the
+  // solver's 20 iterations cannot stop them on so light a body: they sink
+  // through its wall until a contact passes max_penetration. Simulated at
+  // the tube's mass (the default ratio, 1) no trial ends unstable; nor does
+  // one at the gripper's mass that is refined (1/480 s, 100 iterations).
   TubeParams t;
   t.radius = 0.0165;
   t.height = 0.058;
@@ -583,18 +584,28 @@ TEST(Lift, ALightThinTubeInHeavyFingersStaysWithinThePenetrationLimit) {
   }
   grasps.push_back(top_grasp({c.x() + 0.005, c.y(), top_height(g, 0.005)}, 0.1));
   grasps.push_back(top_grasp({c.x(), c.y() + 0.005, top_height(g, 0.025)}, 0.08));
-  LiftProtocol heavy;
-  heavy.finger_mass_ratio = 0.0;
-  int unstable_heavy = 0, lifted = 0;
+  LiftProtocol refined;
+  refined.finger_mass_ratio = 0.0;
+  LiftProtocol heavy = refined;
+  heavy.refine_attempts = 0;
+  int unstable_heavy = 0, lifted = 0, refined_runs = 0;
   for (std::size_t k = 0; k < grasps.size(); ++k) {
     const LiftOutcome light = run_lift_trial(s, st, g, grasps[k], LiftProtocol{});
     EXPECT_NE(light.failure, LiftFailure::UnstableSimulation)
         << "grasp " << k << ": " << (light.instability ? light.instability->condition : std::string());
     lifted += light.success ? 1 : 0;
-    unstable_heavy += run_lift_trial(s, st, g, grasps[k], heavy).failure == LiftFailure::UnstableSimulation ? 1 : 0;
+    const LiftOutcome once = run_lift_trial(s, st, g, grasps[k], heavy);
+    unstable_heavy += once.failure == LiftFailure::UnstableSimulation ? 1 : 0;
+    const LiftOutcome again = run_lift_trial(s, st, g, grasps[k], refined);
+    EXPECT_NE(again.failure, LiftFailure::UnstableSimulation)
+        << "grasp " << k << ": " << (again.instability ? again.instability->condition : std::string());
+    EXPECT_EQ(again.refinements > 0, once.failure == LiftFailure::UnstableSimulation) << "grasp " << k;
+    EXPECT_EQ(again.refined_from.has_value(), again.refinements > 0) << "grasp " << k;
+    refined_runs += again.refinements > 0 ? 1 : 0;
   }
   EXPECT_GE(lifted, 4);
   EXPECT_GE(unstable_heavy, 3);
+  EXPECT_EQ(refined_runs, unstable_heavy);
 }
 
 TEST(Compound, ShatteredCylinderDroppedOnThePlatformComesToRestOnItsBase) {

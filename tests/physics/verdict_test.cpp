@@ -106,6 +106,11 @@ TEST(Verdict, SummaryNamesEachUnstableTrialWithItsPhaseBodiesAndCondition) {
   EXPECT_EQ(v.unstable[1].trial, 3);
   EXPECT_EQ(v.unstable[1].instability.phase, "shake");
   EXPECT_EQ(v.unstable[1].instability.bodies, o[3].instability->bodies);
+  EXPECT_EQ(v.refined, 0);
+  // A trial refined after an unstable run counts as refined, whatever its end.
+  o[0].refinements = 1;
+  o[3].refinements = 2;
+  EXPECT_EQ(summarize_verdict(VerdictParams{}, o).refined, 2);
 }
 
 Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }
@@ -146,9 +151,20 @@ TEST(Instability, NamesThePhaseTheBodiesAndTheCondition) {
   const std::string pair = out.instability->bodies[0] + " & " + out.instability->bodies[1];
   EXPECT_NE(pair.find("object 0 (" + s.objects[0].name + ")"), std::string::npos) << pair;
   EXPECT_FALSE(out.instability->phase.empty());
+  // Refined at finer steps as often as the protocol allows, unstable each time.
+  EXPECT_EQ(out.refinements, p.refine_attempts);
+  ASSERT_TRUE(out.refined_from.has_value());
+  EXPECT_NE(out.refined_from->condition.find("penetration"), std::string::npos);
+  p.refine_attempts = 0;
+  const LiftOutcome once = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), p);
+  EXPECT_EQ(once.failure, LiftFailure::UnstableSimulation);
+  EXPECT_EQ(once.refinements, 0);
+  EXPECT_FALSE(once.refined_from.has_value());
+  EXPECT_LT(once.wall_ms, out.wall_ms);
   // A stable trial carries none.
-  EXPECT_FALSE(run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {})
-                   .instability.has_value());
+  const LiftOutcome stable = run_lift_trial(s, st, g, top_grasp({c.x(), c.y(), top_height(g, 0.005)}, 0.06), {});
+  EXPECT_FALSE(stable.instability.has_value());
+  EXPECT_EQ(stable.refinements, 0);
 }
 
 }  // namespace

@@ -168,6 +168,39 @@ TEST(TrialRecord, MalformedRowsNameFileLineAndField) {
   EXPECT_EQ(trial_error(no_key).key(), "key");
 }
 
+TEST(TrialRecord, ARefinedLiftKeepsItsRefinementsAndTheFirstRunsInstability) {
+  LiftOutcome o;
+  o.success = true;
+  o.score = 0.5;
+  o.refinements = 1;
+  o.refined_from = Instability{"close", {"single finger", "object 0 (tube_0)"}, "penetration 10.4 mm > max_penetration 10.0 mm"};
+  TrialRecord t = trial();
+  t.lift = lift_record(o, false);
+  const TrialRecord back = through_text(t, trial_record_from_json);
+  ASSERT_TRUE(back.lift && back.lift->refined_from);
+  EXPECT_EQ(back.lift->refinements, 1);
+  EXPECT_EQ(back.lift->refined_from->phase, "close");
+  EXPECT_EQ(back.lift->refined_from->bodies, o.refined_from->bodies);
+  EXPECT_EQ(back.lift->refined_from->condition, o.refined_from->condition);
+  EXPECT_FALSE(back.lift->instability);
+  // A lift never refined says so, and rows written before refinement read as 0.
+  json plain = to_json(trial());
+  EXPECT_EQ(plain["lift"]["refinements"], 0);
+  EXPECT_FALSE(plain["lift"].contains("refined_from"));
+  plain["lift"].erase("refinements");
+  EXPECT_EQ(trial_record_from_json(plain, kSource).lift->refinements, 0);
+
+  json negative = to_json(t);
+  negative["lift"]["refinements"] = -1;
+  EXPECT_EQ(trial_error(negative).key(), "lift.refinements");
+  json unrefined = to_json(t);
+  unrefined["lift"]["refinements"] = 0;
+  EXPECT_EQ(trial_error(unrefined).key(), "lift.refined_from");
+  json bad_from = to_json(t);
+  bad_from["lift"]["refined_from"].erase("phase");
+  EXPECT_EQ(trial_error(bad_from).key(), "lift.refined_from.phase");
+}
+
 VerdictRecord verdict() { return VerdictRecord{0.75, 0.41, 0.93, 8, 6, {{"missed", 2}}, 21.5, 130.0, {}}; }
 
 TEST(VerdictRecord, RoundTripsInATrialRow) {
@@ -194,6 +227,8 @@ TEST(VerdictRecord, UnstableTrialsRoundTripWithTheirIndexPhaseBodiesAndCondition
   EXPECT_EQ(back.unstable[0].instability.bodies, v.unstable[0].instability.bodies);
   EXPECT_EQ(back.unstable[0].instability.condition, v.unstable[0].instability.condition);
   EXPECT_EQ(to_json(back), to_json(v));
+  v.refined = 3;
+  EXPECT_EQ(verdict_record_from_json(json::parse(to_json(v).dump()), kSource, "verdict").refined, 3);
 }
 
 TEST(VerdictRecord, IntervalDefaultsToWilsonAndOtherFieldsAreOptional) {
@@ -247,6 +282,9 @@ TEST(VerdictRecord, BadFieldsNameFileLineAndField) {
       {with("failures", json{{"missed", 1.5}}), "verdict.failures.missed"},
       {with("failures", json{{"missed", 2}, {"unstable simulation", 1}}), "verdict.failures"},  // 3 of 2 failed
       {with("sim_s", "long"), "verdict.sim_s"},
+      {with("refined", -1), "verdict.refined"},
+      {with("refined", 9), "verdict.refined"},  // of 8 trials
+      {with("refined", "some"), "verdict.refined"},
       {with("wall_ms", "slow"), "verdict.wall_ms"},
       {with("unstable", "close"), "verdict.unstable"},
       {with("unstable", json::array({3})), "verdict.unstable[0]"},

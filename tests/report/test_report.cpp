@@ -120,8 +120,10 @@ testing::RowSpec judged(const std::string& scene, int c, int trials, int success
 // lifted; the chosen ones' 4 + 8 = 12, 4 lifted, 8 dropped during lift.
 TEST(Report, VerdictsAreMeanPSuccessTheirTrialsAndFailures) {
   const fs::path dir = testing::make_temp_dir("report_verdicts");
+  testing::RowSpec refined = judged("b", 6, 8, 2);
+  refined.verdict_refined = 3;  // three of its dropped trials were refined after an unstable run
   testing::write_rows(dir / "results.jsonl", {judged("a", 1, 4, 1), judged("a", 2, 4, 3), judged("a", 3, 4, 2),
-                                              judged("b", 1, 0, 0), judged("b", 4, 4, 4), judged("b", 6, 8, 2)});
+                                              judged("b", 1, 0, 0), judged("b", 4, 4, 4), refined});
   const std::string html = report_html(read_results({dir / "results.jsonl"}), std::nullopt, ReportOptions{});
   fs::remove_all(dir);
   const auto [lo, hi] = wilson_interval(0.75, 2);
@@ -129,6 +131,7 @@ TEST(Report, VerdictsAreMeanPSuccessTheirTrialsAndFailures) {
   EXPECT_GE(count(html, "(mean p_success)</th><td>" + top1), 1) << top1;
   EXPECT_GE(count(html, "<td>62.5 % / 87.5 %</td>"), 1);
   EXPECT_EQ(count(html, "<tr><th>candidates with a robust verdict</th><td>5: 24 perturbed trials (50.0 % lifted)"), 1);
+  EXPECT_EQ(count(html, "after an unstable run / still unstable</th><td>3 / 0</td>"), 1);
   const std::size_t failures = html.find("<section id=\"failures\"");
   ASSERT_NE(failures, std::string::npos);
   const std::string table = html.substr(failures, html.find("</section>", failures) - failures);

@@ -252,6 +252,9 @@ TEST(LoadProtocol, ShippedFileEqualsDefaults) {
   EXPECT_EQ(p.gripper_margin, d.gripper_margin);
   EXPECT_EQ(p.cylinder_sides, d.cylinder_sides);
   EXPECT_EQ(p.finger_mass_ratio, d.finger_mass_ratio);
+  EXPECT_EQ(p.refine_attempts, d.refine_attempts);
+  EXPECT_EQ(p.refine_step_divisor, d.refine_step_divisor);
+  EXPECT_EQ(p.refine_solver_iterations, d.refine_solver_iterations);
   EXPECT_EQ(p.verdict.min_trials, d.verdict.min_trials);
   EXPECT_EQ(p.verdict.max_trials, d.verdict.max_trials);
   EXPECT_EQ(p.verdict.batch, d.verdict.batch);
@@ -334,6 +337,26 @@ TEST(LoadProtocol, FreezeUntilReachedAndItsWakeDistance) {
     ADD_FAILURE() << "a zero wake distance was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("w.yaml:2: wake_distance"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadProtocol, RefinementFieldsAreRangeChecked) {
+  TempDir dir;
+  const LiftProtocol p =
+      load_protocol(dir.write("a.yaml", "refine_attempts: 0\nrefine_step_divisor: 4\nrefine_solver_iterations: 50\n"));
+  EXPECT_EQ(p.refine_attempts, 0);
+  EXPECT_EQ(p.refine_step_divisor, 4);
+  EXPECT_EQ(p.refine_solver_iterations, 50);
+  for (const std::string bad : {"refine_attempts: -1", "refine_attempts: 5", "refine_attempts: twice",
+                                "refine_step_divisor: 0", "refine_step_divisor: 1.5",
+                                "refine_solver_iterations: 0"}) {
+    try {
+      load_protocol(dir.write("c.yaml", "time_step: 0.004\n" + bad + "\n"));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      const std::string field = bad.substr(0, bad.find(':'));
+      EXPECT_NE(std::string(e.what()).find("c.yaml:2: " + field), std::string::npos) << e.what();
+    }
   }
 }
 
