@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/clock.hpp"
 #include "physics/physics.hpp"
@@ -77,9 +78,12 @@ struct GripperBodies {
 };
 
 /// A finger's collision shape in its box frame B (axes along G's): a flat
-/// box, or for a grooved interface a compound of two convex prisms (the
-/// finger's halves at x_B < 0 and x_B > 0) whose pad faces form a V of depth
-/// `groove_depth` across the full pad width, the groove running along z_G.
+/// box, or for a grooved interface a compound whose pad face is a V of depth
+/// `groove_depth` across the full pad width, the groove running along z_G:
+/// a full-width backing prism up to the groove bottom and two triangular
+/// ridges on it (x_B < 0 and x_B > 0). No child has a face inside the pad
+/// across its width, so a part pressed into the groove is pushed back along
+/// y_B, not out through an inner face (docs/physics.md, "Refinement").
 /// `pad_y` (+1 or -1) is the side of the pad face along y_B. The compound
 /// keeps the box's envelope, so the planner's box geometry still bounds it.
 /// The collision margin of a gripper box of half extents `half` (m): the
@@ -106,12 +110,7 @@ btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& hal
   const double t2 = half.y() - margin;
   const double z2 = half.z() - margin;
   auto compound = std::make_unique<btCompoundShape>();
-  for (const double side : {-1.0, 1.0}) {
-    // Cross-section (x, y): back corners, the ridge at the pad face's edge,
-    // the groove bottom at the centre line.
-    const std::array<Eigen::Vector2d, 4> section = {
-        Eigen::Vector2d(0.0, -pad_y * t2), Eigen::Vector2d(side * w2, -pad_y * t2),
-        Eigen::Vector2d(side * w2, pad_y * t2), Eigen::Vector2d(0.0, pad_y * (t2 - p.groove_depth))};
+  auto add_prism = [&](const std::vector<Eigen::Vector2d>& section) {
     auto hull = std::make_unique<btConvexHullShape>();
     for (const Eigen::Vector2d& v : section) {
       for (const double z : {-z2, z2}) hull->addPoint(physics::to_bt(Eigen::Vector3d(v.x(), v.y(), z)), false);
@@ -120,7 +119,12 @@ btCollisionShape* finger_shape(physics::World& world, const Eigen::Vector3d& hal
     hull->recalcLocalAabb();
     hull->initializePolyhedralFeatures();
     compound->addChildShape(btTransform::getIdentity(), world.own_shape(std::move(hull)));
-  }
+  };
+  // Cross-sections (x, y): the backing from the back face to the groove
+  // bottom; each ridge from the groove bottom's level up to the pad face's edge.
+  const double bottom = pad_y * (t2 - p.groove_depth);
+  add_prism({{-w2, -pad_y * t2}, {w2, -pad_y * t2}, {w2, bottom}, {-w2, bottom}});
+  for (const double side : {-1.0, 1.0}) add_prism({{0.0, bottom}, {side * w2, bottom}, {side * w2, pad_y * t2}});
   return world.own_shape(std::move(compound));
 }
 

@@ -34,6 +34,7 @@ def test_load_protocol_reads_lift_verdict_and_settle():
     assert (p.lift_height, p.hold_time, p.success_min_rise) == (0.10, 1.0, 0.05)
     assert p.verdict.max_trials >= p.verdict.min_trials >= 1
     assert p.settle.time_step > 0 and p.settle.max_time > 0
+    assert (p.refine_attempts, p.refine_step_divisor, p.refine_solver_iterations) == (2, 2, 100)
 
 
 def test_views_are_read_only():

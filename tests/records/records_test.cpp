@@ -173,7 +173,8 @@ TEST(TrialRecord, ARefinedLiftKeepsItsRefinementsAndTheFirstRunsInstability) {
   o.success = true;
   o.score = 0.5;
   o.refinements = 1;
-  o.refined_from = Instability{"close", {"single finger", "object 0 (tube_0)"}, "penetration 10.4 mm > max_penetration 10.0 mm"};
+  o.refined_from = Instability{"close", {"single finger", "object 0 (tube_0)"},
+                               "penetration 10.4 mm > max_penetration 10.0 mm"};
   TrialRecord t = trial();
   t.lift = lift_record(o, false);
   const TrialRecord back = through_text(t, trial_record_from_json);
