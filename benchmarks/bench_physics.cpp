@@ -34,30 +34,28 @@ namespace {
 /// 0.2 kg, and cylinder r 0.03 m, h 0.08 m, 0.25 kg, on the 0.6 m platform.
 Scene demo_scene() { return load_scene(std::filesystem::path(GRASPCELL_SOURCE_DIR) / "scenes/demo.yaml"); }
 
-/// Centred top grasp on the demo box, tips 5 mm above the platform.
-Grasp box_grasp(const SettledScene& st, const GripperSpec& g) {
+/// A top grasp with its origin at p_WG (m): z_G = -z_W, closing along y_W.
+Grasp top_grasp(const Eigen::Vector3d& p_WG, double opening) {
   Grasp grasp;
   grasp.X_WG = Eigen::Isometry3d::Identity();
   grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
   grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
   grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d c = st.X_WO[0].translation();
-  grasp.X_WG.translation() = Eigen::Vector3d(c.x(), c.y(), g.finger_length / 2 + 0.005);
-  grasp.opening = 0.06;
+  grasp.X_WG.translation() = p_WG;
+  grasp.opening = opening;
   return grasp;
+}
+
+/// Centred top grasp on the demo box, tips 5 mm above the platform.
+Grasp box_grasp(const SettledScene& st, const GripperSpec& g) {
+  const Eigen::Vector3d c = st.X_WO[0].translation();
+  return top_grasp({c.x(), c.y(), g.finger_length / 2 + 0.005}, 0.06);
 }
 
 /// Top grasp on the demo cylinder (origin 0.07 m up, opening 0.08 m).
 Grasp cylinder_grasp(const SettledScene& st) {
-  Grasp grasp;
-  grasp.X_WG = Eigen::Isometry3d::Identity();
-  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
-  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
-  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d c = st.X_WO[1].translation();
-  grasp.X_WG.translation() = Eigen::Vector3d(c.x(), c.y(), 0.07);
-  grasp.opening = 0.08;
-  return grasp;
+  return top_grasp({c.x(), c.y(), 0.07}, 0.08);
 }
 
 /// Runs the trial once per iteration; counters: real_time_factor (simulated
@@ -162,14 +160,8 @@ void BM_LiftTrialLightTube(benchmark::State& state) {
   LiftProtocol p;
   p.finger_mass_ratio = static_cast<double>(state.range(0)) / 10.0;
   p.refine_attempts = static_cast<int>(state.range(1));
-  Grasp grasp;
-  grasp.X_WG = Eigen::Isometry3d::Identity();
-  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
-  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
-  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d c = st.X_WO[0].translation();
-  grasp.X_WG.translation() = Eigen::Vector3d(c.x() + 0.005, c.y(), g.finger_length / 2 + 0.005);
-  grasp.opening = 0.1;
+  const Grasp grasp = top_grasp({c.x() + 0.005, c.y(), g.finger_length / 2 + 0.005}, 0.1);
   LiftOutcome out;
   for (auto _ : state) {
     out = run_lift_trial(scene, st, g, grasp, p);
@@ -293,15 +285,8 @@ Grasp ycb_grasp(const Scene& scene, const SettledScene& st, const GripperSpec& g
     lo = lo.cwiseMin(p_W);
     hi = hi.cwiseMax(p_W);
   }
-  Grasp grasp;
-  grasp.X_WG = Eigen::Isometry3d::Identity();
-  grasp.X_WG.linear().col(0) = -Eigen::Vector3d::UnitX();
-  grasp.X_WG.linear().col(1) = Eigen::Vector3d::UnitY();
-  grasp.X_WG.linear().col(2) = -Eigen::Vector3d::UnitZ();
   const double z = std::max(hi.z() + 0.005 - g.finger_length / 2, g.finger_length / 2 + 0.005);
-  grasp.X_WG.translation() = Eigen::Vector3d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z);
-  grasp.opening = std::min(hi.y() - lo.y() + 0.02, g.opening_max);
-  return grasp;
+  return top_grasp({(lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, z}, std::min(hi.y() - lo.y() + 0.02, g.opening_max));
 }
 
 /// Args: scan (index into kYcbScans), hulls (0 shipped V-HACD, 1
